@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(stylecost VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers, dependencies pointing one way: core <- sim <- tasks <- learn <- tools.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)          # target: fcl (do not use pkg-config fcl: it forces -std=c++11)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(mujoco 2.2 REQUIRED)
+# Debian's mujoco target names a missing qhull include dir; drop it so generation succeeds.
+get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _mj_inc EXCLUDE REGEX "qhull")
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc}")
+find_package(yaml-cpp REQUIRED)          # target: yaml-cpp
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Where the shipped models and task files live; overridable at run time with --assets.
+set(STYLECOST_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+set(STYLECOST_TASKS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tasks/data")
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(tasks)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

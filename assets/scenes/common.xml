@@ -1,0 +1,15 @@
+<!-- Shared room: floor, light, and the table the arm is mounted on.
+     World frame: z up, floor at z = 0, table top at z = 0.75 m, arm base at (0, 0, 0.75). -->
+<mujoco>
+  <light name="key" pos="0.6 -0.6 2.6" dir="-0.2 0.3 -1" directional="true" diffuse="0.7 0.7 0.7"/>
+  <light name="fill" pos="-0.8 1.0 2.2" dir="0.3 -0.4 -1" directional="true" diffuse="0.3 0.3 0.3" castshadow="false"/>
+  <geom name="floor" type="plane" size="3 3 0.1" material="floor" contype="0" conaffinity="0"/>
+  <geom name="table" type="box" pos="0.45 0 0.725" size="0.65 0.7 0.025" material="table"/>
+  <geom name="table_leg_1" type="box" pos="-0.15 0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
+  <geom name="table_leg_2" type="box" pos="-0.15 -0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
+  <geom name="table_leg_3" type="box" pos="1.05 0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
+  <geom name="table_leg_4" type="box" pos="1.05 -0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
+  <body name="look_target" pos="0.45 0 0.95"/>
+  <camera name="front" pos="2.1 1.35 1.75" mode="targetbody" target="look_target" fovy="45"/>
+  <camera name="side" pos="0.45 -2.3 1.5" mode="targetbody" target="look_target" fovy="45"/>
+</mujoco>

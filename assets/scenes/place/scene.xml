@@ -1,0 +1,15 @@
+<!-- Place: put a box into the upper compartment of a cabinet standing on the table. -->
+<mujoco model="place">
+  <include file="../../robots/jaco7_defaults.xml"/>
+  <include file="../assets.xml"/>
+  <worldbody>
+    <include file="../common.xml"/>
+    <!-- Cabinet: opening faces -x (the robot); compartment x 0.66..0.94, y -0.42..0.02, z 1.00..1.32. -->
+    <geom name="cabinet_back" type="box" pos="0.96 -0.2 1.035" size="0.02 0.24 0.285" material="cabinet"/>
+    <geom name="cabinet_left" type="box" pos="0.80 0.04 1.035" size="0.16 0.02 0.285" material="cabinet"/>
+    <geom name="cabinet_right" type="box" pos="0.80 -0.44 1.035" size="0.16 0.02 0.285" material="cabinet"/>
+    <geom name="cabinet_shelf" type="box" pos="0.80 -0.2 0.99" size="0.16 0.22 0.01" material="cabinet"/>
+    <geom name="cabinet_top" type="box" pos="0.80 -0.2 1.31" size="0.16 0.22 0.01" material="cabinet"/>
+    <include file="../../robots/jaco7.xml"/>
+  </worldbody>
+</mujoco>

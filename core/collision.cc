@@ -1,0 +1,251 @@
+#include "core/collision.h"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace stylecost {
+
+const Shape& CollisionWorld::shape(int i) const {
+  const int na = static_cast<int>(robot.shapes.size());
+  return i < na ? robot.shapes[i] : obstacles.at(i - na);
+}
+
+std::string CollisionWorld::PairName(int p) const {
+  return shape(pairs[p][0]).name + " / " + shape(pairs[p][1]).name;
+}
+
+std::vector<std::array<int, 2>> DefaultPairs(const RobotModel& robot, size_t num_obstacles) {
+  std::vector<std::array<int, 2>> pairs;
+  const int na = static_cast<int>(robot.shapes.size());
+  for (int a = 0; a < na; ++a) {
+    for (int b = a + 1; b < na; ++b) {
+      const int ba = robot.shapes[a].body, bb = robot.shapes[b].body;
+      if (ba == bb || robot.bodies[ba].parent == bb || robot.bodies[bb].parent == ba) continue;
+      pairs.push_back({a, b});
+    }
+    for (size_t o = 0; o < num_obstacles; ++o) pairs.push_back({a, na + static_cast<int>(o)});
+  }
+  return pairs;
+}
+
+struct CollisionChecker::Impl {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  fcl::DistanceRequestd request;
+};
+
+namespace {
+
+// Arm shapes are capsules and spheres: FCL gets their core (a segment or a point) and the radius
+// is subtracted afterwards, which is exact for signed distance of a Minkowski sum with a ball
+// and keeps FCL's EPA (which asserts on some penetrating pairs) out of the loop.
+std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const Shape& s, bool core) {
+  if (core) {
+    if (s.type == Shape::Type::kSphere) return std::make_shared<fcl::Sphered>(1e-9);
+    return std::make_shared<fcl::Capsuled>(1e-9, 2 * s.size[1]);
+  }
+  switch (s.type) {
+    case Shape::Type::kSphere: return std::make_shared<fcl::Sphered>(s.size[0]);
+    case Shape::Type::kCapsule: return std::make_shared<fcl::Capsuled>(s.size[0], 2 * s.size[1]);
+    case Shape::Type::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.size[0], 2 * s.size[1]);
+    case Shape::Type::kBox:
+      return std::make_shared<fcl::Boxd>(2 * s.size[0], 2 * s.size[1], 2 * s.size[2]);
+  }
+  throw std::logic_error("unknown shape type");
+}
+
+// Signed distance from a world point to an obstacle shape and the gradient direction (unit,
+// world). Used only when an arm shape's core is inside the obstacle.
+double PointSignedDistance(const Eigen::Vector3d& p, const Shape& s, const Eigen::Isometry3d& X,
+                           Eigen::Vector3d* n) {
+  const Eigen::Vector3d l = X.linear().transpose() * (p - X.translation());
+  Eigen::Vector3d nl = Eigen::Vector3d::UnitZ();
+  double d = 0;
+  switch (s.type) {
+    case Shape::Type::kSphere:
+      d = l.norm() - s.size[0];
+      if (l.norm() > 1e-12) nl = l.normalized();
+      break;
+    case Shape::Type::kCapsule: {
+      const double z = std::clamp(l.z(), -s.size[1], s.size[1]);
+      const Eigen::Vector3d v = l - Eigen::Vector3d(0, 0, z);
+      d = v.norm() - s.size[0];
+      if (v.norm() > 1e-12) nl = v.normalized();
+      break;
+    }
+    case Shape::Type::kCylinder: {
+      const double rr = std::hypot(l.x(), l.y());
+      const double dr = rr - s.size[0], dz = std::abs(l.z()) - s.size[1];
+      if (dr > dz) {
+        d = dr;
+        nl = rr > 1e-12 ? Eigen::Vector3d(l.x() / rr, l.y() / rr, 0) : Eigen::Vector3d::UnitX();
+      } else {
+        d = dz;
+        nl = Eigen::Vector3d(0, 0, l.z() >= 0 ? 1 : -1);
+      }
+      break;
+    }
+    case Shape::Type::kBox: {
+      Eigen::Index i;
+      d = (l.cwiseAbs() - s.size).maxCoeff(&i);
+      nl.setZero();
+      nl[i] = l[i] >= 0 ? 1 : -1;
+      break;
+    }
+  }
+  *n = X.linear() * nl;
+  return d;
+}
+
+// Distance from point p to an oriented box (half-extents h, pose X); 0 inside.
+double PointBoxDistance(const Eigen::Vector3d& p, const Eigen::Isometry3d& X,
+                        const Eigen::Vector3d& h) {
+  const Eigen::Vector3d local = X.linear().transpose() * (p - X.translation());
+  const Eigen::Vector3d out = (local.cwiseAbs() - h).cwiseMax(0.0);
+  return out.norm();
+}
+
+}  // namespace
+
+CollisionChecker::CollisionChecker(const CollisionWorld& world)
+    : world_(world), impl_(std::make_unique<Impl>()) {
+  const int n = world.num_shapes();
+  shape_pose_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Shape& s = world.shape(i);
+    if (world.IsArmShape(i) && s.type != Shape::Type::kSphere && s.type != Shape::Type::kCapsule)
+      throw std::invalid_argument("arm shape " + s.name + ": must be a capsule or a sphere");
+    impl_->objects.push_back(
+        std::make_unique<fcl::CollisionObjectd>(MakeGeometry(s, world.IsArmShape(i))));
+    if (!world.IsArmShape(i)) {
+      shape_pose_[i] = s.pose;
+      impl_->objects.back()->setTransform(s.pose);
+    }
+  }
+  // Plain distance (GJK) between cores; no EPA: both of FCL's GJK solvers abort on some
+  // penetrating pairs in Debian's build.
+  impl_->request.enable_nearest_points = true;
+  impl_->request.enable_signed_distance = false;
+  impl_->request.gjk_solver_type = fcl::GST_LIBCCD;
+  impl_->request.distance_tolerance = 1e-8;
+  Ja_.resize(3, world.robot.dof());
+  Jb_.resize(3, world.robot.dof());
+}
+
+CollisionChecker::~CollisionChecker() = default;
+
+void CollisionChecker::SetConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  kin_.Compute(world_.robot, q);
+  const int na = static_cast<int>(world_.robot.shapes.size());
+  for (int i = 0; i < na; ++i) {
+    shape_pose_[i] = kin_.ShapePose(world_.robot, world_.robot.shapes[i]);
+    impl_->objects[i]->setTransform(shape_pose_[i]);
+  }
+}
+
+double CollisionChecker::LowerBound(int p) const {
+  const auto& pr = world_.pairs[p];
+  const Shape& a = world_.shape(pr[0]);
+  const Shape& b = world_.shape(pr[1]);
+  const Eigen::Vector3d ca = shape_pose_[pr[0]].translation();
+  if (b.type == Shape::Type::kBox)
+    return PointBoxDistance(ca, shape_pose_[pr[1]], b.size) - a.BoundingRadius();
+  return (ca - shape_pose_[pr[1]].translation()).norm() - a.BoundingRadius() - b.BoundingRadius();
+}
+
+PairDistance CollisionChecker::Distance(int p, double cap) {
+  PairDistance out;
+  if (LowerBound(p) >= cap) {
+    out.distance = cap;
+    out.capped = true;
+    return out;
+  }
+  const auto& pr = world_.pairs[p];
+  const Shape& sa = world_.shape(pr[0]);
+  const Shape& sb = world_.shape(pr[1]);
+  const bool b_arm = world_.IsArmShape(pr[1]);
+  const double ra = sa.size[0], rb = b_arm ? sb.size[0] : 0.0;
+  fcl::DistanceResultd res;
+  fcl::distance(impl_->objects[pr[0]].get(), impl_->objects[pr[1]].get(), impl_->request, res);
+  Eigen::Vector3d ca = res.nearest_points[0], cb = res.nearest_points[1];
+  double core = res.min_distance;
+  Eigen::Vector3d n;
+  if (core > 1e-7) {
+    n = (ca - cb) / (ca - cb).norm();
+  } else if (!b_arm) {
+    // The core touches or enters the obstacle: deepest of a few points along the core.
+    const Eigen::Isometry3d& Xa = shape_pose_[pr[0]];
+    const int m = sa.type == Shape::Type::kCapsule ? 5 : 1;
+    core = 1e9;
+    for (int i = 0; i < m; ++i) {
+      const double z = m == 1 ? 0.0 : sa.size[1] * (2.0 * i / (m - 1) - 1.0);
+      const Eigen::Vector3d pt = Xa * Eigen::Vector3d(0, 0, z);
+      Eigen::Vector3d ni;
+      const double di = PointSignedDistance(pt, sb, shape_pose_[pr[1]], &ni);
+      if (di < core) { core = di; ca = pt; n = ni; }
+    }
+    cb = ca - core * n;
+  } else {
+    // Two arm cores cross: push the centres apart.
+    const Eigen::Vector3d c = shape_pose_[pr[0]].translation() - shape_pose_[pr[1]].translation();
+    n = c.norm() > 1e-12 ? Eigen::Vector3d(c.normalized()) : Eigen::Vector3d::UnitZ();
+    core = 0.0;
+  }
+  out.distance = core - ra - rb;
+  out.normal = n;
+  out.point_a = ca - ra * n;
+  out.point_b = cb + rb * n;
+  return out;
+}
+
+void CollisionChecker::DistanceGradient(int p, const PairDistance& d,
+                                        Eigen::Ref<Eigen::VectorXd> grad) {
+  grad.setZero();
+  if (d.capped) return;
+  const auto& pr = world_.pairs[p];
+  const RobotModel& r = world_.robot;
+  kin_.PointJacobian(r, world_.shape(pr[0]).body, d.point_a, Ja_);
+  grad = Ja_.transpose() * d.normal;
+  if (world_.IsArmShape(pr[1])) {
+    kin_.PointJacobian(r, world_.shape(pr[1]).body, d.point_b, Jb_);
+    grad -= Jb_.transpose() * d.normal;
+  }
+}
+
+double CollisionChecker::MinDistance(int* pair, double cap) {
+  double best = cap;
+  int arg = -1;
+  for (int p = 0; p < static_cast<int>(world_.pairs.size()); ++p) {
+    const PairDistance d = Distance(p, best);
+    if (!d.capped && d.distance < best) {
+      best = d.distance;
+      arg = p;
+    }
+  }
+  if (pair) *pair = arg;
+  return best;
+}
+
+std::vector<std::string> CollisionChecker::PairsCloserThan(double threshold) {
+  std::vector<std::string> out;
+  for (int p = 0; p < static_cast<int>(world_.pairs.size()); ++p) {
+    const PairDistance d = Distance(p, threshold);
+    if (!d.capped && d.distance < threshold) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (%.3f m)", d.distance);
+      out.push_back(world_.PairName(p) + buf);
+    }
+  }
+  return out;
+}
+
+}  // namespace stylecost

@@ -1,0 +1,74 @@
+// Distances between the arm's collision shapes and the scene (FCL), with nearest points and
+// analytic gradients (normal times point Jacobian).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/kinematics.h"
+
+namespace stylecost {
+
+// The arm, the static obstacles and which shape pairs are checked. Shape index i < robot.shapes
+// size is an arm shape; otherwise obstacle i - robot.shapes.size(). Immutable once built.
+struct CollisionWorld {
+  RobotModel robot;
+  std::vector<Shape> obstacles;       // static, pose in the world frame
+  std::vector<std::array<int, 2>> pairs;  // [a, b]: a is an arm shape, b an arm or obstacle shape
+
+  int num_shapes() const { return static_cast<int>(robot.shapes.size() + obstacles.size()); }
+  const Shape& shape(int i) const;
+  bool IsArmShape(int i) const { return i < static_cast<int>(robot.shapes.size()); }
+  std::string PairName(int p) const;  // "forearm_g / vase"
+};
+
+// Every arm-obstacle pair and every arm-arm pair whose bodies are neither the same nor parent
+// and child. sim/ builds its own list with MuJoCo's contact filters; this one is for tests.
+std::vector<std::array<int, 2>> DefaultPairs(const RobotModel& robot, size_t num_obstacles);
+
+// Signed distance of a pair and where it is attained (world frame, metres).
+struct PairDistance {
+  double distance = 0;     // > 0 apart, < 0 penetrating (depth)
+  bool capped = false;     // true: a lower bound proved distance >= cap; points are not set
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero(), point_b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; moving a along it increases distance
+};
+
+// Per-thread workspace over a CollisionWorld: FCL objects and forward kinematics at one
+// configuration. Not thread-safe; make one per thread.
+class CollisionChecker {
+ public:
+  explicit CollisionChecker(const CollisionWorld& world);
+  ~CollisionChecker();
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+  const CollisionWorld& world() const { return world_; }
+  // Forward kinematics and shape poses at q (dim robot.dof()).
+  void SetConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q);
+  const KinematicsData& kinematics() const { return kin_; }
+
+  // Distance of pair p. If a cheap lower bound already shows distance >= cap the result is
+  // {cap, capped = true} without calling FCL.
+  PairDistance Distance(int p, double cap = 1e9);
+  // Gradient (dim dof) of Distance(p) with respect to q: n^T (J_a(point_a) - J_b(point_b)).
+  void DistanceGradient(int p, const PairDistance& d, Eigen::Ref<Eigen::VectorXd> grad);
+  // Smallest distance over all pairs; *pair (may be null) receives its index.
+  double MinDistance(int* pair, double cap = 1e9);
+  // Names of the pairs closer than `threshold` ("hand_g / table (-0.013 m)").
+  std::vector<std::string> PairsCloserThan(double threshold);
+
+ private:
+  double LowerBound(int p) const;
+  const CollisionWorld& world_;
+  KinematicsData kin_;
+  std::vector<Eigen::Isometry3d> shape_pose_;  // world
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Eigen::MatrixXd Ja_, Jb_;
+};
+
+}  // namespace stylecost

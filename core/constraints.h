@@ -1,0 +1,70 @@
+// Constraints of Eq. 1 along the interpolated path (core/interpolation.h), over the interior
+// waypoints x[1..T-2] (start and goal are fixed):
+//  - collision: one row per (segment s, shape pair p):
+//      g = softmin_k min(cap, d_p(q(s, alpha_k))) >= margin,  alpha_k = k / K, k = 0..K,
+//    a smooth lower bound of the minimum; capping lets far pairs skip FCL entirely;
+//  - joint limits between waypoints: one linear row per (segment, interior sample, limited
+//    joint): lower <= q_j(s, alpha_k) <= upper (the spline can overshoot a waypoint).
+// The Jacobian sparsity is fixed at construction: row (s, p) touches the interior waypoints among
+// x[s-1..s+2] and only the joints that move the pair's shapes.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/collision.h"
+
+namespace stylecost {
+
+struct PathConstraintOptions {
+  double margin = 0.02;           // required clearance (m)
+  double cap_distance = 0.12;     // distances above this are reported as this (m); > margin
+  int samples_per_segment = 4;    // K: path points alpha = k / K per segment
+  // true: one row per (segment, pair), the soft-min over its samples (fewer rows); false: one row
+  // per (sample, pair) (more rows, each smooth).
+  bool softmin_samples = true;
+  double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
+  bool path_joint_limits = true;  // add the linear joint-limit rows
+};
+
+class PathConstraints {
+ public:
+  // T >= 3 waypoints; start and goal are fixed and not variables.
+  PathConstraints(const CollisionWorld& world, int T, const PathConstraintOptions& options);
+
+  int num_variables() const { return dof_ * (T_ - 2); }  // interior waypoints, waypoint-major
+  int num_rows() const { return static_cast<int>(lower_.size()); }
+  int num_collision_rows() const { return num_collision_rows_; }
+  int num_nonzeros() const { return static_cast<int>(rows_.size()); }
+  const std::vector<int>& jac_rows() const { return rows_; }
+  const std::vector<int>& jac_cols() const { return cols_; }  // variable index
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  // Lowers the bound of every collision row of the first and last segment to at most
+  // `start_goal_clearance` - 1e-4 per pair, for start or goal closer than the margin.
+  void RelaxEndRows(const Eigen::VectorXd& start_clearance, const Eigen::VectorXd& goal_clearance);
+  // Describes row r ("segment 3, forearm_g / vase").
+  std::string RowName(int r) const;
+
+  // Row values g (num_rows) and Jacobian values in jac_rows()/jac_cols() order (either may be
+  // null) at the full trajectory x (D x T). `checker` must be built on the same world.
+  void Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, CollisionChecker* checker,
+            Eigen::VectorXd* g, Eigen::VectorXd* jac) const;
+
+ private:
+  const CollisionWorld& world_;
+  int T_, dof_;
+  PathConstraintOptions opt_;
+  int num_collision_rows_ = 0;
+  std::vector<int> rows_, cols_;
+  std::vector<int> row_start_;  // first nonzero of each row (plus one past the end)
+  Eigen::VectorXd lower_, upper_;
+  std::vector<std::vector<int>> pair_joints_;  // joints that move pair p
+  struct LimitRow { int s, k, joint; };
+  struct Sample { int s, k; };  // k = -1: all samples of segment s (soft-min)
+  std::vector<Sample> samples_;
+  std::vector<LimitRow> limit_rows_;
+};
+
+}  // namespace stylecost

@@ -1,0 +1,14 @@
+// Writing output files without leaving half-written data: write a temporary file beside the
+// target, then rename it over the target (atomic on POSIX file systems).
+#pragma once
+
+#include <string>
+
+namespace stylecost {
+
+// Throws InputError naming the path when the file cannot be written.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+// Throws InputError naming the path when it cannot be read.
+std::string ReadFile(const std::string& path);
+
+}  // namespace stylecost

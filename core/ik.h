@@ -1,0 +1,45 @@
+// Inverse kinematics of the end-effector site: damped least squares from a seed, then from
+// seeded random restarts; accepts a solution only within joint limits and with clearance.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "core/collision.h"
+
+namespace stylecost {
+
+// Target pose of the end-effector site (world frame). Orientation: a full quaternion, or only
+// the pointing direction (site z axis), leaving roll about it free, or nothing.
+struct EeTarget {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m
+  std::optional<Eigen::Quaterniond> orientation;        // site frame in world
+  std::optional<Eigen::Vector3d> direction;             // unit
+};
+
+struct IkOptions {
+  int max_attempts = 60;        // seed first, then random restarts
+  int max_iterations = 150;     // per attempt
+  double position_tol = 1e-4;   // m
+  double angle_tol = 1e-3;      // rad
+  double min_clearance = 0.02;  // m, to every obstacle and non-adjacent link
+};
+
+struct IkResult {
+  bool success = false;
+  Eigen::VectorXd q;             // best configuration found
+  double position_error = 0;     // m
+  double angle_error = 0;        // rad
+  double clearance = 0;          // m
+  int attempts = 0;
+  std::string message;           // why it failed, for a person
+};
+
+// `rng` draws restart configurations (seeded by the caller for reproducibility).
+IkResult SolveIk(CollisionChecker* checker, const EeTarget& target, const Eigen::VectorXd& seed,
+                 std::mt19937_64* rng, const IkOptions& options);
+
+}  // namespace stylecost

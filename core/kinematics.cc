@@ -1,0 +1,112 @@
+#include "core/kinematics.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.h"
+
+namespace stylecost {
+
+double Shape::BoundingRadius() const {
+  switch (type) {
+    case Type::kSphere: return size[0];
+    case Type::kCapsule: return size[0] + size[1];
+    case Type::kCylinder: return std::hypot(size[0], size[1]);
+    case Type::kBox: return size.norm();
+  }
+  return 0.0;
+}
+
+bool RobotModel::IsAncestorOrSelf(int a, int b) const {
+  for (int c = b; c >= 0; c = bodies[c].parent)
+    if (c == a) return true;
+  return false;
+}
+
+std::vector<int> RobotModel::JointsMoving(int b) const {
+  std::vector<int> j;
+  for (int c = b; c >= 0; c = bodies[c].parent)
+    if (bodies[c].joint >= 0) j.insert(j.begin(), bodies[c].joint);
+  return j;
+}
+
+bool RobotModel::WithinLimits(const Eigen::VectorXd& q, double tol) const {
+  if (q.size() != dof()) return false;
+  for (int j = 0; j < dof(); ++j)
+    if (!(q[j] >= lower[j] - tol && q[j] <= upper[j] + tol)) return false;
+  return true;
+}
+
+void RobotModel::CheckLimits(const Eigen::VectorXd& q, const std::string& what,
+                             double tol) const {
+  if (q.size() != dof()) {
+    std::ostringstream os;
+    os << what << ": expected " << dof() << " joint values, got " << q.size();
+    throw InputError(os.str());
+  }
+  for (int j = 0; j < dof(); ++j) {
+    if (!std::isfinite(q[j])) throw InputError(what + ": joint " + joint_names[j] + " is not finite");
+    if (q[j] < lower[j] - tol || q[j] > upper[j] + tol) {
+      std::ostringstream os;
+      os << what << ": joint " << joint_names[j] << " = " << q[j] << " rad is outside its range ["
+         << lower[j] << ", " << upper[j] << "]";
+      throw InputError(os.str());
+    }
+  }
+}
+
+void KinematicsData::Compute(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (q.size() != model.dof()) {
+    std::ostringstream os;
+    os << "forward kinematics: expected " << model.dof() << " joint values, got " << q.size();
+    throw std::invalid_argument(os.str());
+  }
+  const size_t nb = model.bodies.size();
+  pose_.resize(nb);
+  axis_w_.resize(model.dof());
+  anchor_w_.resize(model.dof());
+  for (size_t b = 0; b < nb; ++b) {
+    const Body& body = model.bodies[b];
+    Eigen::Isometry3d X = body.parent >= 0 ? pose_[body.parent] * body.pose_in_parent
+                                           : body.pose_in_parent;
+    if (body.joint >= 0) {
+      // Rotation by q about the axis through `anchor` (body frame), as MuJoCo's hinge.
+      const Eigen::AngleAxisd R(q[body.joint], body.axis);
+      Eigen::Isometry3d J = Eigen::Isometry3d::Identity();
+      J.linear() = R.toRotationMatrix();
+      J.translation() = body.anchor - J.linear() * body.anchor;
+      axis_w_[body.joint] = X.linear() * body.axis;
+      anchor_w_[body.joint] = X * body.anchor;
+      X = X * J;
+    }
+    pose_[b] = X;
+  }
+}
+
+Eigen::Isometry3d KinematicsData::ShapePose(const RobotModel& model, const Shape& s) const {
+  return s.body >= 0 ? pose_[s.body] * s.pose : s.pose;
+}
+
+Eigen::Isometry3d KinematicsData::EePose(const RobotModel& model) const {
+  return pose_[model.ee_body] * model.ee_in_body;
+}
+
+void KinematicsData::PointJacobian(const RobotModel& model, int b, const Eigen::Vector3d& p,
+                                   Eigen::Ref<Eigen::MatrixXd> J) const {
+  J.setZero();
+  for (int c = b; c >= 0; c = model.bodies[c].parent) {
+    const int j = model.bodies[c].joint;
+    if (j >= 0) J.col(j) = axis_w_[j].cross(p - anchor_w_[j]);
+  }
+}
+
+void KinematicsData::RotationJacobian(const RobotModel& model, int b,
+                                      Eigen::Ref<Eigen::MatrixXd> J) const {
+  J.setZero();
+  for (int c = b; c >= 0; c = model.bodies[c].parent) {
+    const int j = model.bodies[c].joint;
+    if (j >= 0) J.col(j) = axis_w_[j];
+  }
+}
+
+}  // namespace stylecost

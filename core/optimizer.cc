@@ -1,0 +1,382 @@
+#include "core/optimizer.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/interpolation.h"
+
+namespace stylecost {
+
+const char* ToString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kSuccess: return "success";
+    case SolveStatus::kInvalidInput: return "invalid_input";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kPathInCollision: return "path_in_collision";
+    case SolveStatus::kSolverError: return "solver_error";
+  }
+  return "unknown";
+}
+
+std::string PlannerOptions::Validate() const {
+  if (!(path.margin >= 0)) return "path.margin: must be >= 0 m";
+  if (!(path.cap_distance > path.margin)) return "path.cap_distance: must exceed path.margin";
+  if (path.samples_per_segment < 1) return "path.samples_per_segment: must be >= 1";
+  if (max_iterations < 1) return "max_iterations: must be >= 1";
+  if (!(tolerance > 0)) return "tolerance: must be > 0";
+  if (dense_check_per_segment < 1) return "dense_check_per_segment: must be >= 1";
+  if (max_refinements < 0) return "max_refinements: must be >= 0";
+  return "";
+}
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class TrajectoryNlp : public Ipopt::TNLP {
+ public:
+  TrajectoryNlp(const WeightedSumCost& cost, const PathConstraints& cons, CollisionChecker* checker,
+                const RobotModel& robot, const Eigen::MatrixXd& x0)
+      : cost_(cost), cons_(cons), checker_(checker), robot_(robot), x_(x0), best_(x0),
+        D_(static_cast<int>(x0.rows())), T_(static_cast<int>(x0.cols())), H_(D_, T_) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = D_ * (T_ - 2);
+    m = cons_.num_rows();
+    nnz_jac = cons_.num_nonzeros();
+    const int I = T_ - 2;
+    nnz_h = I * D_ * (D_ + 1) / 2 + (I - 1) * D_ * D_;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) {
+        xl[i * D_ + j] = std::isfinite(robot_.lower[j]) ? robot_.lower[j] : -2e19;
+        xu[i * D_ + j] = std::isfinite(robot_.upper[j]) ? robot_.upper[j] : 2e19;
+      }
+    for (int r = 0; r < m; ++r) {
+      gl[r] = std::isfinite(cons_.lower()[r]) ? cons_.lower()[r] : -2e19;
+      gu[r] = std::isfinite(cons_.upper()[r]) ? cons_.upper()[r] : 2e19;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (init_z || init_lambda) return false;
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) x[i * D_ + j] = x_(j, i + 1);
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* z, bool new_x, Number& f) override {
+    Load(z);
+    f = cost_.Eval(x_, nullptr);
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Index n, const Number* z, bool new_x, Number* grad) override {
+    Load(z);
+    cost_.Eval(x_, &grad_);
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) grad[i * D_ + j] = grad_(j, i + 1);
+    return grad_.allFinite();
+  }
+
+  bool eval_g(Index n, const Number* z, bool new_x, Index m, Number* g) override {
+    Load(z);
+    UpdateConstraints();
+    std::copy(g_.data(), g_.data() + m, g);
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* z, bool new_x, Index m, Index nele, Index* iRow,
+                  Index* jCol, Number* values) override {
+    if (!values) {
+      std::copy(cons_.jac_rows().begin(), cons_.jac_rows().end(), iRow);
+      std::copy(cons_.jac_cols().begin(), cons_.jac_cols().end(), jCol);
+      return true;
+    }
+    Load(z);
+    UpdateConstraints();
+    std::copy(jac_.data(), jac_.data() + nele, values);
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* z, bool new_x, Number obj_factor, Index m,
+              const Number* lambda, bool new_lambda, Index nele, Index* iRow, Index* jCol,
+              Number* values) override {
+    const int I = T_ - 2;
+    int k = 0;
+    if (!values) {
+      for (int i = 0; i < I; ++i) {
+        for (int r = 0; r < D_; ++r)
+          for (int c = 0; c <= r; ++c) { iRow[k] = i * D_ + r; jCol[k++] = i * D_ + c; }
+        if (i + 1 < I)
+          for (int r = 0; r < D_; ++r)
+            for (int c = 0; c < D_; ++c) { iRow[k] = (i + 1) * D_ + r; jCol[k++] = i * D_ + c; }
+      }
+      return true;
+    }
+    Load(z);
+    H_.SetZero();
+    cost_.AddHessian(x_, obj_factor, &H_);
+    for (int i = 0; i < I; ++i) {
+      const Eigen::MatrixXd& Dg = H_.diag[i + 1];
+      for (int r = 0; r < D_; ++r)
+        for (int c = 0; c <= r; ++c) values[k++] = Dg(r, c);
+      if (i + 1 < I) {
+        const Eigen::MatrixXd& L = H_.lower[i + 1];  // block (i + 2, i + 1) of the full x
+        for (int r = 0; r < D_; ++r)
+          for (int c = 0; c < D_; ++c) values[k++] = L(r, c);
+      }
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* z, const Number*,
+                         const Number*, Index m, const Number* g, const Number*, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    Load(z);
+    best_ = x_;
+  }
+
+  const Eigen::MatrixXd& solution() const { return best_; }
+
+ private:
+  void Load(const Number* z) {
+    bool same = have_g_;
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) {
+        const double v = z[i * D_ + j];
+        if (x_(j, i + 1) != v) { x_(j, i + 1) = v; same = false; }
+      }
+    if (!same) have_g_ = false;
+  }
+  void UpdateConstraints() {
+    if (have_g_) return;
+    cons_.Eval(x_, checker_, &g_, &jac_);
+    have_g_ = true;
+  }
+
+  const WeightedSumCost& cost_;
+  const PathConstraints& cons_;
+  CollisionChecker* checker_;
+  const RobotModel& robot_;
+  Eigen::MatrixXd x_, best_, grad_;
+  int D_, T_;
+  BlockTridiagonal H_;
+  Eigen::VectorXd g_, jac_;
+  bool have_g_ = false;
+};
+
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
+    : world_(world), options_(options), checker_(world) {
+  const std::string err = options.Validate();
+  if (!err.empty()) throw InputError("planner options: " + err);
+}
+
+std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double threshold) {
+  checker_.SetConfiguration(q);
+  return checker_.PairsCloserThan(threshold);
+}
+
+PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment) {
+  PathCheck out;
+  out.min_clearance = 1e9;
+  const int T = static_cast<int>(x.cols());
+  const RobotModel& r = world_.robot;
+  for (int s = 0; s + 1 < T; ++s)
+    for (int k = 0; k <= per_segment; ++k) {
+      if (k == per_segment && s + 2 < T) continue;  // shared with the next segment
+      const double tau = s + k / static_cast<double>(per_segment);
+      const Eigen::VectorXd q = PathPoint(x, tau);
+      for (int j = 0; j < r.dof(); ++j) {
+        const double v = std::max(r.lower[j] - q[j], q[j] - r.upper[j]);
+        if (v > out.max_limit_violation) {
+          out.max_limit_violation = v;
+          out.limit_joint = r.joint_names[j];
+        }
+      }
+      checker_.SetConfiguration(q);
+      int pair = -1;
+      const double d = checker_.MinDistance(&pair, out.min_clearance);
+      if (pair >= 0 && d < out.min_clearance) {
+        out.min_clearance = d;
+        out.closest_pair = world_.PairName(pair);
+        out.closest_phase = tau;
+      }
+    }
+  return out;
+}
+
+SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& start,
+                          const Eigen::VectorXd& goal, int T, double duration,
+                          const std::string& what, Trajectory* out,
+                          const Eigen::MatrixXd* initial) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SolveResult res;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const RobotModel& robot = world_.robot;
+  const int D = robot.dof();
+  auto fail_input = [&](const std::string& msg) {
+    res.status = SolveStatus::kInvalidInput;
+    res.message = msg;
+    res.wall_time_s = elapsed();
+    return res;
+  };
+  if (T < 3) return fail_input(what + ": T must be >= 3, got " + std::to_string(T));
+  if (!(duration > 0)) return fail_input(what + ": duration must be > 0 s");
+  try {
+    robot.CheckLimits(start, what + ": start");
+    robot.CheckLimits(goal, what + ": goal");
+  } catch (const InputError& e) {
+    return fail_input(e.what());
+  }
+  for (const auto& [name, q] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
+    const auto contacts = Contacts(q, 0.0);
+    if (!contacts.empty()) {
+      std::string m = what + ": " + name + " configuration is in collision:";
+      for (const auto& c : contacts) m += " " + c + ";";
+      return fail_input(m + " move it or fix the task file");
+    }
+  }
+  Eigen::MatrixXd x = initial ? *initial : StraightLine(start, goal, T);
+  if (x.rows() != D || x.cols() != T) return fail_input(what + ": initial guess has the wrong size");
+  x.col(0) = start;
+  x.col(T - 1) = goal;
+
+  // Clearance of each pair at start and goal, so rows touching them stay feasible.
+  const int P = static_cast<int>(world_.pairs.size());
+  Eigen::VectorXd cs(P), cg(P);
+  checker_.SetConfiguration(start);
+  for (int p = 0; p < P; ++p) cs[p] = checker_.Distance(p).distance;
+  checker_.SetConfiguration(goal);
+  for (int p = 0; p < P; ++p) cg[p] = checker_.Distance(p).distance;
+  const bool relaxed = cs.minCoeff() < options_.path.margin || cg.minCoeff() < options_.path.margin;
+
+  PathConstraintOptions popt = options_.path;
+  Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
+  for (int attempt = 0; attempt <= options_.max_refinements; ++attempt) {
+    PathConstraints cons(world_, T, popt);
+    cons.RelaxEndRows(cs, cg);
+    Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, robot, x);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->RethrowNonIpoptException(true);
+    auto& o = *app->Options();
+    o.SetIntegerValue("print_level", options_.print_level);
+    o.SetStringValue("sb", "yes");
+    o.SetIntegerValue("max_iter", options_.max_iterations);
+    o.SetNumericValue("tol", options_.tolerance);
+    o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
+    o.SetIntegerValue("acceptable_iter", 3);
+    o.SetNumericValue("constr_viol_tol", 1e-5);
+    o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
+    o.SetNumericValue("acceptable_obj_change_tol", 1e-5);
+    o.SetNumericValue("max_cpu_time", options_.max_cpu_time_s);
+    o.SetStringValue("mu_strategy", "monotone");
+    o.SetNumericValue("bound_relax_factor", 0.0);
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+      res.status = SolveStatus::kSolverError;
+      res.message = what + ": Ipopt failed to initialize";
+      res.wall_time_s = elapsed();
+      return res;
+    }
+    st = app->OptimizeTNLP(nlp);
+    auto stats = app->Statistics();
+    if (IsValid(stats)) res.iterations += stats->IterationCount();
+    x = nlp->solution();
+    res.samples_per_segment = popt.samples_per_segment;
+    Eigen::VectorXd g;
+    cons.Eval(x, &checker_, &g, nullptr);
+    res.max_constraint_violation = 0;
+    for (int r = 0; r < cons.num_rows(); ++r)
+      res.max_constraint_violation = std::max(
+          {res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
+    res.check = CheckPath(x, options_.dense_check_per_segment);
+    const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+    if (!converged || res.check.min_clearance >= 0.5 * popt.margin) break;
+    popt.samples_per_segment *= 2;  // the path dips between samples: check it more densely
+  }
+  switch (st) {
+    case Ipopt::Solve_Succeeded: res.solver_status = "Solve_Succeeded"; break;
+    case Ipopt::Solved_To_Acceptable_Level: res.solver_status = "Solved_To_Acceptable_Level"; break;
+    case Ipopt::Infeasible_Problem_Detected: res.solver_status = "Infeasible_Problem_Detected"; break;
+    case Ipopt::Maximum_Iterations_Exceeded: res.solver_status = "Maximum_Iterations_Exceeded"; break;
+    case Ipopt::Maximum_CpuTime_Exceeded: res.solver_status = "Maximum_CpuTime_Exceeded"; break;
+    case Ipopt::Restoration_Failed: res.solver_status = "Restoration_Failed"; break;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      res.solver_status = "Search_Direction_Becomes_Too_Small"; break;
+    default: res.solver_status = "Ipopt_status_" + std::to_string(static_cast<int>(st));
+  }
+  if (out) {
+    out->waypoints = x;
+    out->duration = duration;
+  }
+  res.cost = cost.Eval(x, nullptr);
+  const auto tv = cost.TermValues(x);
+  for (size_t i = 0; i < tv.size(); ++i) res.cost_terms.emplace_back(cost.terms()[i].name, tv[i]);
+
+  const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
+                         (st == Ipopt::Search_Direction_Becomes_Too_Small &&
+                          res.max_constraint_violation < 1e-6);
+  const bool limits_ok = res.check.max_limit_violation <= 1e-6;
+  const bool clear = res.check.min_clearance >= 0.0;
+  std::ostringstream msg;
+  if (converged && clear && limits_ok) {
+    res.status = SolveStatus::kSuccess;
+    msg << what << ": solved in " << res.iterations << " iterations; min clearance "
+        << Fmt("%.3f", res.check.min_clearance) << " m (" << res.check.closest_pair << ")";
+    if (relaxed) msg << "; start or goal is closer than the margin, end segments relaxed";
+  } else if (converged && !clear) {
+    res.status = SolveStatus::kPathInCollision;
+    msg << what << ": the solver converged but the path penetrates " << res.check.closest_pair
+        << " by " << Fmt("%.3f", -res.check.min_clearance) << " m at phase "
+        << Fmt("%.2f", res.check.closest_phase)
+        << "; raise path.samples_per_segment or the number of waypoints T";
+  } else if (converged) {
+    res.status = SolveStatus::kPathInCollision;
+    msg << what << ": joint " << res.check.limit_joint << " leaves its range by "
+        << Fmt("%.4f", res.check.max_limit_violation) << " rad between waypoints";
+  } else if (st == Ipopt::Infeasible_Problem_Detected || st == Ipopt::Restoration_Failed) {
+    res.status = SolveStatus::kInfeasible;
+    msg << what << ": no collision-free path found (" << res.solver_status << "); closest pair "
+        << res.check.closest_pair << " at " << Fmt("%.3f", res.check.min_clearance)
+        << " m; try another start/goal, a smaller margin, more waypoints or an initial guess "
+           "that goes around the obstacle";
+  } else if (st == Ipopt::Maximum_Iterations_Exceeded || st == Ipopt::Maximum_CpuTime_Exceeded) {
+    res.status = SolveStatus::kIterationLimit;
+    msg << what << ": stopped at the iteration/time limit (" << res.solver_status
+        << "), constraint violation " << Fmt("%.2e", res.max_constraint_violation)
+        << "; raise max_iterations or simplify the problem";
+  } else {
+    res.status = SolveStatus::kSolverError;
+    msg << what << ": Ipopt returned " << res.solver_status;
+  }
+  res.message = msg.str();
+  res.wall_time_s = elapsed();
+  return res;
+}
+
+}  // namespace stylecost

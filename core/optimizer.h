@@ -1,0 +1,92 @@
+// Trajectory optimization (Eq. 1) with Ipopt: minimize a cost over the interior waypoints with
+// start and goal fixed, joint limits as variable bounds, and the path constraints of
+// core/constraints.h. Second-order information: the cost's block-tridiagonal Hessian (exact for
+// SSD, Gauss-Newton for sums of squares); the collision rows' curvature is left out, as in
+// sequential convex methods (TrajOpt), which keeps the Lagrangian Hessian PSD.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/collision.h"
+#include "core/constraints.h"
+#include "core/cost.h"
+#include "core/trajectory.h"
+
+namespace stylecost {
+
+struct PlannerOptions {
+  PathConstraintOptions path;
+  int max_iterations = 300;
+  // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
+  // last digits converge only linearly; planning needs ~1e-4, exactness tests ask for more.
+  double tolerance = 1e-4;
+  double acceptable_tolerance = 1e-3;  // Ipopt acceptable_tol (3 iterations in a row)
+  double max_cpu_time_s = 30.0;
+  int print_level = 0;                 // Ipopt print_level (0: silent)
+  int dense_check_per_segment = 32;    // path points per segment in the post-solve check
+  // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
+  // at most this many times.
+  int max_refinements = 2;
+  // Returns "" or what is wrong ("path.margin: must be >= 0").
+  std::string Validate() const;
+};
+
+enum class SolveStatus {
+  kSuccess,          // converged, collision-free along the dense path, within limits
+  kInvalidInput,     // start/goal outside limits or in collision; nothing solved
+  kInfeasible,       // Ipopt found no point satisfying the constraints
+  kIterationLimit,   // iteration or time limit reached
+  kPathInCollision,  // converged, but the dense check found a collision
+  kSolverError,      // any other Ipopt failure
+};
+const char* ToString(SolveStatus s);
+
+// The dense check of a path, independent of the solver's samples.
+struct PathCheck {
+  double min_clearance = 0;  // metres over all pairs and path points; < 0: penetration
+  std::string closest_pair;  // pair attaining it
+  double closest_phase = 0;  // tau in [0, T-1] where it is attained
+  double max_limit_violation = 0;  // radians beyond a joint limit anywhere on the path (>= 0)
+  std::string limit_joint;   // joint of the worst violation
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kSolverError;
+  std::string solver_status;  // Ipopt's return code
+  int iterations = 0;         // Ipopt iterations, summed over refinements
+  double wall_time_s = 0;
+  double cost = 0;            // total weighted cost
+  std::vector<std::pair<std::string, double>> cost_terms;  // unweighted value of each term
+  double max_constraint_violation = 0;  // at the solver's samples (m or rad)
+  int samples_per_segment = 0;          // used in the final solve
+  PathCheck check;
+  std::string message;  // for a person: what happened and what to try
+  bool ok() const { return status == SolveStatus::kSuccess; }
+};
+
+// Not thread-safe: make one Planner per thread (they may share a CollisionWorld).
+class Planner {
+ public:
+  Planner(const CollisionWorld& world, const PlannerOptions& options);
+  const PlannerOptions& options() const { return options_; }
+  // Plans from start to goal with T waypoints. `what` names the problem in messages
+  // ("carry/train_1"). initial (D x T) seeds the solve; default: the straight line.
+  // Writes the trajectory (the last iterate, also on failure) into *out.
+  SolveResult Plan(const WeightedSumCost& cost, const Eigen::VectorXd& start,
+                   const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
+                   Trajectory* out, const Eigen::MatrixXd* initial = nullptr);
+  // Dense check of the interpolated path of x (D x T), `per_segment` points per segment.
+  PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment);
+  // Names the pairs in collision (distance < 0) at q, or closer than threshold.
+  std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
+
+ private:
+  const CollisionWorld& world_;
+  PlannerOptions options_;
+  CollisionChecker checker_;
+};
+
+}  // namespace stylecost

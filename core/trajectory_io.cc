@@ -1,0 +1,94 @@
+#include "core/trajectory_io.h"
+
+#include "core/error.h"
+#include "core/file_util.h"
+
+namespace stylecost {
+
+nlohmann::json ToJson(const SolveResult& r) {
+  nlohmann::json terms = nlohmann::json::object();
+  for (const auto& [n, v] : r.cost_terms) terms[n] = v;
+  return {{"status", ToString(r.status)},
+          {"solver_status", r.solver_status},
+          {"iterations", r.iterations},
+          {"wall_time_s", r.wall_time_s},
+          {"cost", r.cost},
+          {"cost_terms", terms},
+          {"max_constraint_violation", r.max_constraint_violation},
+          {"samples_per_segment", r.samples_per_segment},
+          {"min_clearance_m", r.check.min_clearance},
+          {"closest_pair", r.check.closest_pair},
+          {"max_joint_limit_violation_rad", r.check.max_limit_violation},
+          {"message", r.message}};
+}
+
+void WriteTrajectoryFile(const std::string& path, const TrajectoryFile& f) {
+  const Trajectory& t = f.trajectory;
+  nlohmann::json wp = nlohmann::json::array();
+  for (int i = 0; i < t.num_waypoints(); ++i) {
+    std::vector<double> col(t.waypoints.col(i).data(), t.waypoints.col(i).data() + t.dof());
+    wp.push_back(col);
+  }
+  nlohmann::json j = {{"format", "stylecost.trajectory"},
+                      {"version", 1},
+                      {"joint_names", f.joint_names},
+                      {"duration_s", t.duration},
+                      {"times_s", t.times()},
+                      {"waypoints_rad", wp}};
+  for (auto it = f.provenance.begin(); it != f.provenance.end(); ++it) j[it.key()] = it.value();
+  WriteFileAtomic(path, j.dump(2) + "\n");
+}
+
+TrajectoryFile ReadTrajectoryFile(const std::string& path) {
+  const std::string text = ReadFile(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  auto field = [&](const char* k) -> const nlohmann::json& {
+    if (!j.is_object() || !j.contains(k)) throw InputError(path + ": missing field '" + k + "'");
+    return j.at(k);
+  };
+  if (field("format") != "stylecost.trajectory")
+    throw InputError(path + ": format: expected \"stylecost.trajectory\"");
+  if (!field("version").is_number_integer() || field("version").get<int>() != 1)
+    throw InputError(path + ": version: expected 1");
+  TrajectoryFile f;
+  const auto& names = field("joint_names");
+  if (!names.is_array()) throw InputError(path + ": joint_names: expected an array of strings");
+  for (const auto& n : names) {
+    if (!n.is_string()) throw InputError(path + ": joint_names: expected an array of strings");
+    f.joint_names.push_back(n.get<std::string>());
+  }
+  const auto& dur = field("duration_s");
+  if (!dur.is_number()) throw InputError(path + ": duration_s: expected a number of seconds");
+  f.trajectory.duration = dur.get<double>();
+  const auto& wp = field("waypoints_rad");
+  if (!wp.is_array()) throw InputError(path + ": waypoints_rad: expected an array of waypoints");
+  const int D = static_cast<int>(f.joint_names.size());
+  f.trajectory.waypoints.resize(D, wp.size());
+  for (size_t t = 0; t < wp.size(); ++t) {
+    const auto& w = wp[t];
+    if (!w.is_array() || static_cast<int>(w.size()) != D)
+      throw InputError(path + ": waypoints_rad[" + std::to_string(t) + "]: expected " +
+                       std::to_string(D) + " joint values (one per joint name)");
+    for (int d = 0; d < D; ++d) {
+      if (!w[d].is_number())
+        throw InputError(path + ": waypoints_rad[" + std::to_string(t) + "][" +
+                         std::to_string(d) + "]: expected a number");
+      f.trajectory.waypoints(d, t) = w[d].get<double>();
+    }
+  }
+  f.trajectory.Validate(path);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    if (k != "format" && k != "version" && k != "joint_names" && k != "duration_s" &&
+        k != "times_s" && k != "waypoints_rad")
+      f.provenance[k] = it.value();
+  }
+  return f;
+}
+
+}  // namespace stylecost

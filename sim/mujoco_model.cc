@@ -1,0 +1,267 @@
+#include "sim/mujoco_model.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/interpolation.h"
+
+namespace stylecost {
+namespace {
+
+thread_local std::vector<std::string> t_warnings;
+
+struct MujocoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void OnError(const char* msg) { throw MujocoError(std::string("MuJoCo error: ") + msg); }
+void OnWarning(const char* msg) { t_warnings.emplace_back(msg); }
+
+Eigen::Isometry3d Pose(const double* pos, const double* quat) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  X.linear() = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
+  return X;
+}
+
+Eigen::Isometry3d PoseXmat(const double* pos, const double* mat) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+  return X;
+}
+
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+}  // namespace
+
+void InstallMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = OnError;
+    mju_user_warning = OnWarning;
+  });
+}
+
+std::vector<std::string> TakeMujocoWarnings() {
+  std::vector<std::string> w;
+  w.swap(t_warnings);
+  return w;
+}
+
+std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& path) {
+  InstallMujocoHandlers();
+  if (!std::filesystem::exists(path))
+    throw InputError(path + ": model file not found");
+  char err[1024] = "";
+  mjModel* m = nullptr;
+  try {
+    m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  } catch (const MujocoError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  if (!m) throw InputError(path + ": MuJoCo could not load the model: " + err);
+  std::shared_ptr<MujocoModel> out(new MujocoModel);
+  out->m_ = m;
+  out->path_ = path;
+  out->Build();
+  return out;
+}
+
+MujocoModel::~MujocoModel() {
+  if (m_) mj_deleteModel(m_);
+}
+
+void MujocoModel::Build() {
+  const mjModel* m = m_;
+  name_ = m->names;  // the model name comes first in the names buffer
+  auto bad = [&](const std::string& what) { throw InputError(path_ + ": " + what); };
+  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = 0;
+  mj_kinematics(m, d.get());
+
+  RobotModel& r = world_.robot;
+  if (m->njnt == 0) bad("the model has no joints; expected an arm of hinge joints");
+  std::vector<int> body_index(m->nbody, -1);
+  for (int j = 0; j < m->njnt; ++j) {
+    const char* jn = mj_id2name(m, mjOBJ_JOINT, j);
+    if (m->jnt_type[j] != mjJNT_HINGE)
+      bad(std::string("joint ") + (jn ? jn : "?") + ": only hinge joints are supported");
+    if (m->jnt_qposadr[j] != j || m->qpos0[j] != 0.0)
+      bad(std::string("joint ") + (jn ? jn : "?") + ": expected qpos0 = 0 and one joint per body");
+    r.joint_names.push_back(jn ? jn : ("joint" + std::to_string(j)));
+  }
+  const int D = m->njnt;
+  r.lower.resize(D);
+  r.upper.resize(D);
+  for (int j = 0; j < D; ++j) {
+    r.lower[j] = m->jnt_limited[j] ? m->jnt_range[2 * j] : -INFINITY;
+    r.upper[j] = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] : INFINITY;
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_weldid[b] == 0) continue;  // static
+    if (m->body_jntnum[b] > 1) bad(std::string("body ") + mj_id2name(m, mjOBJ_BODY, b) +
+                                   ": more than one joint per body is not supported");
+    Body body;
+    body.name = mj_id2name(m, mjOBJ_BODY, b);
+    const int p = m->body_parentid[b];
+    body.pose_in_parent = Pose(m->body_pos + 3 * b, m->body_quat + 4 * b);
+    if (m->body_weldid[p] != 0) {
+      body.parent = body_index[p];
+    } else {
+      body.pose_in_parent = PoseXmat(d->xpos + 3 * p, d->xmat + 9 * p) * body.pose_in_parent;
+    }
+    if (m->body_jntnum[b] == 1) {
+      const int j = m->body_jntadr[b];
+      body.joint = j;
+      body.axis = Eigen::Vector3d(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2])
+                      .normalized();
+      body.anchor = Eigen::Vector3d(m->jnt_pos[3 * j], m->jnt_pos[3 * j + 1], m->jnt_pos[3 * j + 2]);
+    }
+    body_index[b] = static_cast<int>(r.bodies.size());
+    r.bodies.push_back(body);
+  }
+  const int ee = mj_name2id(m, mjOBJ_SITE, "ee");
+  if (ee < 0) bad("no site named 'ee' (the end effector; its z axis is where the hand points)");
+  r.ee_body = body_index[m->site_bodyid[ee]];
+  if (r.ee_body < 0) bad("site 'ee' must be on a moving body of the arm");
+  r.ee_in_body = Pose(m->site_pos + 3 * ee, m->site_quat + 4 * ee);
+  const int base = mj_name2id(m, mjOBJ_SITE, "base");
+  if (base >= 0) {
+    r.base_position = Eigen::Vector3d(d->site_xpos[3 * base], d->site_xpos[3 * base + 1],
+                                      d->site_xpos[3 * base + 2]);
+  } else {
+    r.base_position = r.bodies[0].pose_in_parent.translation();
+  }
+  const int home = mj_name2id(m, mjOBJ_KEY, "home");
+  r.home = home >= 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + home * m->nq, D))
+                     : Eigen::VectorXd::Zero(D);
+  r.home = r.home.cwiseMax(r.lower).cwiseMin(r.upper);
+
+  // Collision shapes: every geom that takes part in contacts.
+  std::vector<int> shape_geom;   // shape index -> geom id (arm shapes first, then obstacles)
+  std::vector<int> obstacle_geom;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0) continue;
+      const int b = m->geom_bodyid[g];
+      const bool arm = m->body_weldid[b] != 0;
+      if (arm != (pass == 0)) continue;
+      Shape s;
+      const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
+      s.name = gn ? gn : ("geom" + std::to_string(g));
+      switch (m->geom_type[g]) {
+        case mjGEOM_SPHERE: s.type = Shape::Type::kSphere; break;
+        case mjGEOM_CAPSULE: s.type = Shape::Type::kCapsule; break;
+        case mjGEOM_CYLINDER: s.type = Shape::Type::kCylinder; break;
+        case mjGEOM_BOX: s.type = Shape::Type::kBox; break;
+        default:
+          bad("geom " + s.name + ": collision shape type " + std::to_string(m->geom_type[g]) +
+              " is not supported (use sphere, capsule, cylinder or box, or set contype and "
+              "conaffinity to 0)");
+      }
+      s.size = Eigen::Vector3d(m->geom_size[3 * g], m->geom_size[3 * g + 1], m->geom_size[3 * g + 2]);
+      if (arm && s.type != Shape::Type::kCapsule && s.type != Shape::Type::kSphere)
+        bad("geom " + s.name + ": collision shapes on the arm must be capsules or spheres (exact "
+            "signed distance); enclose it in one and set contype=\"0\" conaffinity=\"0\" on the "
+            "visual geom");
+      if (arm) {
+        s.body = body_index[b];
+        s.pose = Pose(m->geom_pos + 3 * g, m->geom_quat + 4 * g);
+        r.shapes.push_back(s);
+      } else {
+        s.body = -1;
+        s.pose = PoseXmat(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
+        world_.obstacles.push_back(s);
+      }
+      shape_geom.push_back(g);
+    }
+  // MuJoCo's contact filters, so that FCL and MuJoCo check the same pairs.
+  auto excluded = [&](int b1, int b2) {
+    for (int e = 0; e < m->nexclude; ++e) {
+      const int sig = m->exclude_signature[e];
+      if (sig == ((b1 + 1) << 16) + b2 + 1 || sig == ((b2 + 1) << 16) + b1 + 1) return true;
+    }
+    return false;
+  };
+  const int na = static_cast<int>(r.shapes.size());
+  for (int a = 0; a < na; ++a)
+    for (int c = a + 1; c < static_cast<int>(shape_geom.size()); ++c) {
+      const int g1 = shape_geom[a], g2 = shape_geom[c];
+      const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+      const int w1 = m->body_weldid[b1], w2 = m->body_weldid[b2];
+      if (w1 == w2) continue;
+      const int pw1 = m->body_weldid[m->body_parentid[w1]];
+      const int pw2 = m->body_weldid[m->body_parentid[w2]];
+      if (w1 && w2 && (w1 == pw2 || w2 == pw1)) continue;  // parent-child filter
+      if (!((m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+            (m->geom_contype[g2] & m->geom_conaffinity[g1])))
+        continue;
+      if (excluded(b1, b2)) continue;
+      world_.pairs.push_back({a, c});
+    }
+}
+
+std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::VectorXd& q) {
+  const mjModel* m = model.model();
+  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
+  mj_fwdPosition(m, d.get());
+  std::vector<std::string> out;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.dist >= 0) continue;
+    std::ostringstream os;
+    os << mj_id2name(m, mjOBJ_GEOM, con.geom1) << " / " << mj_id2name(m, mjOBJ_GEOM, con.geom2)
+       << " (" << con.dist << " m)";
+    out.push_back(os.str());
+  }
+  return out;
+}
+
+MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::MatrixXd& x,
+                                    int per_segment) {
+  const mjModel* m = model.model();
+  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  MujocoPathCheck out;
+  const int T = static_cast<int>(x.cols());
+  for (int i = 0; i <= (T - 1) * per_segment; ++i) {
+    const double tau = i / static_cast<double>(per_segment);
+    const Eigen::VectorXd q = PathPoint(x, tau);
+    for (int j = 0; j < m->nq; ++j) d->qpos[j] = q[j];
+    mj_fwdPosition(m, d.get());
+    bool hit = false;
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& con = d->contact[c];
+      if (con.dist >= 0) continue;
+      hit = true;
+      if (out.first_contact.empty()) {
+        std::ostringstream os;
+        os << mj_id2name(m, mjOBJ_GEOM, con.geom1) << " / " << mj_id2name(m, mjOBJ_GEOM, con.geom2)
+           << " at phase " << tau;
+        out.first_contact = os.str();
+      }
+      out.min_distance = std::min(out.min_distance, static_cast<double>(con.dist));
+    }
+    out.colliding_points += hit;
+  }
+  return out;
+}
+
+Eigen::Isometry3d MujocoEePose(const MujocoModel& model, const Eigen::VectorXd& q) {
+  const mjModel* m = model.model();
+  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  for (int j = 0; j < m->nq; ++j) d->qpos[j] = q[j];
+  mj_kinematics(m, d.get());
+  const int ee = mj_name2id(m, mjOBJ_SITE, "ee");
+  return PoseXmat(d->site_xpos + 3 * ee, d->site_xmat + 9 * ee);
+}
+
+}  // namespace stylecost

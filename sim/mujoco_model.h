@@ -1,0 +1,62 @@
+// A MuJoCo model of the arm in a scene, and the bridge to core's descriptions.
+// MuJoCo's error and warning hooks are process-wide; this module installs handlers that throw
+// (errors) and record (warnings), so MuJoCo never prints, waits for Enter, writes MUJOCO_LOG.TXT
+// or exits.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/collision.h"
+
+struct mjModel_;
+
+namespace stylecost {
+
+// Installs the handlers (idempotent, thread-safe). Called by MujocoModel::Load.
+void InstallMujocoHandlers();
+// Warnings MuJoCo reported since the last call (this thread).
+std::vector<std::string> TakeMujocoWarnings();
+
+class MujocoModel {
+ public:
+  // Loads an MJCF file. Throws InputError naming the file and MuJoCo's message (with its line)
+  // when it does not load, or when it is not an arm stylecost can use (hinge joints only, an
+  // `ee` site, supported collision shapes).
+  static std::shared_ptr<const MujocoModel> Load(const std::string& path);
+  ~MujocoModel();
+  MujocoModel(const MujocoModel&) = delete;
+  MujocoModel& operator=(const MujocoModel&) = delete;
+
+  const mjModel_* model() const { return m_; }
+  const std::string& path() const { return path_; }
+  const std::string& name() const { return name_; }
+  // Arm kinematics, obstacles and the shape pairs MuJoCo would collide (contype/conaffinity,
+  // same-weld and parent filters, <exclude>), in core's terms.
+  const CollisionWorld& world() const { return world_; }
+
+ private:
+  MujocoModel() = default;
+  void Build();
+  mjModel_* m_ = nullptr;
+  std::string path_, name_;
+  CollisionWorld world_;
+};
+
+// MuJoCo's own collision detection (independent of FCL) along the interpolated path of x
+// (D x T), `per_segment` points per segment.
+struct MujocoPathCheck {
+  int colliding_points = 0;      // path points with at least one penetrating contact
+  double min_distance = 0;       // most negative contact distance seen (0 if none), m
+  std::string first_contact;     // "forearm_g / vase at phase 3.25"
+};
+MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::MatrixXd& x,
+                                    int per_segment);
+// Penetrating contacts at one configuration ("geom1 / geom2 (-0.01 m)").
+std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::VectorXd& q);
+// End-effector pose from MuJoCo (for cross-checks against core's forward kinematics).
+Eigen::Isometry3d MujocoEePose(const MujocoModel& model, const Eigen::VectorXd& q);
+
+}  // namespace stylecost

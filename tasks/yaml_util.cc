@@ -1,0 +1,90 @@
+#include "tasks/yaml_util.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace stylecost {
+
+YamlReader::YamlReader(const std::string& path) : path_(path) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+  try {
+    root_ = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open file");
+  }
+}
+
+void YamlReader::Fail(const YAML::Node& node, const std::string& key,
+                      const std::string& message) const {
+  const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 1;
+  throw InputError(path_ + ":" + std::to_string(line) + ": " + key + ": " + message);
+}
+
+void YamlReader::ExpectMap(const YAML::Node& node, const std::string& key,
+                           std::initializer_list<const char*> allowed) const {
+  if (!node.IsMap()) Fail(node, key, "expected a mapping");
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const char* a : allowed) ok |= k == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      Fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+YAML::Node YamlReader::Required(const YAML::Node& map, const std::string& parent,
+                                const char* key) const {
+  const YAML::Node n = map[key];
+  if (!n.IsDefined())
+    Fail(map, parent.empty() ? key : parent + "." + key, "required key is missing");
+  return n;
+}
+
+std::string YamlReader::String(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected a string");
+  return node.as<std::string>();
+}
+
+double YamlReader::Number(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected a number");
+  double v;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail(node, key, "expected a number, got '" + node.as<std::string>() + "'");
+  }
+  if (!std::isfinite(v)) Fail(node, key, "expected a finite number");
+  return v;
+}
+
+int YamlReader::Integer(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) Fail(node, key, "expected an integer");
+  try {
+    return node.as<int>();
+  } catch (const YAML::Exception&) {
+    Fail(node, key, "expected an integer, got '" + node.as<std::string>() + "'");
+  }
+}
+
+Eigen::VectorXd YamlReader::Vector(const YAML::Node& node, const std::string& key,
+                                   int size) const {
+  if (!node.IsSequence())
+    Fail(node, key, size >= 0 ? "expected a list of " + std::to_string(size) + " numbers"
+                              : "expected a list of numbers");
+  if (size >= 0 && static_cast<int>(node.size()) != size)
+    Fail(node, key, "expected " + std::to_string(size) + " numbers, got " +
+                        std::to_string(node.size()));
+  Eigen::VectorXd v(node.size());
+  for (size_t i = 0; i < node.size(); ++i)
+    v[i] = Number(node[i], key + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace stylecost

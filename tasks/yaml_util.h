@@ -1,0 +1,38 @@
+// Strict YAML reading: every error is "file:line: key: what was expected".
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <string>
+
+namespace stylecost {
+
+class YamlReader {
+ public:
+  // Parses the file; throws InputError for a missing file or a YAML syntax error (with line).
+  explicit YamlReader(const std::string& path);
+  const YAML::Node& root() const { return root_; }
+  const std::string& path() const { return path_; }
+
+  // Throws InputError at `node`: "file:line: key: message".
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& message) const;
+  // Requires a map whose keys are all in `allowed`.
+  void ExpectMap(const YAML::Node& node, const std::string& key,
+                 std::initializer_list<const char*> allowed) const;
+  bool Has(const YAML::Node& map, const char* key) const { return map[key].IsDefined(); }
+  YAML::Node Required(const YAML::Node& map, const std::string& parent, const char* key) const;
+  std::string String(const YAML::Node& node, const std::string& key) const;
+  double Number(const YAML::Node& node, const std::string& key) const;
+  int Integer(const YAML::Node& node, const std::string& key) const;
+  // A list of numbers, of length `size` unless size < 0.
+  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key, int size = -1) const;
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+};
+
+}  // namespace stylecost

@@ -1,0 +1,107 @@
+// Every cost and every constraint goes through the one shared finite-difference checker.
+#include <catch2/catch.hpp>
+
+#include "core/constraints.h"
+#include "core/gradient_check.h"
+#include "core/trajectory.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+
+TEST_CASE("SSD and weighted sums: gradient and exact Hessian match finite differences") {
+  std::mt19937_64 rng(3);
+  for (int T : {3, 10, 25}) {
+    const Eigen::MatrixXd x = Eigen::MatrixXd::Random(7, T);
+    SsdCost ssd;
+    const GradientCheck g = CheckCostGradient(ssd, x);
+    INFO("T = " << T << ": " << g.Describe());
+    CHECK(g.Passed(1e-6));
+    CHECK(CheckCostHessian(ssd, x).Passed(1e-5));
+    WeightedSumCost sum;
+    sum.AddCost("a", std::make_shared<SsdCost>(), 0.3);
+    sum.AddCost("b", std::make_shared<SsdCost>(), 2.0);
+    CHECK(CheckCostGradient(sum, x).Passed(1e-6));
+    CHECK(CheckCostHessian(sum, x).Passed(1e-5));
+    CHECK(sum.Eval(x, nullptr) == Approx(2.3 * ssd.Eval(x, nullptr)));
+  }
+}
+
+TEST_CASE("The checker catches a wrong gradient") {
+  // A deliberately wrong analytic derivative must fail the check.
+  VectorFunction f = [](const Eigen::VectorXd& v, Eigen::MatrixXd* J) {
+    Eigen::VectorXd out(1);
+    out[0] = v.squaredNorm();
+    if (J) *J = 3.0 * v.transpose();  // should be 2 v^T
+    return out;
+  };
+  CHECK_FALSE(CheckJacobian(f, Eigen::VectorXd::Constant(3, 0.5)).Passed(1e-3));
+}
+
+TEST_CASE("Pair distances: gradient matches finite differences on every pair of every scene") {
+  for (const char* scene : {"carry", "place", "handover"}) {
+    const auto model = MujocoModel::Load(test::ScenePath(scene));
+    const CollisionWorld& w = model->world();
+    CollisionChecker checker(w);
+    std::mt19937_64 rng(11);
+    int checked = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Eigen::VectorXd q0 = test::RandomConfiguration(w.robot, &rng);
+      for (int p = 0; p < static_cast<int>(w.pairs.size()); ++p) {
+        checker.SetConfiguration(q0);
+        if (checker.Distance(p).distance > 0.3) continue;
+        VectorFunction f = [&](const Eigen::VectorXd& q, Eigen::MatrixXd* J) {
+          checker.SetConfiguration(q);
+          const PairDistance d = checker.Distance(p);
+          if (J) {
+            Eigen::VectorXd gq(q.size());
+            checker.DistanceGradient(p, d, gq);
+            *J = gq.transpose();
+          }
+          return Eigen::VectorXd::Constant(1, d.distance);
+        };
+        const GradientCheck g = CheckJacobian(f, q0, 1e-6);
+        INFO(scene << " pair " << w.PairName(p) << ": " << g.Describe());
+        CHECK(g.max_abs_error < 2e-4);
+        ++checked;
+      }
+    }
+    CHECK(checked > 50);
+  }
+}
+
+TEST_CASE("Path constraints: Jacobian matches finite differences") {
+  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const CollisionWorld& w = model->world();
+  CollisionChecker checker(w);
+  std::mt19937_64 rng(5);
+  for (int T : {3, 10}) {
+    PathConstraintOptions opt;
+    PathConstraints cons(w, T, opt);
+    for (int trial = 0; trial < 3; ++trial) {
+      Eigen::MatrixXd x(w.robot.dof(), T);
+      const Eigen::VectorXd a = test::RandomConfiguration(w.robot, &rng);
+      const Eigen::VectorXd b = test::RandomConfiguration(w.robot, &rng);
+      x = StraightLine(a, b, T);
+      for (int t = 1; t + 1 < T; ++t) x.col(t) += 0.1 * Eigen::VectorXd::Random(w.robot.dof());
+      const int D = w.robot.dof();
+      VectorFunction f = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* J) {
+        Eigen::MatrixXd xx = x;
+        for (int t = 1; t + 1 < T; ++t) xx.col(t) = z.segment((t - 1) * D, D);
+        Eigen::VectorXd g, jv;
+        cons.Eval(xx, &checker, &g, J ? &jv : nullptr);
+        if (J) {
+          J->setZero(cons.num_rows(), cons.num_variables());
+          for (int k = 0; k < cons.num_nonzeros(); ++k)
+            (*J)(cons.jac_rows()[k], cons.jac_cols()[k]) += jv[k];
+        }
+        return g;
+      };
+      Eigen::VectorXd z(D * (T - 2));
+      for (int t = 1; t + 1 < T; ++t) z.segment((t - 1) * D, D) = x.col(t);
+      const GradientCheck g = CheckJacobian(f, z, 1e-6);
+      INFO("T = " << T << " row " << (g.worst_row >= 0 ? cons.RowName(g.worst_row) : "")
+                  << ": " << g.Describe());
+      CHECK(g.max_abs_error < 5e-4);
+    }
+  }
+}

@@ -1,0 +1,168 @@
+#include "tools/commands.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "core/trajectory_io.h"
+#include "tasks/task.h"
+
+namespace fs = std::filesystem;
+
+namespace stylecost {
+namespace {
+
+WeightedSumCost MakeCost(const std::string& name) {
+  WeightedSumCost c;
+  if (name == "ssd") {
+    c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
+    return c;
+  }
+  throw InputError("--cost: unknown cost '" + name + "' (expected: ssd)");
+}
+
+void PrintHeader() {
+  std::printf("%-10s %-22s %-8s %-18s %5s %9s %9s %10s\n", "task", "instance", "split", "status",
+              "iter", "time_ms", "cost", "clear_m");
+}
+
+void PrintRow(const std::string& task, const Instance& i, const SolveResult& r) {
+  std::printf("%-10s %-22s %-8s %-18s %5d %9.1f %9.4f %10.4f\n", task.c_str(), i.name.c_str(),
+              i.split.c_str(), ToString(r.status), r.iterations, 1e3 * r.wall_time_s, r.cost,
+              r.check.min_clearance);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+// Plans the instances of one task; writes trajectories into out (file or directory).
+int PlanTask(const std::string& task_path, const std::string& only, const std::string& cost_name,
+             int T_override, double duration_override, const std::string& out, uint64_t seed,
+             const PlannerOptions& popt, bool print_messages, bool header) {
+  const Task task = LoadTask(task_path);
+  const auto model = MujocoModel::Load(task.scene_path);
+  const CollisionWorld& world = model->world();
+  const auto instances = ResolveInstances(task, world, seed);
+  const int T = T_override > 0 ? T_override : task.T;
+  const double duration = duration_override > 0 ? duration_override : task.duration;
+  WeightedSumCost cost = MakeCost(cost_name);
+  Planner planner(world, popt);
+  bool found = only.empty();
+  int failures = 0;
+  const bool single_file = !out.empty() && fs::path(out).extension() == ".json";
+  if (single_file && only.empty() && instances.size() > 1)
+    throw InputError("--out: " + out + " is a single file but the task has " +
+                     std::to_string(instances.size()) + " instances; give --instance or a directory");
+  if (!out.empty() && !single_file) fs::create_directories(out);
+  if (header) PrintHeader();
+  for (const Instance& inst : instances) {
+    if (!only.empty() && inst.name != only) continue;
+    found = true;
+    Trajectory traj;
+    const SolveResult r = planner.Plan(cost, inst.start, inst.goal, T, duration,
+                                       task.name + "/" + inst.name, &traj);
+    PrintRow(task.name, inst, r);
+    if (print_messages || !r.ok()) std::printf("    %s\n", r.message.c_str());
+    failures += !r.ok();
+    if (!out.empty()) {
+      TrajectoryFile f;
+      f.joint_names = world.robot.joint_names;
+      f.trajectory = traj;
+      f.provenance = {{"task", task.name},         {"task_file", task.file},
+                      {"scene", task.scene_path},  {"instance", inst.name},
+                      {"split", inst.split},       {"cost", cost.Describe()},
+                      {"seed", seed},              {"result", ToJson(r)}};
+      WriteTrajectoryFile(single_file ? out : out + "/" + task.name + "_" + inst.name + ".json", f);
+    }
+  }
+  if (!found) {
+    std::string names;
+    for (const auto& i : instances) names += (names.empty() ? "" : ", ") + i.name;
+    throw InputError("--instance: task " + task.file + " has no instance '" + only +
+                     "' (it has: " + names + ")");
+  }
+  return failures;
+}
+
+}  // namespace
+
+int RunPlan(const PlanArgs& a) {
+  return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,
+                  a.planner, !a.quiet, true);
+}
+
+int RunDemo(const std::string& out_dir, const PlannerOptions& planner) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int failures = 0;
+  bool header = true;
+  for (const char* t : {"carry", "place", "handover"}) {
+    failures += PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, out_dir, 1, planner, false, header);
+    header = false;
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("\n%d failed; trajectories in %s/ (%.2f s in all)\n", failures, out_dir.c_str(), s);
+  return failures;
+}
+
+int RunBench(const BenchArgs& a) {
+  nlohmann::json report = {{"benchmark", "plan"}, {"seed", a.seed}, {"count", a.count},
+                           {"cost", "ssd"}, {"margin_m", a.planner.path.margin},
+                           {"samples_per_segment", a.planner.path.samples_per_segment},
+                           {"results", nlohmann::json::array()}};
+  std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %7s\n", "task", "T", "n", "success", "median_ms",
+              "p90_ms", "max_ms", "med_iter", "gen_s");
+  for (const std::string& name : a.tasks) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto g0 = std::chrono::steady_clock::now();
+    const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
+    const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    WeightedSumCost cost = MakeCost("ssd");
+    Planner planner(model->world(), a.planner);
+    for (int T : a.T) {
+      std::vector<double> times, iters;
+      int ok = 0;
+      std::map<std::string, int> statuses;
+      for (size_t i = 0; i < instances.size(); ++i) {
+        const SolveResult r = planner.Plan(cost, instances[i].start, instances[i].goal, T,
+                                           task.duration, task.name + "/" + instances[i].name,
+                                           nullptr);
+        times.push_back(1e3 * r.wall_time_s);
+        iters.push_back(r.iterations);
+        ok += r.ok();
+        statuses[ToString(r.status)]++;
+        std::fprintf(stderr, "\r%s T=%d: %zu/%zu", name.c_str(), T, i + 1, instances.size());
+      }
+      std::fprintf(stderr, "\r%*s\r", 40, "");
+      const double rate = ok / static_cast<double>(instances.size());
+      std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %7.2f\n", name.c_str(), T,
+                  instances.size(), 100 * rate, Median(times), Quantile(times, 0.9),
+                  *std::max_element(times.begin(), times.end()), Median(iters), gen_s);
+      report["results"].push_back({{"task", name}, {"T", T}, {"n", instances.size()},
+                                   {"success_rate", rate}, {"median_ms", Median(times)},
+                                   {"p90_ms", Quantile(times, 0.9)},
+                                   {"max_ms", *std::max_element(times.begin(), times.end())},
+                                   {"median_iterations", Median(iters)}, {"statuses", statuses},
+                                   {"times_ms", times}});
+    }
+  }
+  if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace stylecost

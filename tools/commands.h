@@ -1,0 +1,39 @@
+// Subcommands of the stylecost program, callable from tests.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/optimizer.h"
+
+namespace stylecost {
+
+struct PlanArgs {
+  std::string task = "carry";     // name or path of a task file
+  std::string instance;           // empty: all instances
+  std::string cost = "ssd";       // only "ssd" until the style costs land
+  int T = 0;                      // 0: the task's
+  double duration = 0;            // 0: the task's
+  std::string out;                // a .json file (one instance) or a directory
+  uint64_t seed = 1;
+  PlannerOptions planner;
+  bool quiet = false;
+};
+// Plans and writes trajectories; returns the number of failed instances.
+int RunPlan(const PlanArgs& a);
+
+// Plans every instance of every shipped task with SSD and prints a table. Returns failures.
+int RunDemo(const std::string& out_dir, const PlannerOptions& planner);
+
+struct BenchArgs {
+  std::vector<std::string> tasks{"carry", "place", "handover"};
+  std::vector<int> T{10, 25};
+  int count = 100;
+  uint64_t seed = 1;
+  std::string json;  // optional output file
+  PlannerOptions planner;
+};
+int RunBench(const BenchArgs& a);
+
+}  // namespace stylecost

@@ -1,0 +1,115 @@
+// stylecost: command-line entry point. Subcommands are in commands.cc.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "core/error.h"
+#include "core/trajectory_io.h"
+#include "tasks/task.h"
+#include "tools/commands.h"
+
+using namespace stylecost;
+
+namespace {
+
+void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
+  c->add_option("--margin", p->path.margin, "Required clearance to obstacles and links (m)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--samples", p->path.samples_per_segment, "Collision samples per segment")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--max-iterations", p->max_iterations, "Ipopt iteration limit")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
+      ->check(CLI::Range(0, 12));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"stylecost: robot motion style as trajectory-optimization costs"};
+  app.require_subcommand(1);
+
+  PlanArgs plan;
+  auto* p = app.add_subcommand("plan", "Plan task instances and write trajectories as JSON");
+  p->add_option("task", plan.task, "Task name (carry, place, handover) or task file")->required();
+  p->add_option("--instance", plan.instance, "Instance name (default: all)");
+  p->add_option("--cost", plan.cost, "Cost to minimize")->check(CLI::IsMember({"ssd"}));
+  p->add_option("--T", plan.T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));
+  p->add_option("--duration", plan.duration, "Seconds (default: the task's)")
+      ->check(CLI::PositiveNumber);
+  p->add_option("-o,--out", plan.out, "Output .json (one instance) or directory");
+  p->add_option("--seed", plan.seed, "Seed for inverse kinematics restarts");
+  p->add_flag("-q,--quiet", plan.quiet, "Print only the summary table");
+  AddPlannerOptions(p, &plan.planner);
+
+  std::string demo_out = "out/demo";
+  PlannerOptions demo_planner;
+  auto* d = app.add_subcommand(
+      "demo", "Plan every instance of every shipped task with the SSD cost and print a table");
+  d->add_option("-o,--out", demo_out, "Directory for the trajectories");
+  AddPlannerOptions(d, &demo_planner);
+
+  std::string gen_task, gen_out;
+  int gen_count = 10;
+  uint64_t gen_seed = 1;
+  auto* g = app.add_subcommand("generate", "Generate random instances of a task into a task file");
+  g->add_option("task", gen_task, "Task name or file")->required();
+  g->add_option("-n,--count", gen_count, "Number of instances")->check(CLI::Range(1, 100000));
+  g->add_option("--seed", gen_seed, "Random seed");
+  g->add_option("-o,--out", gen_out, "Output task file (.yaml)")->required();
+
+  BenchArgs bench;
+  auto* b = app.add_subcommand(
+      "bench-plan", "Benchmark planning: median solve time and success rate on random instances");
+  b->add_option("--tasks", bench.tasks, "Tasks")->delimiter(',');
+  b->add_option("--T", bench.T, "Waypoint counts")->delimiter(',')->check(CLI::Range(3, 1000));
+  b->add_option("-n,--count", bench.count, "Instances per task")->check(CLI::Range(1, 100000));
+  b->add_option("--seed", bench.seed, "Random seed");
+  b->add_option("--json", bench.json, "Write the figures to this JSON file");
+  AddPlannerOptions(b, &bench.planner);
+
+  std::string check_path;
+  auto* c = app.add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
+  c->add_option("model", check_path, "MJCF file or scene name")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*p) return RunPlan(plan) == 0 ? 0 : 1;
+    if (*d) return RunDemo(demo_out, demo_planner) == 0 ? 0 : 1;
+    if (*b) return RunBench(bench);
+    if (*g) {
+      const Task task = LoadTask(ResolveTaskPath(gen_task));
+      const auto model = MujocoModel::Load(task.scene_path);
+      const auto inst = GenerateInstances(task, model->world(), gen_count, gen_seed);
+      WriteTaskFile(gen_out, task, inst, model->world().robot.joint_names);
+      std::cout << "wrote " << inst.size() << " instances of " << task.name << " (seed "
+                << gen_seed << ") to " << gen_out << "\n";
+      return 0;
+    }
+    if (*c) {
+      std::string path = check_path;
+      if (path.find(".xml") == std::string::npos)
+        path = DefaultAssetsDir() + "/scenes/" + path + "/scene.xml";
+      const auto model = MujocoModel::Load(path);
+      const CollisionWorld& w = model->world();
+      std::cout << path << ": " << w.robot.dof() << " joints, " << w.robot.shapes.size()
+                << " arm shapes, " << w.obstacles.size() << " obstacles, " << w.pairs.size()
+                << " checked pairs\n";
+      for (int j = 0; j < w.robot.dof(); ++j)
+        std::cout << "  " << w.robot.joint_names[j] << " [" << w.robot.lower[j] << ", "
+                  << w.robot.upper[j] << "] rad\n";
+      for (const auto& o : w.obstacles) std::cout << "  obstacle " << o.name << "\n";
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
