@@ -25,6 +25,20 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
         for (int j : r.JointsMoving(world.shape(pr[k]).body)) js.insert(j);
     pair_joints_.emplace_back(js.begin(), js.end());
   }
+  // Groups: the pairs whose first shape is arm shape a (obstacles and more distal links).
+  for (int a = 0; opt_.group_by_shape && a < static_cast<int>(r.shapes.size()); ++a) {
+    Group grp;
+    std::set<int> js;
+    for (int p = 0; p < static_cast<int>(world.pairs.size()); ++p)
+      if (world.pairs[p][0] == a) {
+        grp.pairs.push_back(p);
+        js.insert(pair_joints_[p].begin(), pair_joints_[p].end());
+      }
+    grp.joints.assign(js.begin(), js.end());
+    if (!grp.pairs.empty()) groups_.push_back(grp);
+  }
+  for (int p = 0; !opt_.group_by_shape && p < static_cast<int>(world.pairs.size()); ++p)
+    groups_.push_back({{p}, pair_joints_[p]});
   std::vector<double> lo, hi;
   auto add_row = [&](int s, const std::vector<int>& joints, double l, double u) {
     row_start_.push_back(static_cast<int>(rows_.size()));
@@ -52,9 +66,14 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
       for (int k = s == 0 ? 1 : 0; k < opt_.samples_per_segment; ++k) samples_.push_back({s, k});
     }
   }
-  for (const auto& smp : samples_)
-    for (size_t p = 0; p < world.pairs.size(); ++p)
-      add_row(smp.s, pair_joints_[p], opt_.margin, inf);
+  for (const auto& smp : samples_) {
+    if (opt_.softmin_samples) {
+      for (const Group& grp : groups_) add_row(smp.s, grp.joints, opt_.margin, inf);
+    } else {
+      for (size_t p = 0; p < world.pairs.size(); ++p)
+        add_row(smp.s, pair_joints_[p], opt_.margin, inf);
+    }
+  }
   num_collision_rows_ = static_cast<int>(lo.size());
   if (opt_.path_joint_limits) {
     for (int s = 0; s + 1 < T_; ++s)
@@ -75,16 +94,36 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
 void PathConstraints::RelaxEndRows(const Eigen::VectorXd& start_clearance,
                                    const Eigen::VectorXd& goal_clearance) {
   const int P = static_cast<int>(world_.pairs.size());
-  for (size_t i = 0; i < samples_.size(); ++i)
-    for (int p = 0; p < P; ++p) {
-      const int row = static_cast<int>(i) * P + p;
-      if (samples_[i].s == 0) lower_[row] = std::min(lower_[row], start_clearance[p] - 1e-4);
-      if (samples_[i].s == T_ - 2) lower_[row] = std::min(lower_[row], goal_clearance[p] - 1e-4);
+  const int G = static_cast<int>(groups_.size());
+  for (size_t i = 0; i < samples_.size(); ++i) {
+    const int n = opt_.softmin_samples ? G : P;
+    for (int c = 0; c < n; ++c) {
+      const int row = static_cast<int>(i) * n + c;
+      double cs = 1e9, cg = 1e9;
+      if (opt_.softmin_samples) {
+        for (int p : groups_[c].pairs) {
+          cs = std::min(cs, start_clearance[p]);
+          cg = std::min(cg, goal_clearance[p]);
+        }
+      } else {
+        cs = start_clearance[c];
+        cg = goal_clearance[c];
+      }
+      if (samples_[i].s == 0) lower_[row] = std::min(lower_[row], cs - 1e-4);
+      if (samples_[i].s == T_ - 2) lower_[row] = std::min(lower_[row], cg - 1e-4);
     }
+  }
 }
 
 std::string PathConstraints::RowName(int r) const {
   const int P = static_cast<int>(world_.pairs.size());
+  if (r < num_collision_rows_ && opt_.softmin_samples) {
+    const int G = static_cast<int>(groups_.size());
+    const Group& grp = groups_[r % G];
+    return "segment " + std::to_string(samples_[r / G].s) + ", " +
+           world_.shape(world_.pairs[grp.pairs[0]][0]).name + " against " +
+           std::to_string(grp.pairs.size()) + " shapes";
+  }
   if (r < num_collision_rows_) {
     const Sample& smp = samples_[r / P];
     return "segment " + std::to_string(smp.s) +
@@ -152,27 +191,32 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
         if (jac && active[c]) checker->DistanceGradient(p, d, grads.col(c));
       }
     }
-    for (int p = 0; p < P; ++p) {
-      const int row = s * P + p;
+    const int G = static_cast<int>(groups_.size());
+    for (int gi = 0; gi < G; ++gi) {
+      const Group& grp = groups_[gi];
+      const int row = s * G + gi;
       double m = opt_.cap_distance;
-      for (int k = 0; k <= K; ++k) m = std::min(m, dist[k * P + p]);
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) m = std::min(m, dist[k * P + p]);
       double sum = 0;
-      for (int k = 0; k <= K; ++k) sum += std::exp(-(dist[k * P + p] - m) / tau);
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) sum += std::exp(-(dist[k * P + p] - m) / tau);
       if (g) (*g)[row] = m - tau * std::log(sum);
       if (!jac) continue;
-      int nz0 = row_start_[row];
-      for (int k = 0; k <= K; ++k) {
-        const int c = k * P + p;
-        if (!active[c]) continue;
-        const double wk = std::exp(-(dist[c] - m) / tau) / sum;
-        if (wk < 1e-12) continue;
-        int nz = nz0;
-        for (int i = 0; i < 4; ++i) {
-          const int t = sw[k].index[i];
-          if (t <= 0 || t >= T_ - 1) continue;
-          for (int j : pair_joints_[p]) (*jac)[nz++] += wk * sw[k].weight[i] * grads(j, c);
+      const int nz0 = row_start_[row];
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) {
+          const int c = k * P + p;
+          if (!active[c]) continue;
+          const double wk = std::exp(-(dist[c] - m) / tau) / sum;
+          if (wk < 1e-12) continue;
+          int nz = nz0;
+          for (int i = 0; i < 4; ++i) {
+            const int t = sw[k].index[i];
+            if (t <= 0 || t >= T_ - 1) continue;
+            for (int j : grp.joints) (*jac)[nz++] += wk * sw[k].weight[i] * grads(j, c);
+          }
         }
-      }
     }
   }
   for (size_t l = 0; l < limit_rows_.size(); ++l) {

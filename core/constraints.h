@@ -1,12 +1,14 @@
 // Constraints of Eq. 1 along the interpolated path (core/interpolation.h), over the interior
 // waypoints x[1..T-2] (start and goal are fixed):
-//  - collision: one row per (segment s, shape pair p):
-//      g = softmin_k min(cap, d_p(q(s, alpha_k))) >= margin,  alpha_k = k / K, k = 0..K,
-//    a smooth lower bound of the minimum; capping lets far pairs skip FCL entirely;
+//  - collision: one row per (segment s, pair p) (or per arm shape, see group_by_shape):
+//      g = softmin_{k, p} min(cap, d_p(q(s, alpha_k))) >= margin,  alpha_k = k / K, k = 0..K,
+//    over the samples k (and the pairs p of the group):
+//    a smooth lower bound of the minimum; capping lets far pairs skip FCL entirely. Few rows
+//    keep Ipopt's KKT factorization (MUMPS) cheap;
 //  - joint limits between waypoints: one linear row per (segment, interior sample, limited
 //    joint): lower <= q_j(s, alpha_k) <= upper (the spline can overshoot a waypoint).
-// The Jacobian sparsity is fixed at construction: row (s, p) touches the interior waypoints among
-// x[s-1..s+2] and only the joints that move the pair's shapes.
+// The Jacobian sparsity is fixed at construction: row (s, a) touches the interior waypoints among
+// x[s-1..s+2] and only the joints that move the shapes involved.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +26,9 @@ struct PathConstraintOptions {
   // true: one row per (segment, pair), the soft-min over its samples (fewer rows); false: one row
   // per (sample, pair) (more rows, each smooth).
   bool softmin_samples = true;
+  // With softmin_samples: one row per (segment, arm shape) over all its partners (fewer rows,
+  // ~2x cheaper iterations, but converged less reliably here) instead of per (segment, pair).
+  bool group_by_shape = false;
   double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
   bool path_joint_limits = true;  // add the linear joint-limit rows
 };
@@ -62,6 +67,8 @@ class PathConstraints {
   Eigen::VectorXd lower_, upper_;
   std::vector<std::vector<int>> pair_joints_;  // joints that move pair p
   struct LimitRow { int s, k, joint; };
+  struct Group { std::vector<int> pairs, joints; };  // pairs sharing their first shape
+  std::vector<Group> groups_;
   struct Sample { int s, k; };  // k = -1: all samples of segment s (soft-min)
   std::vector<Sample> samples_;
   std::vector<LimitRow> limit_rows_;

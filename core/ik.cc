@@ -82,7 +82,7 @@ IkResult SolveIk(CollisionChecker* checker, const EeTarget& target, const Eigen:
       const Errors en = Residual(robot, checker->kinematics(), target, nullptr);
       if (en.r.squaredNorm() < e.r.squaredNorm()) {
         q = qn;
-        lambda = std::max(1e-6, lambda * 0.5);
+        lambda = std::max(1e-9, lambda * 0.3);
       } else {
         lambda = std::min(1e3, lambda * 4);
       }

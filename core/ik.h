@@ -22,7 +22,7 @@ struct EeTarget {
 
 struct IkOptions {
   int max_attempts = 60;        // seed first, then random restarts
-  int max_iterations = 150;     // per attempt
+  int max_iterations = 400;     // per attempt
   double position_tol = 1e-4;   // m
   double angle_tol = 1e-3;      // rad
   double min_clearance = 0.02;  // m, to every obstacle and non-adjacent link

@@ -19,7 +19,7 @@ namespace stylecost {
 
 struct PlannerOptions {
   PathConstraintOptions path;
-  int max_iterations = 300;
+  int max_iterations = 500;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
   // last digits converge only linearly; planning needs ~1e-4, exactness tests ask for more.
   double tolerance = 1e-4;

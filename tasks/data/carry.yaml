@@ -10,8 +10,8 @@ instances:
       start: {ee: {position: [0.42, 0.36, 0.92], quat: [0, 0.7071068, 0, 0.7071068]}}
       goal: {ee: {position: [0.42, -0.36, 0.92], quat: [0, 0.7071068, 0, 0.7071068]}}
     - name: right_to_left_far
-      start: {ee: {position: [0.52, -0.30, 0.88], quat: [0, 0.7071068, 0, 0.7071068]}}
-      goal: {ee: {position: [0.55, 0.30, 0.90], quat: [0, 0.7071068, 0, 0.7071068]}}
+      start: {ee: {position: [0.48, -0.32, 0.92], quat: [0, 0.7071068, 0, 0.7071068]}}
+      goal: {ee: {position: [0.50, 0.34, 0.94], quat: [0, 0.7071068, 0, 0.7071068]}}
     - name: near_to_left
       start: {ee: {position: [0.30, -0.20, 0.95], quat: [0, 0.7071068, 0, 0.7071068]}}
       goal: {ee: {position: [0.45, 0.40, 0.88], quat: [0, 0.7071068, 0, 0.7071068]}}

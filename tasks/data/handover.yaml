@@ -10,7 +10,7 @@ instances:
       start: {ee: {position: [0.40, 0.35, 0.90], direction: [1, 0, 0]}}
       goal: {ee: {position: [0.78, -0.28, 1.08], direction: [1, 0, 0]}}
     - name: table_near_to_person
-      start: {ee: {position: [0.38, 0.12, 0.90], direction: [1, 0, 0]}}
+      start: {ee: {position: [0.48, 0.18, 0.95], direction: [1, 0, 0]}}
       goal: {ee: {position: [0.75, -0.20, 1.12], direction: [1, 0, 0]}}
     - name: table_right_to_person
       start: {ee: {position: [0.35, -0.40, 0.90], direction: [1, 0, 0]}}

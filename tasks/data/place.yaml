@@ -7,8 +7,8 @@ duration: 3.0
 instances:
   train:
     - name: table_left_to_shelf
-      start: {ee: {position: [0.40, 0.35, 0.88], direction: [1, 0, 0]}}
-      goal: {ee: {position: [0.74, -0.20, 1.12], direction: [1, 0, 0]}}
+      start: {ee: {position: [0.45, 0.25, 0.95], direction: [1, 0, 0]}}
+      goal: {ee: {position: [0.74, -0.18, 1.14], direction: [1, 0, 0]}}
     - name: table_front_to_shelf_right
       start: {ee: {position: [0.35, 0.10, 0.86], direction: [1, 0, 0]}}
       goal: {ee: {position: [0.72, -0.30, 1.10], direction: [1, 0, 0]}}

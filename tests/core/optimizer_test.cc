@@ -1,1 +1,80 @@
 #include <catch2/catch.hpp>
+
+#include "core/optimizer.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+
+namespace {
+WeightedSumCost Ssd() {
+  WeightedSumCost c;
+  c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
+  return c;
+}
+}  // namespace
+
+TEST_CASE("Every task instance plans collision-free (MuJoCo's own check) and within limits") {
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto instances = ResolveInstances(task, model->world());
+    Planner planner(model->world(), PlannerOptions{});
+    const WeightedSumCost cost = Ssd();
+    for (const Instance& inst : instances) {
+      Trajectory traj;
+      const SolveResult r =
+          planner.Plan(cost, inst.start, inst.goal, task.T, task.duration, inst.name, &traj);
+      INFO(name << "/" << inst.name << ": " << r.message);
+      CHECK(r.ok());
+      CHECK(r.check.min_clearance > 0.0);
+      const MujocoPathCheck m = CheckPathWithMujoco(*model, traj.waypoints, 50);
+      INFO("MuJoCo: " << m.first_contact);
+      CHECK(m.colliding_points == 0);
+      for (int t = 0; t < traj.num_waypoints(); ++t)
+        CHECK(model->world().robot.WithinLimits(traj.waypoints.col(t), 1e-9));
+      CHECK(r.check.max_limit_violation <= 1e-6);
+    }
+  }
+}
+
+TEST_CASE("The carry task needs collision avoidance: the straight line hits the vase") {
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto inst = ResolveInstances(task, model->world());
+  const MujocoPathCheck m = CheckPathWithMujoco(
+      *model, StraightLine(inst[0].start, inst[0].goal, task.T), 50);
+  CHECK(m.colliding_points > 0);
+  CHECK_THAT(m.first_contact, Catch::Contains("vase"));
+}
+
+TEST_CASE("Planning is deterministic") {
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto inst = ResolveInstances(task, model->world());
+  Planner p1(model->world(), {}), p2(model->world(), {});
+  Trajectory a, b;
+  const WeightedSumCost cost = Ssd();
+  const auto ra = p1.Plan(cost, inst[0].start, inst[0].goal, 10, 3, "a", &a);
+  const auto rb = p2.Plan(cost, inst[0].start, inst[0].goal, 10, 3, "b", &b);
+  CHECK(ra.iterations == rb.iterations);
+  CHECK((a.waypoints - b.waypoints).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("A start in collision or outside the limits is reported before solving") {
+  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  Planner planner(model->world(), {});
+  const WeightedSumCost cost = Ssd();
+  Eigen::VectorXd inside_vase(7);
+  inside_vase << 0, 0.6, 0, 1.6, 0, 0.9, 0;  // home: the hand is in the vase in this scene
+  const Eigen::VectorXd goal = model->world().robot.home + Eigen::VectorXd::Constant(7, 0.2);
+  SolveResult r = planner.Plan(cost, inside_vase, goal, 10, 3, "carry/bad", nullptr);
+  CHECK(r.status == SolveStatus::kInvalidInput);
+  CHECK(r.iterations == 0);
+  CHECK_THAT(r.message, Catch::Contains("carry/bad: start configuration is in collision") &&
+                            Catch::Contains("vase"));
+  Eigen::VectorXd out = goal;
+  out[1] = 3.0;
+  r = planner.Plan(cost, out, goal, 10, 3, "carry/limits", nullptr);
+  CHECK(r.status == SolveStatus::kInvalidInput);
+  CHECK_THAT(r.message, Catch::Contains("carry/limits: start: joint j2 = 3 rad is outside"));
+}

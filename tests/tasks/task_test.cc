@@ -1,1 +1,64 @@
 #include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+
+namespace {
+const std::string kData = STYLECOST_TEST_DATA;
+}
+
+TEST_CASE("Shipped tasks split instances into train and held_out and resolve by IK") {
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto inst = ResolveInstances(task, model->world());
+    int train = 0, held = 0;
+    KinematicsData kin;
+    for (size_t i = 0; i < inst.size(); ++i) {
+      train += inst[i].split == "train";
+      held += inst[i].split == "held_out";
+      const auto& spec = task.instances[i].goal;
+      if (spec.ee) {
+        kin.Compute(model->world().robot, inst[i].goal);
+        CHECK((kin.EePose(model->world().robot).translation() - spec.ee->position).norm() < 1e-4);
+      }
+    }
+    CHECK(train >= 3);
+    CHECK(held >= 1);
+  }
+}
+
+TEST_CASE("Task file errors name the file, the line and the field") {
+  CHECK_THROWS_WITH(LoadTask(kData + "/unknown_key.yaml"),
+                    Catch::Contains("unknown_key.yaml:7: instances.train[0].speed: unknown key"));
+  CHECK_THROWS_WITH(LoadTask(kData + "/wrong_type.yaml"),
+                    Catch::Contains("wrong_type.yaml:2: T: expected an integer, got 'ten'"));
+  CHECK_THROWS_WITH(LoadTask(kData + "/nope.yaml"), Catch::Contains("nope.yaml: file not found"));
+  const Task bad = LoadTask(kData + "/bad_joints.yaml");
+  const auto model = MujocoModel::Load(bad.scene_path);
+  CHECK_THROWS_WITH(ResolveInstances(bad, model->world()),
+                    Catch::Contains("bad_joints.yaml:5: instances.held_out[0].start.joints: "
+                                    "expected 7 joint values, got 3"));
+  const Task far = LoadTask(kData + "/unreachable.yaml");
+  const auto m2 = MujocoModel::Load(far.scene_path);
+  CHECK_THROWS_WITH(ResolveInstances(far, m2->world()),
+                    Catch::Contains("unreachable.yaml:6: instances.train[0].goal.ee: unreachable"));
+}
+
+TEST_CASE("The generator is reproducible from its seed and yields collision-free instances") {
+  const Task task = LoadTask(ResolveTaskPath("place"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto a = GenerateInstances(task, model->world(), 8, 42);
+  const auto b = GenerateInstances(task, model->world(), 8, 42);
+  const auto c = GenerateInstances(task, model->world(), 8, 43);
+  REQUIRE(a.size() == 8);
+  for (size_t i = 0; i < a.size(); ++i) {
+    CHECK((a[i].start - b[i].start).norm() == 0.0);
+    CHECK((a[i].goal - b[i].goal).norm() == 0.0);
+    CHECK(MujocoContacts(*model, a[i].start).empty());
+    CHECK(MujocoContacts(*model, a[i].goal).empty());
+  }
+  CHECK((a[0].start - c[0].start).norm() > 1e-6);
+}

@@ -1,0 +1,7 @@
+scene: carry
+instances:
+  train:
+    - name: a
+      start: {joints: [0, 0.6, 0, 1.6, 0, 0.9, 0]}
+      goal: {joints: [0.9, 0.6, 0, 1.6, 0, 0.9, 0]}
+      speed: 3

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs missing Debian packages (apt, as root or through sudo), then configures and builds.
+# Idempotent: quiet and fast when nothing is missing and nothing changed.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
+PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev libosmesa6-dev
+  coinor-libipopt-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
+  libbenchmark-dev)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "stylecost: installing ${missing[*]}" >&2
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+cmake --build "$BUILD" -j"$(nproc)" -- --no-print-directory 2>&1 | { grep -v -E '^\[|^Consolidate|^Built target|Scanning|Building|Linking' || true; }
+test "${PIPESTATUS[0]}" -eq 0
