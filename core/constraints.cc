@@ -56,24 +56,8 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
     hi.push_back(u);
   };
   const double inf = std::numeric_limits<double>::infinity();
-  // Collision rows: (segment, pair) with the soft-min over the segment's samples, or one row
-  // per (path sample, pair). Samples at the fixed start and goal are constants and skipped;
-  // a sample shared by two segments belongs to the earlier one.
-  for (int s = 0; s + 1 < T_; ++s) {
-    if (opt_.softmin_samples) {
-      samples_.push_back({s, -1});
-    } else {
-      for (int k = s == 0 ? 1 : 0; k < opt_.samples_per_segment; ++k) samples_.push_back({s, k});
-    }
-  }
-  for (const auto& smp : samples_) {
-    if (opt_.softmin_samples) {
-      for (const Group& grp : groups_) add_row(smp.s, grp.joints, opt_.margin, inf);
-    } else {
-      for (size_t p = 0; p < world.pairs.size(); ++p)
-        add_row(smp.s, pair_joints_[p], opt_.margin, inf);
-    }
-  }
+  for (int s = 0; s + 1 < T_; ++s)
+    for (const Group& grp : groups_) add_row(s, grp.joints, opt_.margin, inf);
   num_collision_rows_ = static_cast<int>(lo.size());
   if (opt_.path_joint_limits) {
     for (int s = 0; s + 1 < T_; ++s)
@@ -93,41 +77,27 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
 
 void PathConstraints::RelaxEndRows(const Eigen::VectorXd& start_clearance,
                                    const Eigen::VectorXd& goal_clearance) {
-  const int P = static_cast<int>(world_.pairs.size());
   const int G = static_cast<int>(groups_.size());
-  for (size_t i = 0; i < samples_.size(); ++i) {
-    const int n = opt_.softmin_samples ? G : P;
-    for (int c = 0; c < n; ++c) {
-      const int row = static_cast<int>(i) * n + c;
-      double cs = 1e9, cg = 1e9;
-      if (opt_.softmin_samples) {
-        for (int p : groups_[c].pairs) {
-          cs = std::min(cs, start_clearance[p]);
-          cg = std::min(cg, goal_clearance[p]);
-        }
-      } else {
-        cs = start_clearance[c];
-        cg = goal_clearance[c];
-      }
-      if (samples_[i].s == 0) lower_[row] = std::min(lower_[row], cs - 1e-4);
-      if (samples_[i].s == T_ - 2) lower_[row] = std::min(lower_[row], cg - 1e-4);
+  for (int gi = 0; gi < G; ++gi) {
+    double cs = 1e9, cg = 1e9;
+    for (int p : groups_[gi].pairs) {
+      cs = std::min(cs, start_clearance[p]);
+      cg = std::min(cg, goal_clearance[p]);
     }
+    lower_[gi] = std::min(lower_[gi], cs - 1e-4);
+    lower_[(T_ - 2) * G + gi] = std::min(lower_[(T_ - 2) * G + gi], cg - 1e-4);
   }
 }
 
 std::string PathConstraints::RowName(int r) const {
-  const int P = static_cast<int>(world_.pairs.size());
-  if (r < num_collision_rows_ && opt_.softmin_samples) {
+  if (r < num_collision_rows_) {
     const int G = static_cast<int>(groups_.size());
     const Group& grp = groups_[r % G];
-    return "segment " + std::to_string(samples_[r / G].s) + ", " +
-           world_.shape(world_.pairs[grp.pairs[0]][0]).name + " against " +
-           std::to_string(grp.pairs.size()) + " shapes";
-  }
-  if (r < num_collision_rows_) {
-    const Sample& smp = samples_[r / P];
-    return "segment " + std::to_string(smp.s) +
-           (smp.k >= 0 ? " sample " + std::to_string(smp.k) : "") + ", " + world_.PairName(r % P);
+    std::string who = grp.pairs.size() == 1
+                          ? world_.PairName(grp.pairs[0])
+                          : world_.shape(world_.pairs[grp.pairs[0]][0]).name + " against " +
+                                std::to_string(grp.pairs.size()) + " shapes";
+    return "segment " + std::to_string(r / G) + ", " + who;
   }
   const LimitRow& l = limit_rows_.at(r - num_collision_rows_);
   return "segment " + std::to_string(l.s) + ", joint " + world_.robot.joint_names[l.joint] +
@@ -140,85 +110,70 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
     throw std::invalid_argument("PathConstraints::Eval: trajectory size mismatch");
   const int P = static_cast<int>(world_.pairs.size());
   const int K = opt_.samples_per_segment;
+  const int S = K + 1;  // samples per segment, both ends included
   if (g) g->resize(num_rows());
   if (jac) jac->setZero(num_nonzeros());
-  // Per (segment, pair): the samples' distances d_k and gradients, combined by a soft-min
-  //   g = m - tau log sum_k exp(-(d_k - m) / tau) <= min_k d_k,   m = min_k d_k,
-  // which is smooth (the hard min switches between samples and stalls the solver) and never
-  // above the true minimum, so g >= margin still implies clearance >= margin at every sample.
-  if (!opt_.softmin_samples) {
-    Eigen::VectorXd q(dof_), gq(dof_);
-    for (size_t i = 0; i < samples_.size(); ++i) {
-      const SplineWeights w = PathWeights(T_, samples_[i].s, samples_[i].k / static_cast<double>(K));
-      q.setZero();
-      for (int c = 0; c < 4; ++c)
-        if (w.index[c] >= 0) q += w.weight[c] * x.col(w.index[c]);
-      checker->SetConfiguration(q);
-      for (int p = 0; p < P; ++p) {
-        const int row = static_cast<int>(i) * P + p;
-        const PairDistance d = checker->Distance(p, opt_.cap_distance);
-        const bool act = !d.capped && d.distance < opt_.cap_distance;
-        if (g) (*g)[row] = act ? d.distance : opt_.cap_distance;
-        if (!jac || !act) continue;
-        checker->DistanceGradient(p, d, gq);
-        int nz = row_start_[row];
-        for (int c = 0; c < 4; ++c) {
-          const int t = w.index[c];
-          if (t <= 0 || t >= T_ - 1) continue;
-          for (int j : pair_joints_[p]) (*jac)[nz++] = w.weight[c] * gq[j];
-        }
-      }
-    }
-  }
-  const double tau = opt_.softmin_temperature;
-  std::vector<double> dist((K + 1) * P);
-  std::vector<char> active((K + 1) * P);
-  Eigen::MatrixXd grads(dof_, (K + 1) * P);
-  std::vector<SplineWeights> sw(K + 1);
+  // Every sample's distances (and gradients), kept for the Hessian at the same x.
+  Cache& c = cache_;
+  c.x = x;
+  c.has_grad = jac != nullptr;
+  c.dist.resize((T_ - 1) * S * P);
+  c.active.resize((T_ - 1) * S * P);
+  c.pd.resize((T_ - 1) * S * P);
+  if (jac) c.grad.resize(dof_, (T_ - 1) * S * P);
+  c.q.resize(dof_, (T_ - 1) * S);
   Eigen::VectorXd q(dof_);
-  for (int s = 0; opt_.softmin_samples && s + 1 < T_; ++s) {
+  for (int s = 0; s + 1 < T_; ++s)
     for (int k = 0; k <= K; ++k) {
-      sw[k] = PathWeights(T_, s, k / static_cast<double>(K));
+      const SplineWeights sw = PathWeights(T_, s, k / static_cast<double>(K));
       q.setZero();
       for (int i = 0; i < 4; ++i)
-        if (sw[k].index[i] >= 0) q += sw[k].weight[i] * x.col(sw[k].index[i]);
+        if (sw.index[i] >= 0) q += sw.weight[i] * x.col(sw.index[i]);
+      c.q.col(s * S + k) = q;
       checker->SetConfiguration(q);
       for (int p = 0; p < P; ++p) {
+        const int id = (s * S + k) * P + p;
         const PairDistance d = checker->Distance(p, opt_.cap_distance);
-        const int c = k * P + p;
-        dist[c] = std::min(d.distance, opt_.cap_distance);
-        active[c] = !d.capped && d.distance < opt_.cap_distance;
-        if (jac && active[c]) checker->DistanceGradient(p, d, grads.col(c));
+        c.dist[id] = std::min(d.distance, opt_.cap_distance);
+        c.active[id] = !d.capped && d.distance < opt_.cap_distance;
+        c.pd[id] = d;
+        if (jac && c.active[id]) checker->DistanceGradient(p, d, c.grad.col(id));
       }
     }
-    const int G = static_cast<int>(groups_.size());
+  // Per (segment, group): a soft-min over the samples k and the group's pairs p,
+  //   g = m - tau log sum exp(-(d_kp - m) / tau) <= m = min d_kp,
+  // smooth (a hard min switches between samples and stalls the solver) and never above the
+  // true minimum, so g >= margin still implies clearance >= margin at every sample.
+  const double tau = opt_.softmin_temperature;
+  const int G = static_cast<int>(groups_.size());
+  for (int s = 0; s + 1 < T_; ++s)
     for (int gi = 0; gi < G; ++gi) {
       const Group& grp = groups_[gi];
       const int row = s * G + gi;
       double m = opt_.cap_distance;
       for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) m = std::min(m, dist[k * P + p]);
+        for (int p : grp.pairs) m = std::min(m, c.dist[(s * S + k) * P + p]);
       double sum = 0;
       for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) sum += std::exp(-(dist[k * P + p] - m) / tau);
+        for (int p : grp.pairs) sum += std::exp(-(c.dist[(s * S + k) * P + p] - m) / tau);
       if (g) (*g)[row] = m - tau * std::log(sum);
       if (!jac) continue;
-      const int nz0 = row_start_[row];
-      for (int k = 0; k <= K; ++k)
+      for (int k = 0; k <= K; ++k) {
+        const SplineWeights sw = PathWeights(T_, s, k / static_cast<double>(K));
         for (int p : grp.pairs) {
-          const int c = k * P + p;
-          if (!active[c]) continue;
-          const double wk = std::exp(-(dist[c] - m) / tau) / sum;
+          const int id = (s * S + k) * P + p;
+          if (!c.active[id]) continue;
+          const double wk = std::exp(-(c.dist[id] - m) / tau) / sum;
           if (wk < 1e-12) continue;
-          int nz = nz0;
+          int nz = row_start_[row];
           for (int i = 0; i < 4; ++i) {
-            const int t = sw[k].index[i];
+            const int t = sw.index[i];
             if (t <= 0 || t >= T_ - 1) continue;
-            for (int j : grp.joints) (*jac)[nz++] += wk * sw[k].weight[i] * grads(j, c);
+            for (int j : grp.joints) (*jac)[nz++] += wk * sw.weight[i] * c.grad(j, id);
           }
         }
+      }
     }
-  }
   for (size_t l = 0; l < limit_rows_.size(); ++l) {
     const LimitRow& lr = limit_rows_[l];
     const int row = num_collision_rows_ + static_cast<int>(l);
@@ -232,6 +187,101 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
       if (jac && t > 0 && t < T_ - 1) (*jac)[nz++] = w.weight[i];
     }
     if (g) (*g)[row] = v;
+  }
+}
+
+void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                                 CollisionChecker* checker, const Eigen::VectorXd& lambda,
+                                 Eigen::Ref<Eigen::MatrixXd> H) const {
+  Cache& c = cache_;
+  if (!c.has_grad || c.x.rows() != x.rows() || c.x.cols() != x.cols() || c.x != x)
+    Eval(x, checker, nullptr, &jac_scratch_);
+  const int P = static_cast<int>(world_.pairs.size());
+  const int K = opt_.samples_per_segment;
+  const int S = K + 1;
+  const int G = static_cast<int>(groups_.size());
+  const double tau = opt_.softmin_temperature;
+  const RobotModel& r = world_.robot;
+  Eigen::MatrixXd Hq(dof_, dof_);
+  std::vector<double> w;
+  std::vector<int> ids;
+  for (int s = 0; s + 1 < T_; ++s) {
+    // Interior waypoints of the window x[s-1..s+2] and the spline weights of each sample.
+    std::vector<SplineWeights> sw(S);
+    for (int k = 0; k <= K; ++k) sw[k] = PathWeights(T_, s, k / static_cast<double>(K));
+    for (int gi = 0; gi < G; ++gi) {
+      const int row = s * G + gi;
+      const double lam = lambda[row];
+      if (lam == 0.0) continue;
+      const Group& grp = groups_[gi];
+      double m = opt_.cap_distance;
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) m = std::min(m, c.dist[(s * S + k) * P + p]);
+      double sum = 0;
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) sum += std::exp(-(c.dist[(s * S + k) * P + p] - m) / tau);
+      ids.clear();
+      w.clear();
+      for (int k = 0; k <= K; ++k)
+        for (int p : grp.pairs) {
+          const int id = (s * S + k) * P + p;
+          if (!c.active[id]) continue;
+          const double wk = std::exp(-(c.dist[id] - m) / tau) / sum;
+          if (wk < 1e-10) continue;
+          ids.push_back(id);
+          w.push_back(wk);
+        }
+      if (ids.empty()) continue;
+      // Window vectors G_k (variables of the window) of each sample's distance gradient.
+      const int J = static_cast<int>(grp.joints.size());
+      std::vector<int> var;  // variable index of each window entry
+      for (int i = 0; i < 4; ++i) {
+        const int t = sw[0].index[i];
+        if (t <= 0 || t >= T_ - 1) continue;
+        for (int j : grp.joints) var.push_back((t - 1) * dof_ + j);
+      }
+      const int n = static_cast<int>(var.size());
+      Eigen::MatrixXd Gk(n, ids.size());
+      Eigen::MatrixXd Hw = Eigen::MatrixXd::Zero(n, n);
+      for (size_t e = 0; e < ids.size(); ++e) {
+        const int id = ids[e];
+        const int k = (id / P) % S;
+        const int p = id % P;
+        int row_i = 0;
+        std::vector<double> cw;
+        for (int i = 0; i < 4; ++i) {
+          const int t = sw[k].index[i];
+          if (t <= 0 || t >= T_ - 1) continue;
+          cw.push_back(sw[k].weight[i]);
+          for (int jj = 0; jj < J; ++jj) Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
+        }
+        // Kinematic curvature n . d^2(c_a - c_b)/dq^2 at the sample's nearest core points.
+        const PairDistance& d = c.pd[id];
+        const auto& pr = world_.pairs[p];
+        checker->SetConfiguration(c.q.col(s * S + k));
+        Hq.setZero();
+        const Shape& sa = world_.shape(pr[0]);
+        checker->kinematics().AddPointHessian(r, sa.body, d.point_a + sa.size[0] * d.normal,
+                                              d.normal, 1.0, Hq);
+        if (world_.IsArmShape(pr[1])) {
+          const Shape& sb = world_.shape(pr[1]);
+          checker->kinematics().AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal,
+                                                d.normal, -1.0, Hq);
+        }
+        for (size_t a = 0; a < cw.size(); ++a)
+          for (size_t b = 0; b < cw.size(); ++b)
+            for (int ja = 0; ja < J; ++ja)
+              for (int jb = 0; jb < J; ++jb)
+                Hw(a * J + ja, b * J + jb) +=
+                    w[e] * cw[a] * cw[b] * Hq(grp.joints[ja], grp.joints[jb]);
+      }
+      // Soft-min curvature: -(1/tau) (sum_k w_k G_k G_k^T - Gbar Gbar^T).
+      const Eigen::Map<const Eigen::VectorXd> wv(w.data(), w.size());
+      const Eigen::VectorXd gbar = Gk * wv;
+      Hw -= (Gk * wv.asDiagonal() * Gk.transpose() - gbar * gbar.transpose()) / tau;
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) H(var[a], var[b]) += lam * Hw(a, b);
+    }
   }
 }
 

@@ -23,10 +23,7 @@ struct PathConstraintOptions {
   double margin = 0.02;           // required clearance (m)
   double cap_distance = 0.12;     // distances above this are reported as this (m); > margin
   int samples_per_segment = 4;    // K: path points alpha = k / K per segment
-  // true: one row per (segment, pair), the soft-min over its samples (fewer rows); false: one row
-  // per (sample, pair) (more rows, each smooth).
-  bool softmin_samples = true;
-  // With softmin_samples: one row per (segment, arm shape) over all its partners (fewer rows,
+  // One row per (segment, arm shape) over all its partners (fewer rows,
   // ~2x cheaper iterations, but converged less reliably here) instead of per (segment, pair).
   bool group_by_shape = false;
   double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
@@ -56,6 +53,12 @@ class PathConstraints {
   // null) at the full trajectory x (D x T). `checker` must be built on the same world.
   void Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, CollisionChecker* checker,
             Eigen::VectorXd* g, Eigen::VectorXd* jac) const;
+  // H += sum_r lambda[r] * (Hessian of row r) over the interior variables (num_variables()^2,
+  // dense, symmetric). Collision rows: the kinematic curvature n . d^2 p / dq^2 of each sample's
+  // distance at its nearest points (the sliding of the nearest points is left out) plus the
+  // exact curvature of the soft-min. Linear rows add nothing. Reuses the last Eval at the same x.
+  void AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, CollisionChecker* checker,
+                  const Eigen::VectorXd& lambda, Eigen::Ref<Eigen::MatrixXd> H) const;
 
  private:
   const CollisionWorld& world_;
@@ -69,8 +72,16 @@ class PathConstraints {
   struct LimitRow { int s, k, joint; };
   struct Group { std::vector<int> pairs, joints; };  // pairs sharing their first shape
   std::vector<Group> groups_;
-  struct Sample { int s, k; };  // k = -1: all samples of segment s (soft-min)
-  std::vector<Sample> samples_;
+  // Samples of the last Eval (not thread-safe: one PathConstraints per solve and thread).
+  struct Cache {
+    Eigen::MatrixXd x, grad, q;
+    std::vector<double> dist;
+    std::vector<char> active;
+    std::vector<PairDistance> pd;
+    bool has_grad = false;
+  };
+  mutable Cache cache_;
+  mutable Eigen::VectorXd jac_scratch_;
   std::vector<LimitRow> limit_rows_;
 };
 

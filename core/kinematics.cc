@@ -100,6 +100,26 @@ void KinematicsData::PointJacobian(const RobotModel& model, int b, const Eigen::
   }
 }
 
+void KinematicsData::AddPointHessian(const RobotModel& model, int b, const Eigen::Vector3d& p,
+                                     const Eigen::Vector3d& n, double scale,
+                                     Eigen::Ref<Eigen::MatrixXd> H) const {
+  // Joints moving b, root first. For i before j on the chain:
+  //   d^2 p / dq_i dq_j = a_i x (a_j x (p - o_j)).
+  int js[64];
+  int m = 0;
+  for (int c = b; c >= 0 && m < 64; c = model.bodies[c].parent)
+    if (model.bodies[c].joint >= 0) js[m++] = model.bodies[c].joint;
+  for (int u = m - 1; u >= 0; --u) {      // i: from the root
+    for (int v = u; v >= 0; --v) {        // j: i itself or further out
+      const int i = js[u], j = js[v];
+      const Eigen::Vector3d dj = axis_w_[j].cross(p - anchor_w_[j]);
+      const double h = scale * n.dot(axis_w_[i].cross(dj));
+      H(i, j) += h;
+      if (i != j) H(j, i) += h;
+    }
+  }
+}
+
 void KinematicsData::RotationJacobian(const RobotModel& model, int b,
                                       Eigen::Ref<Eigen::MatrixXd> J) const {
   J.setZero();

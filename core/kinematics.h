@@ -66,6 +66,10 @@ class KinematicsData {
   // Columns of joints that do not move b are zero.
   void PointJacobian(const RobotModel& model, int b, const Eigen::Vector3d& p,
                      Eigen::Ref<Eigen::MatrixXd> J) const;
+  // H(i, j) += scale * n . d^2 p / (dq_i dq_j) for the world point p rigidly attached to body b
+  // (dof x dof; only the joints that move b contribute).
+  void AddPointHessian(const RobotModel& model, int b, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& n, double scale, Eigen::Ref<Eigen::MatrixXd> H) const;
   // 3 x dof rotational Jacobian of body b (angular velocity per joint velocity).
   void RotationJacobian(const RobotModel& model, int b, Eigen::Ref<Eigen::MatrixXd> J) const;
   const Eigen::Vector3d& joint_axis_world(int j) const { return axis_w_[j]; }

@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,17 +45,17 @@ using Ipopt::Number;
 class TrajectoryNlp : public Ipopt::TNLP {
  public:
   TrajectoryNlp(const WeightedSumCost& cost, const PathConstraints& cons, CollisionChecker* checker,
-                const RobotModel& robot, const Eigen::MatrixXd& x0)
+                const RobotModel& robot, const Eigen::MatrixXd& x0, bool constraint_hessian)
       : cost_(cost), cons_(cons), checker_(checker), robot_(robot), x_(x0), best_(x0),
-        D_(static_cast<int>(x0.rows())), T_(static_cast<int>(x0.cols())), H_(D_, T_) {}
+        D_(static_cast<int>(x0.rows())), T_(static_cast<int>(x0.cols())), H_(D_, T_),
+        use_constraint_hessian_(constraint_hessian) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = D_ * (T_ - 2);
     m = cons_.num_rows();
     nnz_jac = cons_.num_nonzeros();
-    const int I = T_ - 2;
-    nnz_h = I * D_ * (D_ + 1) / 2 + (I - 1) * D_ * D_;
+    nnz_h = NumHessianNonzeros();
     style = C_STYLE;
     return true;
   }
@@ -114,6 +115,16 @@ class TrajectoryNlp : public Ipopt::TNLP {
     return true;
   }
 
+  // Lower triangle of the interior-waypoint blocks (i + o, i), o = 0..3: the cost couples
+  // neighbours, a collision row couples the window x[s-1..s+2].
+  static constexpr int kBand = 3;
+  int NumHessianNonzeros() const {
+    const int I = T_ - 2;
+    int nnz = I * D_ * (D_ + 1) / 2;
+    for (int o = 1; o <= kBand; ++o) nnz += std::max(0, I - o) * D_ * D_;
+    return nnz;
+  }
+
   bool eval_h(Index n, const Number* z, bool new_x, Number obj_factor, Index m,
               const Number* lambda, bool new_lambda, Index nele, Index* iRow, Index* jCol,
               Number* values) override {
@@ -123,24 +134,30 @@ class TrajectoryNlp : public Ipopt::TNLP {
       for (int i = 0; i < I; ++i) {
         for (int r = 0; r < D_; ++r)
           for (int c = 0; c <= r; ++c) { iRow[k] = i * D_ + r; jCol[k++] = i * D_ + c; }
-        if (i + 1 < I)
+        for (int o = 1; o <= kBand && i + o < I; ++o)
           for (int r = 0; r < D_; ++r)
-            for (int c = 0; c < D_; ++c) { iRow[k] = (i + 1) * D_ + r; jCol[k++] = i * D_ + c; }
+            for (int c = 0; c < D_; ++c) { iRow[k] = (i + o) * D_ + r; jCol[k++] = i * D_ + c; }
       }
       return true;
     }
     Load(z);
     H_.SetZero();
     cost_.AddHessian(x_, obj_factor, &H_);
+    Hd_.setZero(n, n);
     for (int i = 0; i < I; ++i) {
-      const Eigen::MatrixXd& Dg = H_.diag[i + 1];
+      Hd_.block(i * D_, i * D_, D_, D_) = H_.diag[i + 1];
+      if (i + 1 < I) Hd_.block((i + 1) * D_, i * D_, D_, D_) = H_.lower[i + 1];
+    }
+    if (use_constraint_hessian_) {
+      lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+      cons_.AddHessian(x_, checker_, lambda_, Hd_);
+    }
+    for (int i = 0; i < I; ++i) {
       for (int r = 0; r < D_; ++r)
-        for (int c = 0; c <= r; ++c) values[k++] = Dg(r, c);
-      if (i + 1 < I) {
-        const Eigen::MatrixXd& L = H_.lower[i + 1];  // block (i + 2, i + 1) of the full x
+        for (int c = 0; c <= r; ++c) values[k++] = Hd_(i * D_ + r, i * D_ + c);
+      for (int o = 1; o <= kBand && i + o < I; ++o)
         for (int r = 0; r < D_; ++r)
-          for (int c = 0; c < D_; ++c) values[k++] = L(r, c);
-      }
+          for (int c = 0; c < D_; ++c) values[k++] = Hd_((i + o) * D_ + r, i * D_ + c);
     }
     return true;
   }
@@ -177,7 +194,9 @@ class TrajectoryNlp : public Ipopt::TNLP {
   Eigen::MatrixXd x_, best_, grad_;
   int D_, T_;
   BlockTridiagonal H_;
-  Eigen::VectorXd g_, jac_;
+  Eigen::MatrixXd Hd_;
+  Eigen::VectorXd g_, jac_, lambda_;
+  bool use_constraint_hessian_ = true;
   bool have_g_ = false;
 };
 
@@ -281,7 +300,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   for (int attempt = 0; attempt <= options_.max_refinements; ++attempt) {
     PathConstraints cons(world_, T, popt);
     cons.RelaxEndRows(cs, cg);
-    Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, robot, x);
+    Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, robot, x, options_.constraint_hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(true);
     auto& o = *app->Options();

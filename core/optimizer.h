@@ -1,8 +1,8 @@
 // Trajectory optimization (Eq. 1) with Ipopt: minimize a cost over the interior waypoints with
 // start and goal fixed, joint limits as variable bounds, and the path constraints of
 // core/constraints.h. Second-order information: the cost's block-tridiagonal Hessian (exact for
-// SSD, Gauss-Newton for sums of squares); the collision rows' curvature is left out, as in
-// sequential convex methods (TrajOpt), which keeps the Lagrangian Hessian PSD.
+// SSD, Gauss-Newton for sums of squares) plus the collision rows' curvature; the pattern is
+// fixed (interior-waypoint blocks up to three apart).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +26,9 @@ struct PlannerOptions {
   double acceptable_tolerance = 1e-3;  // Ipopt acceptable_tol (3 iterations in a row)
   double max_cpu_time_s = 30.0;
   int print_level = 0;                 // Ipopt print_level (0: silent)
+  // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
+  // false: the cost's Hessian only, as sequential convex methods do.
+  bool constraint_hessian = true;
   int dense_check_per_segment = 32;    // path points per segment in the post-solve check
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
