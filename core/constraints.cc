@@ -11,7 +11,9 @@
 namespace stylecost {
 
 PathConstraints::PathConstraints(const CollisionWorld& world, int T,
-                                 const PathConstraintOptions& options)
+                                 const PathConstraintOptions& options,
+                                 const std::vector<char>* pair_mask,
+                                 const std::vector<char>* joint_mask)
     : world_(world), T_(T), dof_(world.robot.dof()), opt_(options) {
   if (T < 3) throw std::invalid_argument("PathConstraints: need T >= 3");
   if (opt_.samples_per_segment < 1) throw std::invalid_argument("samples_per_segment must be >= 1");
@@ -30,7 +32,7 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
     Group grp;
     std::set<int> js;
     for (int p = 0; p < static_cast<int>(world.pairs.size()); ++p)
-      if (world.pairs[p][0] == a) {
+      if (world.pairs[p][0] == a && (!pair_mask || (*pair_mask)[p])) {
         grp.pairs.push_back(p);
         js.insert(pair_joints_[p].begin(), pair_joints_[p].end());
       }
@@ -38,7 +40,9 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
     if (!grp.pairs.empty()) groups_.push_back(grp);
   }
   for (int p = 0; !opt_.group_by_shape && p < static_cast<int>(world.pairs.size()); ++p)
-    groups_.push_back({{p}, pair_joints_[p]});
+    if (!pair_mask || (*pair_mask)[p]) groups_.push_back({{p}, pair_joints_[p]});
+  for (const Group& grp : groups_) used_pairs_.insert(used_pairs_.end(), grp.pairs.begin(), grp.pairs.end());
+  std::sort(used_pairs_.begin(), used_pairs_.end());
   std::vector<double> lo, hi;
   auto add_row = [&](int s, const std::vector<int>& joints, double l, double u) {
     row_start_.push_back(static_cast<int>(rows_.size()));
@@ -66,6 +70,7 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
           // A joint with a range of a full turn or more cannot be pushed out by the small
           // overshoot of the spline between waypoints that lie inside it by much.
           if (!(r.upper[j] - r.lower[j] < 2 * M_PI)) continue;
+          if (joint_mask && !(*joint_mask)[j]) continue;
           limit_rows_.push_back({s, k, j});
           add_row(s, {j}, r.lower[j], r.upper[j]);
         }
@@ -130,8 +135,18 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
       for (int i = 0; i < 4; ++i)
         if (sw.index[i] >= 0) q += sw.weight[i] * x.col(sw.index[i]);
       c.q.col(s * S + k) = q;
+      if (k == 0 && s > 0) {  // the same path point as the end of the previous segment
+        for (int p : used_pairs_) {
+          const int id = s * S * P + p, prev = ((s - 1) * S + K) * P + p;
+          c.dist[id] = c.dist[prev];
+          c.active[id] = c.active[prev];
+          c.pd[id] = c.pd[prev];
+          if (jac && c.active[id]) c.grad.col(id) = c.grad.col(prev);
+        }
+        continue;
+      }
       checker->SetConfiguration(q);
-      for (int p = 0; p < P; ++p) {
+      for (int p : used_pairs_) {
         const int id = (s * S + k) * P + p;
         const PairDistance d = checker->Distance(p, opt_.cap_distance);
         c.dist[id] = std::min(d.distance, opt_.cap_distance);
@@ -202,12 +217,14 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
   const int G = static_cast<int>(groups_.size());
   const double tau = opt_.softmin_temperature;
   const RobotModel& r = world_.robot;
-  Eigen::MatrixXd Hq(dof_, dof_);
-  std::vector<double> w;
-  std::vector<int> ids;
+  Eigen::MatrixXd& Hq = hess_q_;
+  Hq.resize(dof_, dof_);
+  std::vector<double>& w = hess_w_;
+  std::vector<int>& ids = hess_ids_;
   for (int s = 0; s + 1 < T_; ++s) {
     // Interior waypoints of the window x[s-1..s+2] and the spline weights of each sample.
-    std::vector<SplineWeights> sw(S);
+    std::vector<SplineWeights>& sw = hess_sw_;
+    sw.resize(S);
     for (int k = 0; k <= K; ++k) sw[k] = PathWeights(T_, s, k / static_cast<double>(K));
     for (int gi = 0; gi < G; ++gi) {
       const int row = s * G + gi;
@@ -234,25 +251,29 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
       if (ids.empty()) continue;
       // Window vectors G_k (variables of the window) of each sample's distance gradient.
       const int J = static_cast<int>(grp.joints.size());
-      std::vector<int> var;  // variable index of each window entry
+      std::vector<int>& var = hess_var_;  // variable index of each window entry
+      var.clear();
       for (int i = 0; i < 4; ++i) {
         const int t = sw[0].index[i];
         if (t <= 0 || t >= T_ - 1) continue;
         for (int j : grp.joints) var.push_back((t - 1) * dof_ + j);
       }
       const int n = static_cast<int>(var.size());
-      Eigen::MatrixXd Gk(n, ids.size());
-      Eigen::MatrixXd Hw = Eigen::MatrixXd::Zero(n, n);
+      Eigen::MatrixXd& Gk = hess_G_;
+      Eigen::MatrixXd& Hw = hess_W_;
+      Gk.resize(n, ids.size());
+      Hw.setZero(n, n);
       for (size_t e = 0; e < ids.size(); ++e) {
         const int id = ids[e];
         const int k = (id / P) % S;
         const int p = id % P;
         int row_i = 0;
-        std::vector<double> cw;
+        double cw[4];
+        int ncw = 0;
         for (int i = 0; i < 4; ++i) {
           const int t = sw[k].index[i];
           if (t <= 0 || t >= T_ - 1) continue;
-          cw.push_back(sw[k].weight[i]);
+          cw[ncw++] = sw[k].weight[i];
           for (int jj = 0; jj < J; ++jj) Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
         }
         // Kinematic curvature n . d^2(c_a - c_b)/dq^2 at the sample's nearest core points.
@@ -268,8 +289,8 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
           checker->kinematics().AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal,
                                                 d.normal, -1.0, Hq);
         }
-        for (size_t a = 0; a < cw.size(); ++a)
-          for (size_t b = 0; b < cw.size(); ++b)
+        for (int a = 0; a < ncw; ++a)
+          for (int b = 0; b < ncw; ++b)
             for (int ja = 0; ja < J; ++ja)
               for (int jb = 0; jb < J; ++jb)
                 Hw(a * J + ja, b * J + jb) +=

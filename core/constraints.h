@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/collision.h"
+#include "core/interpolation.h"
 
 namespace stylecost {
 
@@ -32,12 +33,17 @@ struct PathConstraintOptions {
 
 class PathConstraints {
  public:
-  // T >= 3 waypoints; start and goal are fixed and not variables.
-  PathConstraints(const CollisionWorld& world, int T, const PathConstraintOptions& options);
+  // T >= 3 waypoints; start and goal are fixed and not variables. Optional masks select which
+  // pairs (world.pairs.size()) get collision rows and which joints (dof) get path-limit rows;
+  // null: all.
+  PathConstraints(const CollisionWorld& world, int T, const PathConstraintOptions& options,
+                  const std::vector<char>* pair_mask = nullptr,
+                  const std::vector<char>* joint_mask = nullptr);
 
   int num_variables() const { return dof_ * (T_ - 2); }  // interior waypoints, waypoint-major
   int num_rows() const { return static_cast<int>(lower_.size()); }
   int num_collision_rows() const { return num_collision_rows_; }
+  int num_pairs_used() const { return static_cast<int>(used_pairs_.size()); }
   int num_nonzeros() const { return static_cast<int>(rows_.size()); }
   const std::vector<int>& jac_rows() const { return rows_; }
   const std::vector<int>& jac_cols() const { return cols_; }  // variable index
@@ -72,6 +78,7 @@ class PathConstraints {
   struct LimitRow { int s, k, joint; };
   struct Group { std::vector<int> pairs, joints; };  // pairs sharing their first shape
   std::vector<Group> groups_;
+  std::vector<int> used_pairs_;  // pairs with a row, ascending
   // Samples of the last Eval (not thread-safe: one PathConstraints per solve and thread).
   struct Cache {
     Eigen::MatrixXd x, grad, q;
@@ -82,6 +89,10 @@ class PathConstraints {
   };
   mutable Cache cache_;
   mutable Eigen::VectorXd jac_scratch_;
+  mutable Eigen::MatrixXd hess_G_, hess_W_, hess_q_;  // AddHessian workspace
+  mutable std::vector<double> hess_w_;
+  mutable std::vector<int> hess_ids_, hess_var_;
+  mutable std::vector<SplineWeights> hess_sw_;
   std::vector<LimitRow> limit_rows_;
 };
 

@@ -82,12 +82,14 @@ class TrajectoryNlp : public Ipopt::TNLP {
   }
 
   bool eval_f(Index n, const Number* z, bool new_x, Number& f) override {
+    Timer timer(&eval_s_);
     Load(z);
     f = cost_.Eval(x_, nullptr);
     return std::isfinite(f);
   }
 
   bool eval_grad_f(Index n, const Number* z, bool new_x, Number* grad) override {
+    Timer timer(&eval_s_);
     Load(z);
     cost_.Eval(x_, &grad_);
     for (int i = 0; i < T_ - 2; ++i)
@@ -96,6 +98,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
   }
 
   bool eval_g(Index n, const Number* z, bool new_x, Index m, Number* g) override {
+    Timer timer(&eval_s_);
     Load(z);
     UpdateConstraints();
     std::copy(g_.data(), g_.data() + m, g);
@@ -109,6 +112,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
       std::copy(cons_.jac_cols().begin(), cons_.jac_cols().end(), jCol);
       return true;
     }
+    Timer timer(&eval_s_);
     Load(z);
     UpdateConstraints();
     std::copy(jac_.data(), jac_.data() + nele, values);
@@ -140,6 +144,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
       }
       return true;
     }
+    Timer timer(&eval_s_);
     Load(z);
     H_.SetZero();
     cost_.AddHessian(x_, obj_factor, &H_);
@@ -170,6 +175,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
   }
 
   const Eigen::MatrixXd& solution() const { return best_; }
+  double eval_seconds() const { return eval_s_; }
 
  private:
   void Load(const Number* z) {
@@ -197,6 +203,15 @@ class TrajectoryNlp : public Ipopt::TNLP {
   Eigen::MatrixXd Hd_;
   Eigen::VectorXd g_, jac_, lambda_;
   bool use_constraint_hessian_ = true;
+  double eval_s_ = 0;  // time spent in our callbacks (cost, constraints, Hessian)
+  struct Timer {
+    explicit Timer(double* acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+    ~Timer() {
+      *acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    }
+    double* acc_;
+    std::chrono::steady_clock::time_point t0_;
+  };
   bool have_g_ = false;
 };
 
@@ -219,32 +234,42 @@ std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double thre
   return checker_.PairsCloserThan(threshold);
 }
 
-PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment) {
+PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment,
+                             Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint) {
   PathCheck out;
   out.min_clearance = 1e9;
   const int T = static_cast<int>(x.cols());
   const RobotModel& r = world_.robot;
+  const int P = static_cast<int>(world_.pairs.size());
+  Eigen::VectorXd pp = Eigen::VectorXd::Constant(P, 1.0);
+  Eigen::VectorXd pj = Eigen::VectorXd::Constant(r.dof(), 1e9);
   for (int s = 0; s + 1 < T; ++s)
     for (int k = 0; k <= per_segment; ++k) {
       if (k == per_segment && s + 2 < T) continue;  // shared with the next segment
       const double tau = s + k / static_cast<double>(per_segment);
       const Eigen::VectorXd q = PathPoint(x, tau);
       for (int j = 0; j < r.dof(); ++j) {
-        const double v = std::max(r.lower[j] - q[j], q[j] - r.upper[j]);
-        if (v > out.max_limit_violation) {
-          out.max_limit_violation = v;
+        const double room = std::min(q[j] - r.lower[j], r.upper[j] - q[j]);
+        pj[j] = std::min(pj[j], room);
+        if (-room > out.max_limit_violation) {
+          out.max_limit_violation = -room;
           out.limit_joint = r.joint_names[j];
         }
       }
       checker_.SetConfiguration(q);
-      int pair = -1;
-      const double d = checker_.MinDistance(&pair, out.min_clearance);
-      if (pair >= 0 && d < out.min_clearance) {
-        out.min_clearance = d;
-        out.closest_pair = world_.PairName(pair);
-        out.closest_phase = tau;
+      for (int p = 0; p < P; ++p) {
+        const PairDistance d = checker_.Distance(p, pp[p]);
+        if (d.capped || d.distance >= pp[p]) continue;
+        pp[p] = d.distance;
+        if (d.distance < out.min_clearance) {
+          out.min_clearance = d.distance;
+          out.closest_pair = world_.PairName(p);
+          out.closest_phase = tau;
+        }
       }
     }
+  if (per_pair) *per_pair = pp;
+  if (per_joint) *per_joint = pj;
   return out;
 }
 
@@ -297,10 +322,22 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
 
   PathConstraintOptions popt = options_.path;
   Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
-  for (int attempt = 0; attempt <= options_.max_refinements; ++attempt) {
-    PathConstraints cons(world_, T, popt);
+  // Rows for the pairs and joints that can matter along the initial path.
+  std::vector<char> psel(P, 0), jsel(D, 0);
+  {
+    Eigen::VectorXd pp, pj;
+    CheckPath(x, 8, &pp, &pj);
+    for (int p = 0; p < P; ++p)
+      psel[p] = pp[p] < options_.select_distance || cs[p] < options_.select_distance ||
+                cg[p] < options_.select_distance;
+    for (int j = 0; j < D; ++j) jsel[j] = pj[j] < options_.select_limit_distance;
+  }
+  int refinements = 0;
+  for (int round = 0; round < options_.max_selection_rounds + options_.max_refinements; ++round) {
+    PathConstraints cons(world_, T, popt, &psel, &jsel);
     cons.RelaxEndRows(cs, cg);
-    Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, robot, x, options_.constraint_hessian);
+    Ipopt::SmartPtr<TrajectoryNlp> nlp =
+        new TrajectoryNlp(cost, cons, &checker_, robot, x, options_.constraint_hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(true);
     auto& o = *app->Options();
@@ -326,16 +363,30 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     auto stats = app->Statistics();
     if (IsValid(stats)) res.iterations += stats->IterationCount();
     x = nlp->solution();
+    res.eval_time_s += nlp->eval_seconds();
     res.samples_per_segment = popt.samples_per_segment;
+    res.pairs_used = cons.num_pairs_used();
+    res.rounds = round + 1;
     Eigen::VectorXd g;
     cons.Eval(x, &checker_, &g, nullptr);
     res.max_constraint_violation = 0;
     for (int r = 0; r < cons.num_rows(); ++r)
       res.max_constraint_violation = std::max(
           {res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
-    res.check = CheckPath(x, options_.dense_check_per_segment);
+    Eigen::VectorXd pp, pj;
+    res.check = CheckPath(x, options_.dense_check_per_segment, &pp, &pj);
     const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
-    if (!converged || res.check.min_clearance >= 0.5 * popt.margin) break;
+    if (!converged) break;
+    // Pairs or joints without rows that came close: add them and go on from here.
+    bool grew = false;
+    for (int p = 0; p < P; ++p)
+      if (!psel[p] && pp[p] < popt.cap_distance) psel[p] = grew = true;
+    for (int j = 0; j < D; ++j)
+      if (!jsel[j] && pj[j] < 0.5 * options_.select_limit_distance) jsel[j] = grew = true;
+    if (grew && round + 1 < options_.max_selection_rounds) continue;
+    if (res.check.min_clearance >= 0.5 * popt.margin || refinements >= options_.max_refinements)
+      break;
+    ++refinements;
     popt.samples_per_segment *= 2;  // the path dips between samples: check it more densely
   }
   switch (st) {

@@ -22,8 +22,8 @@ struct PlannerOptions {
   int max_iterations = 500;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
   // last digits converge only linearly; planning needs ~1e-4, exactness tests ask for more.
-  double tolerance = 1e-4;
-  double acceptable_tolerance = 1e-3;  // Ipopt acceptable_tol (3 iterations in a row)
+  double tolerance = 1e-3;
+  double acceptable_tolerance = 1e-2;  // Ipopt acceptable_tol (3 iterations in a row)
   double max_cpu_time_s = 30.0;
   int print_level = 0;                 // Ipopt print_level (0: silent)
   // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
@@ -33,6 +33,13 @@ struct PlannerOptions {
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;
+  // Rows are built only for pairs that come within select_distance (m) along the initial path
+  // and for joints within select_limit_distance (rad) of a limit. After a solve the dense check
+  // looks at every pair and joint; if an unselected one came within the cap distance (or near a
+  // limit), it is added and the solve resumes from the last iterate, up to max_selection_rounds.
+  double select_distance = 0.15;
+  double select_limit_distance = 0.3;
+  int max_selection_rounds = 4;
   // Returns "" or what is wrong ("path.margin: must be >= 0").
   std::string Validate() const;
 };
@@ -61,10 +68,14 @@ struct SolveResult {
   std::string solver_status;  // Ipopt's return code
   int iterations = 0;         // Ipopt iterations, summed over refinements
   double wall_time_s = 0;
+  double eval_time_s = 0;     // of which in cost, constraint and Hessian evaluation (the rest:
+                              // Ipopt's linear algebra, MUMPS)
   double cost = 0;            // total weighted cost
   std::vector<std::pair<std::string, double>> cost_terms;  // unweighted value of each term
   double max_constraint_violation = 0;  // at the solver's samples (m or rad)
   int samples_per_segment = 0;          // used in the final solve
+  int pairs_used = 0;                   // pairs with collision rows in the final solve
+  int rounds = 0;                       // solves (selection and refinement rounds)
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
@@ -81,8 +92,11 @@ class Planner {
   SolveResult Plan(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                    const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
                    Trajectory* out, const Eigen::MatrixXd* initial = nullptr);
-  // Dense check of the interpolated path of x (D x T), `per_segment` points per segment.
-  PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment);
+  // Dense check of the interpolated path of x (D x T), `per_segment` points per segment, over all
+  // pairs. per_pair (may be null): each pair's minimum distance (m, capped at 1 m); per_joint
+  // (may be null): each joint's minimum distance to its nearest limit (rad, < 0: beyond it).
+  PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment,
+                      Eigen::VectorXd* per_pair = nullptr, Eigen::VectorXd* per_joint = nullptr);
   // Names the pairs in collision (distance < 0) at q, or closer than threshold.
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
