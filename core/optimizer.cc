@@ -366,6 +366,8 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     res.eval_time_s += nlp->eval_seconds();
     res.samples_per_segment = popt.samples_per_segment;
     res.pairs_used = cons.num_pairs_used();
+    res.constraint_rows = cons.num_rows();
+    res.jacobian_nonzeros = cons.num_nonzeros();
     res.rounds = round + 1;
     Eigen::VectorXd g;
     cons.Eval(x, &checker_, &g, nullptr);

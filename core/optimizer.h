@@ -75,6 +75,8 @@ struct SolveResult {
   double max_constraint_violation = 0;  // at the solver's samples (m or rad)
   int samples_per_segment = 0;          // used in the final solve
   int pairs_used = 0;                   // pairs with collision rows in the final solve
+  int constraint_rows = 0;              // rows (collision + path joint limits), final solve
+  int jacobian_nonzeros = 0;
   int rounds = 0;                       // solves (selection and refinement rounds)
   PathCheck check;
   std::string message;  // for a person: what happened and what to try

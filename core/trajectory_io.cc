@@ -18,6 +18,8 @@ nlohmann::json ToJson(const SolveResult& r) {
           {"max_constraint_violation", r.max_constraint_violation},
           {"samples_per_segment", r.samples_per_segment},
           {"pairs_used", r.pairs_used},
+          {"constraint_rows", r.constraint_rows},
+          {"jacobian_nonzeros", r.jacobian_nonzeros},
           {"rounds", r.rounds},
           {"min_clearance_m", r.check.min_clearance},
           {"closest_pair", r.check.closest_pair},

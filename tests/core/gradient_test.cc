@@ -110,3 +110,87 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
     }
   }
 }
+
+TEST_CASE("Point Hessian contraction matches finite differences of the point Jacobian") {
+  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const RobotModel& r = model->world().robot;
+  std::mt19937_64 rng(8);
+  KinematicsData kin;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q0 = test::RandomConfiguration(r, &rng);
+    kin.Compute(r, q0);
+    const int b = r.ee_body;
+    const Eigen::Vector3d local(0.01, -0.02, 0.12);
+    const Eigen::Vector3d n = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    // f(q) = n^T J(q)^T for the material point: its Jacobian is the contracted Hessian.
+    VectorFunction f = [&](const Eigen::VectorXd& q, Eigen::MatrixXd* Jout) {
+      KinematicsData k;
+      k.Compute(r, q);
+      const Eigen::Vector3d p = k.body_pose(b) * local;
+      Eigen::MatrixXd J(3, r.dof());
+      k.PointJacobian(r, b, p, J);
+      if (Jout) {
+        Jout->setZero(r.dof(), r.dof());
+        k.AddPointHessian(r, b, p, n, 1.0, *Jout);
+      }
+      return Eigen::VectorXd(J.transpose() * n);
+    };
+    const GradientCheck g = CheckJacobian(f, q0, 1e-6);
+    INFO(g.Describe());
+    CHECK(g.Passed(1e-6));
+  }
+}
+
+TEST_CASE("Constraint Hessian matches finite differences where nearest points do not slide") {
+  // Arm against the table only, with the hand above it: capsule ends against a flat face, where
+  // the kinematic and soft-min terms are the whole curvature.
+  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  CollisionWorld w = model->world();
+  std::vector<Shape> table;
+  for (const Shape& s : w.obstacles)
+    if (s.name == "table") table.push_back(s);
+  w.obstacles = table;
+  w.pairs.clear();
+  for (int a = 0; a < static_cast<int>(w.robot.shapes.size()); ++a)
+    if (w.robot.shapes[a].name == "hand_g" || w.robot.shapes[a].name == "wrist_2_g")
+      w.pairs.push_back({a, static_cast<int>(w.robot.shapes.size())});
+  CollisionChecker checker(w);
+  const int T = 4, D = w.robot.dof();
+  PathConstraintOptions opt;
+  opt.cap_distance = 0.5;
+  opt.softmin_temperature = 0.02;
+  opt.path_joint_limits = false;
+  PathConstraints cons(w, T, opt);
+  // Hand pointing down, low over the table, moving sideways.
+  Eigen::VectorXd a(7), b(7);
+  a << 0.3, 1.2, 0.1, 1.3, 0.2, 0.6, 0.0;
+  b << -0.3, 1.1, -0.1, 1.4, -0.2, 0.7, 0.3;
+  Eigen::MatrixXd x = StraightLine(a, b, T);
+  x.col(1) += Eigen::VectorXd::Constant(D, 0.03);
+  Eigen::VectorXd g;
+  cons.Eval(x, &checker, &g, nullptr);
+  REQUIRE(g.maxCoeff() < 0.45);  // the rows are active (not capped)
+  const Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(cons.num_rows(), -1.0, -0.5);
+  VectorFunction f = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* Hout) {
+    Eigen::MatrixXd xx = x;
+    for (int t = 1; t + 1 < T; ++t) xx.col(t) = z.segment((t - 1) * D, D);
+    Eigen::VectorXd gv, jv;
+    cons.Eval(xx, &checker, &gv, &jv);
+    Eigen::VectorXd lg = Eigen::VectorXd::Zero(cons.num_variables());
+    for (int k = 0; k < cons.num_nonzeros(); ++k)
+      lg[cons.jac_cols()[k]] += lambda[cons.jac_rows()[k]] * jv[k];
+    if (Hout) {
+      Hout->setZero(cons.num_variables(), cons.num_variables());
+      cons.AddHessian(xx, &checker, lambda, *Hout);
+    }
+    return lg;
+  };
+  Eigen::VectorXd z(D * (T - 2));
+  for (int t = 1; t + 1 < T; ++t) z.segment((t - 1) * D, D) = x.col(t);
+  Eigen::MatrixXd H;
+  f(z, &H);
+  CHECK(H.cwiseAbs().maxCoeff() > 0.05);  // a real curvature, not an empty matrix
+  const GradientCheck h = CheckJacobian(f, z, 1e-6);
+  INFO(h.Describe() << "; max |H| " << H.cwiseAbs().maxCoeff());
+  CHECK(h.max_abs_error < 1e-3);
+}
