@@ -72,7 +72,7 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
           if (!(r.upper[j] - r.lower[j] < 2 * M_PI)) continue;
           if (joint_mask && !(*joint_mask)[j]) continue;
           limit_rows_.push_back({s, k, j});
-          add_row(s, {j}, r.lower[j], r.upper[j]);
+          add_row(s, {j}, r.lower[j] + opt_.limit_inset, r.upper[j] - opt_.limit_inset);
         }
   }
   row_start_.push_back(static_cast<int>(rows_.size()));
@@ -91,6 +91,18 @@ void PathConstraints::RelaxEndRows(const Eigen::VectorXd& start_clearance,
     }
     lower_[gi] = std::min(lower_[gi], cs - 1e-4);
     lower_[(T_ - 2) * G + gi] = std::min(lower_[(T_ - 2) * G + gi], cg - 1e-4);
+  }
+}
+
+void PathConstraints::RelaxEndLimitRows(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) {
+  for (size_t l = 0; l < limit_rows_.size(); ++l) {
+    const LimitRow& lr = limit_rows_[l];
+    const int row = num_collision_rows_ + static_cast<int>(l);
+    // Near a fixed end that sits on a limit the inset cannot hold: keep the limit itself there.
+    const Eigen::VectorXd* q = lr.s == 0 ? &start : (lr.s == T_ - 2 ? &goal : nullptr);
+    if (!q) continue;
+    lower_[row] = std::min(lower_[row], std::max((*q)[lr.joint], world_.robot.lower[lr.joint]));
+    upper_[row] = std::max(upper_[row], std::min((*q)[lr.joint], world_.robot.upper[lr.joint]));
   }
 }
 

@@ -29,6 +29,8 @@ struct PathConstraintOptions {
   bool group_by_shape = false;
   double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
   bool path_joint_limits = true;  // add the linear joint-limit rows
+  double limit_inset = 0.003;     // rad; those rows keep this far inside, for the spline
+                                  // between their samples
 };
 
 class PathConstraints {
@@ -52,6 +54,9 @@ class PathConstraints {
   // Lowers the bound of every collision row of the first and last segment to at most
   // `start_goal_clearance` - 1e-4 per pair, for start or goal closer than the margin.
   void RelaxEndRows(const Eigen::VectorXd& start_clearance, const Eigen::VectorXd& goal_clearance);
+  // Widens the path-limit rows of the first and last segment to include the start and goal
+  // values (which may sit within limit_inset of a limit).
+  void RelaxEndLimitRows(const Eigen::VectorXd& start, const Eigen::VectorXd& goal);
   // Describes row r ("segment 3, forearm_g / vase").
   std::string RowName(int r) const;
 

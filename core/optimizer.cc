@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <sstream>
 
 #include "core/error.h"
@@ -278,6 +279,37 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
                           const std::string& what, Trajectory* out,
                           const Eigen::MatrixXd* initial) {
   const auto t0 = std::chrono::steady_clock::now();
+  SolveResult res = PlanOnce(cost, start, goal, T, duration, what, out, initial);
+  std::mt19937_64 rng(options_.restart_seed);
+  int iterations = res.iterations;
+  double eval = res.eval_time_s;
+  for (int r = 0; r < options_.restarts; ++r) {
+    if (res.ok() || res.status == SolveStatus::kInvalidInput) break;
+    Eigen::VectorXd dir(start.size());
+    for (int j = 0; j < dir.size(); ++j) dir[j] = std::normal_distribution<double>()(rng);
+    dir *= options_.restart_size / dir.norm();
+    Eigen::MatrixXd x0 = initial ? *initial : StraightLine(start, goal, T);
+    for (int t = 1; t + 1 < T; ++t) x0.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
+    x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T)).cwiseMin(world_.robot.upper.replicate(1, T));
+    res = PlanOnce(cost, start, goal, T, duration, what, out, &x0);
+    iterations += res.iterations;
+    eval += res.eval_time_s;
+    res.restarts = r + 1;
+  }
+  res.iterations = iterations;
+  res.eval_time_s = eval;
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (res.restarts > 0)
+    res.message += " (after " + std::to_string(res.restarts) + " restart" +
+                   (res.restarts > 1 ? "s" : "") + ")";
+  return res;
+}
+
+SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
+                              const Eigen::VectorXd& goal, int T, double duration,
+                              const std::string& what, Trajectory* out,
+                              const Eigen::MatrixXd* initial) {
+  const auto t0 = std::chrono::steady_clock::now();
   SolveResult res;
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -336,6 +368,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   for (int round = 0; round < options_.max_selection_rounds + options_.max_refinements; ++round) {
     PathConstraints cons(world_, T, popt, &psel, &jsel);
     cons.RelaxEndRows(cs, cg);
+    cons.RelaxEndLimitRows(start, goal);
     Ipopt::SmartPtr<TrajectoryNlp> nlp =
         new TrajectoryNlp(cost, cons, &checker_, robot, x, options_.constraint_hessian);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,7 +20,13 @@ namespace stylecost {
 
 struct PlannerOptions {
   PathConstraintOptions path;
-  int max_iterations = 500;
+  int max_iterations = 200;          // per solve
+  // After a failed solve, restart from the straight line bent by a smooth random offset
+  // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
+  // drawn from restart_seed: deterministic.
+  int restarts = 2;
+  double restart_size = 0.8;
+  uint64_t restart_seed = 1;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
   // last digits converge only linearly; planning needs ~1e-4, exactness tests ask for more.
   double tolerance = 1e-3;
@@ -78,6 +85,7 @@ struct SolveResult {
   int constraint_rows = 0;              // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
   int rounds = 0;                       // solves (selection and refinement rounds)
+  int restarts = 0;                     // restarts after failed solves
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
@@ -103,6 +111,9 @@ class Planner {
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
  private:
+  SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
+                       const Eigen::VectorXd& goal, int T, double duration,
+                       const std::string& what, Trajectory* out, const Eigen::MatrixXd* initial);
   const CollisionWorld& world_;
   PlannerOptions options_;
   CollisionChecker checker_;
