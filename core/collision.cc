@@ -53,8 +53,10 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const Shape& s, bool core)
     return std::make_shared<fcl::Capsuled>(1e-9, 2 * s.size[1]);
   }
   switch (s.type) {
-    case Shape::Type::kSphere: return std::make_shared<fcl::Sphered>(s.size[0]);
-    case Shape::Type::kCapsule: return std::make_shared<fcl::Capsuled>(s.size[0], 2 * s.size[1]);
+    case Shape::Type::kSphere:
+      return std::make_shared<fcl::Sphered>(s.size[0]);
+    case Shape::Type::kCapsule:
+      return std::make_shared<fcl::Capsuled>(s.size[0], 2 * s.size[1]);
     case Shape::Type::kCylinder:
       return std::make_shared<fcl::Cylinderd>(s.size[0], 2 * s.size[1]);
     case Shape::Type::kBox:
@@ -178,7 +180,7 @@ PairDistance CollisionChecker::Distance(int p, double cap) {
   fcl::distance(impl_->objects[pr[0]].get(), impl_->objects[pr[1]].get(), impl_->request, res);
   Eigen::Vector3d ca = res.nearest_points[0], cb = res.nearest_points[1];
   double core = res.min_distance;
-  Eigen::Vector3d n;
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   if (core > 1e-7) {
     n = (ca - cb) / (ca - cb).norm();
   } else if (!b_arm) {
@@ -191,7 +193,11 @@ PairDistance CollisionChecker::Distance(int p, double cap) {
       const Eigen::Vector3d pt = Xa * Eigen::Vector3d(0, 0, z);
       Eigen::Vector3d ni;
       const double di = PointSignedDistance(pt, sb, shape_pose_[pr[1]], &ni);
-      if (di < core) { core = di; ca = pt; n = ni; }
+      if (di < core) {
+        core = di;
+        ca = pt;
+        n = ni;
+      }
     }
     cb = ca - core * n;
   } else {

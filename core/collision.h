@@ -16,7 +16,7 @@ namespace stylecost {
 // size is an arm shape; otherwise obstacle i - robot.shapes.size(). Immutable once built.
 struct CollisionWorld {
   RobotModel robot;
-  std::vector<Shape> obstacles;       // static, pose in the world frame
+  std::vector<Shape> obstacles;           // static, pose in the world frame
   std::vector<std::array<int, 2>> pairs;  // [a, b]: a is an arm shape, b an arm or obstacle shape
 
   int num_shapes() const { return static_cast<int>(robot.shapes.size() + obstacles.size()); }
@@ -31,8 +31,8 @@ std::vector<std::array<int, 2>> DefaultPairs(const RobotModel& robot, size_t num
 
 // Signed distance of a pair and where it is attained (world frame, metres).
 struct PairDistance {
-  double distance = 0;     // > 0 apart, < 0 penetrating (depth)
-  bool capped = false;     // true: a lower bound proved distance >= cap; points are not set
+  double distance = 0;  // > 0 apart, < 0 penetrating (depth)
+  bool capped = false;  // true: a lower bound proved distance >= cap; points are not set
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero(), point_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit; moving a along it increases distance
 };

@@ -41,7 +41,8 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
   }
   for (int p = 0; !opt_.group_by_shape && p < static_cast<int>(world.pairs.size()); ++p)
     if (!pair_mask || (*pair_mask)[p]) groups_.push_back({{p}, pair_joints_[p]});
-  for (const Group& grp : groups_) used_pairs_.insert(used_pairs_.end(), grp.pairs.begin(), grp.pairs.end());
+  for (const Group& grp : groups_)
+    used_pairs_.insert(used_pairs_.end(), grp.pairs.begin(), grp.pairs.end());
   std::sort(used_pairs_.begin(), used_pairs_.end());
   std::vector<double> lo, hi;
   auto add_row = [&](int s, const std::vector<int>& joints, double l, double u) {
@@ -286,7 +287,8 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
           const int t = sw[k].index[i];
           if (t <= 0 || t >= T_ - 1) continue;
           cw[ncw++] = sw[k].weight[i];
-          for (int jj = 0; jj < J; ++jj) Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
+          for (int jj = 0; jj < J; ++jj)
+            Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
         }
         // Kinematic curvature n . d^2(c_a - c_b)/dq^2 at the sample's nearest core points.
         const PairDistance& d = c.pd[id];

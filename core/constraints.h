@@ -21,16 +21,16 @@
 namespace stylecost {
 
 struct PathConstraintOptions {
-  double margin = 0.02;           // required clearance (m)
-  double cap_distance = 0.12;     // distances above this are reported as this (m); > margin
-  int samples_per_segment = 4;    // K: path points alpha = k / K per segment
+  double margin = 0.02;         // required clearance (m)
+  double cap_distance = 0.12;   // distances above this are reported as this (m); > margin
+  int samples_per_segment = 4;  // K: path points alpha = k / K per segment
   // One row per (segment, arm shape) over all its partners (fewer rows,
   // ~2x cheaper iterations, but converged less reliably here) instead of per (segment, pair).
   bool group_by_shape = false;
   double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
-  bool path_joint_limits = true;  // add the linear joint-limit rows
-  double limit_inset = 0.003;     // rad; those rows keep this far inside, for the spline
-                                  // between their samples
+  bool path_joint_limits = true;       // add the linear joint-limit rows
+  double limit_inset = 0.003;          // rad; those rows keep this far inside, for the spline
+                                       // between their samples
 };
 
 class PathConstraints {
@@ -80,8 +80,12 @@ class PathConstraints {
   std::vector<int> row_start_;  // first nonzero of each row (plus one past the end)
   Eigen::VectorXd lower_, upper_;
   std::vector<std::vector<int>> pair_joints_;  // joints that move pair p
-  struct LimitRow { int s, k, joint; };
-  struct Group { std::vector<int> pairs, joints; };  // pairs sharing their first shape
+  struct LimitRow {
+    int s, k, joint;
+  };
+  struct Group {
+    std::vector<int> pairs, joints;
+  };  // pairs sharing their first shape
   std::vector<Group> groups_;
   std::vector<int> used_pairs_;  // pairs with a row, ascending
   // Samples of the last Eval (not thread-safe: one PathConstraints per solve and thread).

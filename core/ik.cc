@@ -118,8 +118,8 @@ IkResult SolveIk(CollisionChecker* checker, const EeTarget& target, const Eigen:
   best.attempts = opt.max_attempts;
   std::ostringstream os;
   os << "unreachable: best position error " << best.position_error << " m, orientation error "
-     << best.angle_error << " rad after " << opt.max_attempts << " seeded attempts ("
-     << last_reason << ")";
+     << best.angle_error << " rad after " << opt.max_attempts << " seeded attempts (" << last_reason
+     << ")";
   best.message = os.str();
   return best;
 }

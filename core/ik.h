@@ -15,9 +15,9 @@ namespace stylecost {
 // Target pose of the end-effector site (world frame). Orientation: a full quaternion, or only
 // the pointing direction (site z axis), leaving roll about it free, or nothing.
 struct EeTarget {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m
-  std::optional<Eigen::Quaterniond> orientation;        // site frame in world
-  std::optional<Eigen::Vector3d> direction;             // unit
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
+  std::optional<Eigen::Quaterniond> orientation;       // site frame in world
+  std::optional<Eigen::Vector3d> direction;            // unit
 };
 
 struct IkOptions {
@@ -30,12 +30,12 @@ struct IkOptions {
 
 struct IkResult {
   bool success = false;
-  Eigen::VectorXd q;             // best configuration found
-  double position_error = 0;     // m
-  double angle_error = 0;        // rad
-  double clearance = 0;          // m
+  Eigen::VectorXd q;          // best configuration found
+  double position_error = 0;  // m
+  double angle_error = 0;     // rad
+  double clearance = 0;       // m
   int attempts = 0;
-  std::string message;           // why it failed, for a person
+  std::string message;  // why it failed, for a person
 };
 
 // `rng` draws restart configurations (seeded by the caller for reproducibility).

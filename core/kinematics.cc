@@ -9,10 +9,14 @@ namespace stylecost {
 
 double Shape::BoundingRadius() const {
   switch (type) {
-    case Type::kSphere: return size[0];
-    case Type::kCapsule: return size[0] + size[1];
-    case Type::kCylinder: return std::hypot(size[0], size[1]);
-    case Type::kBox: return size.norm();
+    case Type::kSphere:
+      return size[0];
+    case Type::kCapsule:
+      return size[0] + size[1];
+    case Type::kCylinder:
+      return std::hypot(size[0], size[1]);
+    case Type::kBox:
+      return size.norm();
   }
   return 0.0;
 }
@@ -37,15 +41,15 @@ bool RobotModel::WithinLimits(const Eigen::VectorXd& q, double tol) const {
   return true;
 }
 
-void RobotModel::CheckLimits(const Eigen::VectorXd& q, const std::string& what,
-                             double tol) const {
+void RobotModel::CheckLimits(const Eigen::VectorXd& q, const std::string& what, double tol) const {
   if (q.size() != dof()) {
     std::ostringstream os;
     os << what << ": expected " << dof() << " joint values, got " << q.size();
     throw InputError(os.str());
   }
   for (int j = 0; j < dof(); ++j) {
-    if (!std::isfinite(q[j])) throw InputError(what + ": joint " + joint_names[j] + " is not finite");
+    if (!std::isfinite(q[j]))
+      throw InputError(what + ": joint " + joint_names[j] + " is not finite");
     if (q[j] < lower[j] - tol || q[j] > upper[j] + tol) {
       std::ostringstream os;
       os << what << ": joint " << joint_names[j] << " = " << q[j] << " rad is outside its range ["
@@ -67,8 +71,8 @@ void KinematicsData::Compute(const RobotModel& model, const Eigen::Ref<const Eig
   anchor_w_.resize(model.dof());
   for (size_t b = 0; b < nb; ++b) {
     const Body& body = model.bodies[b];
-    Eigen::Isometry3d X = body.parent >= 0 ? pose_[body.parent] * body.pose_in_parent
-                                           : body.pose_in_parent;
+    Eigen::Isometry3d X =
+        body.parent >= 0 ? pose_[body.parent] * body.pose_in_parent : body.pose_in_parent;
     if (body.joint >= 0) {
       // Rotation by q about the axis through `anchor` (body frame), as MuJoCo's hinge.
       const Eigen::AngleAxisd R(q[body.joint], body.axis);
@@ -109,8 +113,8 @@ void KinematicsData::AddPointHessian(const RobotModel& model, int b, const Eigen
   int m = 0;
   for (int c = b; c >= 0 && m < 64; c = model.bodies[c].parent)
     if (model.bodies[c].joint >= 0) js[m++] = model.bodies[c].joint;
-  for (int u = m - 1; u >= 0; --u) {      // i: from the root
-    for (int v = u; v >= 0; --v) {        // j: i itself or further out
+  for (int u = m - 1; u >= 0; --u) {  // i: from the root
+    for (int v = u; v >= 0; --v) {    // j: i itself or further out
       const int i = js[u], j = js[v];
       const Eigen::Vector3d dj = axis_w_[j].cross(p - anchor_w_[j]);
       const double h = scale * n.dot(axis_w_[i].cross(dj));

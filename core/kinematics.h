@@ -18,17 +18,17 @@ struct Shape {
   std::string name;
   Type type = Type::kSphere;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  int body = -1;                         // RobotModel body index, or -1 for a static shape
+  int body = -1;  // RobotModel body index, or -1 for a static shape
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // in the body frame (world if static)
-  double BoundingRadius() const;         // radius of a sphere about pose.translation() enclosing it
+  double BoundingRadius() const;  // radius of a sphere about pose.translation() enclosing it
 };
 
 struct Body {
   std::string name;
   int parent = -1;  // index of the parent body, -1: `pose_in_parent` is in the world frame
   Eigen::Isometry3d pose_in_parent = Eigen::Isometry3d::Identity();  // at q = 0
-  int joint = -1;   // index of its hinge joint, -1 for a body welded to its parent
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // joint axis, body frame (unit)
+  int joint = -1;  // index of its hinge joint, -1 for a body welded to its parent
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // joint axis, body frame (unit)
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // a point on the axis, body frame
 };
 
@@ -39,8 +39,8 @@ struct RobotModel {
   std::vector<Shape> shapes;     // collision shapes attached to bodies
   int ee_body = -1;              // body carrying the end-effector site
   Eigen::Isometry3d ee_in_body = Eigen::Isometry3d::Identity();  // z axis: pointing direction
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  // world; radius/height reference
-  Eigen::VectorXd home;          // a comfortable, collision-free configuration (IK seed)
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();       // world; radius/height reference
+  Eigen::VectorXd home;  // a comfortable, collision-free configuration (IK seed)
 
   int dof() const { return static_cast<int>(joint_names.size()); }
   // True if body `a` is `b` or one of b's ancestors.

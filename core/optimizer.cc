@@ -17,12 +17,18 @@ namespace stylecost {
 
 const char* ToString(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kSuccess: return "success";
-    case SolveStatus::kInvalidInput: return "invalid_input";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kPathInCollision: return "path_in_collision";
-    case SolveStatus::kSolverError: return "solver_error";
+    case SolveStatus::kSuccess:
+      return "success";
+    case SolveStatus::kInvalidInput:
+      return "invalid_input";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kPathInCollision:
+      return "path_in_collision";
+    case SolveStatus::kSolverError:
+      return "solver_error";
   }
   return "unknown";
 }
@@ -47,8 +53,15 @@ class TrajectoryNlp : public Ipopt::TNLP {
  public:
   TrajectoryNlp(const WeightedSumCost& cost, const PathConstraints& cons, CollisionChecker* checker,
                 const RobotModel& robot, const Eigen::MatrixXd& x0, bool constraint_hessian)
-      : cost_(cost), cons_(cons), checker_(checker), robot_(robot), x_(x0), best_(x0),
-        D_(static_cast<int>(x0.rows())), T_(static_cast<int>(x0.cols())), H_(D_, T_),
+      : cost_(cost),
+        cons_(cons),
+        checker_(checker),
+        robot_(robot),
+        x_(x0),
+        best_(x0),
+        D_(static_cast<int>(x0.rows())),
+        T_(static_cast<int>(x0.cols())),
+        H_(D_, T_),
         use_constraint_hessian_(constraint_hessian) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
@@ -138,10 +151,16 @@ class TrajectoryNlp : public Ipopt::TNLP {
     if (!values) {
       for (int i = 0; i < I; ++i) {
         for (int r = 0; r < D_; ++r)
-          for (int c = 0; c <= r; ++c) { iRow[k] = i * D_ + r; jCol[k++] = i * D_ + c; }
+          for (int c = 0; c <= r; ++c) {
+            iRow[k] = i * D_ + r;
+            jCol[k++] = i * D_ + c;
+          }
         for (int o = 1; o <= kBand && i + o < I; ++o)
           for (int r = 0; r < D_; ++r)
-            for (int c = 0; c < D_; ++c) { iRow[k] = (i + o) * D_ + r; jCol[k++] = i * D_ + c; }
+            for (int c = 0; c < D_; ++c) {
+              iRow[k] = (i + o) * D_ + r;
+              jCol[k++] = i * D_ + c;
+            }
       }
       return true;
     }
@@ -184,7 +203,10 @@ class TrajectoryNlp : public Ipopt::TNLP {
     for (int i = 0; i < T_ - 2; ++i)
       for (int j = 0; j < D_; ++j) {
         const double v = z[i * D_ + j];
-        if (x_(j, i + 1) != v) { x_(j, i + 1) = v; same = false; }
+        if (x_(j, i + 1) != v) {
+          x_(j, i + 1) = v;
+          same = false;
+        }
       }
     if (!same) have_g_ = false;
   }
@@ -290,7 +312,8 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     dir *= options_.restart_size / dir.norm();
     Eigen::MatrixXd x0 = initial ? *initial : StraightLine(start, goal, T);
     for (int t = 1; t + 1 < T; ++t) x0.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
-    x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T)).cwiseMin(world_.robot.upper.replicate(1, T));
+    x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T))
+             .cwiseMin(world_.robot.upper.replicate(1, T));
     res = PlanOnce(cost, start, goal, T, duration, what, out, &x0);
     iterations += res.iterations;
     eval += res.eval_time_s;
@@ -339,7 +362,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     }
   }
   Eigen::MatrixXd x = initial ? *initial : StraightLine(start, goal, T);
-  if (x.rows() != D || x.cols() != T) return fail_input(what + ": initial guess has the wrong size");
+  if (x.rows() != D || x.cols() != T)
+    return fail_input(what + ": initial guess has the wrong size");
   x.col(0) = start;
   x.col(T - 1) = goal;
 
@@ -406,8 +430,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     cons.Eval(x, &checker_, &g, nullptr);
     res.max_constraint_violation = 0;
     for (int r = 0; r < cons.num_rows(); ++r)
-      res.max_constraint_violation = std::max(
-          {res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
+      res.max_constraint_violation =
+          std::max({res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
     Eigen::VectorXd pp, pj;
     res.check = CheckPath(x, options_.dense_check_per_segment, &pp, &pj);
     const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
@@ -425,15 +449,29 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     popt.samples_per_segment *= 2;  // the path dips between samples: check it more densely
   }
   switch (st) {
-    case Ipopt::Solve_Succeeded: res.solver_status = "Solve_Succeeded"; break;
-    case Ipopt::Solved_To_Acceptable_Level: res.solver_status = "Solved_To_Acceptable_Level"; break;
-    case Ipopt::Infeasible_Problem_Detected: res.solver_status = "Infeasible_Problem_Detected"; break;
-    case Ipopt::Maximum_Iterations_Exceeded: res.solver_status = "Maximum_Iterations_Exceeded"; break;
-    case Ipopt::Maximum_CpuTime_Exceeded: res.solver_status = "Maximum_CpuTime_Exceeded"; break;
-    case Ipopt::Restoration_Failed: res.solver_status = "Restoration_Failed"; break;
+    case Ipopt::Solve_Succeeded:
+      res.solver_status = "Solve_Succeeded";
+      break;
+    case Ipopt::Solved_To_Acceptable_Level:
+      res.solver_status = "Solved_To_Acceptable_Level";
+      break;
+    case Ipopt::Infeasible_Problem_Detected:
+      res.solver_status = "Infeasible_Problem_Detected";
+      break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      res.solver_status = "Maximum_Iterations_Exceeded";
+      break;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      res.solver_status = "Maximum_CpuTime_Exceeded";
+      break;
+    case Ipopt::Restoration_Failed:
+      res.solver_status = "Restoration_Failed";
+      break;
     case Ipopt::Search_Direction_Becomes_Too_Small:
-      res.solver_status = "Search_Direction_Becomes_Too_Small"; break;
-    default: res.solver_status = "Ipopt_status_" + std::to_string(static_cast<int>(st));
+      res.solver_status = "Search_Direction_Becomes_Too_Small";
+      break;
+    default:
+      res.solver_status = "Ipopt_status_" + std::to_string(static_cast<int>(st));
   }
   if (out) {
     out->waypoints = x;
@@ -443,9 +481,9 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
   const auto tv = cost.TermValues(x);
   for (size_t i = 0; i < tv.size(); ++i) res.cost_terms.emplace_back(cost.terms()[i].name, tv[i]);
 
-  const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
-                         (st == Ipopt::Search_Direction_Becomes_Too_Small &&
-                          res.max_constraint_violation < 1e-6);
+  const bool converged =
+      st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
+      (st == Ipopt::Search_Direction_Becomes_Too_Small && res.max_constraint_violation < 1e-6);
   const bool limits_ok = res.check.max_limit_violation <= 1e-6;
   const bool clear = res.check.min_clearance >= 0.0;
   std::ostringstream msg;

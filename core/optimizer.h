@@ -20,7 +20,7 @@ namespace stylecost {
 
 struct PlannerOptions {
   PathConstraintOptions path;
-  int max_iterations = 200;          // per solve
+  int max_iterations = 200;  // per solve
   // After a failed solve, restart from the straight line bent by a smooth random offset
   // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
   // drawn from restart_seed: deterministic.
@@ -32,11 +32,11 @@ struct PlannerOptions {
   double tolerance = 1e-3;
   double acceptable_tolerance = 1e-2;  // Ipopt acceptable_tol (3 iterations in a row)
   double max_cpu_time_s = 30.0;
-  int print_level = 0;                 // Ipopt print_level (0: silent)
+  int print_level = 0;  // Ipopt print_level (0: silent)
   // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
   // false: the cost's Hessian only, as sequential convex methods do.
   bool constraint_hessian = true;
-  int dense_check_per_segment = 32;    // path points per segment in the post-solve check
+  int dense_check_per_segment = 32;  // path points per segment in the post-solve check
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;
@@ -63,11 +63,11 @@ const char* ToString(SolveStatus s);
 
 // The dense check of a path, independent of the solver's samples.
 struct PathCheck {
-  double min_clearance = 0;  // metres over all pairs and path points; < 0: penetration
-  std::string closest_pair;  // pair attaining it
-  double closest_phase = 0;  // tau in [0, T-1] where it is attained
+  double min_clearance = 0;        // metres over all pairs and path points; < 0: penetration
+  std::string closest_pair;        // pair attaining it
+  double closest_phase = 0;        // tau in [0, T-1] where it is attained
   double max_limit_violation = 0;  // radians beyond a joint limit anywhere on the path (>= 0)
-  std::string limit_joint;   // joint of the worst violation
+  std::string limit_joint;         // joint of the worst violation
 };
 
 struct SolveResult {
@@ -75,17 +75,17 @@ struct SolveResult {
   std::string solver_status;  // Ipopt's return code
   int iterations = 0;         // Ipopt iterations, summed over refinements
   double wall_time_s = 0;
-  double eval_time_s = 0;     // of which in cost, constraint and Hessian evaluation (the rest:
-                              // Ipopt's linear algebra, MUMPS)
-  double cost = 0;            // total weighted cost
+  double eval_time_s = 0;  // of which in cost, constraint and Hessian evaluation (the rest:
+                           // Ipopt's linear algebra, MUMPS)
+  double cost = 0;         // total weighted cost
   std::vector<std::pair<std::string, double>> cost_terms;  // unweighted value of each term
-  double max_constraint_violation = 0;  // at the solver's samples (m or rad)
-  int samples_per_segment = 0;          // used in the final solve
-  int pairs_used = 0;                   // pairs with collision rows in the final solve
-  int constraint_rows = 0;              // rows (collision + path joint limits), final solve
+  double max_constraint_violation = 0;                     // at the solver's samples (m or rad)
+  int samples_per_segment = 0;                             // used in the final solve
+  int pairs_used = 0;       // pairs with collision rows in the final solve
+  int constraint_rows = 0;  // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
-  int rounds = 0;                       // solves (selection and refinement rounds)
-  int restarts = 0;                     // restarts after failed solves
+  int rounds = 0;    // solves (selection and refinement rounds)
+  int restarts = 0;  // restarts after failed solves
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
@@ -112,8 +112,8 @@ class Planner {
 
  private:
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
-                       const Eigen::VectorXd& goal, int T, double duration,
-                       const std::string& what, Trajectory* out, const Eigen::MatrixXd* initial);
+                       const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
+                       Trajectory* out, const Eigen::MatrixXd* initial);
   const CollisionWorld& world_;
   PlannerOptions options_;
   CollisionChecker checker_;

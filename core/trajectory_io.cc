@@ -35,12 +35,9 @@ void WriteTrajectoryFile(const std::string& path, const TrajectoryFile& f) {
     std::vector<double> col(t.waypoints.col(i).data(), t.waypoints.col(i).data() + t.dof());
     wp.push_back(col);
   }
-  nlohmann::json j = {{"format", "stylecost.trajectory"},
-                      {"version", 1},
-                      {"joint_names", f.joint_names},
-                      {"duration_s", t.duration},
-                      {"times_s", t.times()},
-                      {"waypoints_rad", wp}};
+  nlohmann::json j = {
+      {"format", "stylecost.trajectory"}, {"version", 1},         {"joint_names", f.joint_names},
+      {"duration_s", t.duration},         {"times_s", t.times()}, {"waypoints_rad", wp}};
   for (auto it = f.provenance.begin(); it != f.provenance.end(); ++it) j[it.key()] = it.value();
   WriteFileAtomic(path, j.dump(2) + "\n");
 }
@@ -82,8 +79,8 @@ TrajectoryFile ReadTrajectoryFile(const std::string& path) {
                        std::to_string(D) + " joint values (one per joint name)");
     for (int d = 0; d < D; ++d) {
       if (!w[d].is_number())
-        throw InputError(path + ": waypoints_rad[" + std::to_string(t) + "][" +
-                         std::to_string(d) + "]: expected a number");
+        throw InputError(path + ": waypoints_rad[" + std::to_string(t) + "][" + std::to_string(d) +
+                         "]: expected a number");
       f.trajectory.waypoints(d, t) = w[d].get<double>();
     }
   }

@@ -25,7 +25,8 @@ void OnWarning(const char* msg) { t_warnings.emplace_back(msg); }
 Eigen::Isometry3d Pose(const double* pos, const double* quat) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
-  X.linear() = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
   return X;
 }
 
@@ -58,8 +59,7 @@ std::vector<std::string> TakeMujocoWarnings() {
 
 std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& path) {
   InstallMujocoHandlers();
-  if (!std::filesystem::exists(path))
-    throw InputError(path + ": model file not found");
+  if (!std::filesystem::exists(path)) throw InputError(path + ": model file not found");
   char err[1024] = "";
   mjModel* m = nullptr;
   try {
@@ -107,8 +107,9 @@ void MujocoModel::Build() {
   }
   for (int b = 1; b < m->nbody; ++b) {
     if (m->body_weldid[b] == 0) continue;  // static
-    if (m->body_jntnum[b] > 1) bad(std::string("body ") + mj_id2name(m, mjOBJ_BODY, b) +
-                                   ": more than one joint per body is not supported");
+    if (m->body_jntnum[b] > 1)
+      bad(std::string("body ") + mj_id2name(m, mjOBJ_BODY, b) +
+          ": more than one joint per body is not supported");
     Body body;
     body.name = mj_id2name(m, mjOBJ_BODY, b);
     const int p = m->body_parentid[b];
@@ -121,9 +122,11 @@ void MujocoModel::Build() {
     if (m->body_jntnum[b] == 1) {
       const int j = m->body_jntadr[b];
       body.joint = j;
-      body.axis = Eigen::Vector3d(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2])
-                      .normalized();
-      body.anchor = Eigen::Vector3d(m->jnt_pos[3 * j], m->jnt_pos[3 * j + 1], m->jnt_pos[3 * j + 2]);
+      body.axis =
+          Eigen::Vector3d(m->jnt_axis[3 * j], m->jnt_axis[3 * j + 1], m->jnt_axis[3 * j + 2])
+              .normalized();
+      body.anchor =
+          Eigen::Vector3d(m->jnt_pos[3 * j], m->jnt_pos[3 * j + 1], m->jnt_pos[3 * j + 2]);
     }
     body_index[b] = static_cast<int>(r.bodies.size());
     r.bodies.push_back(body);
@@ -141,12 +144,13 @@ void MujocoModel::Build() {
     r.base_position = r.bodies[0].pose_in_parent.translation();
   }
   const int home = mj_name2id(m, mjOBJ_KEY, "home");
-  r.home = home >= 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + home * m->nq, D))
-                     : Eigen::VectorXd::Zero(D);
+  r.home = home >= 0
+               ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + home * m->nq, D))
+               : Eigen::VectorXd::Zero(D);
   r.home = r.home.cwiseMax(r.lower).cwiseMin(r.upper);
 
   // Collision shapes: every geom that takes part in contacts.
-  std::vector<int> shape_geom;   // shape index -> geom id (arm shapes first, then obstacles)
+  std::vector<int> shape_geom;  // shape index -> geom id (arm shapes first, then obstacles)
   std::vector<int> obstacle_geom;
   for (int pass = 0; pass < 2; ++pass)
     for (int g = 0; g < m->ngeom; ++g) {
@@ -158,18 +162,28 @@ void MujocoModel::Build() {
       const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
       s.name = gn ? gn : ("geom" + std::to_string(g));
       switch (m->geom_type[g]) {
-        case mjGEOM_SPHERE: s.type = Shape::Type::kSphere; break;
-        case mjGEOM_CAPSULE: s.type = Shape::Type::kCapsule; break;
-        case mjGEOM_CYLINDER: s.type = Shape::Type::kCylinder; break;
-        case mjGEOM_BOX: s.type = Shape::Type::kBox; break;
+        case mjGEOM_SPHERE:
+          s.type = Shape::Type::kSphere;
+          break;
+        case mjGEOM_CAPSULE:
+          s.type = Shape::Type::kCapsule;
+          break;
+        case mjGEOM_CYLINDER:
+          s.type = Shape::Type::kCylinder;
+          break;
+        case mjGEOM_BOX:
+          s.type = Shape::Type::kBox;
+          break;
         default:
           bad("geom " + s.name + ": collision shape type " + std::to_string(m->geom_type[g]) +
               " is not supported (use sphere, capsule, cylinder or box, or set contype and "
               "conaffinity to 0)");
       }
-      s.size = Eigen::Vector3d(m->geom_size[3 * g], m->geom_size[3 * g + 1], m->geom_size[3 * g + 2]);
+      s.size =
+          Eigen::Vector3d(m->geom_size[3 * g], m->geom_size[3 * g + 1], m->geom_size[3 * g + 2]);
       if (arm && s.type != Shape::Type::kCapsule && s.type != Shape::Type::kSphere)
-        bad("geom " + s.name + ": collision shapes on the arm must be capsules or spheres (exact "
+        bad("geom " + s.name +
+            ": collision shapes on the arm must be capsules or spheres (exact "
             "signed distance); enclose it in one and set contype=\"0\" conaffinity=\"0\" on the "
             "visual geom");
       if (arm) {

@@ -48,9 +48,9 @@ class MujocoModel {
 // MuJoCo's own collision detection (independent of FCL) along the interpolated path of x
 // (D x T), `per_segment` points per segment.
 struct MujocoPathCheck {
-  int colliding_points = 0;      // path points with at least one penetrating contact
-  double min_distance = 0;       // most negative contact distance seen (0 if none), m
-  std::string first_contact;     // "forearm_g / vase at phase 3.25"
+  int colliding_points = 0;   // path points with at least one penetrating contact
+  double min_distance = 0;    // most negative contact distance seen (0 if none), m
+  std::string first_contact;  // "forearm_g / vase at phase 3.25"
 };
 MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::MatrixXd& x,
                                     int per_segment);

@@ -45,15 +45,15 @@ struct InstanceSpec {
 struct GeneratorSpec {
   bool defined = false;
   Eigen::Vector3d start_min, start_max, goal_min, goal_max;  // world, m
-  EeTarget orientation;  // position unused
+  EeTarget orientation;                                      // position unused
   std::string where;
 };
 
 struct Task {
-  std::string name;       // file stem ("carry")
-  std::string file;       // path of the task file
-  std::string scene;      // scene name as written
-  std::string scene_path; // resolved MJCF path
+  std::string name;        // file stem ("carry")
+  std::string file;        // path of the task file
+  std::string scene;       // scene name as written
+  std::string scene_path;  // resolved MJCF path
   int T = 10;
   double duration = 3.0;
   std::vector<InstanceSpec> instances;  // train first, then held_out

@@ -12,7 +12,8 @@ YamlReader::YamlReader(const std::string& path) : path_(path) {
   try {
     root_ = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   } catch (const YAML::BadFile&) {
     throw InputError(path + ": cannot open file");
   }
@@ -34,7 +35,8 @@ void YamlReader::ExpectMap(const YAML::Node& node, const std::string& key,
     if (!ok) {
       std::string list;
       for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      Fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list + ")");
+      Fail(kv.first, key.empty() ? k : key + "." + k,
+           "unknown key (expected one of: " + list + ")");
     }
   }
 }
@@ -73,14 +75,14 @@ int YamlReader::Integer(const YAML::Node& node, const std::string& key) const {
   }
 }
 
-Eigen::VectorXd YamlReader::Vector(const YAML::Node& node, const std::string& key,
-                                   int size) const {
+Eigen::VectorXd YamlReader::Vector(const YAML::Node& node, const std::string& key, int size) const {
   if (!node.IsSequence())
-    Fail(node, key, size >= 0 ? "expected a list of " + std::to_string(size) + " numbers"
-                              : "expected a list of numbers");
+    Fail(node, key,
+         size >= 0 ? "expected a list of " + std::to_string(size) + " numbers"
+                   : "expected a list of numbers");
   if (size >= 0 && static_cast<int>(node.size()) != size)
-    Fail(node, key, "expected " + std::to_string(size) + " numbers, got " +
-                        std::to_string(node.size()));
+    Fail(node, key,
+         "expected " + std::to_string(size) + " numbers, got " + std::to_string(node.size()));
   Eigen::VectorXd v(node.size());
   for (size_t i = 0; i < node.size(); ++i)
     v[i] = Number(node[i], key + "[" + std::to_string(i) + "]");

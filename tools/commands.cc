@@ -27,14 +27,14 @@ WeightedSumCost MakeCost(const std::string& name) {
 }
 
 void PrintHeader() {
-  std::printf("%-10s %-24s %-8s %-17s %5s %8s %8s %8s %8s\n", "task", "instance", "split",
-              "status", "iter", "time_ms", "eval_ms", "cost", "clear_m");
+  std::printf("%-10s %-24s %-8s %-17s %5s %8s %8s %8s %8s\n", "task", "instance", "split", "status",
+              "iter", "time_ms", "eval_ms", "cost", "clear_m");
 }
 
 void PrintRow(const std::string& task, const Instance& i, const SolveResult& r) {
-  std::printf("%-10s %-24s %-8s %-17s %5d %8.1f %8.1f %8.4f %8.4f\n", task.c_str(),
-              i.name.c_str(), i.split.c_str(), ToString(r.status), r.iterations,
-              1e3 * r.wall_time_s, 1e3 * r.eval_time_s, r.cost, r.check.min_clearance);
+  std::printf("%-10s %-24s %-8s %-17s %5d %8.1f %8.1f %8.4f %8.4f\n", task.c_str(), i.name.c_str(),
+              i.split.c_str(), ToString(r.status), r.iterations, 1e3 * r.wall_time_s,
+              1e3 * r.eval_time_s, r.cost, r.check.min_clearance);
 }
 
 double Median(std::vector<double> v) {
@@ -67,15 +67,16 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
   const bool single_file = !out.empty() && fs::path(out).extension() == ".json";
   if (single_file && only.empty() && instances.size() > 1)
     throw InputError("--out: " + out + " is a single file but the task has " +
-                     std::to_string(instances.size()) + " instances; give --instance or a directory");
+                     std::to_string(instances.size()) +
+                     " instances; give --instance or a directory");
   if (!out.empty() && !single_file) fs::create_directories(out);
   if (header) PrintHeader();
   for (const Instance& inst : instances) {
     if (!only.empty() && inst.name != only) continue;
     found = true;
     Trajectory traj;
-    const SolveResult r = planner.Plan(cost, inst.start, inst.goal, T, duration,
-                                       task.name + "/" + inst.name, &traj);
+    const SolveResult r =
+        planner.Plan(cost, inst.start, inst.goal, T, duration, task.name + "/" + inst.name, &traj);
     PrintRow(task.name, inst, r);
     if (print_messages || !r.ok()) std::printf("    %s\n", r.message.c_str());
     failures += !r.ok();
@@ -83,10 +84,9 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
       TrajectoryFile f;
       f.joint_names = world.robot.joint_names;
       f.trajectory = traj;
-      f.provenance = {{"task", task.name},         {"task_file", task.file},
-                      {"scene", task.scene_path},  {"instance", inst.name},
-                      {"split", inst.split},       {"cost", cost.Describe()},
-                      {"seed", seed},              {"result", ToJson(r)}};
+      f.provenance = {{"task", task.name},     {"task_file", task.file}, {"scene", task.scene_path},
+                      {"instance", inst.name}, {"split", inst.split},    {"cost", cost.Describe()},
+                      {"seed", seed},          {"result", ToJson(r)}};
       WriteTrajectoryFile(single_file ? out : out + "/" + task.name + "_" + inst.name + ".json", f);
     }
   }
@@ -120,8 +120,11 @@ int RunDemo(const std::string& out_dir, const PlannerOptions& planner) {
 }
 
 int RunBench(const BenchArgs& a) {
-  nlohmann::json report = {{"benchmark", "plan"}, {"seed", a.seed}, {"count", a.count},
-                           {"cost", "ssd"}, {"margin_m", a.planner.path.margin},
+  nlohmann::json report = {{"benchmark", "plan"},
+                           {"seed", a.seed},
+                           {"count", a.count},
+                           {"cost", "ssd"},
+                           {"margin_m", a.planner.path.margin},
                            {"samples_per_segment", a.planner.path.samples_per_segment},
                            {"results", nlohmann::json::array()}};
   std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %7s\n", "task", "T", "n", "success", "median_ms",
@@ -131,7 +134,8 @@ int RunBench(const BenchArgs& a) {
     const auto model = MujocoModel::Load(task.scene_path);
     const auto g0 = std::chrono::steady_clock::now();
     const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
-    const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    const double gen_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
     WeightedSumCost cost = MakeCost("ssd");
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
@@ -139,9 +143,9 @@ int RunBench(const BenchArgs& a) {
       int ok = 0;
       std::map<std::string, int> statuses;
       for (size_t i = 0; i < instances.size(); ++i) {
-        const SolveResult r = planner.Plan(cost, instances[i].start, instances[i].goal, T,
-                                           task.duration, task.name + "/" + instances[i].name,
-                                           nullptr);
+        const SolveResult r =
+            planner.Plan(cost, instances[i].start, instances[i].goal, T, task.duration,
+                         task.name + "/" + instances[i].name, nullptr);
         times.push_back(1e3 * r.wall_time_s);
         iters.push_back(r.iterations);
         ok += r.ok();
@@ -153,11 +157,15 @@ int RunBench(const BenchArgs& a) {
       std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %7.2f\n", name.c_str(), T,
                   instances.size(), 100 * rate, Median(times), Quantile(times, 0.9),
                   *std::max_element(times.begin(), times.end()), Median(iters), gen_s);
-      report["results"].push_back({{"task", name}, {"T", T}, {"n", instances.size()},
-                                   {"success_rate", rate}, {"median_ms", Median(times)},
+      report["results"].push_back({{"task", name},
+                                   {"T", T},
+                                   {"n", instances.size()},
+                                   {"success_rate", rate},
+                                   {"median_ms", Median(times)},
                                    {"p90_ms", Quantile(times, 0.9)},
                                    {"max_ms", *std::max_element(times.begin(), times.end())},
-                                   {"median_iterations", Median(iters)}, {"statuses", statuses},
+                                   {"median_iterations", Median(iters)},
+                                   {"statuses", statuses},
                                    {"times_ms", times}});
     }
   }

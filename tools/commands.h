@@ -10,12 +10,12 @@
 namespace stylecost {
 
 struct PlanArgs {
-  std::string task = "carry";     // name or path of a task file
-  std::string instance;           // empty: all instances
-  std::string cost = "ssd";       // only "ssd" until the style costs land
-  int T = 0;                      // 0: the task's
-  double duration = 0;            // 0: the task's
-  std::string out;                // a .json file (one instance) or a directory
+  std::string task = "carry";  // name or path of a task file
+  std::string instance;        // empty: all instances
+  std::string cost = "ssd";    // only "ssd" until the style costs land
+  int T = 0;                   // 0: the task's
+  double duration = 0;         // 0: the task's
+  std::string out;             // a .json file (one instance) or a directory
   uint64_t seed = 1;
   PlannerOptions planner;
   bool quiet = false;

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   AddPlannerOptions(b, &bench.planner);
 
   std::string check_path;
-  auto* c = app.add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
+  auto* c =
+      app.add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
   c->add_option("model", check_path, "MJCF file or scene name")->required();
 
   try {
@@ -85,8 +86,8 @@ int main(int argc, char** argv) {
       const auto model = MujocoModel::Load(task.scene_path);
       const auto inst = GenerateInstances(task, model->world(), gen_count, gen_seed);
       WriteTaskFile(gen_out, task, inst, model->world().robot.joint_names);
-      std::cout << "wrote " << inst.size() << " instances of " << task.name << " (seed "
-                << gen_seed << ") to " << gen_out << "\n";
+      std::cout << "wrote " << inst.size() << " instances of " << task.name << " (seed " << gen_seed
+                << ") to " << gen_out << "\n";
       return 0;
     }
     if (*c) {

@@ -1,6 +1,7 @@
+#include "core/cost.h"
+
 #include <catch2/catch.hpp>
 
-#include "core/cost.h"
 #include "core/optimizer.h"
 #include "tests/test_util.h"
 
@@ -8,8 +9,7 @@ using namespace stylecost;
 
 TEST_CASE("SSD value and gradient by hand") {
   Eigen::MatrixXd x(2, 3);
-  x << 0, 1, 3,
-       0, 0, 1;
+  x << 0, 1, 3, 0, 0, 1;
   SsdCost ssd;
   Eigen::MatrixXd g;
   CHECK(ssd.Eval(x, &g) == Approx(1 + 4 + 1));

@@ -104,8 +104,8 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
       Eigen::VectorXd z(D * (T - 2));
       for (int t = 1; t + 1 < T; ++t) z.segment((t - 1) * D, D) = x.col(t);
       const GradientCheck g = CheckJacobian(f, z, 1e-5);
-      INFO("T = " << T << " row " << (g.worst_row >= 0 ? cons.RowName(g.worst_row) : "")
-                  << ": " << g.Describe());
+      INFO("T = " << T << " row " << (g.worst_row >= 0 ? cons.RowName(g.worst_row) : "") << ": "
+                  << g.Describe());
       CHECK(g.max_abs_error < 2e-3);
     }
   }

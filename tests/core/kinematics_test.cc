@@ -38,7 +38,8 @@ TEST_CASE("Point Jacobian of the end effector matches finite differences") {
   for (int i = 0; i < 10; ++i) {
     const Eigen::VectorXd q0 = test::RandomConfiguration(r, &rng);
     kin.Compute(r, q0);
-    const Eigen::Vector3d p_local = kin.body_pose(r.ee_body).inverse() * kin.EePose(r).translation();
+    const Eigen::Vector3d p_local =
+        kin.body_pose(r.ee_body).inverse() * kin.EePose(r).translation();
     VectorFunction f = [&](const Eigen::VectorXd& q, Eigen::MatrixXd* J) {
       KinematicsData k;
       k.Compute(r, q);

@@ -1,6 +1,7 @@
+#include "core/optimizer.h"
+
 #include <catch2/catch.hpp>
 
-#include "core/optimizer.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -41,8 +42,8 @@ TEST_CASE("The carry task needs collision avoidance: the straight line hits the 
   const Task task = LoadTask(ResolveTaskPath("carry"));
   const auto model = MujocoModel::Load(task.scene_path);
   const auto inst = ResolveInstances(task, model->world());
-  const MujocoPathCheck m = CheckPathWithMujoco(
-      *model, StraightLine(inst[0].start, inst[0].goal, task.T), 50);
+  const MujocoPathCheck m =
+      CheckPathWithMujoco(*model, StraightLine(inst[0].start, inst[0].goal, task.T), 50);
   CHECK(m.colliding_points > 0);
   CHECK_THAT(m.first_contact, Catch::Contains("vase"));
 }

@@ -1,6 +1,5 @@
 // The stylecost program: exit codes, messages and output files.
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -71,15 +70,18 @@ TEST_CASE("Bad trajectory files are rejected with the field named") {
   };
   const std::string head =
       R"({"format": "stylecost.trajectory", "version": 1, "joint_names": ["a", "b"], )";
-  CHECK_THROWS_WITH(ReadTrajectoryFile(write("ragged.json", head +
-                        R"("duration_s": 1, "waypoints_rad": [[0, 0], [1], [2, 2]]})")),
-                    Catch::Contains("waypoints_rad[1]: expected 2 joint values"));
-  CHECK_THROWS_WITH(ReadTrajectoryFile(write("neg.json", head +
-                        R"("duration_s": -1, "waypoints_rad": [[0, 0], [1, 1], [2, 2]]})")),
-                    Catch::Contains("duration must be a positive number"));
-  CHECK_THROWS_WITH(ReadTrajectoryFile(write("nan.json", head +
-                        R"("duration_s": 1, "waypoints_rad": [[0, 0], [NaN, 1], [2, 2]]})")),
-                    Catch::Contains("not valid JSON"));
+  CHECK_THROWS_WITH(
+      ReadTrajectoryFile(write(
+          "ragged.json", head + R"("duration_s": 1, "waypoints_rad": [[0, 0], [1], [2, 2]]})")),
+      Catch::Contains("waypoints_rad[1]: expected 2 joint values"));
+  CHECK_THROWS_WITH(
+      ReadTrajectoryFile(write(
+          "neg.json", head + R"("duration_s": -1, "waypoints_rad": [[0, 0], [1, 1], [2, 2]]})")),
+      Catch::Contains("duration must be a positive number"));
+  CHECK_THROWS_WITH(
+      ReadTrajectoryFile(write(
+          "nan.json", head + R"("duration_s": 1, "waypoints_rad": [[0, 0], [NaN, 1], [2, 2]]})")),
+      Catch::Contains("not valid JSON"));
   CHECK_THROWS_WITH(ReadTrajectoryFile((dir / "none.json").string()),
                     Catch::Contains("none.json: cannot open file"));
 }
