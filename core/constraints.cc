@@ -122,6 +122,19 @@ std::string PathConstraints::RowName(int r) const {
          " limit between waypoints";
 }
 
+void PathConstraints::SoftMin(int s, const Group& grp, double* m, double* sum) const {
+  const int P = static_cast<int>(world_.pairs.size());
+  const int K = opt_.samples_per_segment;
+  const int S = K + 1;
+  const double tau = opt_.softmin_temperature;
+  *m = opt_.cap_distance;
+  for (int k = 0; k <= K; ++k)
+    for (int p : grp.pairs) *m = std::min(*m, cache_.dist[(s * S + k) * P + p]);
+  *sum = 0;
+  for (int k = 0; k <= K; ++k)
+    for (int p : grp.pairs) *sum += std::exp(-(cache_.dist[(s * S + k) * P + p] - *m) / tau);
+}
+
 void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, CollisionChecker* checker,
                            Eigen::VectorXd* g, Eigen::VectorXd* jac) const {
   if (x.rows() != dof_ || x.cols() != T_)
@@ -178,12 +191,8 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
     for (int gi = 0; gi < G; ++gi) {
       const Group& grp = groups_[gi];
       const int row = s * G + gi;
-      double m = opt_.cap_distance;
-      for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) m = std::min(m, c.dist[(s * S + k) * P + p]);
-      double sum = 0;
-      for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) sum += std::exp(-(c.dist[(s * S + k) * P + p] - m) / tau);
+      double m, sum;
+      SoftMin(s, grp, &m, &sum);
       if (g) (*g)[row] = m - tau * std::log(sum);
       if (!jac) continue;
       for (int k = 0; k <= K; ++k) {
@@ -244,12 +253,8 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
       const double lam = lambda[row];
       if (lam == 0.0) continue;
       const Group& grp = groups_[gi];
-      double m = opt_.cap_distance;
-      for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) m = std::min(m, c.dist[(s * S + k) * P + p]);
-      double sum = 0;
-      for (int k = 0; k <= K; ++k)
-        for (int p : grp.pairs) sum += std::exp(-(c.dist[(s * S + k) * P + p] - m) / tau);
+      double m, sum;
+      SoftMin(s, grp, &m, &sum);
       ids.clear();
       w.clear();
       for (int k = 0; k <= K; ++k)

@@ -97,6 +97,8 @@ class PathConstraints {
     bool has_grad = false;
   };
   mutable Cache cache_;
+  // Minimum m and sum of exp(-(d - m) / tau) over group grp's samples in segment s (cache_).
+  void SoftMin(int s, const Group& grp, double* m, double* sum) const;
   mutable Eigen::VectorXd jac_scratch_;
   mutable Eigen::MatrixXd hess_G_, hess_W_, hess_q_;  // AddHessian workspace
   mutable std::vector<double> hess_w_;

@@ -328,6 +328,32 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   return res;
 }
 
+Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                                      int T) {
+  const Eigen::MatrixXd line = StraightLine(start, goal, T);
+  const RobotModel& r = world_.robot;
+  double best = CheckPath(line, options_.guess_check_per_segment).min_clearance;
+  Eigen::MatrixXd out = line;
+  if (best >= options_.path.margin || options_.guess_bend <= 0) return out;
+  // The straight line collides: try it bent (sin(pi t / (T - 1)) profile) along each joint
+  // with less than a full turn of range, both ways, and keep the clearest.
+  for (int j = 0; j < r.dof(); ++j) {
+    if (!(r.upper[j] - r.lower[j] < 2 * M_PI)) continue;
+    for (double sign : {1.0, -1.0}) {
+      Eigen::MatrixXd x = line;
+      for (int t = 1; t + 1 < T; ++t)
+        x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
+                             r.lower[j], r.upper[j]);
+      const double c = CheckPath(x, options_.guess_check_per_segment).min_clearance;
+      if (c > best) {
+        best = c;
+        out = x;
+      }
+    }
+  }
+  return out;
+}
+
 SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                               const Eigen::VectorXd& goal, int T, double duration,
                               const std::string& what, Trajectory* out,
@@ -361,7 +387,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
       return fail_input(m + " move it or fix the task file");
     }
   }
-  Eigen::MatrixXd x = initial ? *initial : StraightLine(start, goal, T);
+  Eigen::MatrixXd x = initial ? *initial : InitialGuess(start, goal, T);
   if (x.rows() != D || x.cols() != T)
     return fail_input(what + ": initial guess has the wrong size");
   x.col(0) = start;

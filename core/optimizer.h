@@ -25,6 +25,11 @@ struct PlannerOptions {
   // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
   // drawn from restart_seed: deterministic.
   int restarts = 2;
+  // Without an initial guess: the straight line, or if it comes closer than the margin, the
+  // clearest of it bent by guess_bend rad along each limited joint (checked at
+  // guess_check_per_segment points per segment). 0 disables bending.
+  double guess_bend = 0.5;
+  int guess_check_per_segment = 4;
   double restart_size = 0.8;
   uint64_t restart_seed = 1;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
@@ -111,6 +116,7 @@ class Planner {
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
  private:
+  Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T);
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
                        Trajectory* out, const Eigen::MatrixXd* initial);
