@@ -392,6 +392,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     return fail_input(what + ": initial guess has the wrong size");
   x.col(0) = start;
   x.col(T - 1) = goal;
+  const Eigen::MatrixXd x_init = x;
 
   // Clearance of each pair at start and goal, so rows touching them stay feasible.
   const int P = static_cast<int>(world_.pairs.size());
@@ -464,8 +465,15 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     if (!converged) break;
     // Pairs or joints without rows that came close: add them and go on from here.
     bool grew = false;
+    double new_clearance = 1e9;
     for (int p = 0; p < P; ++p)
-      if (!psel[p] && pp[p] < popt.cap_distance) psel[p] = grew = true;
+      if (!psel[p] && pp[p] < popt.cap_distance) {
+        psel[p] = grew = true;
+        new_clearance = std::min(new_clearance, pp[p]);
+      }
+    // Resume from here only if the newly added pairs are clear; a path through an obstacle
+    // that had no rows is a poor start: begin again from the initial guess.
+    if (grew && new_clearance < popt.margin) x = x_init;
     for (int j = 0; j < D; ++j)
       if (!jsel[j] && pj[j] < 0.5 * options_.select_limit_distance) jsel[j] = grew = true;
     if (grew && round + 1 < options_.max_selection_rounds) continue;
