@@ -50,6 +50,8 @@ class CollisionChecker {
   // Forward kinematics and shape poses at q (dim robot.dof()).
   void SetConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q);
   const KinematicsData& kinematics() const { return kin_; }
+  // World pose of shape i at the current configuration.
+  const Eigen::Isometry3d& shape_pose(int i) const { return shape_pose_[i]; }
 
   // Distance of pair p. If a cheap lower bound already shows distance >= cap the result is
   // {cap, capped = true} without calling FCL.

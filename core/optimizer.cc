@@ -39,7 +39,8 @@ std::string PlannerOptions::Validate() const {
   if (path.samples_per_segment < 1) return "path.samples_per_segment: must be >= 1";
   if (max_iterations < 1) return "max_iterations: must be >= 1";
   if (!(tolerance > 0)) return "tolerance: must be > 0";
-  if (dense_check_per_segment < 1) return "dense_check_per_segment: must be >= 1";
+  if (!(dense_check_spacing > 0)) return "dense_check_spacing: must be > 0 m";
+  if (!(guess_check_spacing > 0)) return "guess_check_spacing: must be > 0 m";
   if (max_refinements < 0) return "max_refinements: must be >= 0";
   return "";
 }
@@ -250,6 +251,7 @@ Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
     : world_(world), options_(options), checker_(world) {
   const std::string err = options.Validate();
   if (!err.empty()) throw InputError("planner options: " + err);
+
 }
 
 std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double threshold) {
@@ -257,40 +259,69 @@ std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double thre
   return checker_.PairsCloserThan(threshold);
 }
 
-PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment,
-                             Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint) {
+PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double spacing,
+                             Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint, double cap) {
   PathCheck out;
-  out.min_clearance = 1e9;
+  out.min_clearance = cap;
   const int T = static_cast<int>(x.cols());
   const RobotModel& r = world_.robot;
   const int P = static_cast<int>(world_.pairs.size());
-  Eigen::VectorXd pp = Eigen::VectorXd::Constant(P, 1.0);
+  const int na = static_cast<int>(r.shapes.size());
+  Eigen::VectorXd pp = Eigen::VectorXd::Constant(P, cap);
   Eigen::VectorXd pj = Eigen::VectorXd::Constant(r.dof(), 1e9);
-  for (int s = 0; s + 1 < T; ++s)
-    for (int k = 0; k <= per_segment; ++k) {
-      if (k == per_segment && s + 2 < T) continue;  // shared with the next segment
-      const double tau = s + k / static_cast<double>(per_segment);
-      const Eigen::VectorXd q = PathPoint(x, tau);
-      for (int j = 0; j < r.dof(); ++j) {
-        const double room = std::min(q[j] - r.lower[j], r.upper[j] - q[j]);
-        pj[j] = std::min(pj[j], room);
-        if (-room > out.max_limit_violation) {
-          out.max_limit_violation = -room;
-          out.limit_joint = r.joint_names[j];
-        }
-      }
-      checker_.SetConfiguration(q);
-      for (int p = 0; p < P; ++p) {
-        const PairDistance d = checker_.Distance(p, pp[p]);
-        if (d.capped || d.distance >= pp[p]) continue;
-        pp[p] = d.distance;
-        if (d.distance < out.min_clearance) {
-          out.min_clearance = d.distance;
-          out.closest_pair = world_.PairName(p);
-          out.closest_phase = tau;
-        }
+  std::vector<Eigen::Isometry3d> last(na);
+  auto check = [&](double tau) {
+    const Eigen::VectorXd q = PathPoint(x, tau);
+    for (int j = 0; j < r.dof(); ++j) {
+      const double room = std::min(q[j] - r.lower[j], r.upper[j] - q[j]);
+      pj[j] = std::min(pj[j], room);
+      if (-room > out.max_limit_violation) {
+        out.max_limit_violation = -room;
+        out.limit_joint = r.joint_names[j];
       }
     }
+    for (int p = 0; p < P; ++p) {
+      const PairDistance d = checker_.Distance(p, pp[p]);
+      if (d.capped || d.distance >= pp[p]) continue;
+      pp[p] = d.distance;
+      if (d.distance < out.min_clearance) {
+        out.min_clearance = d.distance;
+        out.closest_pair = world_.PairName(p);
+        out.closest_phase = tau;
+      }
+    }
+    for (int i = 0; i < na; ++i) last[i] = checker_.shape_pose(i);
+  };
+  // Largest travel of any point of any arm shape from the last checked pose (m): centre travel
+  // plus rotation angle times the shape's bounding radius.
+  auto travel = [&]() {
+    double m = 0;
+    for (int i = 0; i < na; ++i) {
+      const Eigen::Isometry3d& X = checker_.shape_pose(i);
+      const double angle = Eigen::AngleAxisd(X.linear() * last[i].linear().transpose()).angle();
+      m = std::max(m, (X.translation() - last[i].translation()).norm() +
+                          angle * r.shapes[i].BoundingRadius());
+    }
+    return m;
+  };
+  checker_.SetConfiguration(PathPoint(x, 0.0));
+  check(0.0);
+  double tau = 0.0, step = 0.125;
+  const double end = T - 1;
+  while (tau < end) {
+    double next = std::min(end, tau + step);
+    checker_.SetConfiguration(PathPoint(x, next));
+    double m = travel();
+    while (m > spacing && next - tau > 1e-4) {  // too far: halve the step
+      step *= 0.5;
+      next = std::min(end, tau + step);
+      checker_.SetConfiguration(PathPoint(x, next));
+      m = travel();
+    }
+    check(next);
+    tau = next;
+    if (m < 0.5 * spacing) step *= 1.5;
+  }
   if (per_pair) *per_pair = pp;
   if (per_joint) *per_joint = pj;
   return out;
@@ -332,7 +363,7 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
                                       int T) {
   const Eigen::MatrixXd line = StraightLine(start, goal, T);
   const RobotModel& r = world_.robot;
-  double best = CheckPath(line, options_.guess_check_per_segment).min_clearance;
+  double best = CheckPath(line, options_.guess_check_spacing).min_clearance;
   Eigen::MatrixXd out = line;
   if (best >= options_.path.margin || options_.guess_bend <= 0) return out;
   // The straight line collides: try it bent (sin(pi t / (T - 1)) profile) along each joint
@@ -344,7 +375,7 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
       for (int t = 1; t + 1 < T; ++t)
         x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
                              r.lower[j], r.upper[j]);
-      const double c = CheckPath(x, options_.guess_check_per_segment).min_clearance;
+      const double c = CheckPath(x, options_.guess_check_spacing).min_clearance;
       if (c > best) {
         best = c;
         out = x;
@@ -409,7 +440,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
   std::vector<char> psel(P, 0), jsel(D, 0);
   {
     Eigen::VectorXd pp, pj;
-    CheckPath(x, 8, &pp, &pj);
+    CheckPath(x, options_.guess_check_spacing, &pp, &pj);
     for (int p = 0; p < P; ++p)
       psel[p] = pp[p] < options_.select_distance || cs[p] < options_.select_distance ||
                 cg[p] < options_.select_distance;
@@ -460,7 +491,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
       res.max_constraint_violation =
           std::max({res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
     Eigen::VectorXd pp, pj;
-    res.check = CheckPath(x, options_.dense_check_per_segment, &pp, &pj);
+    res.check = CheckPath(x, options_.dense_check_spacing, &pp, &pj);
     const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     if (!converged) break;
     // Pairs or joints without rows that came close: add them and go on from here.

@@ -26,10 +26,10 @@ struct PlannerOptions {
   // drawn from restart_seed: deterministic.
   int restarts = 2;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
-  // clearest of it bent by guess_bend rad along each limited joint (checked at
-  // guess_check_per_segment points per segment). 0 disables bending.
+  // clearest of it bent by guess_bend rad along each limited joint (path checked every
+  // guess_check_spacing). 0 disables bending.
   double guess_bend = 0.5;
-  int guess_check_per_segment = 4;
+  double guess_check_spacing = 0.03;  // m
   double restart_size = 0.8;
   uint64_t restart_seed = 1;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
@@ -41,7 +41,9 @@ struct PlannerOptions {
   // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
   // false: the cost's Hessian only, as sequential convex methods do.
   bool constraint_hessian = true;
-  int dense_check_per_segment = 32;  // path points per segment in the post-solve check
+  // m between checked path points in the post-solve check: between two of them the clearance
+  // can dip below the smaller of theirs by at most half of this.
+  double dense_check_spacing = 0.01;
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;
@@ -107,11 +109,14 @@ class Planner {
   SolveResult Plan(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                    const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
                    Trajectory* out, const Eigen::MatrixXd* initial = nullptr);
-  // Dense check of the interpolated path of x (D x T), `per_segment` points per segment, over all
-  // pairs. per_pair (may be null): each pair's minimum distance (m, capped at 1 m); per_joint
-  // (may be null): each joint's minimum distance to its nearest limit (rad, < 0: beyond it).
-  PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, int per_segment,
-                      Eigen::VectorXd* per_pair = nullptr, Eigen::VectorXd* per_joint = nullptr);
+  // Dense check of the interpolated path of x (D x T) over all pairs and joints. Path points are
+  // stepped adaptively so that no point of any arm shape moves more than `spacing` (m) between
+  // two checked points (centre travel plus rotation angle times the shape's radius). Distances above `cap` (m)
+  // are reported as `cap`. per_pair (may be null): each pair's minimum distance; per_joint (may
+  // be null): each joint's minimum distance to its nearest limit (rad, < 0: beyond it).
+  PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double spacing,
+                      Eigen::VectorXd* per_pair = nullptr, Eigen::VectorXd* per_joint = nullptr,
+                      double cap = 0.3);
   // Names the pairs in collision (distance < 0) at q, or closer than threshold.
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
