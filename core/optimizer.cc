@@ -251,7 +251,6 @@ Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
     : world_(world), options_(options), checker_(world) {
   const std::string err = options.Validate();
   if (!err.empty()) throw InputError("planner options: " + err);
-
 }
 
 std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double threshold) {
@@ -260,7 +259,8 @@ std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double thre
 }
 
 PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double spacing,
-                             Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint, double cap) {
+                             Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint, double cap,
+                             double stop_below) {
   PathCheck out;
   out.min_clearance = cap;
   const int T = static_cast<int>(x.cols());
@@ -320,6 +320,7 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
     }
     check(next);
     tau = next;
+    if (out.min_clearance < stop_below) break;
     if (m < 0.5 * spacing) step *= 1.5;
   }
   if (per_pair) *per_pair = pp;
@@ -335,7 +336,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   SolveResult res = PlanOnce(cost, start, goal, T, duration, what, out, initial);
   std::mt19937_64 rng(options_.restart_seed);
   int iterations = res.iterations;
-  double eval = res.eval_time_s;
+  double eval = res.eval_time_s, check = res.check_time_s;
   for (int r = 0; r < options_.restarts; ++r) {
     if (res.ok() || res.status == SolveStatus::kInvalidInput) break;
     Eigen::VectorXd dir(start.size());
@@ -348,10 +349,12 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     res = PlanOnce(cost, start, goal, T, duration, what, out, &x0);
     iterations += res.iterations;
     eval += res.eval_time_s;
+    check += res.check_time_s;
     res.restarts = r + 1;
   }
   res.iterations = iterations;
   res.eval_time_s = eval;
+  res.check_time_s = check;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.restarts > 0)
     res.message += " (after " + std::to_string(res.restarts) + " restart" +
@@ -375,7 +378,8 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
       for (int t = 1; t + 1 < T; ++t)
         x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
                              r.lower[j], r.upper[j]);
-      const double c = CheckPath(x, options_.guess_check_spacing).min_clearance;
+      const double c =
+          CheckPath(x, options_.guess_check_spacing, nullptr, nullptr, 0.3, best).min_clearance;
       if (c > best) {
         best = c;
         out = x;
@@ -418,6 +422,10 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
       return fail_input(m + " move it or fix the task file");
     }
   }
+  auto since = [](std::chrono::steady_clock::time_point a) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+  };
+  auto tc = std::chrono::steady_clock::now();
   Eigen::MatrixXd x = initial ? *initial : InitialGuess(start, goal, T);
   if (x.rows() != D || x.cols() != T)
     return fail_input(what + ": initial guess has the wrong size");
@@ -446,6 +454,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
                 cg[p] < options_.select_distance;
     for (int j = 0; j < D; ++j) jsel[j] = pj[j] < options_.select_limit_distance;
   }
+  res.check_time_s += since(tc);
   int refinements = 0;
   for (int round = 0; round < options_.max_selection_rounds + options_.max_refinements; ++round) {
     PathConstraints cons(world_, T, popt, &psel, &jsel);
@@ -491,7 +500,9 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
       res.max_constraint_violation =
           std::max({res.max_constraint_violation, cons.lower()[r] - g[r], g[r] - cons.upper()[r]});
     Eigen::VectorXd pp, pj;
+    tc = std::chrono::steady_clock::now();
     res.check = CheckPath(x, options_.dense_check_spacing, &pp, &pj);
+    res.check_time_s += since(tc);
     const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     if (!converged) break;
     // Pairs or joints without rows that came close: add them and go on from here.

@@ -82,9 +82,10 @@ struct SolveResult {
   std::string solver_status;  // Ipopt's return code
   int iterations = 0;         // Ipopt iterations, summed over refinements
   double wall_time_s = 0;
-  double eval_time_s = 0;  // of which in cost, constraint and Hessian evaluation (the rest:
-                           // Ipopt's linear algebra, MUMPS)
-  double cost = 0;         // total weighted cost
+  double eval_time_s = 0;   // of which in cost, constraint and Hessian evaluation,
+  double check_time_s = 0;  // in path checks (initial guess, row selection, dense check);
+                            // the rest is Ipopt itself (linear algebra: MUMPS)
+  double cost = 0;          // total weighted cost
   std::vector<std::pair<std::string, double>> cost_terms;  // unweighted value of each term
   double max_constraint_violation = 0;                     // at the solver's samples (m or rad)
   int samples_per_segment = 0;                             // used in the final solve
@@ -111,12 +112,14 @@ class Planner {
                    Trajectory* out, const Eigen::MatrixXd* initial = nullptr);
   // Dense check of the interpolated path of x (D x T) over all pairs and joints. Path points are
   // stepped adaptively so that no point of any arm shape moves more than `spacing` (m) between
-  // two checked points (centre travel plus rotation angle times the shape's radius). Distances above `cap` (m)
-  // are reported as `cap`. per_pair (may be null): each pair's minimum distance; per_joint (may
-  // be null): each joint's minimum distance to its nearest limit (rad, < 0: beyond it).
+  // two checked points (centre travel plus rotation angle times the shape's radius). Distances
+  // above `cap` (m) are reported as `cap`. per_pair (may be null): each pair's minimum distance;
+  // per_joint (may be null): each joint's minimum distance to its nearest limit (rad, < 0: beyond
+  // it). Stops early once the clearance falls below stop_below (then the figures cover only the
+  // path up to there).
   PathCheck CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double spacing,
                       Eigen::VectorXd* per_pair = nullptr, Eigen::VectorXd* per_joint = nullptr,
-                      double cap = 0.3);
+                      double cap = 0.3, double stop_below = -1e9);
   // Names the pairs in collision (distance < 0) at q, or closer than threshold.
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 

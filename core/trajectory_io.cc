@@ -13,6 +13,7 @@ nlohmann::json ToJson(const SolveResult& r) {
           {"iterations", r.iterations},
           {"wall_time_s", r.wall_time_s},
           {"eval_time_s", r.eval_time_s},
+          {"check_time_s", r.check_time_s},
           {"cost", r.cost},
           {"cost_terms", terms},
           {"max_constraint_violation", r.max_constraint_violation},

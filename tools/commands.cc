@@ -27,14 +27,15 @@ WeightedSumCost MakeCost(const std::string& name) {
 }
 
 void PrintHeader() {
-  std::printf("%-10s %-24s %-8s %-17s %5s %8s %8s %8s %8s\n", "task", "instance", "split", "status",
-              "iter", "time_ms", "eval_ms", "cost", "clear_m");
+  std::printf("%-10s %-24s %-8s %-17s %5s %8s %8s %8s %8s %8s\n", "task", "instance", "split",
+              "status", "iter", "time_ms", "eval_ms", "check_ms", "cost", "clear_m");
 }
 
 void PrintRow(const std::string& task, const Instance& i, const SolveResult& r) {
-  std::printf("%-10s %-24s %-8s %-17s %5d %8.1f %8.1f %8.4f %8.4f\n", task.c_str(), i.name.c_str(),
-              i.split.c_str(), ToString(r.status), r.iterations, 1e3 * r.wall_time_s,
-              1e3 * r.eval_time_s, r.cost, r.check.min_clearance);
+  std::printf("%-10s %-24s %-8s %-17s %5d %8.1f %8.1f %8.1f %8.4f %8.4f\n", task.c_str(),
+              i.name.c_str(), i.split.c_str(), ToString(r.status), r.iterations,
+              1e3 * r.wall_time_s, 1e3 * r.eval_time_s, 1e3 * r.check_time_s, r.cost,
+              r.check.min_clearance);
 }
 
 double Median(std::vector<double> v) {
