@@ -248,7 +248,12 @@ std::vector<std::string> CollisionChecker::PairsCloserThan(double threshold) {
     if (!d.capped && d.distance < threshold) {
       char buf[64];
       std::snprintf(buf, sizeof buf, " (%.3f m)", d.distance);
-      out.push_back(world_.PairName(p) + buf);
+      const Shape& a = world_.shape(world_.pairs[p][0]);
+      const Shape& b = world_.shape(world_.pairs[p][1]);
+      auto who = [](const Shape& s) {
+        return s.body_name.empty() ? s.name : s.name + " of body " + s.body_name;
+      };
+      out.push_back(who(a) + " / " + who(b) + buf);
     }
   }
   return out;

@@ -16,6 +16,7 @@ namespace stylecost {
 struct Shape {
   enum class Type { kSphere, kCapsule, kCylinder, kBox };
   std::string name;
+  std::string body_name;  // the model body it belongs to ("world" for fixed scenery)
   Type type = Type::kSphere;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   int body = -1;  // RobotModel body index, or -1 for a static shape

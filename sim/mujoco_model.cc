@@ -161,6 +161,8 @@ void MujocoModel::Build() {
       Shape s;
       const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
       s.name = gn ? gn : ("geom" + std::to_string(g));
+      const char* bn = mj_id2name(m, mjOBJ_BODY, b);
+      s.body_name = bn ? bn : (b == 0 ? "world" : "body" + std::to_string(b));
       switch (m->geom_type[g]) {
         case mjGEOM_SPHERE:
           s.type = Shape::Type::kSphere;

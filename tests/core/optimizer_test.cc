@@ -72,7 +72,7 @@ TEST_CASE("A start in collision or outside the limits is reported before solving
   CHECK(r.status == SolveStatus::kInvalidInput);
   CHECK(r.iterations == 0);
   CHECK_THAT(r.message, Catch::Contains("carry/bad: start configuration is in collision") &&
-                            Catch::Contains("vase"));
+                            Catch::Contains("of body hand / vase of body world"));
   Eigen::VectorXd out = goal;
   out[1] = 3.0;
   r = planner.Plan(cost, out, goal, 10, 3, "carry/limits", nullptr);
