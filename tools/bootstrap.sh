@@ -4,9 +4,9 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
-PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev libosmesa6-dev
+PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
-  libbenchmark-dev)
+  )
 
 missing=()
 for p in "${PACKAGES[@]}"; do
