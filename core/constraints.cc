@@ -16,7 +16,7 @@ PathConstraints::PathConstraints(const CollisionWorld& world, int T,
                                  const std::vector<char>* joint_mask)
     : world_(world), T_(T), dof_(world.robot.dof()), opt_(options) {
   if (T < 3) throw std::invalid_argument("PathConstraints: need T >= 3");
-  if (opt_.samples_per_segment < 1) throw std::invalid_argument("samples_per_segment must be >= 1");
+  if (opt_.samples_per_segment < 2) throw std::invalid_argument("samples_per_segment must be >= 2");
   if (!(opt_.cap_distance > opt_.margin))
     throw std::invalid_argument("cap_distance must exceed margin");
   const RobotModel& r = world.robot;
@@ -90,8 +90,12 @@ void PathConstraints::RelaxEndRows(const Eigen::VectorXd& start_clearance,
       cs = std::min(cs, start_clearance[p]);
       cg = std::min(cg, goal_clearance[p]);
     }
-    lower_[gi] = std::min(lower_[gi], cs - 1e-4);
-    lower_[(T_ - 2) * G + gi] = std::min(lower_[(T_ - 2) * G + gi], cg - 1e-4);
+    // Next to a fixed end that is close to an obstacle the samples are close too, and the
+    // soft-min lies up to tau log(samples) below their minimum: allow for both.
+    const double allow = opt_.softmin_temperature * std::log(opt_.samples_per_segment) + 1e-3;
+    if (cs < opt_.margin + allow) lower_[gi] = std::min(lower_[gi], cs - allow);
+    if (cg < opt_.margin + allow)
+      lower_[(T_ - 2) * G + gi] = std::min(lower_[(T_ - 2) * G + gi], cg - allow);
   }
 }
 
@@ -128,10 +132,10 @@ void PathConstraints::SoftMin(int s, const Group& grp, double* m, double* sum) c
   const int S = K + 1;
   const double tau = opt_.softmin_temperature;
   *m = opt_.cap_distance;
-  for (int k = 0; k <= K; ++k)
+  for (int k = FirstSample(s); k <= LastSample(s); ++k)
     for (int p : grp.pairs) *m = std::min(*m, cache_.dist[(s * S + k) * P + p]);
   *sum = 0;
-  for (int k = 0; k <= K; ++k)
+  for (int k = FirstSample(s); k <= LastSample(s); ++k)
     for (int p : grp.pairs) *sum += std::exp(-(cache_.dist[(s * S + k) * P + p] - *m) / tau);
 }
 
@@ -195,7 +199,7 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
       SoftMin(s, grp, &m, &sum);
       if (g) (*g)[row] = m - tau * std::log(sum);
       if (!jac) continue;
-      for (int k = 0; k <= K; ++k) {
+      for (int k = FirstSample(s); k <= LastSample(s); ++k) {
         const SplineWeights sw = PathWeights(T_, s, k / static_cast<double>(K));
         for (int p : grp.pairs) {
           const int id = (s * S + k) * P + p;
@@ -257,7 +261,7 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
       SoftMin(s, grp, &m, &sum);
       ids.clear();
       w.clear();
-      for (int k = 0; k <= K; ++k)
+      for (int k = FirstSample(s); k <= LastSample(s); ++k)
         for (int p : grp.pairs) {
           const int id = (s * S + k) * P + p;
           if (!c.active[id]) continue;

@@ -51,8 +51,9 @@ class PathConstraints {
   const std::vector<int>& jac_cols() const { return cols_; }  // variable index
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
-  // Lowers the bound of every collision row of the first and last segment to at most
-  // `start_goal_clearance` - 1e-4 per pair, for start or goal closer than the margin.
+  // Lowers the bound of the collision rows of the first and last segment when the start or goal
+  // is within the soft-min allowance (tau log K + 1 mm) of the margin, to its clearance minus
+  // that allowance.
   void RelaxEndRows(const Eigen::VectorXd& start_clearance, const Eigen::VectorXd& goal_clearance);
   // Widens the path-limit rows of the first and last segment to include the start and goal
   // values (which may sit within limit_inset of a limit).
@@ -97,6 +98,12 @@ class PathConstraints {
     bool has_grad = false;
   };
   mutable Cache cache_;
+  // Samples of segment s in the soft-min: the fixed start and goal are constants (checked before
+  // solving) and left out.
+  int FirstSample(int s) const { return s == 0 ? 1 : 0; }
+  int LastSample(int s) const {
+    return s == T_ - 2 ? opt_.samples_per_segment - 1 : opt_.samples_per_segment;
+  }
   // Minimum m and sum of exp(-(d - m) / tau) over group grp's samples in segment s (cache_).
   void SoftMin(int s, const Group& grp, double* m, double* sum) const;
   mutable Eigen::VectorXd jac_scratch_;

@@ -36,8 +36,9 @@ const char* ToString(SolveStatus s) {
 std::string PlannerOptions::Validate() const {
   if (!(path.margin >= 0)) return "path.margin: must be >= 0 m";
   if (!(path.cap_distance > path.margin)) return "path.cap_distance: must exceed path.margin";
-  if (path.samples_per_segment < 1) return "path.samples_per_segment: must be >= 1";
+  if (path.samples_per_segment < 2) return "path.samples_per_segment: must be >= 2";
   if (max_iterations < 1) return "max_iterations: must be >= 1";
+  if (iterations_per_waypoint < 1) return "iterations_per_waypoint: must be >= 1";
   if (!(tolerance > 0)) return "tolerance: must be > 0";
   if (!(dense_check_spacing > 0)) return "dense_check_spacing: must be > 0 m";
   if (!(guess_check_spacing > 0)) return "guess_check_spacing: must be > 0 m";
@@ -467,7 +468,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     auto& o = *app->Options();
     o.SetIntegerValue("print_level", options_.print_level);
     o.SetStringValue("sb", "yes");
-    o.SetIntegerValue("max_iter", options_.max_iterations);
+    o.SetIntegerValue("max_iter",
+                      std::min(options_.max_iterations, options_.iterations_per_waypoint * T));
     o.SetNumericValue("tol", options_.tolerance);
     o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
     o.SetIntegerValue("acceptable_iter", 3);

@@ -20,11 +20,14 @@ namespace stylecost {
 
 struct PlannerOptions {
   PathConstraintOptions path;
-  int max_iterations = 200;  // per solve
+  int max_iterations = 300;  // per solve
+  // Per attempt: min(max_iterations, iterations_per_waypoint * T). A solve that needs far more
+  // than that is usually stuck (deep in an obstacle); a restart from a bent guess is cheaper.
+  int iterations_per_waypoint = 8;
   // After a failed solve, restart from the straight line bent by a smooth random offset
   // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
   // drawn from restart_seed: deterministic.
-  int restarts = 2;
+  int restarts = 3;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -93,7 +96,7 @@ struct SolveResult {
   int constraint_rows = 0;  // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
   int rounds = 0;    // solves (selection and refinement rounds)
-  int restarts = 0;  // restarts after failed solves
+  int restarts = 3;  // restarts after failed solves
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
