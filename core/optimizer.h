@@ -96,7 +96,7 @@ struct SolveResult {
   int constraint_rows = 0;  // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
   int rounds = 0;    // solves (selection and refinement rounds)
-  int restarts = 3;  // restarts after failed solves
+  int restarts = 0;  // restarts after failed solves
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
