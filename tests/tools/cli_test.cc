@@ -39,6 +39,8 @@ TEST_CASE("stylecost plan writes a trajectory file that reads back") {
   CHECK(f.trajectory.num_waypoints() == 10);
   CHECK(f.provenance["result"]["status"] == "success");
   CHECK(f.provenance["instance"] == "table_near_to_person");
+  CHECK(f.provenance["result"]["restarts"] == 0);  // an easy instance needs no restart
+  CHECK(f.provenance["result"]["min_clearance_m"].get<double>() >= 0.0);
 }
 
 TEST_CASE("Bad flags and inputs exit non-zero with a message") {
