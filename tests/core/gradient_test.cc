@@ -79,8 +79,10 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
   const CollisionWorld& w = model->world();
   CollisionChecker checker(w);
   std::mt19937_64 rng(5);
-  for (int T : {3, 10}) {
+  for (const auto& [T, grouped] :
+       {std::pair{3, false}, std::pair{10, false}, std::pair{10, true}}) {
     PathConstraintOptions opt;
+    opt.group_by_shape = grouped;
     PathConstraints cons(w, T, opt);
     for (int trial = 0; trial < 3; ++trial) {
       Eigen::MatrixXd x(w.robot.dof(), T);
