@@ -24,7 +24,7 @@ find_package(yaml-cpp REQUIRED)          # target: yaml-cpp
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Where the shipped models and task files live; overridable at run time with --assets.
+# Where the shipped models and task files live (compiled in: run from this checkout).
 set(STYLECOST_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 set(STYLECOST_TASKS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tasks/data")
 
