@@ -23,7 +23,7 @@ namespace stylecost {
 struct PathConstraintOptions {
   double margin = 0.02;         // required clearance (m)
   double cap_distance = 0.12;   // distances above this are reported as this (m); > margin
-  int samples_per_segment = 4;  // K: path points alpha = k / K per segment
+  int samples_per_segment = 3;  // K >= 2: path points alpha = k / K per segment
   // One row per (segment, arm shape) over all its partners (fewer rows,
   // ~2x cheaper iterations, but converged less reliably here) instead of per (segment, pair).
   bool group_by_shape = false;
