@@ -21,12 +21,6 @@ double Shape::BoundingRadius() const {
   return 0.0;
 }
 
-bool RobotModel::IsAncestorOrSelf(int a, int b) const {
-  for (int c = b; c >= 0; c = bodies[c].parent)
-    if (c == a) return true;
-  return false;
-}
-
 std::vector<int> RobotModel::JointsMoving(int b) const {
   std::vector<int> j;
   for (int c = b; c >= 0; c = bodies[c].parent)

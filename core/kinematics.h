@@ -44,8 +44,6 @@ struct RobotModel {
   Eigen::VectorXd home;  // a comfortable, collision-free configuration (IK seed)
 
   int dof() const { return static_cast<int>(joint_names.size()); }
-  // True if body `a` is `b` or one of b's ancestors.
-  bool IsAncestorOrSelf(int a, int b) const;
   // Joints that move body b (its own and its ancestors'), ascending.
   std::vector<int> JointsMoving(int b) const;
   // Throws std::invalid_argument when q has the wrong size; InputError naming `what` when a
@@ -73,8 +71,6 @@ class KinematicsData {
                        const Eigen::Vector3d& n, double scale, Eigen::Ref<Eigen::MatrixXd> H) const;
   // 3 x dof rotational Jacobian of body b (angular velocity per joint velocity).
   void RotationJacobian(const RobotModel& model, int b, Eigen::Ref<Eigen::MatrixXd> J) const;
-  const Eigen::Vector3d& joint_axis_world(int j) const { return axis_w_[j]; }
-  const Eigen::Vector3d& joint_anchor_world(int j) const { return anchor_w_[j]; }
 
  private:
   std::vector<Eigen::Isometry3d> pose_;
