@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/ik.h"
 #include "core/interpolation.h"
 
 namespace stylecost {
@@ -379,6 +380,54 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
       for (int t = 1; t + 1 < T; ++t)
         x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
                              r.lower[j], r.upper[j]);
+      const double c =
+          CheckPath(x, options_.guess_check_spacing, nullptr, nullptr, 0.3, best).min_clearance;
+      if (c > best) {
+        best = c;
+        out = x;
+      }
+    }
+  }
+  // Reaching into or out of something: approach the goal (and leave the start) along the hand's
+  // pointing axis, through a configuration backed off by guess_approach metres (by IK).
+  if (options_.guess_approach > 0 && T >= 4) {
+    auto backed_off = [&](const Eigen::VectorXd& q, Eigen::VectorXd* out_q) {
+      KinematicsData kin;
+      kin.Compute(r, q);
+      const Eigen::Isometry3d X = kin.EePose(r);
+      EeTarget tg;
+      tg.position = X.translation() - options_.guess_approach * X.linear().col(2);
+      tg.orientation = Eigen::Quaterniond(X.linear());
+      std::mt19937_64 rng(options_.restart_seed);
+      IkOptions io;
+      io.max_attempts = 1;  // from q only: stay on the same branch
+      io.min_clearance = 0.0;
+      const IkResult ik = SolveIk(&checker_, tg, q, &rng, io);
+      *out_q = ik.q;
+      return ik.success;
+    };
+    Eigen::VectorXd pre_goal, post_start;
+    const bool has_pre = backed_off(goal, &pre_goal);
+    const bool has_post = backed_off(start, &post_start);
+    for (int variant = 0; variant < 2; ++variant) {
+      if (!has_pre || (variant == 1 && !has_post)) continue;
+      // Piecewise straight in joint space: [start ->] (post_start ->) pre_goal -> goal.
+      std::vector<Eigen::VectorXd> via{start};
+      if (variant == 1) via.push_back(post_start);
+      via.push_back(pre_goal);
+      via.push_back(goal);
+      std::vector<double> len(via.size(), 0.0);
+      for (size_t i = 1; i < via.size(); ++i) len[i] = len[i - 1] + (via[i] - via[i - 1]).norm();
+      if (len.back() <= 0) continue;
+      Eigen::MatrixXd x(r.dof(), T);
+      for (int t = 0; t < T; ++t) {
+        const double at = len.back() * t / (T - 1);
+        size_t i = 1;
+        while (i + 1 < via.size() && len[i] < at) ++i;
+        const double seg = std::max(1e-12, len[i] - len[i - 1]);
+        const double a = std::clamp((at - len[i - 1]) / seg, 0.0, 1.0);
+        x.col(t) = (1 - a) * via[i - 1] + a * via[i];
+      }
       const double c =
           CheckPath(x, options_.guess_check_spacing, nullptr, nullptr, 0.3, best).min_clearance;
       if (c > best) {

@@ -33,6 +33,9 @@ struct PlannerOptions {
   // guess_check_spacing). 0 disables bending.
   double guess_bend = 0.5;
   double guess_check_spacing = 0.03;  // m
+  // Also try reaching the goal (and leaving the start) along the hand's pointing axis from
+  // guess_approach metres back (0 disables).
+  double guess_approach = 0.15;
   double restart_size = 0.8;
   uint64_t restart_seed = 1;
   // Ipopt tol (scaled KKT error). The collision rows' curvature is not in the Hessian, so the
