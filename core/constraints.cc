@@ -243,8 +243,6 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
   const int G = static_cast<int>(groups_.size());
   const double tau = opt_.softmin_temperature;
   const RobotModel& r = world_.robot;
-  Eigen::MatrixXd& Hq = hess_q_;
-  Hq.resize(dof_, dof_);
   std::vector<double>& w = hess_w_;
   std::vector<int>& ids = hess_ids_;
   for (int s = 0; s + 1 < T_; ++s) {
@@ -252,6 +250,36 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
     std::vector<SplineWeights>& sw = hess_sw_;
     sw.resize(S);
     for (int k = 0; k <= K; ++k) sw[k] = PathWeights(T_, s, k / static_cast<double>(K));
+    // Kinematic curvature n . d^2(c_a - c_b)/dq^2 of every active sample of a row in use, at
+    // its nearest core points: forward kinematics once per sample, shared by all its pairs.
+    std::vector<Eigen::MatrixXd>& hk = hess_kin_;
+    hk.resize(S * P);
+    for (int k = FirstSample(s); k <= LastSample(s); ++k) {
+      bool configured = false;
+      for (int gi = 0; gi < G; ++gi) {
+        if (lambda[s * G + gi] == 0.0) continue;
+        for (int p : groups_[gi].pairs) {
+          const int id = (s * S + k) * P + p;
+          if (!c.active[id]) continue;
+          if (!configured) {
+            checker->SetConfiguration(c.q.col(s * S + k));
+            configured = true;
+          }
+          Eigen::MatrixXd& Hq = hk[k * P + p];
+          Hq.setZero(dof_, dof_);
+          const PairDistance& d = c.pd[id];
+          const auto& pr = world_.pairs[p];
+          const Shape& sa = world_.shape(pr[0]);
+          checker->kinematics().AddPointHessian(r, sa.body, d.point_a + sa.size[0] * d.normal,
+                                                d.normal, 1.0, Hq);
+          if (world_.IsArmShape(pr[1])) {
+            const Shape& sb = world_.shape(pr[1]);
+            checker->kinematics().AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal,
+                                                  d.normal, -1.0, Hq);
+          }
+        }
+      }
+    }
     for (int gi = 0; gi < G; ++gi) {
       const int row = s * G + gi;
       const double lam = lambda[row];
@@ -299,19 +327,7 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
           for (int jj = 0; jj < J; ++jj)
             Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
         }
-        // Kinematic curvature n . d^2(c_a - c_b)/dq^2 at the sample's nearest core points.
-        const PairDistance& d = c.pd[id];
-        const auto& pr = world_.pairs[p];
-        checker->SetConfiguration(c.q.col(s * S + k));
-        Hq.setZero();
-        const Shape& sa = world_.shape(pr[0]);
-        checker->kinematics().AddPointHessian(r, sa.body, d.point_a + sa.size[0] * d.normal,
-                                              d.normal, 1.0, Hq);
-        if (world_.IsArmShape(pr[1])) {
-          const Shape& sb = world_.shape(pr[1]);
-          checker->kinematics().AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal,
-                                                d.normal, -1.0, Hq);
-        }
+        const Eigen::MatrixXd& Hq = hk[k * P + p];
         for (int a = 0; a < ncw; ++a)
           for (int b = 0; b < ncw; ++b)
             for (int ja = 0; ja < J; ++ja)
