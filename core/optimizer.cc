@@ -365,10 +365,13 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
 }
 
 Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
-                                      int T) {
+                                      int T, Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint,
+                                      bool* checks_valid) {
   const Eigen::MatrixXd line = StraightLine(start, goal, T);
   const RobotModel& r = world_.robot;
-  double best = CheckPath(line, options_.guess_check_spacing).min_clearance;
+  // The straight line's check is complete (no early stop): it serves row selection if kept.
+  double best = CheckPath(line, options_.guess_check_spacing, per_pair, per_joint).min_clearance;
+  *checks_valid = true;
   Eigen::MatrixXd out = line;
   if (best >= options_.path.margin || options_.guess_bend <= 0) return out;
   // The straight line collides: try it bent (sin(pi t / (T - 1)) profile) along each joint
@@ -436,6 +439,7 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
       }
     }
   }
+  *checks_valid = (out.array() == line.array()).all();  // no candidate beat the line
   return out;
 }
 
@@ -476,7 +480,10 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
   };
   auto tc = std::chrono::steady_clock::now();
-  Eigen::MatrixXd x = initial ? *initial : InitialGuess(start, goal, T);
+  Eigen::VectorXd guess_pp, guess_pj;
+  bool guess_checked = false;
+  Eigen::MatrixXd x =
+      initial ? *initial : InitialGuess(start, goal, T, &guess_pp, &guess_pj, &guess_checked);
   if (x.rows() != D || x.cols() != T)
     return fail_input(what + ": initial guess has the wrong size");
   x.col(0) = start;
@@ -497,8 +504,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
   // Rows for the pairs and joints that can matter along the initial path.
   std::vector<char> psel(P, 0), jsel(D, 0);
   {
-    Eigen::VectorXd pp, pj;
-    CheckPath(x, options_.guess_check_spacing, &pp, &pj);
+    Eigen::VectorXd pp = guess_pp, pj = guess_pj;
+    if (!guess_checked) CheckPath(x, options_.guess_check_spacing, &pp, &pj);
     for (int p = 0; p < P; ++p)
       psel[p] = pp[p] < options_.select_distance || cs[p] < options_.select_distance ||
                 cg[p] < options_.select_distance;

@@ -130,7 +130,11 @@ class Planner {
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
  private:
-  Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T);
+  // The initial guess (see guess_bend). If *checks_valid is set on return, per_pair and
+  // per_joint hold the complete path check of the returned guess.
+  Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
+                               Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint,
+                               bool* checks_valid);
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
                        Trajectory* out, const Eigen::MatrixXd* initial);
