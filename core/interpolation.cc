@@ -46,6 +46,10 @@ SplineWeights PathVelocityWeights(int T, int s, double a) {
   return Combine(T, s, 6 * a2 - 6 * a, 3 * a2 - 4 * a + 1, -6 * a2 + 6 * a, 3 * a2 - 2 * a);
 }
 
+SplineWeights PathAccelerationWeights(int T, int s, double a) {
+  return Combine(T, s, 12 * a - 6, 6 * a - 4, -12 * a + 6, 6 * a - 2);
+}
+
 Eigen::VectorXd PathPoint(const Eigen::Ref<const Eigen::MatrixXd>& x, double tau) {
   const int T = static_cast<int>(x.cols());
   tau = std::clamp(tau, 0.0, static_cast<double>(T - 1));
@@ -55,6 +59,28 @@ Eigen::VectorXd PathPoint(const Eigen::Ref<const Eigen::MatrixXd>& x, double tau
   for (int k = 0; k < 4; ++k)
     if (w.index[k] >= 0) q += w.weight[k] * x.col(w.index[k]);
   return q;
+}
+
+PathState PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t) {
+  const int T = static_cast<int>(x.cols());
+  const double h = duration / (T - 1);  // segment duration, s
+  PathState out{Eigen::VectorXd::Zero(x.rows()), Eigen::VectorXd::Zero(x.rows()),
+                Eigen::VectorXd::Zero(x.rows())};
+  const bool outside = t <= 0 || t >= duration;
+  const double tau = std::clamp(t / h, 0.0, static_cast<double>(T - 1));
+  const int s = std::min(static_cast<int>(std::floor(tau)), T - 2);
+  const double a = tau - s;
+  const SplineWeights w = PathWeights(T, s, a);
+  for (int k = 0; k < 4; ++k)
+    if (w.index[k] >= 0) out.q += w.weight[k] * x.col(w.index[k]);
+  if (outside) return out;
+  const SplineWeights v = PathVelocityWeights(T, s, a);
+  const SplineWeights acc = PathAccelerationWeights(T, s, a);
+  for (int k = 0; k < 4; ++k) {
+    if (v.index[k] >= 0) out.qd += (v.weight[k] / h) * x.col(v.index[k]);
+    if (acc.index[k] >= 0) out.qdd += (acc.weight[k] / (h * h)) * x.col(acc.index[k]);
+  }
+  return out;
 }
 
 }  // namespace stylecost

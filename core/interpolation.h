@@ -22,7 +22,19 @@ SplineWeights PathWeights(int T, int s, double alpha);
 // Weights of d q / d alpha (per segment; divide by the segment duration for rad/s).
 SplineWeights PathVelocityWeights(int T, int s, double alpha);
 
+// Weights of d^2 q / d alpha^2 (divide by the squared segment duration for rad/s^2). The
+// spline is C1: acceleration jumps at the waypoints.
+SplineWeights PathAccelerationWeights(int T, int s, double alpha);
+
 // Path point at phase tau in [0, T - 1] (tau = t is waypoint t). x is D x T.
 Eigen::VectorXd PathPoint(const Eigen::Ref<const Eigen::MatrixXd>& x, double tau);
+
+// Position (rad), velocity (rad/s) and acceleration (rad/s^2) of the path of x (D x T) at time
+// t (s) when the waypoints are equally spaced over `duration` (s). Clamped to [0, duration]:
+// before and after, the path rests at its end points.
+struct PathState {
+  Eigen::VectorXd q, qd, qdd;
+};
+PathState PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t);
 
 }  // namespace stylecost

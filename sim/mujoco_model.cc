@@ -2,6 +2,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -37,6 +39,62 @@ Eigen::Isometry3d PoseXmat(const double* pos, const double* mat) {
   return X;
 }
 
+// World axis-aligned box of geom g (after kinematics), half extents and center. False for
+// unbounded geoms (planes, height fields).
+bool GeomAabb(const mjModel* m, const mjData* d, int g, double c[3], double e[3]) {
+  const double* R = d->geom_xmat + 9 * g;  // row-major, columns are the geom axes
+  const double* sz = m->geom_size + 3 * g;
+  for (int i = 0; i < 3; ++i) c[i] = d->geom_xpos[3 * g + i];
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE:
+      e[0] = e[1] = e[2] = sz[0];
+      return true;
+    case mjGEOM_CAPSULE:
+      for (int i = 0; i < 3; ++i) e[i] = std::abs(R[3 * i + 2]) * sz[1] + sz[0];
+      return true;
+    case mjGEOM_CYLINDER:
+      for (int i = 0; i < 3; ++i) {
+        const double z = R[3 * i + 2];
+        e[i] = std::abs(z) * sz[1] + sz[0] * std::sqrt(std::max(0.0, 1 - z * z));
+      }
+      return true;
+    case mjGEOM_BOX:
+      for (int i = 0; i < 3; ++i)
+        e[i] = std::abs(R[3 * i]) * sz[0] + std::abs(R[3 * i + 1]) * sz[1] +
+               std::abs(R[3 * i + 2]) * sz[2];
+      return true;
+    case mjGEOM_PLANE:
+    case mjGEOM_HFIELD:
+      return false;
+    default:
+      e[0] = e[1] = e[2] = m->geom_rbound[g];
+      return m->geom_rbound[g] > 0;
+  }
+}
+
+// Contact filter: MuJoCo's own rules (contype/conaffinity, parent-child welds; <exclude> is
+// applied before this callback), plus a conservative box test that skips the narrow phase
+// for pairs whose world boxes, grown by the contact margin, are apart. The contacts found are
+// the same as without it (a test compares them); MuJoCo 2.2.2 otherwise runs capsule-box
+// narrow phase for every link against the large table box at every step.
+int ContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
+  if (!((m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+        (m->geom_contype[g2] & m->geom_conaffinity[g1])))
+    return 1;
+  const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (!(m->opt.disableflags & mjDSBL_FILTERPARENT) && w1 && w2) {
+    const int p1 = m->body_weldid[m->body_parentid[w1]];
+    const int p2 = m->body_weldid[m->body_parentid[w2]];
+    if (w1 == p2 || w2 == p1) return 1;
+  }
+  double c1[3], e1[3], c2[3], e2[3];
+  if (!GeomAabb(m, d, g1, c1, e1) || !GeomAabb(m, d, g2, c2, e2)) return 0;
+  const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(c1[i] - c2[i]) > e1[i] + e2[i] + margin) return 1;
+  return 0;
+}
+
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
@@ -48,6 +106,7 @@ void InstallMujocoHandlers() {
   std::call_once(once, [] {
     mju_user_error = OnError;
     mju_user_warning = OnWarning;
+    mjcb_contactfilter = ContactFilter;
   });
 }
 

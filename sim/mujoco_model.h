@@ -15,7 +15,9 @@ struct mjModel_;
 
 namespace stylecost {
 
-// Installs the handlers (idempotent, thread-safe). Called by MujocoModel::Load.
+// Installs the handlers (idempotent, thread-safe), and a contact filter that applies MuJoCo's
+// own rules plus a box pre-test (same contacts, less narrow phase). Called by
+// MujocoModel::Load.
 void InstallMujocoHandlers();
 // Warnings MuJoCo reported since the last call (this thread).
 std::vector<std::string> TakeMujocoWarnings();

@@ -100,7 +100,51 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
   return failures;
 }
 
+// Reads a trajectory and the model it runs on (--model, or the scene it was planned in), and
+// checks that they fit.
+struct Loaded {
+  TrajectoryFile file;
+  std::shared_ptr<const MujocoModel> model;
+};
+Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_override) {
+  Loaded l;
+  l.file = ReadTrajectoryFile(path);
+  std::string model_path = model_override;
+  if (model_path.empty()) {
+    const auto it = l.file.provenance.find("scene");
+    if (it == l.file.provenance.end() || !it->is_string())
+      throw InputError(path + ": no \"scene\" field naming the model; give --model");
+    model_path = it->get<std::string>();
+  }
+  l.model = MujocoModel::Load(model_path);
+  const auto& names = l.model->world().robot.joint_names;
+  if (l.file.joint_names != names) {
+    std::string want;
+    for (const auto& n : names) want += (want.empty() ? "" : ", ") + n;
+    throw InputError(path + ": joint_names: the trajectory has " +
+                     std::to_string(l.file.joint_names.size()) + " joints; model " + model_path +
+                     " expects [" + want + "]");
+  }
+  return l;
+}
+
 }  // namespace
+
+int RunSimulate(const SimulateArgs& a) {
+  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model);
+  const TrackedMotion m = Execute(*l.model, l.file.trajectory, a.tracking);
+  std::printf("%s\n", m.report.Summary().c_str());
+  std::printf("  %d steps in %.1f ms: %.2f us/step, real-time factor %.0f\n", m.report.steps,
+              1e3 * m.report.wall_time_s, m.report.step_time_us, m.report.real_time_factor);
+  if (!a.out.empty()) {
+    nlohmann::json prov = {{"trajectory", a.trajectory}};
+    for (const char* k : {"task", "instance", "cost"})
+      if (l.file.provenance.contains(k)) prov[k] = l.file.provenance[k];
+    WriteTrackedFile(a.out, m, prov);
+    std::printf("  wrote %s\n", a.out.c_str());
+  }
+  return m.report.ok() ? 0 : 1;
+}
 
 int RunPlan(const PlanArgs& a) {
   return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,

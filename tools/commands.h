@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/optimizer.h"
+#include "sim/executor.h"
 
 namespace stylecost {
 
@@ -35,5 +36,15 @@ struct BenchArgs {
   PlannerOptions planner;
 };
 int RunBench(const BenchArgs& a);
+
+struct SimulateArgs {
+  std::string trajectory;  // a stylecost.trajectory file
+  std::string out;         // a stylecost.tracked file (optional)
+  std::string model;       // MJCF; default: the trajectory's "scene"
+  TrackingOptions tracking;
+};
+// Executes a trajectory in MuJoCo, prints the tracking report, writes the tracked motion.
+// Returns 0 when the motion tracked cleanly, 1 when it collided, saturated or warned.
+int RunSimulate(const SimulateArgs& a);
 
 }  // namespace stylecost

@@ -72,6 +72,16 @@ int main(int argc, char** argv) {
       app.add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
   c->add_option("model", check_path, "MJCF file or scene name")->required();
 
+  SimulateArgs sim;
+  auto* s = app.add_subcommand("simulate", "Execute a trajectory in MuJoCo with PD tracking");
+  s->add_option("trajectory", sim.trajectory, "Trajectory file (.json)")->required();
+  s->add_option("-o,--out", sim.out, "Write the tracked motion here (.json)");
+  s->add_option("--model", sim.model, "MJCF model (default: the trajectory's scene)");
+  s->add_option("--hold", sim.tracking.hold_s, "Keep tracking the goal this long after the end (s)")
+      ->check(CLI::NonNegativeNumber);
+  s->add_option("--bandwidth", sim.tracking.frequency_hz, "PD bandwidth (Hz)")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +91,7 @@ int main(int argc, char** argv) {
     if (*p) return RunPlan(plan) == 0 ? 0 : 1;
     if (*d) return RunDemo(demo_out, demo_planner) == 0 ? 0 : 1;
     if (*b) return RunBench(bench);
+    if (*s) return RunSimulate(sim);
     if (*g) {
       const Task task = LoadTask(ResolveTaskPath(gen_task));
       const auto model = MujocoModel::Load(task.scene_path);

@@ -1,7 +1,9 @@
 <!-- Defaults, materials and actuators of the stylecost arm; included at the top level of a scene. -->
 <mujoco>
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicit"/>
+  <!-- Explicit Euler: the tracking controller picks per-joint gains with Kd dt / I far below 2,
+       and MuJoCo 2.2.2's implicit integrator costs ~8 us more per step on this arm. -->
+  <option timestep="0.002" integrator="Euler"/>
   <default>
     <default class="jaco">
       <joint type="hinge" limited="true" damping="0.5"/>
