@@ -20,6 +20,10 @@ find_package(mujoco 2.2 REQUIRED)
 get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _mj_inc EXCLUDE REGEX "qhull")
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc}")
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)  # link OSMesa, never libEGL
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)          # target: yaml-cpp
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

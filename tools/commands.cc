@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -144,6 +146,45 @@ int RunSimulate(const SimulateArgs& a) {
     std::printf("  wrote %s\n", a.out.c_str());
   }
   return m.report.ok() ? 0 : 1;
+}
+
+int RunRender(const RenderArgs& a) {
+  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model);
+  std::optional<Loaded> other;
+  if (!a.other.empty()) {
+    other = LoadTrajectoryAndModel(a.other, a.model.empty() ? l.model->path() : a.model);
+  }
+  ClipOptions clip = a.clip;
+  clip.preset = ParseRenderPreset(a.preset);
+  TrackingOptions track;
+  track.hold_s = a.hold_s;
+  std::vector<TrackedMotion> motions;
+  motions.push_back(Execute(*l.model, l.file.trajectory, track));
+  if (other) motions.push_back(Execute(*l.model, other->file.trajectory, track));
+  std::vector<const TrackedMotion*> ptrs;
+  for (const auto& m : motions) {
+    ptrs.push_back(&m);
+    if (!m.report.ok()) std::fprintf(stderr, "warning: %s\n", m.report.Summary().c_str());
+  }
+  const std::vector<std::string> labels =
+      other ? std::vector<std::string>{"A", "B"} : std::vector<std::string>{""};
+  const bool tty = isatty(fileno(stderr));
+  if (!a.quiet)
+    clip.progress = [tty](int done, int total) {
+      if (tty || done == total || done % 30 == 0)
+        std::fprintf(stderr, "%srendering: frame %d/%d%s", tty ? "\r" : "", done, total,
+                     tty && done < total ? "" : "\n");
+    };
+  int frame = a.frame;
+  const bool png = fs::path(a.out).extension() == ".png";
+  if (png && frame < 0) frame = static_cast<int>(l.file.trajectory.duration * clip.fps / 2);
+  const ClipStats s = RenderClip(*l.model, ptrs, labels, a.out, clip, png ? frame : -1);
+  std::printf("wrote %s: %d frame%s %dx%d, %s preset, %.2f s (%.0f frames/s; render %.2f s, "
+              "encode %.2f s on the other core) on %s\n",
+              a.out.c_str(), s.frames, s.frames == 1 ? "" : "s", s.width, s.height,
+              a.preset.c_str(), s.wall_s, s.fps(), s.render_s, s.encode_s,
+              s.gl_renderer.c_str());
+  return 0;
 }
 
 int RunPlan(const PlanArgs& a) {

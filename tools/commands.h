@@ -7,6 +7,7 @@
 
 #include "core/optimizer.h"
 #include "sim/executor.h"
+#include "sim/video.h"
 
 namespace stylecost {
 
@@ -46,5 +47,18 @@ struct SimulateArgs {
 // Executes a trajectory in MuJoCo, prints the tracking report, writes the tracked motion.
 // Returns 0 when the motion tracked cleanly, 1 when it collided, saturated or warned.
 int RunSimulate(const SimulateArgs& a);
+
+struct RenderArgs {
+  std::string trajectory, other;  // other: --side-by-side
+  std::string out;                // .mp4, .webm or .png
+  std::string model;
+  std::string preset = "fast";
+  ClipOptions clip;
+  double hold_s = 0.5;  // the robot holds its goal this long at the end of the clip (s)
+  int frame = -1;       // for .png: frame index (default: the middle of the motion)
+  bool quiet = false;
+};
+// Simulates (MuJoCo tracking) and renders one trajectory, or two side by side as "A" and "B".
+int RunRender(const RenderArgs& a);
 
 }  // namespace stylecost

@@ -82,6 +82,26 @@ int main(int argc, char** argv) {
   s->add_option("--bandwidth", sim.tracking.frequency_hz, "PD bandwidth (Hz)")
       ->check(CLI::PositiveNumber);
 
+  RenderArgs ren;
+  auto* r = app.add_subcommand(
+      "render", "Simulate a trajectory in MuJoCo and render it to a video (.mp4, .webm) or a PNG");
+  r->add_option("trajectory", ren.trajectory, "Trajectory file (.json)")->required();
+  r->add_option("-o,--out", ren.out, "Output .mp4 (H.264), .webm (VP9) or .png (one frame)")
+      ->required();
+  r->add_option("--side-by-side", ren.other, "Second trajectory: a query clip, A left, B right");
+  r->add_option("--model", ren.model, "MJCF model (default: the trajectory's scene)");
+  r->add_option("--preset", ren.preset, "fast (labeling) or study (full quality)")
+      ->check(CLI::IsMember({"fast", "study"}));
+  r->add_option("--width", ren.clip.width, "Width of one panel (pixels)")->check(CLI::Range(16, 4096));
+  r->add_option("--height", ren.clip.height, "Height (pixels)")->check(CLI::Range(16, 4096));
+  r->add_option("--fps", ren.clip.fps, "Frames per second")->check(CLI::Range(1.0, 240.0));
+  r->add_option("--camera", ren.clip.camera, "Camera of the scene (front, side)");
+  r->add_flag("--overlay-path", ren.clip.overlay_path, "Draw the end-effector path");
+  r->add_option("--hold", ren.hold_s, "Seconds the final pose is shown")->check(CLI::Range(0.0, 60.0));
+  r->add_option("--frame", ren.frame, "For .png: the frame to write (default: mid-motion)")
+      ->check(CLI::NonNegativeNumber);
+  r->add_flag("-q,--quiet", ren.quiet, "No progress");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,6 +112,7 @@ int main(int argc, char** argv) {
     if (*d) return RunDemo(demo_out, demo_planner) == 0 ? 0 : 1;
     if (*b) return RunBench(bench);
     if (*s) return RunSimulate(sim);
+    if (*r) return RunRender(ren);
     if (*g) {
       const Task task = LoadTask(ResolveTaskPath(gen_task));
       const auto model = MujocoModel::Load(task.scene_path);

@@ -4,6 +4,7 @@
     <quality shadowsize="2048"/>
   </visual>
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.86 0.89 0.93" rgb2="0.55 0.6 0.66" width="256" height="256"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.80" rgb2="0.72 0.72 0.70" width="256" height="256"/>
     <material name="floor" texture="grid" texrepeat="6 6" reflectance="0.1"/>
     <material name="table" rgba="0.62 0.48 0.34 1"/>

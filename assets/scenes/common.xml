@@ -10,6 +10,6 @@
   <geom name="table_leg_3" type="box" pos="1.05 0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
   <geom name="table_leg_4" type="box" pos="1.05 -0.65 0.35" size="0.03 0.03 0.35" material="table" contype="0" conaffinity="0"/>
   <body name="look_target" pos="0.45 0 0.95"/>
-  <camera name="front" pos="2.1 1.35 1.75" mode="targetbody" target="look_target" fovy="45"/>
+  <!-- "side" frames the whole table; each scene adds a "front" camera framed for its task. -->
   <camera name="side" pos="0.45 -2.3 1.5" mode="targetbody" target="look_target" fovy="45"/>
 </mujoco>

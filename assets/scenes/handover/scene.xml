@@ -11,6 +11,9 @@
     <geom name="person_upper_arm" type="capsule" fromto="1.38 -0.36 1.42 1.28 -0.40 1.12" size="0.045" material="person"/>
     <geom name="person_forearm" type="capsule" fromto="1.28 -0.40 1.12 1.05 -0.33 1.05" size="0.04" material="person"/>
     <geom name="person_hand" type="sphere" pos="1.01 -0.32 1.05" size="0.045" material="person"/>
+    <!-- Stimulus camera: the arm and the person, from the side of the table. -->
+    <body name="front_target" pos="0.6 -0.1 1.05"/>
+    <camera name="front" pos="0.75 1.9 1.6" mode="targetbody" target="front_target" fovy="45"/>
     <include file="../../robots/jaco7.xml"/>
   </worldbody>
 </mujoco>

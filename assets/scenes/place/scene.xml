@@ -10,6 +10,9 @@
     <geom name="cabinet_right" type="box" pos="0.80 -0.44 1.035" size="0.16 0.02 0.285" material="cabinet"/>
     <geom name="cabinet_shelf" type="box" pos="0.80 -0.2 0.99" size="0.16 0.22 0.01" material="cabinet"/>
     <geom name="cabinet_top" type="box" pos="0.80 -0.2 1.31" size="0.16 0.22 0.01" material="cabinet"/>
+    <!-- Stimulus camera: the arm and the cabinet opening, from behind the robot on its left. -->
+    <body name="front_target" pos="0.4 -0.12 1.02"/>
+    <camera name="front" pos="-0.55 1.35 1.75" mode="targetbody" target="front_target" fovy="45"/>
     <include file="../../robots/jaco7.xml"/>
   </worldbody>
 </mujoco>
