@@ -61,25 +61,32 @@ Eigen::VectorXd PathPoint(const Eigen::Ref<const Eigen::MatrixXd>& x, double tau
   return q;
 }
 
-PathState PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t) {
+void PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t,
+                PathState* out) {
   const int T = static_cast<int>(x.cols());
   const double h = duration / (T - 1);  // segment duration, s
-  PathState out{Eigen::VectorXd::Zero(x.rows()), Eigen::VectorXd::Zero(x.rows()),
-                Eigen::VectorXd::Zero(x.rows())};
+  out->q.setZero(x.rows());
+  out->qd.setZero(x.rows());
+  out->qdd.setZero(x.rows());
   const bool outside = t <= 0 || t >= duration;
   const double tau = std::clamp(t / h, 0.0, static_cast<double>(T - 1));
   const int s = std::min(static_cast<int>(std::floor(tau)), T - 2);
   const double a = tau - s;
   const SplineWeights w = PathWeights(T, s, a);
   for (int k = 0; k < 4; ++k)
-    if (w.index[k] >= 0) out.q += w.weight[k] * x.col(w.index[k]);
-  if (outside) return out;
+    if (w.index[k] >= 0) out->q += w.weight[k] * x.col(w.index[k]);
+  if (outside) return;
   const SplineWeights v = PathVelocityWeights(T, s, a);
   const SplineWeights acc = PathAccelerationWeights(T, s, a);
   for (int k = 0; k < 4; ++k) {
-    if (v.index[k] >= 0) out.qd += (v.weight[k] / h) * x.col(v.index[k]);
-    if (acc.index[k] >= 0) out.qdd += (acc.weight[k] / (h * h)) * x.col(acc.index[k]);
+    if (v.index[k] >= 0) out->qd += (v.weight[k] / h) * x.col(v.index[k]);
+    if (acc.index[k] >= 0) out->qdd += (acc.weight[k] / (h * h)) * x.col(acc.index[k]);
   }
+}
+
+PathState PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t) {
+  PathState out;
+  PathAtTime(x, duration, t, &out);
   return out;
 }
 

@@ -36,5 +36,8 @@ struct PathState {
   Eigen::VectorXd q, qd, qdd;
 };
 PathState PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t);
+// The same into `out` (no allocation once its vectors have the right size).
+void PathAtTime(const Eigen::Ref<const Eigen::MatrixXd>& x, double duration, double t,
+                PathState* out);
 
 }  // namespace stylecost

@@ -181,14 +181,16 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
   TakeMujocoWarnings();
   for (int w_i = 0; w_i < mjNWARNING; ++w_i) d->warning[w_i].number = 0;
 
+  PathState ref;
+  Eigen::VectorXd tau(D), err(D);
   const auto t_loop = std::chrono::steady_clock::now();
   for (int k = 0; k < N; ++k) {
     const double t = k * dt;
     d->time = t;
     mj_step1(m, d);  // kinematics, inertia, collision, velocities, passive and bias forces at t
-    const PathState ref = PathAtTime(x, traj.duration, t);
+    PathAtTime(x, traj.duration, t, &ref);
     Eigen::Map<const Eigen::VectorXd> q(d->qpos, D), qd(d->qvel, D);
-    Eigen::VectorXd tau = kp.cwiseProduct(ref.q - q) + kd.cwiseProduct(ref.qd - qd);
+    tau = kp.cwiseProduct(ref.q - q) + kd.cwiseProduct(ref.qd - qd);
     for (int j = 0; j < D; ++j) tau[j] += d->qfrc_bias[j] - d->qfrc_passive[j];
     if (o.feedforward) {
       qddref_full.setZero();
@@ -225,7 +227,7 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
     e.angular_velocity = Eigen::Vector3d(vel6[0], vel6[1], vel6[2]);
     e.velocity = Eigen::Vector3d(vel6[3], vel6[4], vel6[5]);
     // Tracking error.
-    const Eigen::VectorXd err = (ref.q - q).cwiseAbs();
+    err = (ref.q - q).cwiseAbs();
     sum_e2 += err.squaredNorm();
     int jmax;
     const double emax = err.maxCoeff(&jmax);
@@ -292,6 +294,28 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   r.real_time_factor = r.simulated_s / r.wall_time_s;
   return out;
+}
+
+double MeasureMjStepUs(const MujocoModel& model, const TrackedMotion& motion) {
+  const mjModel* m = model.model();
+  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  mjData* d = data.get();
+  const int D = static_cast<int>(motion.q.rows());
+  if (D > m->nq || motion.num_steps() < 2) throw std::invalid_argument("MeasureMjStepUs: motion");
+  std::vector<int> motor(D, -1);
+  for (int a = 0; a < m->nu; ++a)
+    if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] < D)
+      motor[m->actuator_trnid[2 * a]] = a;
+  for (int j = 0; j < D; ++j) d->qpos[j] = motion.q(j, 0);
+  mj_forward(m, d);
+  const int N = motion.num_steps();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < N; ++k) {
+    for (int j = 0; j < D; ++j)
+      if (motor[j] >= 0) d->ctrl[motor[j]] = motion.tau(j, k) / m->actuator_gear[6 * motor[j]];
+    mj_step(m, d);
+  }
+  return 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / N;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -101,6 +101,11 @@ struct TrackedMotion {
 TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
                       const TrackingOptions& options = {});
 
+// MuJoCo's own cost of one mj_step on this model (us, mean): the physical floor of Execute.
+// Replays the motion's recorded torques open loop with plain mj_step from its first state (the
+// same configurations, so the same contact candidates), without control or recording.
+double MeasureMjStepUs(const MujocoModel& model, const TrackedMotion& motion);
+
 // Files: format "stylecost.tracked", version 1 (JSON). Written atomically.
 nlohmann::json ToJson(const TrackingReport& r);
 nlohmann::json ToJson(const TrackedMotion& m);

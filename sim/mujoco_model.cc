@@ -87,9 +87,17 @@ int ContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
     const int p2 = m->body_weldid[m->body_parentid[w2]];
     if (w1 == p2 || w2 == p1) return 1;
   }
+  const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+  // Bounding spheres first (cheap; MuJoCo's own next test), then the boxes.
+  const double r = m->geom_rbound[g1] + m->geom_rbound[g2] + margin;
+  if (m->geom_rbound[g1] > 0 && m->geom_rbound[g2] > 0) {
+    const double* p1 = d->geom_xpos + 3 * g1;
+    const double* p2 = d->geom_xpos + 3 * g2;
+    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+    if (dx * dx + dy * dy + dz * dz > r * r) return 1;
+  }
   double c1[3], e1[3], c2[3], e2[3];
   if (!GeomAabb(m, d, g1, c1, e1) || !GeomAabb(m, d, g2, c2, e2)) return 0;
-  const double margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
   for (int i = 0; i < 3; ++i)
     if (std::abs(c1[i] - c2[i]) > e1[i] + e2[i] + margin) return 1;
   return 0;

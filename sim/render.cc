@@ -93,6 +93,9 @@ Renderer::Renderer(const MujocoModel& model, int panel_width, int height, int pa
   r.scn.flags[mjRND_SHADOW] = preset == RenderPreset::kStudy;
   r.scn.flags[mjRND_REFLECTION] = preset == RenderPreset::kStudy;
   r.scn.flags[mjRND_HAZE] = preset == RenderPreset::kStudy;
+  // The skybox fills the background: ~20% of a fast frame on llvmpipe. Fast clips have a plain
+  // background.
+  r.scn.flags[mjRND_SKYBOX] = preset == RenderPreset::kStudy;
   mjr_defaultContext(&r.con);
   mjr_makeContext(r.m, &r.con, mjFONTSCALE_200);
   r.context_made = true;

@@ -13,8 +13,9 @@
 
 namespace stylecost {
 
-// fast: for labeling (no multisampling, shadows or reflections). study: MuJoCo's full quality
-// (4x multisampling, shadows, reflections) for participant stimuli.
+// fast: for labeling (no multisampling, shadows, reflections, haze or skybox: ~5x cheaper on
+// llvmpipe). study: MuJoCo's full quality (4x multisampling, shadows, reflections, skybox) for
+// participant stimuli.
 enum class RenderPreset { kFast, kStudy };
 const char* ToString(RenderPreset p);
 RenderPreset ParseRenderPreset(const std::string& s);  // throws InputError

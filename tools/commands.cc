@@ -187,6 +187,125 @@ int RunRender(const RenderArgs& a) {
   return 0;
 }
 
+int RunBenchSim(const BenchSimArgs& a) {
+  nlohmann::json report = {{"benchmark", "sim"}, {"repeats", a.repeats}};
+  std::printf("Execution (PD tracking in MuJoCo, contacts on), median over instances x %d runs\n",
+              a.repeats);
+  std::printf("%-10s %4s %10s %10s %12s %14s\n", "task", "n", "us/step", "RTF", "sim_s",
+              "raw mj_step us");
+  std::vector<TrackedMotion> carry_motions;
+  std::shared_ptr<const MujocoModel> carry_model;
+  for (const std::string& name : a.tasks) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto instances = ResolveInstances(task, model->world(), 1);
+    WeightedSumCost cost = MakeCost("ssd");
+    Planner planner(model->world(), PlannerOptions{});
+    std::vector<double> us, rtf, raw;
+    double sim_s = 0;
+    for (const Instance& inst : instances) {
+      Trajectory traj;
+      const SolveResult r = planner.Plan(cost, inst.start, inst.goal, task.T, task.duration,
+                                         task.name + "/" + inst.name, &traj);
+      if (!r.ok()) continue;
+      for (int k = 0; k < a.repeats; ++k) {
+        TrackedMotion m = Execute(*model, traj);
+        us.push_back(m.report.step_time_us);
+        rtf.push_back(m.report.real_time_factor);
+        sim_s = m.report.simulated_s;
+        raw.push_back(MeasureMjStepUs(*model, m));
+        if (name == "carry" && k == 0 && inst.split == "held_out") {
+          carry_motions.push_back(Execute(*model, traj, TrackingOptions{10, 1, true, 0.5}));
+          carry_model = model;
+        }
+      }
+    }
+    std::printf("%-10s %4zu %10.2f %10.0f %12.2f %14.2f\n", name.c_str(), instances.size(),
+                Median(us), Median(rtf), sim_s, Median(raw));
+    report["execution"].push_back({{"task", name},
+                                   {"trajectories", instances.size()},
+                                   {"median_us_per_step", Median(us)},
+                                   {"median_real_time_factor", Median(rtf)},
+                                   {"simulated_s", sim_s},
+                                   {"raw_mj_step_us", Median(raw)}});
+  }
+  if (carry_motions.empty()) {
+    if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
+    return 0;
+  }
+  // Rendering on carry's held-out motion (with a 0.5 s hold).
+  const std::string dir =
+      a.scratch.empty() ? (fs::temp_directory_path() / ("stylecost_bench_" +
+                                                         std::to_string(getpid())))
+                              .string()
+                        : a.scratch;
+  fs::create_directories(dir);
+  const TrackedMotion& m = carry_motions[0];
+  const TrackedMotion& m2 = carry_motions.size() > 1 ? carry_motions[1] : carry_motions[0];
+  std::printf("\nRendering carry/%s: %d frames at 640x480 30 fps, median of %d\n", "held_out",
+              ClipFrameCount({&m}, 30), a.render_repeats);
+  std::printf("%-34s %8s %8s %9s %9s\n", "case", "fps", "wall_s", "render_s", "encode_s");
+  struct Case {
+    const char* name;
+    RenderPreset preset;
+    std::string ext;
+    bool sbs;
+  };
+  const Case cases[] = {{"render only, fast", RenderPreset::kFast, "", false},
+                        {"render only, study", RenderPreset::kStudy, "", false},
+                        {"render+encode fast, mp4", RenderPreset::kFast, ".mp4", false},
+                        {"render+encode fast, webm", RenderPreset::kFast, ".webm", false},
+                        {"render+encode study, mp4", RenderPreset::kStudy, ".mp4", false},
+                        {"render+encode study, webm", RenderPreset::kStudy, ".webm", false},
+                        {"side-by-side fast, mp4 (1280x480)", RenderPreset::kFast, ".mp4", true}};
+  for (const Case& c : cases) {
+    std::vector<double> fps, wall, ren, enc;
+    for (int k = 0; k < a.render_repeats; ++k) {
+      ClipStats s;
+      if (c.ext.empty()) {
+        const auto t0 = std::chrono::steady_clock::now();
+        Renderer r(*carry_model, 640, 480, 1, c.preset, "front");
+        const int n = ClipFrameCount({&m}, 30);
+        Image im;
+        std::vector<View> v(1);
+        for (int i = 0; i < n; ++i) {
+          v[0].q = m.JointsAt(i / 30.0);
+          r.Render(v, &im);
+        }
+        s.frames = n;
+        s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        s.render_s = s.wall_s;
+      } else {
+        ClipOptions o;
+        o.preset = c.preset;
+        const std::string out = dir + "/clip" + c.ext;
+        std::vector<const TrackedMotion*> ms{&m};
+        std::vector<std::string> labels{""};
+        if (c.sbs) {
+          ms.push_back(&m2);
+          labels = {"A", "B"};
+        }
+        s = RenderClip(*carry_model, ms, labels, out, o);
+      }
+      fps.push_back(s.fps());
+      wall.push_back(s.wall_s);
+      ren.push_back(s.render_s);
+      enc.push_back(s.encode_s);
+    }
+    std::printf("%-34s %8.1f %8.3f %9.3f %9.3f\n", c.name, Median(fps), Median(wall), Median(ren),
+                Median(enc));
+    report["rendering"].push_back({{"case", c.name},
+                                   {"frames", ClipFrameCount({&m}, 30)},
+                                   {"median_fps", Median(fps)},
+                                   {"median_wall_s", Median(wall)},
+                                   {"median_render_s", Median(ren)},
+                                   {"median_encode_s", Median(enc)}});
+  }
+  if (a.scratch.empty()) fs::remove_all(dir);
+  if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
+  return 0;
+}
+
 int RunPlan(const PlanArgs& a) {
   return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,
                   a.planner, !a.quiet, true);

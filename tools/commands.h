@@ -61,4 +61,15 @@ struct RenderArgs {
 // Simulates (MuJoCo tracking) and renders one trajectory, or two side by side as "A" and "B".
 int RunRender(const RenderArgs& a);
 
+struct BenchSimArgs {
+  std::vector<std::string> tasks{"carry", "place", "handover"};
+  int repeats = 20;        // executions of each planned trajectory
+  int render_repeats = 3;  // clips per rendering case
+  std::string json;
+  std::string scratch;     // directory for the clips (default: a temporary one)
+};
+// Benchmarks execution (us per control step, real-time factor, MuJoCo's raw mj_step beside it)
+// and rendering (render alone; render + encode end to end, both presets and containers).
+int RunBenchSim(const BenchSimArgs& a);
+
 }  // namespace stylecost

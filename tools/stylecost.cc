@@ -102,6 +102,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   r->add_flag("-q,--quiet", ren.quiet, "No progress");
 
+  BenchSimArgs bsim;
+  auto* bs = app.add_subcommand(
+      "bench-sim", "Benchmark execution (us per control step) and rendering/encoding (frames/s)");
+  bs->add_option("--tasks", bsim.tasks, "Tasks")->delimiter(',');
+  bs->add_option("--repeats", bsim.repeats, "Executions per trajectory")->check(CLI::Range(1, 10000));
+  bs->add_option("--render-repeats", bsim.render_repeats, "Clips per rendering case")
+      ->check(CLI::Range(1, 100));
+  bs->add_option("--json", bsim.json, "Write the figures to this JSON file");
+  bs->add_option("--scratch", bsim.scratch, "Keep the benchmark clips in this directory");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +123,7 @@ int main(int argc, char** argv) {
     if (*b) return RunBench(bench);
     if (*s) return RunSimulate(sim);
     if (*r) return RunRender(ren);
+    if (*bs) return RunBenchSim(bsim);
     if (*g) {
       const Task task = LoadTask(ResolveTaskPath(gen_task));
       const auto model = MujocoModel::Load(task.scene_path);
