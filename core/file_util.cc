@@ -32,7 +32,11 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
+  if (!in) {
+    const int err = errno;
+    throw InputError(path + (err == ENOENT ? ": file not found" : ": cannot open file: " +
+                                                                       std::string(std::strerror(err))));
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -49,7 +49,8 @@ TrajectoryFile ReadTrajectoryFile(const std::string& path) {
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
+    throw InputError(path + ": not valid JSON: " + e.what() +
+                     " (waypoints must be finite numbers: NaN and Infinity are not JSON)");
   }
   auto field = [&](const char* k) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(k)) throw InputError(path + ": missing field '" + k + "'");
@@ -69,6 +70,9 @@ TrajectoryFile ReadTrajectoryFile(const std::string& path) {
   const auto& dur = field("duration_s");
   if (!dur.is_number()) throw InputError(path + ": duration_s: expected a number of seconds");
   f.trajectory.duration = dur.get<double>();
+  if (!(f.trajectory.duration > 0))
+    throw InputError(path + ": duration_s: expected a positive number of seconds, got " +
+                     dur.dump());
   const auto& wp = field("waypoints_rad");
   if (!wp.is_array()) throw InputError(path + ": waypoints_rad: expected an array of waypoints");
   const int D = static_cast<int>(f.joint_names.size());

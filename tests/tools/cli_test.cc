@@ -5,7 +5,10 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include <functional>
+#include <nlohmann/json.hpp>
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -79,11 +82,115 @@ TEST_CASE("Bad trajectory files are rejected with the field named") {
   CHECK_THROWS_WITH(
       ReadTrajectoryFile(write(
           "neg.json", head + R"("duration_s": -1, "waypoints_rad": [[0, 0], [1, 1], [2, 2]]})")),
-      Catch::Contains("duration must be a positive number"));
+      Catch::Contains("neg.json: duration_s: expected a positive number of seconds, got -1"));
   CHECK_THROWS_WITH(
       ReadTrajectoryFile(write(
           "nan.json", head + R"("duration_s": 1, "waypoints_rad": [[0, 0], [NaN, 1], [2, 2]]})")),
       Catch::Contains("not valid JSON"));
   CHECK_THROWS_WITH(ReadTrajectoryFile((dir / "none.json").string()),
-                    Catch::Contains("none.json: cannot open file"));
+                    Catch::Contains("none.json: file not found"));
+}
+
+namespace {
+// Plans one handover instance into dir/t.json (the scene is recorded in the file).
+std::string PlannedTrajectory(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string out = (dir / "t.json").string();
+  const Run r = Sh("plan handover --instance table_near_to_person -q -o " + out);
+  REQUIRE(r.code == 0);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("stylecost simulate and render write tracked motions and clips") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_sim_test";
+  fs::remove_all(dir);
+  const std::string traj = PlannedTrajectory(dir);
+  Run r = Sh("simulate " + traj + " -o " + (dir / "tracked.json").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("tracked:") && Catch::Contains("real-time factor"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile((dir / "tracked.json").string()));
+  CHECK(j["format"] == "stylecost.tracked");
+  CHECK(j["waypoints"]["ee"]["position_m"].size() == 10);
+  CHECK(j["report"]["collided"] == false);
+  CHECK(j["provenance"]["instance"] == "table_near_to_person");
+
+  // Render with DISPLAY unset: a side-by-side query clip and a still.
+  r = Sh("render " + traj + " --side-by-side " + traj + " --width 320 --height 240 -o " +
+         (dir / "q.mp4").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("rendering: frame 106/106"));  // progress (3 s + 0.5 s hold)
+  CHECK_THAT(r.out, Catch::Contains("106 frames 640x240"));
+  r = Sh("render " + traj + " --preset study --frame 3 -o " + (dir / "s.png").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(fs::file_size(dir / "s.png") > 10000);
+  r = Sh("render " + traj + " -q --fps 10 --hold 0 -o " + (dir / "c.webm").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("31 frames 640x480"));
+}
+
+TEST_CASE("simulate and render reject bad input with a message and write nothing") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_sim_bad_test";
+  fs::remove_all(dir);
+  const std::string traj = PlannedTrajectory(dir);
+  nlohmann::json good = nlohmann::json::parse(ReadFile(traj));
+  auto variant = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = good;
+    edit(j);
+    const std::string p = (dir / name).string();
+    std::string text = j.dump();
+    const size_t at = text.find("\"NAN\"");
+    if (at != std::string::npos) text.replace(at, 5, "NaN");  // what Python's json writes
+    FILE* f = fopen(p.c_str(), "w");
+    fputs(text.c_str(), f);
+    fclose(f);
+    return p;
+  };
+  const std::string six = variant("six.json", [](nlohmann::json& j) {
+    j["joint_names"].erase(6);
+    for (auto& w : j["waypoints_rad"]) w.erase(6);
+  });
+  const std::string nan = variant("nan.json", [](nlohmann::json& j) { j["waypoints_rad"][4][2] = "NAN"; });
+  const std::string neg = variant("neg.json", [](nlohmann::json& j) { j["duration_s"] = -2; });
+  const std::string noscene = variant("noscene.json", [](nlohmann::json& j) { j.erase("scene"); });
+  const std::string broken = std::string(STYLECOST_TEST_DATA) + "/broken.xml";
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {(dir / "missing.json").string(), "missing.json: file not found"},
+      {six, "six.json: joint_names: the trajectory has 6 joints"},
+      {nan, "nan.json: not valid JSON"},
+      {neg, "neg.json: duration_s: expected a positive number of seconds, got -2"},
+      {noscene, "noscene.json: no \"scene\" field naming the model; give --model"},
+      {traj + " --model " + broken, "broken.xml: MuJoCo could not load the model"},
+  };
+  for (const char* cmd : {"simulate", "render"})
+    for (const Case& c : cases) {
+      const std::string out = (dir / (std::string(cmd) == "render" ? "out.mp4" : "out.json")).string();
+      const Run r = Sh(std::string(cmd) + " " + c.args + " -o " + out);
+      INFO(cmd << " " << c.args << ": " << r.out);
+      CHECK(r.code == 2);
+      CHECK_THAT(r.out, Catch::Contains(c.expect));
+      CHECK_FALSE(fs::exists(out));
+      CHECK_FALSE(fs::exists(out + ".partial"));
+    }
+  Run r = Sh("render " + traj + " -o " + (dir / "x.avi").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("unknown video type '.avi'"));
+  r = Sh("render " + traj + " --camera top -o " + (dir / "x.mp4").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("no camera named 'top'"));
+  CHECK_FALSE(fs::exists(dir / "x.mp4"));
+  r = Sh("render " + traj + " --preset pretty -o " + (dir / "x.mp4").string());
+  CHECK(r.code != 0);
+  CHECK_THAT(r.out, Catch::Contains("--preset"));
+  r = Sh("render " + traj + " --frame 5000 -o " + (dir / "x.png").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("--frame: 5000 is outside the clip's 106 frames"));
+  CHECK_FALSE(fs::exists(dir / "x.png"));
 }
