@@ -34,8 +34,9 @@ std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw InputError(path + (err == ENOENT ? ": file not found" : ": cannot open file: " +
-                                                                       std::string(std::strerror(err))));
+    throw InputError(path + (err == ENOENT
+                                 ? ": file not found"
+                                 : ": cannot open file: " + std::string(std::strerror(err))));
   }
   std::ostringstream ss;
   ss << in.rdbuf();

@@ -111,8 +111,7 @@ EeState TrackedMotion::EeAt(double t) const {
   return e;
 }
 
-TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
-                      const TrackingOptions& o) {
+TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj, const TrackingOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const mjModel* m = model.model();
   const RobotModel& robot = model.world().robot;
@@ -250,7 +249,8 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
       if (fresh) {
         auto name = [&](mjtObj type, int id) {
           const char* n = mj_id2name(m, type, id);
-          return std::string(n ? n : (type == mjOBJ_BODY && id == 0 ? "world" : "#" + std::to_string(id)));
+          return std::string(
+              n ? n : (type == mjOBJ_BODY && id == 0 ? "world" : "#" + std::to_string(id)));
         };
         ev.geom1 = name(mjOBJ_GEOM, key.first);
         ev.geom2 = name(mjOBJ_GEOM, key.second);
@@ -272,8 +272,9 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj,
   r.rms_joint_error = std::sqrt(sum_e2 / (static_cast<double>(N) * D));
   r.rms_ee_error = std::sqrt(sum_ee2 / N);
   for (auto& [key, ev] : contacts) r.contacts.push_back(ev);
-  std::sort(r.contacts.begin(), r.contacts.end(),
-            [](const ContactEvent& a, const ContactEvent& b) { return a.first_time < b.first_time; });
+  std::sort(r.contacts.begin(), r.contacts.end(), [](const ContactEvent& a, const ContactEvent& b) {
+    return a.first_time < b.first_time;
+  });
   for (int i = 0; i < mjNWARNING; ++i)
     if (d->warning[i].number > 0)
       r.warnings.push_back(std::string(WarningName(i)) + " (" +
@@ -341,8 +342,10 @@ nlohmann::json EeJson(const std::vector<EeState>& ee) {
     vel.push_back({e.velocity.x(), e.velocity.y(), e.velocity.z()});
     ang.push_back({e.angular_velocity.x(), e.angular_velocity.y(), e.angular_velocity.z()});
   }
-  return {{"position_m", pos},      {"quat_wxyz", quat},
-          {"direction", dir},       {"velocity_m_s", vel},
+  return {{"position_m", pos},
+          {"quat_wxyz", quat},
+          {"direction", dir},
+          {"velocity_m_s", vel},
           {"angular_velocity_rad_s", ang}};
 }
 
@@ -384,8 +387,8 @@ struct Reader {
     const Eigen::MatrixXd p = Matrix(Get(j, field, "position_m"), field + ".position_m", 3, n);
     const Eigen::MatrixXd q = Matrix(Get(j, field, "quat_wxyz"), field + ".quat_wxyz", 4, n);
     const Eigen::MatrixXd v = Matrix(Get(j, field, "velocity_m_s"), field + ".velocity_m_s", 3, n);
-    const Eigen::MatrixXd w = Matrix(Get(j, field, "angular_velocity_rad_s"),
-                                     field + ".angular_velocity_rad_s", 3, n);
+    const Eigen::MatrixXd w =
+        Matrix(Get(j, field, "angular_velocity_rad_s"), field + ".angular_velocity_rad_s", 3, n);
     std::vector<EeState> ee(n);
     for (int k = 0; k < n; ++k) {
       ee[k].time = time[k];
@@ -537,7 +540,8 @@ TrackedMotion ReadTrackedFile(const std::string& path) {
     ev.steps = c.value("steps", 0);
     r.contacts.push_back(ev);
   }
-  for (const auto& w : rd.Get(rep, "report", "warnings")) r.warnings.push_back(w.get<std::string>());
+  for (const auto& w : rd.Get(rep, "report", "warnings"))
+    r.warnings.push_back(w.get<std::string>());
   return m;
 }
 

@@ -25,21 +25,21 @@
 namespace stylecost {
 
 struct TrackingOptions {
-  double frequency_hz = 10;   // PD bandwidth f (Hz)
-  double damping_ratio = 1;   // zeta
-  bool feedforward = true;    // add M(q) qdd_ref
-  double hold_s = 0;          // keep tracking the goal for this long after the duration (s)
-  double contact_depth = 0;   // a contact counts when MuJoCo's distance is below -depth (m)
+  double frequency_hz = 10;  // PD bandwidth f (Hz)
+  double damping_ratio = 1;  // zeta
+  bool feedforward = true;   // add M(q) qdd_ref
+  double hold_s = 0;         // keep tracking the goal for this long after the duration (s)
+  double contact_depth = 0;  // a contact counts when MuJoCo's distance is below -depth (m)
 };
 
 // End-effector state in the world frame (z up, metres). `direction` is the site's z axis: where
 // the hand points.
 struct EeState {
-  double time = 0;                                        // s
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();     // m
+  double time = 0;                                     // s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();   // unit
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     // m/s
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();        // unit
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // m/s
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // rad/s
 };
 
@@ -51,18 +51,18 @@ struct ContactEvent {
 };
 
 struct TrackingReport {
-  int steps = 0;                  // control steps simulated
-  double dt = 0;                  // control (= physics) step, s
-  double simulated_s = 0;         // simulated time, s
-  double wall_time_s = 0;         // whole Execute call
-  double step_time_us = 0;        // mean wall time per control step (control + mj_step)
-  double real_time_factor = 0;    // simulated_s / wall_time_s
-  double rms_joint_error = 0;     // rad, over all joints and steps
-  double max_joint_error = 0;     // rad
-  std::string max_error_joint;    // joint name of max_joint_error
-  double rms_ee_error = 0;        // m, end-effector position vs the reference's
-  double max_ee_error = 0;        // m
-  double final_joint_error = 0;   // rad, max over joints at the last step
+  int steps = 0;                 // control steps simulated
+  double dt = 0;                 // control (= physics) step, s
+  double simulated_s = 0;        // simulated time, s
+  double wall_time_s = 0;        // whole Execute call
+  double step_time_us = 0;       // mean wall time per control step (control + mj_step)
+  double real_time_factor = 0;   // simulated_s / wall_time_s
+  double rms_joint_error = 0;    // rad, over all joints and steps
+  double max_joint_error = 0;    // rad
+  std::string max_error_joint;   // joint name of max_joint_error
+  double rms_ee_error = 0;       // m, end-effector position vs the reference's
+  double max_ee_error = 0;       // m
+  double final_joint_error = 0;  // rad, max over joints at the last step
   std::vector<ContactEvent> contacts;
   int saturated_steps = 0;                 // steps with at least one torque clamped
   std::vector<int> saturated_joint_steps;  // per joint
@@ -76,16 +76,16 @@ struct TrackingReport {
 // What the robot did. Column k of the D x N matrices is control step k at time[k].
 struct TrackedMotion {
   std::vector<std::string> joint_names;
-  std::string model;          // the MJCF file
-  double duration = 0;        // the trajectory's duration, s (time may extend past it: hold)
-  Eigen::VectorXd time;       // N, s
-  Eigen::MatrixXd q, qd;      // D x N, rad and rad/s
+  std::string model;              // the MJCF file
+  double duration = 0;            // the trajectory's duration, s (time may extend past it: hold)
+  Eigen::VectorXd time;           // N, s
+  Eigen::MatrixXd q, qd;          // D x N, rad and rad/s
   Eigen::MatrixXd q_ref, qd_ref;  // D x N, the reference
-  Eigen::MatrixXd tau;        // D x N, applied joint torque (after clamping), N m
-  std::vector<EeState> ee;    // N
+  Eigen::MatrixXd tau;            // D x N, applied joint torque (after clamping), N m
+  std::vector<EeState> ee;        // N
   // At the waypoint times t_i = i * duration / (T - 1) (interpolated between control steps).
-  Eigen::VectorXd waypoint_time;  // T, s
-  Eigen::MatrixXd waypoint_q;     // D x T, tracked joints
+  Eigen::VectorXd waypoint_time;     // T, s
+  Eigen::MatrixXd waypoint_q;        // D x T, tracked joints
   std::vector<EeState> waypoint_ee;  // T
   TrackingReport report;
 

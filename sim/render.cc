@@ -75,8 +75,7 @@ Renderer::Renderer(const MujocoModel& model, int panel_width, int height, int pa
       std::string names;
       for (int c = 0; c < r.m->ncam; ++c)
         names += (names.empty() ? "" : ", ") + std::string(mj_id2name(r.m, mjOBJ_CAMERA, c));
-      throw InputError(model.path() + ": no camera named '" + camera + "' (it has: " + names +
-                       ")");
+      throw InputError(model.path() + ": no camera named '" + camera + "' (it has: " + names + ")");
     }
     r.cam.type = mjCAMERA_FIXED;
     r.cam.fixedcamid = id;
@@ -135,8 +134,7 @@ void Renderer::Render(const std::vector<View>& views, Image* out) {
       const auto& P = *v.path;
       // At most ~100 segments: skip samples evenly.
       const size_t stride = std::max<size_t>(1, P.size() / 100);
-      for (size_t k = 0; k + stride < P.size() && r.scn.ngeom < r.scn.maxgeom;
-           k += stride) {
+      for (size_t k = 0; k + stride < P.size() && r.scn.ngeom < r.scn.maxgeom; k += stride) {
         mjvGeom* g = r.scn.geoms + r.scn.ngeom++;
         mjv_initGeom(g, mjGEOM_LINE, nullptr, nullptr, nullptr, rgba);
         const Eigen::Vector3d& a = P[k];

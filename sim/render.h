@@ -29,9 +29,9 @@ struct Image {
 
 // What to draw in one view (one panel of a frame).
 struct View {
-  Eigen::VectorXd q;                           // joint configuration, rad
+  Eigen::VectorXd q;                                   // joint configuration, rad
   const std::vector<Eigen::Vector3d>* path = nullptr;  // end-effector path overlay (world, m)
-  std::string label;                           // big letter in the top-left corner ("A")
+  std::string label;                                   // big letter in the top-left corner ("A")
 };
 
 class Renderer {

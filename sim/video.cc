@@ -141,8 +141,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   if (!mp4 && ext != ".webm")
     throw InputError(path + ": unknown video type '" + ext + "' (expected .mp4 or .webm)");
   if (width < 16 || height < 16 || width % 2 || height % 2)
-    throw InputError(path + ": video size " + std::to_string(width) + "x" +
-                     std::to_string(height) + ": expected even sizes of at least 16 pixels");
+    throw InputError(path + ": video size " + std::to_string(width) + "x" + std::to_string(height) +
+                     ": expected even sizes of at least 16 pixels");
   if (!(fps > 0 && fps <= 240)) throw InputError(path + ": fps: expected 0 < fps <= 240");
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty() && !fs::is_directory(parent))
@@ -311,10 +311,10 @@ VideoInfo ProbeVideo(const std::string& path) {
   avcodec_send_packet(closer.dec, nullptr);
   receive();
   if (last_pts != AV_NOPTS_VALUE && info.fps > 0)
-    info.duration_s = last_pts * av_q2d(st->time_base) -
-                      (st->start_time != AV_NOPTS_VALUE ? st->start_time * av_q2d(st->time_base)
-                                                        : 0) +
-                      1 / info.fps;
+    info.duration_s =
+        last_pts * av_q2d(st->time_base) -
+        (st->start_time != AV_NOPTS_VALUE ? st->start_time * av_q2d(st->time_base) : 0) +
+        1 / info.fps;
   return info;
 }
 
@@ -341,8 +341,7 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
   if (o.overlay_path)
     for (size_t i = 0; i < motions.size(); ++i)
       for (const EeState& e : motions[i]->ee) paths[i].push_back(e.position);
-  Renderer renderer(model, o.width, o.height, static_cast<int>(motions.size()), o.preset,
-                    o.camera);
+  Renderer renderer(model, o.width, o.height, static_cast<int>(motions.size()), o.preset, o.camera);
   ClipStats s;
   s.width = renderer.width();
   s.height = renderer.height();

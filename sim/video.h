@@ -42,9 +42,9 @@ class VideoWriter {
 struct VideoInfo {
   std::string container, codec, pixel_format;
   int width = 0, height = 0;
-  int frames = 0;          // decoded frames
-  double fps = 0;          // stream average frame rate
-  double duration_s = 0;   // last frame's end (pts + frame duration), s
+  int frames = 0;         // decoded frames
+  double fps = 0;         // stream average frame rate
+  double duration_s = 0;  // last frame's end (pts + frame duration), s
 };
 // Opens and decodes every frame. Throws InputError when the file is missing or does not decode.
 VideoInfo ProbeVideo(const std::string& path);
@@ -56,7 +56,7 @@ struct ClipOptions {
   double fps = 30;
   std::string camera = "front";
   RenderPreset preset = RenderPreset::kFast;
-  bool overlay_path = false;      // draw the end-effector path
+  bool overlay_path = false;                          // draw the end-effector path
   std::function<void(int done, int total)> progress;  // called after each frame
 };
 struct ClipStats {

@@ -1,5 +1,7 @@
 #include "tools/commands.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <iostream>
 #include <map>
 #include <optional>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -56,7 +57,8 @@ double Quantile(std::vector<double> v, double q) {
 // Plans the instances of one task; writes trajectories into out (file or directory).
 int PlanTask(const std::string& task_path, const std::string& only, const std::string& cost_name,
              int T_override, double duration_override, const std::string& out, uint64_t seed,
-             const PlannerOptions& popt, bool print_messages, bool header) {
+             const PlannerOptions& popt, bool print_messages, bool header,
+             std::vector<std::pair<std::string, std::string>>* written = nullptr) {
   const Task task = LoadTask(task_path);
   const auto model = MujocoModel::Load(task.scene_path);
   const CollisionWorld& world = model->world();
@@ -90,7 +92,10 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
       f.provenance = {{"task", task.name},     {"task_file", task.file}, {"scene", task.scene_path},
                       {"instance", inst.name}, {"split", inst.split},    {"cost", cost.Describe()},
                       {"seed", seed},          {"result", ToJson(r)}};
-      WriteTrajectoryFile(single_file ? out : out + "/" + task.name + "_" + inst.name + ".json", f);
+      const std::string path =
+          single_file ? out : out + "/" + task.name + "_" + inst.name + ".json";
+      WriteTrajectoryFile(path, f);
+      if (written && r.ok()) written->push_back({path, inst.split});
     }
   }
   if (!found) {
@@ -179,11 +184,11 @@ int RunRender(const RenderArgs& a) {
   const bool png = fs::path(a.out).extension() == ".png";
   if (png && frame < 0) frame = static_cast<int>(l.file.trajectory.duration * clip.fps / 2);
   const ClipStats s = RenderClip(*l.model, ptrs, labels, a.out, clip, png ? frame : -1);
-  std::printf("wrote %s: %d frame%s %dx%d, %s preset, %.2f s (%.0f frames/s; render %.2f s, "
-              "encode %.2f s on the other core) on %s\n",
-              a.out.c_str(), s.frames, s.frames == 1 ? "" : "s", s.width, s.height,
-              a.preset.c_str(), s.wall_s, s.fps(), s.render_s, s.encode_s,
-              s.gl_renderer.c_str());
+  std::printf(
+      "wrote %s: %d frame%s %dx%d, %s preset, %.2f s (%.0f frames/s; render %.2f s, "
+      "encode %.2f s on the other core) on %s\n",
+      a.out.c_str(), s.frames, s.frames == 1 ? "" : "s", s.width, s.height, a.preset.c_str(),
+      s.wall_s, s.fps(), s.render_s, s.encode_s, s.gl_renderer.c_str());
   return 0;
 }
 
@@ -235,10 +240,9 @@ int RunBenchSim(const BenchSimArgs& a) {
   }
   // Rendering on carry's held-out motion (with a 0.5 s hold).
   const std::string dir =
-      a.scratch.empty() ? (fs::temp_directory_path() / ("stylecost_bench_" +
-                                                         std::to_string(getpid())))
-                              .string()
-                        : a.scratch;
+      a.scratch.empty()
+          ? (fs::temp_directory_path() / ("stylecost_bench_" + std::to_string(getpid()))).string()
+          : a.scratch;
   fs::create_directories(dir);
   const TrackedMotion& m = carry_motions[0];
   const TrackedMotion& m2 = carry_motions.size() > 1 ? carry_motions[1] : carry_motions[0];
@@ -311,17 +315,54 @@ int RunPlan(const PlanArgs& a) {
                   a.planner, !a.quiet, true);
 }
 
-int RunDemo(const std::string& out_dir, const PlannerOptions& planner) {
+int RunDemo(const DemoArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   int failures = 0;
   bool header = true;
+  std::vector<std::pair<std::string, std::string>> written;  // trajectory file, split
   for (const char* t : {"carry", "place", "handover"}) {
-    failures += PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, out_dir, 1, planner, false, header);
+    failures +=
+        PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, a.planner, false, header, &written);
     header = false;
   }
+  // Execute every planned trajectory in MuJoCo; render the held-out ones (what a study shows).
+  std::printf("\nExecution in MuJoCo (PD tracking; the goal held 0.5 s)\n");
+  std::printf("%-44s %10s %10s %10s %9s %9s %s\n", "trajectory", "rms_rad", "max_rad", "ee_mm",
+              "contacts", "RTF", "video");
+  fs::create_directories(a.out + "/tracked");
+  if (a.video != "none") fs::create_directories(a.out + "/videos");
+  std::map<std::string, std::shared_ptr<const MujocoModel>> models;
+  TrackingOptions track;
+  track.hold_s = 0.5;
+  int bad_tracking = 0;
+  for (const auto& [path, split] : written) {
+    const TrajectoryFile f = ReadTrajectoryFile(path);
+    const std::string scene = f.provenance["scene"].get<std::string>();
+    if (!models.count(scene)) models[scene] = MujocoModel::Load(scene);
+    const MujocoModel& model = *models[scene];
+    const TrackedMotion m = Execute(model, f.trajectory, track);
+    const std::string stem = fs::path(path).stem().string();
+    WriteTrackedFile(a.out + "/tracked/" + stem + ".json", m, {{"trajectory", path}});
+    bad_tracking += !m.report.ok();
+    std::string video = "-";
+    if (a.video == "all" || (a.video == "held_out" && split == "held_out")) {
+      video = a.out + "/videos/" + stem + ".mp4";
+      ClipOptions clip;
+      clip.overlay_path = true;
+      RenderClip(model, {&m}, {""}, video, clip);
+    }
+    std::printf("%-44s %10.2e %10.2e %10.3f %9zu %9.0f %s\n", stem.c_str(),
+                m.report.rms_joint_error, m.report.max_joint_error, 1e3 * m.report.max_ee_error,
+                m.report.contacts.size(), m.report.real_time_factor, video.c_str());
+    if (!m.report.ok()) std::printf("    %s\n", m.report.Summary().c_str());
+  }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n%d failed; trajectories in %s/ (%.2f s in all)\n", failures, out_dir.c_str(), s);
-  return failures;
+  std::printf(
+      "\n%d plans failed, %d executions had problems; trajectories in %s/, tracked "
+      "motions in %s/tracked/%s (%.2f s in all)\n",
+      failures, bad_tracking, a.out.c_str(), a.out.c_str(),
+      a.video == "none" ? "" : (", videos in " + a.out + "/videos/").c_str(), s);
+  return failures + bad_tracking;
 }
 
 int RunBench(const BenchArgs& a) {

@@ -25,8 +25,14 @@ struct PlanArgs {
 // Plans and writes trajectories; returns the number of failed instances.
 int RunPlan(const PlanArgs& a);
 
-// Plans every instance of every shipped task with SSD and prints a table. Returns failures.
-int RunDemo(const std::string& out_dir, const PlannerOptions& planner);
+// Plans every instance of every shipped task with SSD, executes each in MuJoCo, renders the
+// held-out ones, and prints tables. Returns the number of failed plans and executions.
+struct DemoArgs {
+  std::string out = "out/demo";
+  std::string video = "held_out";  // none, held_out, all
+  PlannerOptions planner;
+};
+int RunDemo(const DemoArgs& a);
 
 struct BenchArgs {
   std::vector<std::string> tasks{"carry", "place", "handover"};
@@ -66,7 +72,7 @@ struct BenchSimArgs {
   int repeats = 20;        // executions of each planned trajectory
   int render_repeats = 3;  // clips per rendering case
   std::string json;
-  std::string scratch;     // directory for the clips (default: a temporary one)
+  std::string scratch;  // directory for the clips (default: a temporary one)
 };
 // Benchmarks execution (us per control step, real-time factor, MuJoCo's raw mj_step beside it)
 // and rendering (render alone; render + encode end to end, both presets and containers).

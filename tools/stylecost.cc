@@ -41,12 +41,14 @@ int main(int argc, char** argv) {
   p->add_flag("-q,--quiet", plan.quiet, "Print only the summary table");
   AddPlannerOptions(p, &plan.planner);
 
-  std::string demo_out = "out/demo";
-  PlannerOptions demo_planner;
-  auto* d = app.add_subcommand(
-      "demo", "Plan every instance of every shipped task with the SSD cost and print a table");
-  d->add_option("-o,--out", demo_out, "Directory for the trajectories");
-  AddPlannerOptions(d, &demo_planner);
+  DemoArgs demo;
+  auto* d = app.add_subcommand("demo",
+                               "Plan every instance of every shipped task with the SSD cost, "
+                               "execute each in MuJoCo and render the held-out ones");
+  d->add_option("-o,--out", demo.out, "Output directory");
+  d->add_option("--video", demo.video, "Which executions to render: none, held_out, all")
+      ->check(CLI::IsMember({"none", "held_out", "all"}));
+  AddPlannerOptions(d, &demo.planner);
 
   std::string gen_task, gen_out;
   int gen_count = 10;
@@ -92,12 +94,14 @@ int main(int argc, char** argv) {
   r->add_option("--model", ren.model, "MJCF model (default: the trajectory's scene)");
   r->add_option("--preset", ren.preset, "fast (labeling) or study (full quality)")
       ->check(CLI::IsMember({"fast", "study"}));
-  r->add_option("--width", ren.clip.width, "Width of one panel (pixels)")->check(CLI::Range(16, 4096));
+  r->add_option("--width", ren.clip.width, "Width of one panel (pixels)")
+      ->check(CLI::Range(16, 4096));
   r->add_option("--height", ren.clip.height, "Height (pixels)")->check(CLI::Range(16, 4096));
   r->add_option("--fps", ren.clip.fps, "Frames per second")->check(CLI::Range(1.0, 240.0));
   r->add_option("--camera", ren.clip.camera, "Camera of the scene (front, side)");
   r->add_flag("--overlay-path", ren.clip.overlay_path, "Draw the end-effector path");
-  r->add_option("--hold", ren.hold_s, "Seconds the final pose is shown")->check(CLI::Range(0.0, 60.0));
+  r->add_option("--hold", ren.hold_s, "Seconds the final pose is shown")
+      ->check(CLI::Range(0.0, 60.0));
   r->add_option("--frame", ren.frame, "For .png: the frame to write (default: mid-motion)")
       ->check(CLI::NonNegativeNumber);
   r->add_flag("-q,--quiet", ren.quiet, "No progress");
@@ -106,7 +110,8 @@ int main(int argc, char** argv) {
   auto* bs = app.add_subcommand(
       "bench-sim", "Benchmark execution (us per control step) and rendering/encoding (frames/s)");
   bs->add_option("--tasks", bsim.tasks, "Tasks")->delimiter(',');
-  bs->add_option("--repeats", bsim.repeats, "Executions per trajectory")->check(CLI::Range(1, 10000));
+  bs->add_option("--repeats", bsim.repeats, "Executions per trajectory")
+      ->check(CLI::Range(1, 10000));
   bs->add_option("--render-repeats", bsim.render_repeats, "Clips per rendering case")
       ->check(CLI::Range(1, 100));
   bs->add_option("--json", bsim.json, "Write the figures to this JSON file");
@@ -119,7 +124,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*p) return RunPlan(plan) == 0 ? 0 : 1;
-    if (*d) return RunDemo(demo_out, demo_planner) == 0 ? 0 : 1;
+    if (*d) return RunDemo(demo) == 0 ? 0 : 1;
     if (*b) return RunBench(bench);
     if (*s) return RunSimulate(sim);
     if (*r) return RunRender(ren);

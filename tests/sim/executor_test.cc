@@ -67,8 +67,7 @@ TEST_CASE("Every planned task trajectory tracks within the stated bounds; withou
       CHECK(m.time[m.num_steps() - 1] == Approx(traj.duration).margin(1e-9));
       // The reference is the planner's path: it passes through the waypoints.
       for (int t = 0; t < traj.num_waypoints(); ++t)
-        CHECK((m.waypoint_q.col(t) - traj.waypoints.col(t)).cwiseAbs().maxCoeff() <
-              kMaxJointError);
+        CHECK((m.waypoint_q.col(t) - traj.waypoints.col(t)).cwiseAbs().maxCoeff() < kMaxJointError);
       // Torques stay within the motors' limits (30.5 and 6.8 N m).
       CHECK(m.tau.topRows(4).cwiseAbs().maxCoeff() <= 30.5 + 1e-9);
       CHECK(m.tau.bottomRows(3).cwiseAbs().maxCoeff() <= 6.8 + 1e-9);

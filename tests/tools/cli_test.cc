@@ -2,13 +2,13 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
-#include <functional>
-#include <nlohmann/json.hpp>
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -154,7 +154,8 @@ TEST_CASE("simulate and render reject bad input with a message and write nothing
     j["joint_names"].erase(6);
     for (auto& w : j["waypoints_rad"]) w.erase(6);
   });
-  const std::string nan = variant("nan.json", [](nlohmann::json& j) { j["waypoints_rad"][4][2] = "NAN"; });
+  const std::string nan =
+      variant("nan.json", [](nlohmann::json& j) { j["waypoints_rad"][4][2] = "NAN"; });
   const std::string neg = variant("neg.json", [](nlohmann::json& j) { j["duration_s"] = -2; });
   const std::string noscene = variant("noscene.json", [](nlohmann::json& j) { j.erase("scene"); });
   const std::string broken = std::string(STYLECOST_TEST_DATA) + "/broken.xml";
@@ -171,7 +172,8 @@ TEST_CASE("simulate and render reject bad input with a message and write nothing
   };
   for (const char* cmd : {"simulate", "render"})
     for (const Case& c : cases) {
-      const std::string out = (dir / (std::string(cmd) == "render" ? "out.mp4" : "out.json")).string();
+      const std::string out =
+          (dir / (std::string(cmd) == "render" ? "out.mp4" : "out.json")).string();
       const Run r = Sh(std::string(cmd) + " " + c.args + " -o " + out);
       INFO(cmd << " " << c.args << ": " << r.out);
       CHECK(r.code == 2);
