@@ -1,0 +1,237 @@
+#include "core/neural_cost.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.h"
+
+namespace stylecost {
+
+Mlp::Mlp(std::vector<int> sizes, uint64_t seed) : sizes_(std::move(sizes)) {
+  if (sizes_.size() < 2) throw InputError("network: expected at least an input and an output size");
+  for (int s : sizes_)
+    if (s < 1 || s > 4096) throw InputError("network: layer sizes must be 1..4096");
+  std::mt19937_64 rng(seed);
+  for (size_t l = 0; l + 1 < sizes_.size(); ++l) {
+    const int in = sizes_[l], out = sizes_[l + 1];
+    const double a = std::sqrt(6.0 / (in + out));  // Glorot uniform
+    std::uniform_real_distribution<double> u(-a, a);
+    Eigen::MatrixXd W(out, in);
+    for (int i = 0; i < W.size(); ++i) W.data()[i] = u(rng);
+    W_.push_back(W);
+    b_.push_back(Eigen::VectorXd::Zero(out));
+  }
+}
+
+int Mlp::num_params() const {
+  int n = 0;
+  for (size_t l = 0; l < W_.size(); ++l) n += W_[l].size() + b_[l].size();
+  return n;
+}
+
+Eigen::VectorXd Mlp::params() const {
+  Eigen::VectorXd p(num_params());
+  int k = 0;
+  for (size_t l = 0; l < W_.size(); ++l) {
+    p.segment(k, W_[l].size()) = Eigen::Map<const Eigen::VectorXd>(W_[l].data(), W_[l].size());
+    k += W_[l].size();
+    p.segment(k, b_[l].size()) = b_[l];
+    k += b_[l].size();
+  }
+  return p;
+}
+
+void Mlp::set_params(const Eigen::VectorXd& p) {
+  if (p.size() != num_params()) throw std::invalid_argument("Mlp::set_params: wrong size");
+  int k = 0;
+  for (size_t l = 0; l < W_.size(); ++l) {
+    Eigen::Map<Eigen::VectorXd>(W_[l].data(), W_[l].size()) = p.segment(k, W_[l].size());
+    k += W_[l].size();
+    b_[l] = p.segment(k, b_[l].size());
+    k += b_[l].size();
+  }
+}
+
+Eigen::MatrixXd Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& Z, Cache* cache,
+                             double dropout, std::mt19937_64* rng) const {
+  if (Z.rows() != inputs()) throw std::invalid_argument("Mlp::Forward: wrong input size");
+  const int L = num_layers();
+  Eigen::MatrixXd a = Z;
+  if (cache) {
+    cache->acts.assign(1, Z);
+    cache->masks.clear();
+  }
+  std::bernoulli_distribution keep(1 - dropout);
+  for (int l = 0; l < L; ++l) {
+    Eigen::MatrixXd h = W_[l] * a;
+    h.colwise() += b_[l];
+    if (l == L - 1) return h;
+    a = h.array().tanh().matrix();
+    if (dropout > 0 && rng) {
+      Eigen::MatrixXd m(a.rows(), a.cols());
+      for (int i = 0; i < m.size(); ++i) m.data()[i] = keep(*rng) ? 1 / (1 - dropout) : 0;
+      if (cache) cache->masks.push_back(m);
+      if (cache) cache->acts.push_back(a);  // tanh before dropout (for the derivative)
+      a = a.cwiseProduct(m);
+    } else if (cache) {
+      cache->acts.push_back(a);
+    }
+  }
+  return a;
+}
+
+Eigen::MatrixXd Mlp::Backward(const Cache& cache, const Eigen::Ref<const Eigen::MatrixXd>& dY,
+                              Eigen::VectorXd* grad) const {
+  const int L = num_layers();
+  const bool drop = !cache.masks.empty();
+  // Offsets of each layer's parameters.
+  std::vector<int> off(L);
+  int k = 0;
+  for (int l = 0; l < L; ++l) {
+    off[l] = k;
+    k += W_[l].size() + b_[l].size();
+  }
+  Eigen::MatrixXd delta = dY;
+  for (int l = L - 1; l >= 0; --l) {
+    // Input of layer l: Z for l = 0, else the hidden activation after dropout.
+    const Eigen::MatrixXd in =
+        l == 0 ? cache.acts[0]
+               : (drop ? Eigen::MatrixXd(cache.acts[l].cwiseProduct(cache.masks[l - 1]))
+                       : cache.acts[l]);
+    if (grad) {
+      Eigen::Map<Eigen::MatrixXd>(grad->data() + off[l], W_[l].rows(), W_[l].cols()) +=
+          delta * in.transpose();
+      grad->segment(off[l] + W_[l].size(), b_[l].size()) += delta.rowwise().sum();
+    }
+    Eigen::MatrixXd up = W_[l].transpose() * delta;
+    if (l == 0) return up;
+    const Eigen::MatrixXd& th = cache.acts[l];  // tanh values
+    up.array() *= 1 - th.array().square();
+    if (drop) up.array() *= cache.masks[l - 1].array();
+    delta = std::move(up);
+  }
+  return delta;
+}
+
+Eigen::MatrixXd Mlp::InputJacobian(const Eigen::Ref<const Eigen::VectorXd>& z) const {
+  const int L = num_layers();
+  Eigen::VectorXd a = z;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(inputs(), inputs());
+  for (int l = 0; l < L; ++l) {
+    Eigen::VectorXd h = W_[l] * a + b_[l];
+    J = W_[l] * J;
+    if (l == L - 1) break;
+    a = h.array().tanh().matrix();
+    J = (1 - a.array().square()).matrix().asDiagonal() * J;
+  }
+  return J;
+}
+
+int NeuralInputSize(int D) { return 2 * D + 7; }
+
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s) {
+  const int D = s.D(), T = s.T();
+  Eigen::MatrixXd in(NeuralInputSize(D), T);
+  for (int t = 0; t < T; ++t) {
+    in.col(t).head(D) = s.q.col(t);
+    in.col(t).segment(D, D) = s.q.col(t > 0 ? t - 1 : 0);
+    in(2 * D, t) = T > 1 ? t / static_cast<double>(T - 1) : 0.0;
+    in.col(t).segment(2 * D + 1, 3) = s.position.col(t);
+    in.col(t).segment(2 * D + 4, 3) = s.direction.col(t);
+  }
+  return in;
+}
+
+NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp,
+                       Eigen::VectorXd input_mean, Eigen::VectorXd input_scale)
+    : robot_(std::move(robot)),
+      mlp_(std::move(mlp)),
+      mean_(std::move(input_mean)),
+      scale_(std::move(input_scale)) {
+  const int n = NeuralInputSize(robot_->dof());
+  if (mlp_.num_layers() < 1 || mlp_.inputs() != n)
+    throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
+                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n));
+  if (mean_.size() != n || scale_.size() != n)
+    throw InputError("neural cost: input normalization must have " + std::to_string(n) +
+                     " entries");
+  if (!(scale_.array() > 0).all() || !mean_.allFinite() || !scale_.allFinite())
+    throw InputError("neural cost: input scales must be positive and finite");
+}
+
+std::string NeuralCost::Describe() const {
+  std::ostringstream os;
+  os << "neural(";
+  for (size_t i = 0; i < mlp_.sizes().size(); ++i) os << (i ? "-" : "") << mlp_.sizes()[i];
+  os << ")";
+  return os.str();
+}
+
+Eigen::MatrixXd NeuralCost::Normalized(const WaypointStates& s) const {
+  Eigen::MatrixXd z = NeuralInputs(s);
+  z.colwise() -= mean_;
+  z.array().colwise() /= scale_.array();
+  return z;
+}
+
+double NeuralCost::Value(const WaypointStates& s) const {
+  return mlp_.Forward(Normalized(s), nullptr).squaredNorm();
+}
+
+double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                          Eigen::MatrixXd* grad) const {
+  const WaypointStates s = KinematicStates(*robot_, x);
+  const Eigen::MatrixXd z = Normalized(s);
+  Mlp::Cache cache;
+  const Eigen::MatrixXd y = mlp_.Forward(z, grad ? &cache : nullptr);
+  if (!grad) return y.squaredNorm();
+  Eigen::MatrixXd din = mlp_.Backward(cache, 2 * y, nullptr);
+  din.array().colwise() /= scale_.array();
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+  const int D = s.D();
+  for (int t = 0; t < s.T(); ++t) {
+    grad->col(t) += din.col(t).head(D) + g.Jp[t].transpose() * din.col(t).segment(2 * D + 1, 3) +
+                    g.Jd[t].transpose() * din.col(t).segment(2 * D + 4, 3);
+    grad->col(t > 0 ? t - 1 : 0) += din.col(t).segment(D, D);
+  }
+  return y.squaredNorm();
+}
+
+void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, Eigen::MatrixXd* Dcur,
+                                  Eigen::MatrixXd* Dprev) const {
+  const int D = robot_->dof();
+  const int n = NeuralInputSize(D);
+  Dcur->setZero(n, D);
+  Dprev->setZero(n, D);
+  Dcur->topRows(D).setIdentity();
+  if (t > 0) {
+    Dprev->middleRows(D, D).setIdentity();
+  } else {
+    Dcur->middleRows(D, D).setIdentity();  // x[-1] = x[0]
+  }
+  Dcur->middleRows(2 * D + 1, 3) = g.Jp[t];
+  Dcur->middleRows(2 * D + 4, 3) = g.Jd[t];
+}
+
+void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                              BlockTridiagonal* H) const {
+  const WaypointStates s = KinematicStates(*robot_, x);
+  const Eigen::MatrixXd z = Normalized(s);
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+  Eigen::MatrixXd Dcur, Dprev;
+  const Eigen::VectorXd inv_scale = scale_.cwiseInverse();
+  for (int t = 0; t < s.T(); ++t) {
+    const Eigen::MatrixXd Jin = mlp_.InputJacobian(z.col(t)) * inv_scale.asDiagonal();
+    InputDerivatives(g, t, &Dcur, &Dprev);
+    const Eigen::MatrixXd A = Jin * Dcur;
+    H->diag[t] += 2 * weight * A.transpose() * A;
+    if (t > 0) {
+      const Eigen::MatrixXd B = Jin * Dprev;
+      H->diag[t - 1] += 2 * weight * B.transpose() * B;
+      H->lower[t - 1] += 2 * weight * A.transpose() * B;
+    }
+  }
+}
+
+}  // namespace stylecost

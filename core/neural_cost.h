@@ -1,0 +1,95 @@
+// The neural style cost C^NN(x) = sum_t ||y_t||^2 (paper, Section II-C).
+//
+// y_t = MLP(z_t), z_t = (in_t - mean) / scale, in_t = [x[t], x[t-1], t / (T - 1), end-effector
+// position (m), pointing direction] (x[-1] = x[0]): 2 D + 7 inputs (21 for the 7-DOF arm). The
+// MLP has tanh hidden layers (42 and 21 units by default), a linear output (21), and dropout
+// after each hidden layer in training only. Written with Eigen; backpropagation is analytic, to
+// the parameters (learning) and through forward kinematics to the waypoints (optimization).
+// The Hessian given to the optimizer is Gauss-Newton, 2 sum_t J_t^T J_t (a sum of squares).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/cost.h"
+#include "core/kinematics.h"
+#include "core/style_features.h"
+
+namespace stylecost {
+
+class Mlp {
+ public:
+  Mlp() = default;
+  // sizes: input, hidden..., output. Glorot-uniform weights, zero biases, from the seed.
+  Mlp(std::vector<int> sizes, uint64_t seed);
+  const std::vector<int>& sizes() const { return sizes_; }
+  int inputs() const { return sizes_.front(); }
+  int outputs() const { return sizes_.back(); }
+  int num_layers() const { return static_cast<int>(W_.size()); }
+  int num_params() const;
+  // Parameters flattened layer by layer (W column-major, then b).
+  Eigen::VectorXd params() const;
+  void set_params(const Eigen::VectorXd& p);
+  std::vector<Eigen::MatrixXd>& W() { return W_; }
+  std::vector<Eigen::VectorXd>& b() { return b_; }
+  const std::vector<Eigen::MatrixXd>& W() const { return W_; }
+  const std::vector<Eigen::VectorXd>& b() const { return b_; }
+
+  // Forward pass on the columns of Z (inputs x N). `acts` keeps the hidden activations (after
+  // dropout) for Backward. With dropout p > 0 and an rng, hidden units are dropped (inverted
+  // dropout; the masks go into `masks`).
+  struct Cache {
+    std::vector<Eigen::MatrixXd> acts;   // a_0 = Z, a_1 ... a_{L-1} hidden (after dropout)
+    std::vector<Eigen::MatrixXd> masks;  // per hidden layer (empty without dropout)
+  };
+  Eigen::MatrixXd Forward(const Eigen::Ref<const Eigen::MatrixXd>& Z, Cache* cache,
+                          double dropout = 0, std::mt19937_64* rng = nullptr) const;
+  // Given dL/dY (outputs x N), adds dL/dparams to grad (flattened like params()) if not null,
+  // and returns dL/dZ.
+  Eigen::MatrixXd Backward(const Cache& cache, const Eigen::Ref<const Eigen::MatrixXd>& dY,
+                           Eigen::VectorXd* grad) const;
+  // dy/dz (outputs x inputs) at one input column z (no dropout).
+  Eigen::MatrixXd InputJacobian(const Eigen::Ref<const Eigen::VectorXd>& z) const;
+
+ private:
+  std::vector<int> sizes_;
+  std::vector<Eigen::MatrixXd> W_;
+  std::vector<Eigen::VectorXd> b_;
+};
+
+// Builds the raw network inputs in_t (2 D + 7 rows, one column per waypoint) from states.
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s);
+int NeuralInputSize(int D);
+
+class NeuralCost final : public Cost {
+ public:
+  // Throws InputError when sizes do not fit (mlp inputs != 2 D + 7, mean/scale sizes).
+  NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
+             Eigen::VectorXd input_scale);
+  const Mlp& mlp() const { return mlp_; }
+  const Eigen::VectorXd& input_mean() const { return mean_; }
+  const Eigen::VectorXd& input_scale() const { return scale_; }
+  // Normalized inputs z (columns) of some states.
+  Eigen::MatrixXd Normalized(const WaypointStates& s) const;
+  // C of some states (tracked motions), no gradient.
+  double Value(const WaypointStates& s) const;
+  bool HessianIsExact() const override { return false; }
+  int ExpectedDof() const override { return robot_->dof(); }
+  std::string Describe() const override;
+
+ private:
+  double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const override;
+  void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                    BlockTridiagonal* H) const override;
+  // d in_t / d x[t] (2 D + 7 x D) and d in_t / d x[t-1] (2 D + 7 x D), unnormalized.
+  void InputDerivatives(const FeatureGeometry& g, int t, Eigen::MatrixXd* Dcur,
+                        Eigen::MatrixXd* Dprev) const;
+  std::shared_ptr<const RobotModel> robot_;
+  Mlp mlp_;
+  Eigen::VectorXd mean_, scale_;
+};
+
+}  // namespace stylecost

@@ -1,0 +1,173 @@
+// Style costs: exact gradients (and Hessians) through the shared finite-difference checker,
+// features, augmentation invariance, the neural network's backpropagation.
+#include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
+
+#include "core/gradient_check.h"
+#include "core/neural_cost.h"
+#include "core/style_features.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+
+namespace {
+
+std::shared_ptr<const RobotModel> Robot() {
+  static const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  return std::make_shared<RobotModel>(model->world().robot);
+}
+
+// A random trajectory near home (away from the pointing-straight-up singularity of acos).
+Eigen::MatrixXd RandomTrajectory(const RobotModel& r, int T, std::mt19937_64* rng) {
+  Eigen::MatrixXd x(r.dof(), T);
+  std::normal_distribution<double> n(0, 0.4);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < r.dof(); ++j) x(j, t) = r.home[j] + n(*rng);
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(11);
+  for (int T : {3, 10}) {
+    const std::vector<std::string> names = FeatureNames();
+    Eigen::VectorXd w = Eigen::VectorXd::Random(FeatureDimension(names, T));
+    const FeaturizedCost cost(robot, names, w, T);
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::MatrixXd x = RandomTrajectory(*robot, T, &rng);
+      const GradientCheck g = CheckCostGradient(cost, x);
+      INFO("T = " << T << " gradient: " << g.Describe());
+      CHECK(g.Passed(1e-6));
+      const GradientCheck h = CheckCostHessian(cost, x);
+      INFO("Hessian: " << h.Describe());
+      CHECK(h.Passed(1e-5));
+    }
+    // Each feature alone (so that one feature's error cannot hide behind another's).
+    for (const std::string& f : names) {
+      const FeaturizedCost one(robot, {f}, Eigen::VectorXd::Ones(FeatureDimension({f}, T)), T);
+      const Eigen::MatrixXd x = RandomTrajectory(*robot, T, &rng);
+      INFO(f);
+      CHECK(CheckCostGradient(one, x).Passed(1e-6));
+      CHECK(CheckCostHessian(one, x).Passed(1e-5));
+    }
+  }
+}
+
+TEST_CASE("Features measure what they say") {
+  const auto robot = Robot();
+  Eigen::MatrixXd x(7, 3);
+  x.setZero();  // straight up: the hand points up, above the base
+  x.col(1) = robot->home;
+  x.col(2) = robot->home;
+  const WaypointStates s = KinematicStates(*robot, x);
+  const FeaturizedCost c(robot, FeatureNames(), Eigen::VectorXd::Zero(FeatureDimension(FeatureNames(), 3)), 3);
+  const Eigen::VectorXd phi = c.Features(s);
+  double r = 0, h = 0, o = 0;
+  for (int t = 0; t < 3; ++t) {
+    r += (s.position.col(t) - robot->base_position).head<2>().norm() / 3;
+    h += (s.position(2, t) - robot->base_position.z()) / 3;
+    o += std::acos(s.direction(2, t)) / 3;
+  }
+  CHECK(phi[0] == Approx(r));
+  CHECK(phi[1] == Approx(h));
+  CHECK(phi[2] == Approx(o));
+  CHECK(phi[3] == Approx((robot->home).norm()));
+  CHECK(phi[4] == Approx(0).margin(1e-12));
+  CHECK(s.position(2, 0) - robot->base_position.z() == Approx(1.26).margin(0.01));
+  CHECK(std::acos(s.direction(2, 0)) == Approx(0).margin(1e-6));
+  CHECK(c.WeightLabels()[4] == "velocity[1]");
+  CHECK_THROWS_WITH(FeaturizedCost(robot, {"radius"}, Eigen::VectorXd::Zero(2), 10),
+                    Catch::Contains("2 weights for features of 1 values"));
+  CHECK_THROWS_WITH(MakeFeature("speed"), Catch::Contains("unknown feature 'speed'"));
+}
+
+TEST_CASE("Rotation about the base: features unchanged; neural inputs rotate consistently") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(5);
+  const Eigen::MatrixXd x = RandomTrajectory(*robot, 10, &rng);
+  const WaypointStates s = KinematicStates(*robot, x);
+  const FeaturizedCost c(robot, FeatureNames(), Eigen::VectorXd::Ones(FeatureDimension(FeatureNames(), 10)), 10);
+  for (double theta : {0.3, -1.2, 2.5}) {
+    const WaypointStates r = RotateAboutBase(s, theta);
+    CHECK((c.Features(r) - c.Features(s)).cwiseAbs().maxCoeff() < 1e-12);
+    // Rotating the motion equals turning joint 1 (a vertical joint through the base): the
+    // rotated states are the forward kinematics of the rotated joints.
+    Eigen::MatrixXd xr = x;
+    xr.row(0).array() += theta;
+    const WaypointStates k = KinematicStates(*robot, xr);
+    CHECK((k.position - r.position).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((k.direction - r.direction).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((k.q - r.q).cwiseAbs().maxCoeff() == 0);
+    // The neural inputs of the rotated motion differ (positions, directions and joint 1 move).
+    const Eigen::MatrixXd a = NeuralInputs(s), b = NeuralInputs(r);
+    CHECK((a.row(0).array() + theta - b.row(0).array()).abs().maxCoeff() < 1e-12);
+    CHECK((a.middleRows(1, 6) - b.middleRows(1, 6)).cwiseAbs().maxCoeff() == 0);
+    CHECK((a.middleRows(15, 2) - b.middleRows(15, 2)).cwiseAbs().maxCoeff() > 1e-3);
+    CHECK((a.row(17) - b.row(17)).cwiseAbs().maxCoeff() < 1e-12);  // height unchanged
+  }
+}
+
+TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs; with dropout)") {
+  Mlp net({5, 7, 4, 3}, 3);
+  const Eigen::MatrixXd Z = Eigen::MatrixXd::Random(5, 6);
+  for (double dropout : {0.0, 0.3}) {
+    std::mt19937_64 rng(9);
+    Mlp::Cache cache;
+    const Eigen::MatrixXd Y = net.Forward(Z, &cache, dropout, &rng);
+    // L = sum Y^2 with the same dropout masks.
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(net.num_params());
+    const Eigen::MatrixXd dZ = net.Backward(cache, 2 * Y, &grad);
+    auto loss = [&](const Mlp& m, const Eigen::MatrixXd& z) {
+      std::mt19937_64 r(9);
+      return m.Forward(z, nullptr, dropout, &r).squaredNorm();
+    };
+    VectorFunction fp = [&](const Eigen::VectorXd& p, Eigen::MatrixXd* J) {
+      Mlp m = net;
+      m.set_params(p);
+      if (J) *J = grad.transpose();
+      return Eigen::VectorXd::Constant(1, loss(m, Z));
+    };
+    INFO("dropout " << dropout);
+    CHECK(CheckJacobian(fp, net.params()).Passed(1e-6));
+    VectorFunction fz = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* J) {
+      if (J) *J = Eigen::Map<const Eigen::VectorXd>(dZ.data(), dZ.size()).transpose();
+      return Eigen::VectorXd::Constant(1, loss(net, Eigen::Map<const Eigen::MatrixXd>(z.data(), 5, 6)));
+    };
+    CHECK(CheckJacobian(fz, Eigen::Map<const Eigen::VectorXd>(Z.data(), Z.size())).Passed(1e-6));
+  }
+  // The input Jacobian of one column.
+  const Eigen::VectorXd z = Z.col(2);
+  VectorFunction fy = [&](const Eigen::VectorXd& v, Eigen::MatrixXd* J) {
+    if (J) *J = net.InputJacobian(v);
+    return Eigen::VectorXd(net.Forward(v, nullptr));
+  };
+  CHECK(CheckJacobian(fy, z).Passed(1e-6));
+}
+
+TEST_CASE("Neural cost: gradient matches finite differences; Gauss-Newton Hessian is PSD") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(2);
+  Mlp net({21, 42, 21, 21}, 4);
+  Eigen::VectorXd mean = Eigen::VectorXd::Random(21) * 0.1, scale = Eigen::VectorXd::Constant(21, 0.8);
+  const NeuralCost cost(robot, net, mean, scale);
+  for (int T : {3, 10}) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::MatrixXd x = RandomTrajectory(*robot, T, &rng);
+      const GradientCheck g = CheckCostGradient(cost, x);
+      INFO("T = " << T << ": " << g.Describe());
+      CHECK(g.Passed(1e-6));
+      CHECK(cost.Eval(x, nullptr) == Approx(cost.Value(KinematicStates(*robot, x))));
+      BlockTridiagonal H(7, T);
+      cost.AddHessian(x, 1.0, &H);
+      const Eigen::MatrixXd Hd = H.ToDense();
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hd);
+      CHECK(es.eigenvalues().minCoeff() > -1e-9 * es.eigenvalues().maxCoeff());
+      CHECK(es.eigenvalues().maxCoeff() > 0);
+    }
+  }
+  CHECK_THROWS_WITH(NeuralCost(robot, Mlp({20, 4, 3}, 1), Eigen::VectorXd::Zero(20),
+                               Eigen::VectorXd::Ones(20)),
+                    Catch::Contains("this arm needs 2 D + 7 = 21"));
+}
