@@ -35,6 +35,7 @@ set(STYLECOST_TASKS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tasks/data")
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(tasks)
+add_subdirectory(learn)
 add_subdirectory(tools)
 
 include(CTest)

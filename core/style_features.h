@@ -9,7 +9,7 @@
 //
 // Features: radius (mean horizontal distance of the end effector from the base, m), height
 // (mean end-effector height above the base, m), orientation (mean angle between world +z and
-// the pointing direction, rad), velocity (T - 1 values: ||x[i+1] - x[i]||, rad). A new feature is
+// the pointing direction, rad; smoothed within a few degrees of straight up and down), velocity (T - 1 values: ||x[i+1] - x[i]||, rad). A new feature is
 // one small class deriving from Feature, registered in MakeFeature.
 #pragma once
 
@@ -72,12 +72,18 @@ std::shared_ptr<const Feature> MakeFeature(const std::string& name);
 std::vector<std::string> FeatureNames();
 
 // C^F(x) = w^T phi(x) for trajectories of exactly T waypoints (the velocity feature has T - 1
-// weights). The Hessian is exact and may be indefinite (Ipopt corrects its inertia).
+// weights). Its exact Hessian is indefinite (w may reward height, which is concave in the
+// joints); by default AddHessian adds a convex approximation instead: each waypoint's block of
+// the per-waypoint features projected onto the PSD cone, and each velocity term only where its
+// weight is positive (where it is convex). With an indefinite Hessian Ipopt had to add ~100 I
+// to it and stalled (iteration limits on most instances); kExact is for checking.
 class FeaturizedCost final : public Cost {
  public:
+  enum class HessianMode { kConvex, kExact };
   // Throws InputError when the weights do not match the features' sizes for T.
   FeaturizedCost(std::shared_ptr<const RobotModel> robot, std::vector<std::string> features,
-                 Eigen::VectorXd weights, int T);
+                 Eigen::VectorXd weights, int T, HessianMode mode = HessianMode::kConvex);
+  HessianMode hessian_mode() const { return mode_; }
   const std::vector<std::string>& feature_names() const { return names_; }
   const Eigen::VectorXd& weights() const { return w_; }
   int T() const { return T_; }
@@ -86,7 +92,7 @@ class FeaturizedCost final : public Cost {
   Eigen::VectorXd Features(const WaypointStates& s) const;
   // Label of each weight ("radius", "velocity[3]").
   std::vector<std::string> WeightLabels() const;
-  bool HessianIsExact() const override { return true; }
+  bool HessianIsExact() const override { return mode_ == HessianMode::kExact; }
   int ExpectedDof() const override { return robot_->dof(); }
   std::string Describe() const override;
 
@@ -95,6 +101,7 @@ class FeaturizedCost final : public Cost {
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
   void CheckT(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
+  HessianMode mode_;
   std::shared_ptr<const RobotModel> robot_;
   std::vector<std::string> names_;
   std::vector<std::shared_ptr<const Feature>> features_;

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "learn/trainer.h"
 #include "tasks/task.h"
 
 namespace fs = std::filesystem;
@@ -20,13 +21,18 @@ namespace fs = std::filesystem;
 namespace stylecost {
 namespace {
 
-WeightedSumCost MakeCost(const std::string& name) {
+// "ssd", or a learned cost file: C_style + lambda C_ssd.
+WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda = 1.0) {
   WeightedSumCost c;
   if (name == "ssd") {
     c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
     return c;
   }
-  throw InputError("--cost: unknown cost '" + name + "' (expected: ssd)");
+  if (fs::path(name).extension() == ".json") {
+    const StyleCost style = LoadStyleCost(name, std::make_shared<RobotModel>(robot));
+    return PlanningCost(&style, lambda);
+  }
+  throw InputError("--cost: unknown cost '" + name + "' (expected ssd or a .json cost file)");
 }
 
 void PrintHeader() {
@@ -57,6 +63,7 @@ double Quantile(std::vector<double> v, double q) {
 // Plans the instances of one task; writes trajectories into out (file or directory).
 int PlanTask(const std::string& task_path, const std::string& only, const std::string& cost_name,
              int T_override, double duration_override, const std::string& out, uint64_t seed,
+             double lambda,
              const PlannerOptions& popt, bool print_messages, bool header,
              std::vector<std::pair<std::string, std::string>>* written = nullptr) {
   const Task task = LoadTask(task_path);
@@ -65,7 +72,7 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
   const auto instances = ResolveInstances(task, world, seed);
   const int T = T_override > 0 ? T_override : task.T;
   const double duration = duration_override > 0 ? duration_override : task.duration;
-  WeightedSumCost cost = MakeCost(cost_name);
+  WeightedSumCost cost = MakeCost(cost_name, world.robot, lambda);
   Planner planner(world, popt);
   bool found = only.empty();
   int failures = 0;
@@ -204,7 +211,7 @@ int RunBenchSim(const BenchSimArgs& a) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
     const auto instances = ResolveInstances(task, model->world(), 1);
-    WeightedSumCost cost = MakeCost("ssd");
+    WeightedSumCost cost = MakeCost("ssd", model->world().robot);
     Planner planner(model->world(), PlannerOptions{});
     std::vector<double> us, rtf, raw;
     double sim_s = 0;
@@ -310,9 +317,41 @@ int RunBenchSim(const BenchSimArgs& a) {
   return 0;
 }
 
+int RunTrain(const TrainArgs& a) {
+  TrainOptions o = a.options;
+  if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
+  if (!o.label_log.empty() && fs::exists(o.label_log))
+    throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
+  if (a.out.empty()) throw InputError("-o: give the output cost file (.json)");
+  std::unique_ptr<Rater> rater = MakeRater(a.rater, o.style, a.beta, a.lapse, o.seed, a.command);
+  std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
+              o.kind.c_str(), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
+  const TrainResult r = TrainStyleCost(o, rater.get(), [&](const BatchLog& b) {
+    std::printf("  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
+                "fit %s\n",
+                b.batch, b.labels, o.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
+                b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
+    std::fflush(stdout);
+  });
+  const Task first = LoadTask(ResolveTaskPath(o.tasks.front()));
+  const auto model = MujocoModel::Load(first.scene_path);
+  SaveStyleCost(a.out, r.cost, model->world().robot.joint_names);
+  if (r.cost.featurized) {
+    const auto labels = r.cost.featurized->WeightLabels();
+    std::printf("w_%s:", o.style.c_str());
+    for (size_t i = 0; i < labels.size(); ++i)
+      std::printf(" %s %.3g%s", labels[i].c_str(), r.cost.featurized->weights()[i],
+                  i + 1 < labels.size() ? "," : "");
+    std::printf("\n");
+  }
+  std::printf("wrote %s (%zu labels, %.1f s); labels in %s\n", a.out.c_str(), r.pairs.size(),
+              r.seconds, o.label_log.c_str());
+  return 0;
+}
+
 int RunPlan(const PlanArgs& a) {
   return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,
-                  a.planner, !a.quiet, true);
+                  a.lambda, a.planner, !a.quiet, true);
 }
 
 int RunDemo(const DemoArgs& a) {
@@ -322,7 +361,7 @@ int RunDemo(const DemoArgs& a) {
   std::vector<std::pair<std::string, std::string>> written;  // trajectory file, split
   for (const char* t : {"carry", "place", "handover"}) {
     failures +=
-        PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, a.planner, false, header, &written);
+        PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, 1.0, a.planner, false, header, &written);
     header = false;
   }
   // Execute every planned trajectory in MuJoCo; render the held-out ones (what a study shows).
@@ -369,7 +408,8 @@ int RunBench(const BenchArgs& a) {
   nlohmann::json report = {{"benchmark", "plan"},
                            {"seed", a.seed},
                            {"count", a.count},
-                           {"cost", "ssd"},
+                           {"cost", a.cost},
+                           {"lambda", a.lambda},
                            {"margin_m", a.planner.path.margin},
                            {"samples_per_segment", a.planner.path.samples_per_segment},
                            {"results", nlohmann::json::array()}};
@@ -382,7 +422,7 @@ int RunBench(const BenchArgs& a) {
     const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
     const double gen_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
-    WeightedSumCost cost = MakeCost("ssd");
+    WeightedSumCost cost = MakeCost(a.cost, model->world().robot, a.lambda);
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
       std::vector<double> times, iters;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/optimizer.h"
+#include "learn/trainer.h"
 #include "sim/executor.h"
 #include "sim/video.h"
 
@@ -14,7 +15,8 @@ namespace stylecost {
 struct PlanArgs {
   std::string task = "carry";  // name or path of a task file
   std::string instance;        // empty: all instances
-  std::string cost = "ssd";    // only "ssd" until the style costs land
+  std::string cost = "ssd";    // "ssd" or a learned cost file (.json)
+  double lambda = 1.0;         // C_style + lambda C_ssd
   int T = 0;                   // 0: the task's
   double duration = 0;         // 0: the task's
   std::string out;             // a .json file (one instance) or a directory
@@ -40,6 +42,8 @@ struct BenchArgs {
   int count = 100;
   uint64_t seed = 1;
   std::string json;  // optional output file
+  std::string cost = "ssd";
+  double lambda = 1.0;
   PlannerOptions planner;
 };
 int RunBench(const BenchArgs& a);
@@ -77,5 +81,14 @@ struct BenchSimArgs {
 // Benchmarks execution (us per control step, real-time factor, MuJoCo's raw mj_step beside it)
 // and rendering (render alone; render + encode end to end, both presets and containers).
 int RunBenchSim(const BenchSimArgs& a);
+
+struct TrainArgs {
+  TrainOptions options;
+  std::string out;
+  std::string rater = "simulated";  // or "external"
+  std::string command;              // external rater program
+  double beta = 5, lapse = 0.05;    // simulated rater
+};
+int RunTrain(const TrainArgs& a);
 
 }  // namespace stylecost

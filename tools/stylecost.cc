@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
   auto* p = app.add_subcommand("plan", "Plan task instances and write trajectories as JSON");
   p->add_option("task", plan.task, "Task name (carry, place, handover) or task file")->required();
   p->add_option("--instance", plan.instance, "Instance name (default: all)");
-  p->add_option("--cost", plan.cost, "Cost to minimize")->check(CLI::IsMember({"ssd"}));
+  p->add_option("--cost", plan.cost, "Cost to minimize: ssd, or a learned cost file (.json)");
+  p->add_option("--lambda", plan.lambda, "Weight of SSD beside a style cost")
+      ->check(CLI::NonNegativeNumber);
   p->add_option("--T", plan.T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));
   p->add_option("--duration", plan.duration, "Seconds (default: the task's)")
       ->check(CLI::PositiveNumber);
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
   b->add_option("-n,--count", bench.count, "Instances per task")->check(CLI::Range(1, 100000));
   b->add_option("--seed", bench.seed, "Random seed");
   b->add_option("--json", bench.json, "Write the figures to this JSON file");
+  b->add_option("--cost", bench.cost, "ssd, or a learned cost file (.json)");
+  b->add_option("--lambda", bench.lambda, "Weight of SSD beside a style cost")
+      ->check(CLI::NonNegativeNumber);
   AddPlannerOptions(b, &bench.planner);
 
   std::string check_path;
@@ -117,6 +122,35 @@ int main(int argc, char** argv) {
   bs->add_option("--json", bsim.json, "Write the figures to this JSON file");
   bs->add_option("--scratch", bsim.scratch, "Keep the benchmark clips in this directory");
 
+  TrainArgs tr;
+  auto* t = app.add_subcommand(
+      "train", "Learn a style cost from pairwise preferences of a (simulated or external) rater");
+  t->add_option("--style", tr.options.style, "Style (happy, sad, hesitant, or your own)")
+      ->required();
+  t->add_option("--cost", tr.options.kind, "featurized or nn")
+      ->check(CLI::IsMember({"featurized", "nn", "neural"}));
+  t->add_option("--features", tr.options.features,
+                "Featurized: features (radius, height, orientation, velocity)")
+      ->delimiter(',');
+  t->add_option("--rater", tr.rater, "simulated or external")
+      ->check(CLI::IsMember({"simulated", "external"}));
+  t->add_option("--rater-command", tr.command, "External rater program (run by /bin/sh)");
+  t->add_option("--beta", tr.beta, "Simulated rater rationality")->check(CLI::NonNegativeNumber);
+  t->add_option("--lapse", tr.lapse, "Simulated rater lapse rate")->check(CLI::Range(0.0, 1.0));
+  t->add_option("--labels", tr.options.labels, "Label budget")->check(CLI::Range(1, 100000));
+  t->add_option("--batch", tr.options.batch, "Queries per batch")->check(CLI::Range(1, 1000));
+  t->add_option("--lambda", tr.options.lambda, "Weight of SSD")->check(CLI::NonNegativeNumber);
+  t->add_option("--tasks", tr.options.tasks, "Tasks whose train instances are used")
+      ->delimiter(',');
+  t->add_option("--T", tr.options.T, "Waypoints")->check(CLI::Range(3, 1000));
+  t->add_option("--seed", tr.options.seed, "Random seed");
+  t->add_option("--rotations", tr.options.nn.rotations, "Neural: augmented copies per pair")
+      ->check(CLI::Range(0, 100));
+  t->add_option("--steps", tr.options.nn.steps, "Neural: Adam steps per update")
+      ->check(CLI::Range(0, 1000000));
+  t->add_option("--label-log", tr.options.label_log, "Label log (default: OUT.labels.jsonl)");
+  t->add_option("-o,--out", tr.out, "Output cost file (.json)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,6 +163,10 @@ int main(int argc, char** argv) {
     if (*s) return RunSimulate(sim);
     if (*r) return RunRender(ren);
     if (*bs) return RunBenchSim(bsim);
+    if (*t) {
+      if (tr.options.kind == "nn") tr.options.kind = "neural";
+      return RunTrain(tr);
+    }
     if (*g) {
       const Task task = LoadTask(ResolveTaskPath(gen_task));
       const auto model = MujocoModel::Load(task.scene_path);
@@ -153,6 +191,9 @@ int main(int argc, char** argv) {
       for (const auto& o : w.obstacles) std::cout << "  obstacle " << o.name << "\n";
       return 0;
     }
+  } catch (const RaterError& e) {
+    std::cerr << "error: " << e.what() << " (the labels given so far are in the label log)\n";
+    return 4;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -34,7 +34,8 @@ TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences"
   for (int T : {3, 10}) {
     const std::vector<std::string> names = FeatureNames();
     Eigen::VectorXd w = Eigen::VectorXd::Random(FeatureDimension(names, T));
-    const FeaturizedCost cost(robot, names, w, T);
+    const FeaturizedCost cost(robot, names, w, T, FeaturizedCost::HessianMode::kExact);
+    const FeaturizedCost convex(robot, names, w, T);
     for (int k = 0; k < 5; ++k) {
       const Eigen::MatrixXd x = RandomTrajectory(*robot, T, &rng);
       const GradientCheck g = CheckCostGradient(cost, x);
@@ -43,10 +44,21 @@ TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences"
       const GradientCheck h = CheckCostHessian(cost, x);
       INFO("Hessian: " << h.Describe());
       CHECK(h.Passed(1e-5));
+      CHECK(CheckCostGradient(convex, x).Passed(1e-6));
+      // The default convex approximation is PSD, and equals the exact Hessian's blocks where
+      // they are PSD already.
+      BlockTridiagonal Hc(7, T), He(7, T);
+      convex.AddHessian(x, 1.0, &Hc);
+      cost.AddHessian(x, 1.0, &He);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ec(Hc.ToDense());
+      CHECK(ec.eigenvalues().minCoeff() > -1e-9);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ee(He.ToDense());
+      CHECK(ee.eigenvalues().minCoeff() < 0);  // the exact one is indefinite here
     }
     // Each feature alone (so that one feature's error cannot hide behind another's).
     for (const std::string& f : names) {
-      const FeaturizedCost one(robot, {f}, Eigen::VectorXd::Ones(FeatureDimension({f}, T)), T);
+      const FeaturizedCost one(robot, {f}, Eigen::VectorXd::Ones(FeatureDimension({f}, T)), T,
+                               FeaturizedCost::HessianMode::kExact);
       const Eigen::MatrixXd x = RandomTrajectory(*robot, T, &rng);
       INFO(f);
       CHECK(CheckCostGradient(one, x).Passed(1e-6));
@@ -68,7 +80,9 @@ TEST_CASE("Features measure what they say") {
   for (int t = 0; t < 3; ++t) {
     r += (s.position.col(t) - robot->base_position).head<2>().norm() / 3;
     h += (s.position(2, t) - robot->base_position.z()) / 3;
-    o += std::acos(s.direction(2, t)) / 3;
+    const double z = s.direction(2, t);
+    o += std::atan2(std::sqrt(1 - z * z + 0.05 * 0.05), z) / 3;  // the smoothed angle
+    CHECK(std::abs(std::atan2(std::sqrt(1 - z * z + 0.05 * 0.05), z) - std::acos(z)) < 0.051);
   }
   CHECK(phi[0] == Approx(r));
   CHECK(phi[1] == Approx(h));

@@ -1,0 +1,232 @@
+#include "learn/preferences.h"
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace stylecost {
+
+const char* ToString(Choice c) {
+  switch (c) {
+    case Choice::kA:
+      return "A";
+    case Choice::kB:
+      return "B";
+    default:
+      return "tie";
+  }
+}
+
+double LabelOf(Choice c) { return c == Choice::kA ? 1.0 : c == Choice::kB ? 0.0 : 0.5; }
+
+std::string FitReport::Describe() const {
+  std::ostringstream os;
+  os.precision(3);
+  os << iterations << " iterations, loss " << loss << ", training accuracy " << 100 * accuracy
+     << "%, " << 1e3 * seconds << " ms";
+  return os.str();
+}
+
+namespace {
+
+double Sigmoid(double u) { return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u)); }
+
+// Cross-entropy of label y against P = sigma(u), stable for large |u|.
+double CrossEntropy(double u, double y) {
+  // -y log s(u) - (1 - y) log(1 - s(u)) = softplus(u) - y u
+  const double softplus = u > 0 ? u + std::log1p(std::exp(-u)) : std::log1p(std::exp(u));
+  return softplus - y * u;
+}
+
+}  // namespace
+
+Eigen::VectorXd FitLinear(const std::vector<Eigen::VectorXd>& phi_a,
+                          const std::vector<Eigen::VectorXd>& phi_b,
+                          const std::vector<Choice>& choices, double l2, FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const size_t n = choices.size();
+  if (n == 0 || phi_a.size() != n || phi_b.size() != n)
+    throw std::invalid_argument("FitLinear: one feature vector per side of each pair");
+  const int k = static_cast<int>(phi_a[0].size());
+  // u = w . (phi_b - phi_a): P(A) = sigma(C_B - C_A).
+  Eigen::MatrixXd Dm(k, n);
+  Eigen::VectorXd y(n);
+  for (size_t i = 0; i < n; ++i) {
+    Dm.col(i) = phi_b[i] - phi_a[i];
+    y[i] = LabelOf(choices[i]);
+  }
+  auto loss = [&](const Eigen::VectorXd& w) {
+    const Eigen::VectorXd u = Dm.transpose() * w;
+    double L = 0;
+    for (size_t i = 0; i < n; ++i) L += CrossEntropy(u[i], y[i]);
+    return L / n + 0.5 * l2 * w.squaredNorm();
+  };
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(k);
+  double L = loss(w);
+  int it = 0;
+  for (; it < 100; ++it) {
+    const Eigen::VectorXd u = Dm.transpose() * w;
+    Eigen::VectorXd g = l2 * w;
+    Eigen::MatrixXd H = l2 * Eigen::MatrixXd::Identity(k, k);
+    Eigen::VectorXd r(n), s(n);
+    for (size_t i = 0; i < n; ++i) {
+      const double p = Sigmoid(u[i]);
+      r[i] = (p - y[i]) / n;
+      s[i] = p * (1 - p) / n;
+    }
+    g += Dm * r;
+    H += Dm * s.asDiagonal() * Dm.transpose();
+    const Eigen::VectorXd step = H.ldlt().solve(-g);
+    // Backtracking line search (the loss is convex; full steps almost always pass).
+    double a = 1;
+    double Ln = loss(w + step);
+    while (Ln > L + 1e-4 * a * g.dot(step) && a > 1e-8) {
+      a *= 0.5;
+      Ln = loss(w + a * step);
+    }
+    w += a * step;
+    const double dec = L - Ln;
+    L = Ln;
+    if (g.norm() < 1e-10 || (a * step).norm() < 1e-12 || std::abs(dec) < 1e-15) {
+      ++it;
+      break;
+    }
+  }
+  if (report) {
+    report->iterations = it;
+    report->loss = L;
+    int right = 0, counted = 0;
+    const Eigen::VectorXd u = Dm.transpose() * w;
+    for (size_t i = 0; i < n; ++i) {
+      if (choices[i] == Choice::kTie) continue;
+      ++counted;
+      right += (u[i] > 0) == (choices[i] == Choice::kA);
+    }
+    report->accuracy = counted ? right / static_cast<double>(counted) : 0;
+    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return w;
+}
+
+NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
+                     const NeuralTrainOptions& o, FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (pairs.empty()) throw std::invalid_argument("FitNeural: no pairs");
+  if (o.dropout < 0 || o.dropout >= 1 || o.steps < 0 || o.batch < 1 || o.rotations < 0)
+    throw InputError("neural training: dropout in [0, 1), steps >= 0, batch >= 1, rotations >= 0");
+  std::mt19937_64 rng(o.seed);
+  const int D = robot->dof();
+  const int nin = NeuralInputSize(D);
+  // Training set: each pair and its rotated copies; inputs as matrices (nin x T).
+  struct Item {
+    Eigen::MatrixXd a, b;
+    double y;
+  };
+  std::vector<Item> items;
+  std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
+  for (const LabeledPair& p : pairs) {
+    items.push_back({NeuralInputs(p.a), NeuralInputs(p.b), LabelOf(p.choice)});
+    for (int r = 0; r < o.rotations; ++r) {
+      const double th = angle(rng);
+      items.push_back({NeuralInputs(RotateAboutBase(p.a, th)), NeuralInputs(RotateAboutBase(p.b, th)),
+                       LabelOf(p.choice)});
+    }
+  }
+  // Input normalization: mean and standard deviation of every input over the training set.
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(nin), sq = Eigen::VectorXd::Zero(nin);
+  double cols = 0;
+  for (const Item& it : items)
+    for (const Eigen::MatrixXd* m : {&it.a, &it.b}) {
+      mean += m->rowwise().sum();
+      sq += m->array().square().matrix().rowwise().sum();
+      cols += m->cols();
+    }
+  mean /= cols;
+  Eigen::VectorXd scale = (sq / cols - mean.cwiseProduct(mean)).cwiseMax(0).cwiseSqrt();
+  scale = scale.cwiseMax(1e-2);  // constant inputs (a joint never moved) keep scale 0.01
+  for (Item& it : items)
+    for (Eigen::MatrixXd* m : {&it.a, &it.b}) {
+      m->colwise() -= mean;
+      m->array().colwise() /= scale.array();
+    }
+  std::vector<int> sizes{nin};
+  for (int h : o.hidden) sizes.push_back(h);
+  sizes.push_back(o.outputs);
+  Mlp net(sizes, o.seed);
+  Eigen::VectorXd theta = net.params();
+  Eigen::VectorXd m1 = Eigen::VectorXd::Zero(theta.size()), m2 = m1, grad(theta.size());
+  const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
+  const int T = static_cast<int>(items[0].a.cols());
+  for (const Item& it : items)
+    if (it.a.cols() != T || it.b.cols() != T)
+      throw InputError("neural training: every motion must have the same number of waypoints");
+  const int B = std::min<int>(o.batch, static_cast<int>(items.size()));
+  std::vector<int> order(items.size());
+  std::iota(order.begin(), order.end(), 0);
+  size_t cursor = order.size();
+  Eigen::MatrixXd Z(nin, 2 * B * T);
+  double last_loss = 0;
+  for (int step = 0; step < o.steps; ++step) {
+    // Next minibatch (reshuffled each pass).
+    std::vector<int> batch;
+    for (int i = 0; i < B; ++i) {
+      if (cursor >= order.size()) {
+        std::shuffle(order.begin(), order.end(), rng);
+        cursor = 0;
+      }
+      batch.push_back(order[cursor++]);
+    }
+    for (int i = 0; i < B; ++i) {
+      Z.middleCols(2 * i * T, T) = items[batch[i]].a;
+      Z.middleCols((2 * i + 1) * T, T) = items[batch[i]].b;
+    }
+    Mlp::Cache cache;
+    const Eigen::MatrixXd Y = net.Forward(Z, &cache, o.dropout, &rng);
+    Eigen::MatrixXd dY(Y.rows(), Y.cols());
+    double L = 0;
+    for (int i = 0; i < B; ++i) {
+      const double ca = Y.middleCols(2 * i * T, T).squaredNorm();
+      const double cb = Y.middleCols((2 * i + 1) * T, T).squaredNorm();
+      const double u = cb - ca, y = items[batch[i]].y;
+      L += CrossEntropy(u, y) / B;
+      const double dLdu = (Sigmoid(u) - y) / B;
+      dY.middleCols(2 * i * T, T) = -dLdu * 2 * Y.middleCols(2 * i * T, T);
+      dY.middleCols((2 * i + 1) * T, T) = dLdu * 2 * Y.middleCols((2 * i + 1) * T, T);
+    }
+    grad.setZero();
+    net.Backward(cache, dY, &grad);
+    grad += o.l2 * theta;
+    last_loss = L + 0.5 * o.l2 * theta.squaredNorm();
+    m1 = b1 * m1 + (1 - b1) * grad;
+    m2 = b2 * m2 + (1 - b2) * grad.cwiseProduct(grad);
+    const double c1 = 1 - std::pow(b1, step + 1), c2 = 1 - std::pow(b2, step + 1);
+    theta.array() -= o.learning_rate * (m1.array() / c1) / ((m2.array() / c2).sqrt() + eps);
+    net.set_params(theta);
+  }
+  NeuralCost cost(robot, net, mean, scale);
+  if (report) {
+    report->iterations = o.steps;
+    report->loss = last_loss;
+    report->accuracy = PreferenceAccuracy([&](const WaypointStates& s) { return cost.Value(s); },
+                                          pairs);
+    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return cost;
+}
+
+double PreferenceAccuracy(const std::function<double(const WaypointStates&)>& score,
+                          const std::vector<LabeledPair>& pairs) {
+  int right = 0, counted = 0;
+  for (const LabeledPair& p : pairs) {
+    if (p.choice == Choice::kTie) continue;
+    ++counted;
+    right += (score(p.a) < score(p.b)) == (p.choice == Choice::kA);
+  }
+  return counted ? right / static_cast<double>(counted) : 0;
+}
+
+}  // namespace stylecost

@@ -1,0 +1,64 @@
+// Learning costs from pairwise preferences (paper, Section II-D, Eq. 8).
+//
+// Bradley-Terry: P(A preferred) = exp(-C(A)) / (exp(-C(A)) + exp(-C(B))) = sigma(C(B) - C(A)).
+// Loss: mean cross-entropy over the labelled pairs plus L2 regularization. A "can't decide"
+// answer (tie) is kept as a soft label of 0.5: it pulls the two costs together.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/neural_cost.h"
+#include "core/style_features.h"
+
+namespace stylecost {
+
+enum class Choice { kA, kB, kTie };
+const char* ToString(Choice c);
+double LabelOf(Choice c);  // P(A preferred): 1, 0, 0.5
+
+struct LabeledPair {
+  WaypointStates a, b;
+  Choice choice = Choice::kTie;
+};
+
+struct FitReport {
+  int iterations = 0;   // Newton iterations or Adam steps
+  double loss = 0;      // final training loss (mean cross-entropy + regularization)
+  double accuracy = 0;  // training pairs (not ties) ordered as labelled
+  double seconds = 0;
+  std::string Describe() const;
+};
+
+// Featurized cost: fits w of C = w^T phi by Newton's method (the loss is convex; a few
+// iterations). phi_a, phi_b: features of each pair's motions.
+Eigen::VectorXd FitLinear(const std::vector<Eigen::VectorXd>& phi_a,
+                          const std::vector<Eigen::VectorXd>& phi_b,
+                          const std::vector<Choice>& choices, double l2, FitReport* report);
+
+struct NeuralTrainOptions {
+  std::vector<int> hidden{42, 21};
+  int outputs = 21;
+  double dropout = 0.1;       // after each hidden layer, training only
+  int steps = 400;            // Adam steps
+  int batch = 32;             // pairs per step (all when fewer)
+  double learning_rate = 3e-3;
+  double l2 = 1e-4;           // weight decay on the parameters
+  int rotations = 2;          // augmented copies of each pair, rotated about the base (Sec. II-E)
+  double max_rotation = M_PI; // copies rotate by a uniform angle in [-max, max] (rad)
+  uint64_t seed = 1;
+};
+
+// Neural cost: trains a fresh network (seeded) on the pairs with Adam, with dropout and the
+// rotation augmentation; input normalization from the (augmented) training inputs.
+NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
+                     const NeuralTrainOptions& o, FitReport* report);
+
+// Fraction of the pairs (ties left out) that `score` orders as labelled (lower score preferred).
+double PreferenceAccuracy(const std::function<double(const WaypointStates&)>& score,
+                          const std::vector<LabeledPair>& pairs);
+
+}  // namespace stylecost

@@ -1,0 +1,281 @@
+#include "learn/raters.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace stylecost {
+
+std::string StyleQuestion(const std::string& style) {
+  return "Which robot looks more " + style + "?";
+}
+
+MotionTraits Traits(const TrackedMotion& m) {
+  MotionTraits tr;
+  // Samples within the trajectory's duration (not the hold afterwards).
+  int n = 0;
+  while (n < m.num_steps() && m.time[n] <= m.duration + 1e-9) ++n;
+  if (n < 3) return tr;
+  const Eigen::Vector3d p0 = m.ee[0].position, p1 = m.ee[n - 1].position;
+  std::vector<double> speed(n);
+  double lift = 0, up = 0;
+  for (int k = 0; k < n; ++k) {
+    const double s = m.time[k] / m.duration;
+    lift += m.ee[k].position.z() - (p0.z() + s * (p1.z() - p0.z()));
+    up += m.ee[k].direction.z();
+    speed[k] = m.ee[k].velocity.norm();
+  }
+  tr.lift = lift / n;
+  tr.pointing_up = up / n;
+  tr.peak_speed = *std::max_element(speed.begin(), speed.end());
+  const double peak = std::max(tr.peak_speed, 1e-9);
+  int mid = 0, slow = 0;
+  for (int k = 0; k < n; ++k) {
+    const double s = m.time[k] / m.duration;
+    if (s < 0.1 || s > 0.9) continue;
+    ++mid;
+    slow += speed[k] < 0.15 * peak;
+  }
+  tr.pause_fraction = mid ? slow / static_cast<double>(mid) : 0;
+  // Peaks: rising above 30% of the peak, then counted once the speed dips by 40% below the
+  // running maximum (hysteresis against noise).
+  bool in_peak = false;
+  double run_max = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!in_peak && speed[k] > 0.3 * peak) {
+      in_peak = true;
+      run_max = speed[k];
+      ++tr.speed_peaks;
+    } else if (in_peak) {
+      run_max = std::max(run_max, speed[k]);
+      if (speed[k] < 0.6 * run_max) in_peak = false;
+    }
+  }
+  // Jerk: third differences of position at the control rate, smoothed over 10 ms windows.
+  const int w = std::max(1, static_cast<int>(std::lround(0.01 / m.report.dt)));
+  double j2 = 0;
+  int nj = 0;
+  for (int k = 0; k + 3 * w < n; k += w) {
+    const double h = m.time[k + w] - m.time[k];
+    const Eigen::Vector3d j = (m.ee[k + 3 * w].position - 3 * m.ee[k + 2 * w].position +
+                               3 * m.ee[k + w].position - m.ee[k].position) /
+                              (h * h * h);
+    j2 += j.squaredNorm();
+    ++nj;
+  }
+  tr.jerk = nj ? std::sqrt(j2 / nj) : 0;
+  return tr;
+}
+
+double StyleScore(const std::string& style, const MotionTraits& t) {
+  const double energy = t.lift / 0.05 + t.pointing_up / 0.5 + t.peak_speed / 0.8;
+  if (style == "happy") return -energy;
+  if (style == "sad") return energy;
+  if (style == "hesitant")
+    return -(t.pause_fraction / 0.15 + (t.speed_peaks - 1) + t.jerk / 40);
+  throw InputError("simulated rater: no definition for style '" + style +
+                   "' (simulated raters know happy, sad, hesitant; use an external rater)");
+}
+
+SimulatedRater::SimulatedRater(std::string style, double beta, double lapse, uint64_t seed,
+                               double tie_band)
+    : style_(std::move(style)), beta_(beta), lapse_(lapse), tie_band_(tie_band), rng_(seed) {
+  StyleScore(style_, MotionTraits{});  // throws for an unknown style
+  if (!(beta_ >= 0) || !(lapse_ >= 0 && lapse_ <= 1) || !(tie_band_ >= 0))
+    throw InputError("simulated rater: beta >= 0, lapse in [0, 1], tie band >= 0");
+}
+
+std::string SimulatedRater::Describe() const {
+  return "simulated " + style_ + " rater (beta " + std::to_string(beta_) + ", lapse " +
+         std::to_string(lapse_) + ")";
+}
+
+double SimulatedRater::ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const {
+  const double sa = StyleScore(style_, Traits(a)), sb = StyleScore(style_, Traits(b));
+  const double p = 1 / (1 + std::exp(-beta_ * (sb - sa)));
+  return (1 - lapse_) * p + lapse_ / 2;
+}
+
+Choice SimulatedRater::Answer(const RaterQuery& q) {
+  const double sa = StyleScore(style_, Traits(*q.a)), sb = StyleScore(style_, Traits(*q.b));
+  std::uniform_real_distribution<double> u(0, 1);
+  const double r = u(rng_);
+  if (std::abs(sa - sb) < tie_band_) return Choice::kTie;
+  const double p = (1 - lapse_) / (1 + std::exp(-beta_ * (sb - sa))) + lapse_ / 2;
+  return r < p ? Choice::kA : Choice::kB;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+nlohmann::json MotionJson(const TrackedMotion& m, const std::string& video) {
+  nlohmann::json pos = nlohmann::json::array(), quat = nlohmann::json::array();
+  for (const EeState& e : m.ee) {
+    pos.push_back({e.position.x(), e.position.y(), e.position.z()});
+    quat.push_back({e.orientation.w(), e.orientation.x(), e.orientation.y(), e.orientation.z()});
+  }
+  nlohmann::json wp = nlohmann::json::array();
+  for (int t = 0; t < m.waypoint_q.cols(); ++t)
+    wp.push_back(std::vector<double>(m.waypoint_q.col(t).data(),
+                                     m.waypoint_q.col(t).data() + m.waypoint_q.rows()));
+  return {{"duration_s", m.duration},
+          {"waypoint_times_s", std::vector<double>(m.waypoint_time.data(),
+                                                   m.waypoint_time.data() + m.waypoint_time.size())},
+          {"waypoints_rad", wp},
+          {"times_s", std::vector<double>(m.time.data(), m.time.data() + m.time.size())},
+          {"ee_position_m", pos},
+          {"ee_quat_wxyz", quat},
+          {"video", video.empty() ? nlohmann::json(nullptr) : nlohmann::json(video)}};
+}
+
+}  // namespace
+
+std::string ExternalRater::QueryLine(const RaterQuery& q) {
+  nlohmann::json j = {{"type", "query"},
+                      {"id", q.id},
+                      {"style", q.style},
+                      {"question", StyleQuestion(q.style)},
+                      {"task", q.task},
+                      {"instance", q.instance},
+                      {"a", MotionJson(*q.a, q.video_a)},
+                      {"b", MotionJson(*q.b, q.video_b)}};
+  return j.dump() + "\n";
+}
+
+ExternalRater::ExternalRater(std::string command, double timeout_s)
+    : command_(std::move(command)), timeout_s_(timeout_s) {
+  if (command_.empty()) throw InputError("external rater: no command given");
+  if (!(timeout_s_ > 0)) throw InputError("external rater: timeout must be positive");
+  signal(SIGPIPE, SIG_IGN);  // a crashed rater must become an error, not kill us
+  Start();
+}
+
+ExternalRater::~ExternalRater() { Stop(); }
+
+void ExternalRater::Start() {
+  int in[2], out[2];
+  if (pipe(in) != 0 || pipe(out) != 0) throw RaterError("external rater: pipe failed");
+  pid_ = fork();
+  if (pid_ < 0) throw RaterError("external rater: fork failed");
+  if (pid_ == 0) {
+    dup2(in[0], 0);
+    dup2(out[1], 1);
+    close(in[0]);
+    close(in[1]);
+    close(out[0]);
+    close(out[1]);
+    execl("/bin/sh", "sh", "-c", command_.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(in[0]);
+  close(out[1]);
+  to_child_ = in[1];
+  from_child_ = out[0];
+  fcntl(to_child_, F_SETFD, FD_CLOEXEC);
+  fcntl(from_child_, F_SETFD, FD_CLOEXEC);
+}
+
+void ExternalRater::Stop() {
+  if (to_child_ >= 0) close(to_child_);
+  if (from_child_ >= 0) close(from_child_);
+  to_child_ = from_child_ = -1;
+  if (pid_ > 0) {
+    // Give it a moment to exit on EOF, then kill it.
+    for (int i = 0; i < 20; ++i) {
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      usleep(5000);
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+}
+
+Choice ExternalRater::Answer(const RaterQuery& q) {
+  const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
+  if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
+  const std::string line = QueryLine(q);
+  size_t sent = 0;
+  while (sent < line.size()) {
+    const ssize_t w = write(to_child_, line.data() + sent, line.size() - sent);
+    if (w <= 0) {
+      if (w < 0 && errno == EINTR) continue;
+      Stop();
+      throw RaterError(ctx + ": the rater exited (could not send the query)");
+    }
+    sent += w;
+  }
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
+  for (;;) {
+    const size_t nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      const std::string ans = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(ans);
+      } catch (const nlohmann::json::parse_error&) {
+        Stop();
+        throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
+                         "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
+      }
+      const std::string c = j.is_object() && j.contains("choice") && j["choice"].is_string()
+                                ? j["choice"].get<std::string>()
+                                : "";
+      if (c == "A") return Choice::kA;
+      if (c == "B") return Choice::kB;
+      if (c == "tie") return Choice::kTie;
+      Stop();
+      throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
+                       "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
+    }
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      Stop();
+      throw RaterError(ctx + ": no answer within " + std::to_string(timeout_s_) + " s");
+    }
+    pollfd p{from_child_, POLLIN, 0};
+    const int r = poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
+    if (r < 0 && errno == EINTR) continue;
+    if (r == 0) continue;  // deadline check above
+    char buf[65536];
+    const ssize_t n = read(from_child_, buf, sizeof buf);
+    if (n <= 0) {
+      int status = 0;
+      std::string how = "closed its output";
+      if (pid_ > 0 && waitpid(pid_, &status, 0) == pid_) {
+        pid_ = -1;
+        how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                : "was killed by signal " + std::to_string(WTERMSIG(status));
+      }
+      Stop();
+      throw RaterError(ctx + ": the rater " + how + " before answering");
+    }
+    buffer_.append(buf, n);
+  }
+}
+
+std::unique_ptr<Rater> MakeRater(const std::string& kind, const std::string& style, double beta,
+                                 double lapse, uint64_t seed, const std::string& command) {
+  if (kind == "simulated") return std::make_unique<SimulatedRater>(style, beta, lapse, seed);
+  if (kind == "external") return std::make_unique<ExternalRater>(command);
+  throw InputError("rater: unknown kind '" + kind + "' (expected simulated or external)");
+}
+
+}  // namespace stylecost

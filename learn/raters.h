@@ -1,0 +1,101 @@
+// Raters answer pairwise queries ("Which robot looks more sad?") about executed motions.
+//
+// Simulated raters score the MuJoCo-tracked motion at the control rate by what a person would
+// see, with properties the featurized cost does not use directly (lower score = more of the
+// style; see StyleScore), and choose with Boltzmann rationality plus a lapse rate:
+//   P(A) = (1 - lapse) sigma(beta (s_B - s_A)) + lapse / 2.
+// The external rater is any program speaking the line-based JSON protocol in the README.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <sys/types.h>
+
+#include "learn/preferences.h"
+#include "sim/executor.h"
+
+namespace stylecost {
+
+struct RaterQuery {
+  int id = 0;
+  std::string style;  // "sad"
+  const TrackedMotion* a = nullptr;
+  const TrackedMotion* b = nullptr;
+  std::string video_a, video_b;  // empty when not rendered
+  std::string task, instance;
+};
+
+// The question put to people: "Which robot looks more sad?"
+std::string StyleQuestion(const std::string& style);
+
+class Rater {
+ public:
+  virtual ~Rater() = default;
+  // Throws RaterError when the rater cannot answer (crash, timeout, malformed answer).
+  virtual Choice Answer(const RaterQuery& q) = 0;
+  virtual std::string Describe() const = 0;
+};
+
+class RaterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What a simulated rater sees in a motion (from the tracked end-effector states at the control
+// rate, over the trajectory's duration).
+struct MotionTraits {
+  double lift = 0;          // mean height above the straight start-goal line at the same time, m
+  double pointing_up = 0;   // mean z component of the pointing direction (-1 down .. 1 up)
+  double peak_speed = 0;    // end-effector, m/s
+  double pause_fraction = 0;  // middle 80% of the time spent below 15% of the peak speed
+  int speed_peaks = 0;      // local maxima of speed above 30% of the peak, separated by dips
+  double jerk = 0;          // RMS end-effector jerk, m/s^3
+};
+MotionTraits Traits(const TrackedMotion& m);
+
+// Score (lower = more of the style) of the paper's styles; throws InputError for another style.
+//   happy:    -(lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s)
+//   sad:      lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s
+//   hesitant: -(pause_fraction / 0.15 + (speed_peaks - 1) + jerk / 40 m/s^3)
+double StyleScore(const std::string& style, const MotionTraits& t);
+
+class SimulatedRater final : public Rater {
+ public:
+  SimulatedRater(std::string style, double beta, double lapse, uint64_t seed, double tie_band = 0);
+  Choice Answer(const RaterQuery& q) override;
+  std::string Describe() const override;
+  double ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const;
+
+ private:
+  std::string style_;
+  double beta_, lapse_, tie_band_;
+  std::mt19937_64 rng_;
+};
+
+// Runs `command` through /bin/sh once and keeps it running; writes one query per line to its
+// stdin, reads one answer per line from its stdout within timeout_s.
+class ExternalRater final : public Rater {
+ public:
+  ExternalRater(std::string command, double timeout_s = 30);
+  ~ExternalRater() override;
+  Choice Answer(const RaterQuery& q) override;
+  std::string Describe() const override { return "external: " + command_; }
+  // The query line (one JSON object) sent for q.
+  static std::string QueryLine(const RaterQuery& q);
+
+ private:
+  void Start();
+  void Stop();
+  std::string command_;
+  double timeout_s_;
+  pid_t pid_ = -1;
+  int to_child_ = -1, from_child_ = -1;
+  std::string buffer_;
+};
+
+std::unique_ptr<Rater> MakeRater(const std::string& kind, const std::string& style, double beta,
+                                 double lapse, uint64_t seed, const std::string& command);
+
+}  // namespace stylecost

@@ -1,0 +1,214 @@
+#include "learn/trainer.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "core/error.h"
+#include "tasks/task.h"
+
+namespace stylecost {
+namespace {
+
+double Ms(std::chrono::steady_clock::time_point t0) {
+  return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Appends one line and syncs it to disk: an answer is committed as soon as it is given.
+class LabelLog {
+ public:
+  explicit LabelLog(const std::string& path) : path_(path) {
+    if (path.empty()) return;
+    f_ = std::fopen(path.c_str(), "a");
+    if (!f_) throw InputError(path + ": cannot open the label log for writing");
+  }
+  ~LabelLog() {
+    if (f_) std::fclose(f_);
+  }
+  void Append(const nlohmann::json& j) {
+    if (!f_) return;
+    const std::string line = j.dump() + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0 ||
+        fsync(fileno(f_)) != 0)
+      throw InputError(path_ + ": writing the label log failed");
+  }
+
+ private:
+  std::string path_;
+  FILE* f_ = nullptr;
+};
+
+nlohmann::json Waypoints(const Eigen::MatrixXd& x) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int t = 0; t < x.cols(); ++t)
+    out.push_back(std::vector<double>(x.col(t).data(), x.col(t).data() + x.rows()));
+  return out;
+}
+
+}  // namespace
+
+WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
+  WeightedSumCost c;
+  if (style) c.AddCost("style", style->cost(), 1.0);
+  c.AddCost("ssd", std::make_shared<SsdCost>(), lambda);
+  return c;
+}
+
+StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> robot,
+                       const std::vector<LabeledPair>& pairs, FitReport* report) {
+  StyleCost c;
+  c.style = o.style;
+  c.kind = o.kind;
+  if (o.kind == "featurized") {
+    const std::vector<std::string> feats = o.features.empty() ? DefaultFeatures(o.style) : o.features;
+    const int n = FeatureDimension(feats, o.T);
+    FeaturizedCost probe(robot, feats, Eigen::VectorXd::Zero(n), o.T);
+    std::vector<Eigen::VectorXd> pa, pb;
+    std::vector<Choice> ch;
+    for (const LabeledPair& p : pairs) {
+      pa.push_back(probe.Features(p.a));
+      pb.push_back(probe.Features(p.b));
+      ch.push_back(p.choice);
+    }
+    const Eigen::VectorXd w = FitLinear(pa, pb, ch, o.l2, report);
+    // The cost is w / ||w|| (unit norm, like the paper's w_happy and w_sad) so that lambda sets
+    // the trade-off with SSD; ||w|| is the preference model's temperature, kept in the file.
+    const double norm = w.norm();
+    c.featurized = std::make_shared<FeaturizedCost>(robot, feats, norm > 0 ? Eigen::VectorXd(w / norm) : w, o.T);
+    c.training["bt_scale"] = norm;
+  } else if (o.kind == "neural") {
+    c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
+  } else {
+    throw InputError("--cost: unknown cost kind '" + o.kind + "' (expected featurized or neural)");
+  }
+  return c;
+}
+
+TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
+                           const std::function<void(const BatchLog&)>& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (o.labels < 1) throw InputError("--labels: expected a positive label budget");
+  if (o.batch < 1) throw InputError("--batch: expected at least one query per batch");
+  if (o.T < 3) throw InputError("--T: expected at least 3 waypoints");
+  if (o.kind != "featurized" && o.kind != "neural")
+    throw InputError("--cost: unknown cost kind '" + o.kind + "' (expected featurized or neural)");
+  if (o.kind == "featurized")
+    for (const auto& f : o.features) MakeFeature(f);
+  // The training instances of every task, each with its scene.
+  struct Scene {
+    std::string task;
+    std::shared_ptr<const MujocoModel> model;
+    std::unique_ptr<Planner> planner;
+  };
+  std::vector<Scene> scenes;
+  struct Item {
+    int scene;
+    Instance inst;
+  };
+  std::vector<Item> items;
+  for (const std::string& name : o.tasks) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    Scene s;
+    s.task = task.name;
+    s.model = MujocoModel::Load(task.scene_path);
+    s.planner = std::make_unique<Planner>(s.model->world(), o.planner);
+    for (const Instance& i : ResolveInstances(task, s.model->world(), o.seed))
+      if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
+    scenes.push_back(std::move(s));
+  }
+  if (items.empty()) throw InputError("--tasks: no train instances in " + std::to_string(o.tasks.size()) + " tasks");
+  const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
+  for (const Scene& s : scenes)
+    if (s.model->world().robot.joint_names != robot->joint_names)
+      throw InputError("--tasks: the tasks' scenes hold different arms");
+  LabelLog log(o.label_log);
+  std::mt19937_64 rng(o.seed);
+  TrainResult out;
+  std::unique_ptr<StyleCost> current;  // none before the first labels: SSD alone
+  int query_id = 0;
+  for (int b = 0; static_cast<int>(out.pairs.size()) < o.labels; ++b) {
+    BatchLog bl;
+    bl.batch = b + 1;
+    const Item& item = items[b % items.size()];
+    Scene& sc = scenes[item.scene];
+    bl.task = sc.task;
+    bl.instance = item.inst.name;
+    // x0: the optimum under the current cost (SSD alone if that fails).
+    auto t0 = std::chrono::steady_clock::now();
+    Trajectory x0;
+    SolveResult r = sc.planner->Plan(PlanningCost(current.get(), o.lambda), item.inst.start,
+                                     item.inst.goal, o.T, o.duration,
+                                     sc.task + "/" + item.inst.name, &x0);
+    bl.plan_status = ToString(r.status);
+    if (!r.ok()) {
+      r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), item.inst.start, item.inst.goal, o.T,
+                           o.duration, sc.task + "/" + item.inst.name, &x0);
+      bl.plan_status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
+      if (!r.ok()) throw InputError(sc.task + "/" + item.inst.name + ": cannot plan: " + r.message);
+    }
+    bl.plan_ms = Ms(t0);
+    const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
+    const std::vector<Eigen::MatrixXd> vars =
+        Variations(x0.waypoints, want, sc.planner.get(), o.queries, &rng);
+    if (vars.empty())
+      throw InputError(sc.task + "/" + item.inst.name +
+                       ": no collision-free variation found; lower the perturbation norm");
+    // Execute x0 and the variations.
+    t0 = std::chrono::steady_clock::now();
+    std::vector<TrackedMotion> motions;
+    motions.push_back(Execute(*sc.model, x0));
+    for (const auto& v : vars) motions.push_back(Execute(*sc.model, Trajectory{v, o.duration}));
+    bl.execute_ms = Ms(t0);
+    // Queries: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...
+    t0 = std::chrono::steady_clock::now();
+    for (size_t k = 0; k < vars.size(); ++k) {
+      const int ia = (k % 2 == 1) ? static_cast<int>(k) : 0;  // motions index (0 is x0)
+      const int ib = static_cast<int>(k) + 1;
+      RaterQuery q;
+      q.id = ++query_id;
+      q.style = o.style;
+      q.a = &motions[ia];
+      q.b = &motions[ib];
+      q.task = sc.task;
+      q.instance = item.inst.name;
+      const Choice c = rater->Answer(q);
+      LabeledPair p;
+      p.a = TrackedStates(motions[ia], robot->base_position);
+      p.b = TrackedStates(motions[ib], robot->base_position);
+      p.choice = c;
+      out.pairs.push_back(p);
+      log.Append({{"query", q.id},
+                  {"batch", bl.batch},
+                  {"style", o.style},
+                  {"task", sc.task},
+                  {"instance", item.inst.name},
+                  {"rater", rater->Describe()},
+                  {"choice", ToString(c)},
+                  {"duration_s", o.duration},
+                  {"a_waypoints_rad", Waypoints(ia == 0 ? x0.waypoints : vars[ia - 1])},
+                  {"b_waypoints_rad", Waypoints(vars[ib - 1])}});
+    }
+    bl.rate_ms = Ms(t0);
+    bl.labels = static_cast<int>(out.pairs.size());
+    current = std::make_unique<StyleCost>(FitStyleCost(o, robot, out.pairs, &bl.fit));
+    out.batches.push_back(bl);
+    if (progress) progress(bl);
+  }
+  out.cost = *current;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const nlohmann::json fit_info = out.cost.training;
+  out.cost.training = {{"labels", out.pairs.size()},
+                       {"batch", o.batch},
+                       {"lambda", o.lambda},
+                       {"seed", o.seed},
+                       {"rater", rater->Describe()},
+                       {"tasks", o.tasks},
+                       {"training_accuracy", out.batches.back().fit.accuracy},
+                       {"seconds", out.seconds}};
+  out.cost.training.update(fit_info);
+  return out;
+}
+
+}  // namespace stylecost
