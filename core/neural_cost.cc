@@ -143,8 +143,8 @@ Eigen::MatrixXd NeuralInputs(const WaypointStates& s) {
   return in;
 }
 
-NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp,
-                       Eigen::VectorXd input_mean, Eigen::VectorXd input_scale)
+NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
+                       Eigen::VectorXd input_scale)
     : robot_(std::move(robot)),
       mlp_(std::move(mlp)),
       mean_(std::move(input_mean)),
@@ -179,8 +179,7 @@ double NeuralCost::Value(const WaypointStates& s) const {
   return mlp_.Forward(Normalized(s), nullptr).squaredNorm();
 }
 
-double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                          Eigen::MatrixXd* grad) const {
+double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {
   const WaypointStates s = KinematicStates(*robot_, x);
   const Eigen::MatrixXd z = Normalized(s);
   Mlp::Cache cache;

@@ -577,10 +577,12 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     for (int j = 0; j < D; ++j)
       if (!jsel[j] && pj[j] < 0.5 * options_.select_limit_distance) jsel[j] = grew = true;
     if (grew && round + 1 < options_.max_selection_rounds) continue;
-    if (res.check.min_clearance >= 0.5 * popt.margin || refinements >= options_.max_refinements)
-      break;
+    const bool dips = res.check.min_clearance < 0.5 * popt.margin;
+    const bool overshoots = res.check.max_limit_violation > 1e-6;
+    if ((!dips && !overshoots) || refinements >= options_.max_refinements) break;
     ++refinements;
-    popt.samples_per_segment *= 2;  // the path dips between samples: check it more densely
+    // The path dips towards an obstacle or past a joint limit between samples: sample densely.
+    popt.samples_per_segment *= 2;
   }
   switch (st) {
     case Ipopt::Solve_Succeeded:

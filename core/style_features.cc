@@ -145,7 +145,7 @@ class OrientationFeature final : public Feature {
     for (int t = 0; t < s.T(); ++t) {
       const double z = std::clamp(s.direction(2, t), -1.0, 1.0);
       const double s2 = 1 - z * z + kEps * kEps;
-      const double d1 = -1 / std::sqrt(s2);          // d theta / dz
+      const double d1 = -1 / std::sqrt(s2);         // d theta / dz
       const double d2 = -z / (s2 * std::sqrt(s2));  // d^2 theta / dz^2
       const Eigen::VectorXd dz = g.Jd[t].row(2).transpose();
       if (grad) grad->col(t) += c * d1 * dz;
@@ -179,8 +179,7 @@ class VelocityFeature final : public Feature {
         grad->col(i) -= w[i] * u;
       }
       if (H) {
-        const Eigen::MatrixXd A =
-            w[i] * (Eigen::MatrixXd::Identity(D, D) - u * u.transpose()) / v;
+        const Eigen::MatrixXd A = w[i] * (Eigen::MatrixXd::Identity(D, D) - u * u.transpose()) / v;
         H->diag[i] += A;
         H->diag[i + 1] += A;
         H->lower[i] -= A;
@@ -234,9 +233,8 @@ FeaturizedCost::FeaturizedCost(std::shared_ptr<const RobotModel> robot,
 
 void FeaturizedCost::CheckT(const Eigen::Ref<const Eigen::MatrixXd>& x) const {
   if (x.cols() != T_)
-    throw std::invalid_argument(Describe() + ": this cost was made for T = " +
-                                std::to_string(T_) + " waypoints, got " +
-                                std::to_string(x.cols()));
+    throw std::invalid_argument(Describe() + ": this cost was made for T = " + std::to_string(T_) +
+                                " waypoints, got " + std::to_string(x.cols()));
 }
 
 Eigen::VectorXd FeaturizedCost::Features(const WaypointStates& s) const {

@@ -9,8 +9,9 @@
 //
 // Features: radius (mean horizontal distance of the end effector from the base, m), height
 // (mean end-effector height above the base, m), orientation (mean angle between world +z and
-// the pointing direction, rad; smoothed within a few degrees of straight up and down), velocity (T - 1 values: ||x[i+1] - x[i]||, rad). A new feature is
-// one small class deriving from Feature, registered in MakeFeature.
+// the pointing direction, rad; smoothed within a few degrees of straight up and down), velocity (T
+// - 1 values: ||x[i+1] - x[i]||, rad). A new feature is one small class deriving from Feature,
+// registered in MakeFeature.
 #pragma once
 
 #include <Eigen/Core>

@@ -33,7 +33,9 @@ std::string FitReport::Describe() const {
 
 namespace {
 
-double Sigmoid(double u) { return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u)); }
+double Sigmoid(double u) {
+  return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+}
 
 // Cross-entropy of label y against P = sigma(u), stable for large |u|.
 double CrossEntropy(double u, double y) {
@@ -132,8 +134,8 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
     items.push_back({NeuralInputs(p.a), NeuralInputs(p.b), LabelOf(p.choice)});
     for (int r = 0; r < o.rotations; ++r) {
       const double th = angle(rng);
-      items.push_back({NeuralInputs(RotateAboutBase(p.a, th)), NeuralInputs(RotateAboutBase(p.b, th)),
-                       LabelOf(p.choice)});
+      items.push_back({NeuralInputs(RotateAboutBase(p.a, th)),
+                       NeuralInputs(RotateAboutBase(p.b, th)), LabelOf(p.choice)});
     }
   }
   // Input normalization: mean and standard deviation of every input over the training set.
@@ -211,8 +213,8 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
   if (report) {
     report->iterations = o.steps;
     report->loss = last_loss;
-    report->accuracy = PreferenceAccuracy([&](const WaypointStates& s) { return cost.Value(s); },
-                                          pairs);
+    report->accuracy =
+        PreferenceAccuracy([&](const WaypointStates& s) { return cost.Value(s); }, pairs);
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return cost;

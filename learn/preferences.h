@@ -42,13 +42,13 @@ Eigen::VectorXd FitLinear(const std::vector<Eigen::VectorXd>& phi_a,
 struct NeuralTrainOptions {
   std::vector<int> hidden{42, 21};
   int outputs = 21;
-  double dropout = 0.1;       // after each hidden layer, training only
-  int steps = 400;            // Adam steps
-  int batch = 32;             // pairs per step (all when fewer)
+  double dropout = 0.1;  // after each hidden layer, training only
+  int steps = 400;       // Adam steps
+  int batch = 32;        // pairs per step (all when fewer)
   double learning_rate = 3e-3;
-  double l2 = 1e-4;           // weight decay on the parameters
-  int rotations = 2;          // augmented copies of each pair, rotated about the base (Sec. II-E)
-  double max_rotation = M_PI; // copies rotate by a uniform angle in [-max, max] (rad)
+  double l2 = 1e-4;            // weight decay on the parameters
+  int rotations = 2;           // augmented copies of each pair, rotated about the base (Sec. II-E)
+  double max_rotation = M_PI;  // copies rotate by a uniform angle in [-max, max] (rad)
   uint64_t seed = 1;
 };
 

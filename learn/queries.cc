@@ -28,8 +28,7 @@ Eigen::MatrixXd SmoothPerturbation(int D, int T, double norm, std::mt19937_64* r
 }
 
 std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Planner* checker,
-                                        const QueryOptions& o, std::mt19937_64* rng,
-                                        int* redraws) {
+                                        const QueryOptions& o, std::mt19937_64* rng, int* redraws) {
   std::vector<Eigen::MatrixXd> out;
   int bad = 0;
   for (int k = 0; k < count; ++k) {

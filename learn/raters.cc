@@ -47,18 +47,25 @@ MotionTraits Traits(const TrackedMotion& m) {
     slow += speed[k] < 0.15 * peak;
   }
   tr.pause_fraction = mid ? slow / static_cast<double>(mid) : 0;
-  // Peaks: rising above 30% of the peak, then counted once the speed dips by 40% below the
-  // running maximum (hysteresis against noise).
+  // Peaks (hysteresis against ripples): a peak ends when the speed falls below half its
+  // maximum; the next one starts when the speed rises above 30% of the overall peak and
+  // above twice the lowest speed since the last one ended.
   bool in_peak = false;
-  double run_max = 0;
+  double run_max = 0, run_min = 0;
   for (int k = 0; k < n; ++k) {
-    if (!in_peak && speed[k] > 0.3 * peak) {
-      in_peak = true;
-      run_max = speed[k];
-      ++tr.speed_peaks;
-    } else if (in_peak) {
+    if (!in_peak) {
+      run_min = std::min(run_min, speed[k]);
+      if (speed[k] > 0.3 * peak && speed[k] > 2 * run_min) {
+        in_peak = true;
+        run_max = speed[k];
+        ++tr.speed_peaks;
+      }
+    } else {
       run_max = std::max(run_max, speed[k]);
-      if (speed[k] < 0.6 * run_max) in_peak = false;
+      if (speed[k] < 0.5 * run_max) {
+        in_peak = false;
+        run_min = speed[k];
+      }
     }
   }
   // Jerk: third differences of position at the control rate, smoothed over 10 ms windows.
@@ -81,8 +88,7 @@ double StyleScore(const std::string& style, const MotionTraits& t) {
   const double energy = t.lift / 0.05 + t.pointing_up / 0.5 + t.peak_speed / 0.8;
   if (style == "happy") return -energy;
   if (style == "sad") return energy;
-  if (style == "hesitant")
-    return -(t.pause_fraction / 0.15 + (t.speed_peaks - 1) + t.jerk / 40);
+  if (style == "hesitant") return -(t.pause_fraction / 0.15 + (t.speed_peaks - 1) + t.jerk / 40);
   throw InputError("simulated rater: no definition for style '" + style +
                    "' (simulated raters know happy, sad, hesitant; use an external rater)");
 }
@@ -129,14 +135,15 @@ nlohmann::json MotionJson(const TrackedMotion& m, const std::string& video) {
   for (int t = 0; t < m.waypoint_q.cols(); ++t)
     wp.push_back(std::vector<double>(m.waypoint_q.col(t).data(),
                                      m.waypoint_q.col(t).data() + m.waypoint_q.rows()));
-  return {{"duration_s", m.duration},
-          {"waypoint_times_s", std::vector<double>(m.waypoint_time.data(),
-                                                   m.waypoint_time.data() + m.waypoint_time.size())},
-          {"waypoints_rad", wp},
-          {"times_s", std::vector<double>(m.time.data(), m.time.data() + m.time.size())},
-          {"ee_position_m", pos},
-          {"ee_quat_wxyz", quat},
-          {"video", video.empty() ? nlohmann::json(nullptr) : nlohmann::json(video)}};
+  return {
+      {"duration_s", m.duration},
+      {"waypoint_times_s", std::vector<double>(m.waypoint_time.data(),
+                                               m.waypoint_time.data() + m.waypoint_time.size())},
+      {"waypoints_rad", wp},
+      {"times_s", std::vector<double>(m.time.data(), m.time.data() + m.time.size())},
+      {"ee_position_m", pos},
+      {"ee_quat_wxyz", quat},
+      {"video", video.empty() ? nlohmann::json(nullptr) : nlohmann::json(video)}};
 }
 
 }  // namespace
@@ -183,6 +190,7 @@ void ExternalRater::Start() {
   to_child_ = in[1];
   from_child_ = out[0];
   fcntl(to_child_, F_SETFD, FD_CLOEXEC);
+  fcntl(to_child_, F_SETFL, fcntl(to_child_, F_GETFL) | O_NONBLOCK);
   fcntl(from_child_, F_SETFD, FD_CLOEXEC);
 }
 
@@ -209,18 +217,35 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
   const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
   if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
   const std::string line = QueryLine(q);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
+  auto left_ms = [&] {
+    return static_cast<int>(std::ceil(
+        1e3 * std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count()));
+  };
   size_t sent = 0;
   while (sent < line.size()) {
+    if (left_ms() <= 0) {
+      Stop();
+      throw RaterError(ctx + ": the rater did not read the query within " +
+                       std::to_string(timeout_s_) + " s (no answer within the timeout)");
+    }
+    pollfd p{to_child_, POLLOUT, 0};
+    const int r = poll(&p, 1, left_ms());
+    if (r < 0 && errno == EINTR) continue;
+    if (r == 0) continue;
+    if (p.revents & (POLLERR | POLLHUP)) {
+      Stop();
+      throw RaterError(ctx + ": the rater exited (could not send the query)");
+    }
     const ssize_t w = write(to_child_, line.data() + sent, line.size() - sent);
+    if (w < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     if (w <= 0) {
-      if (w < 0 && errno == EINTR) continue;
       Stop();
       throw RaterError(ctx + ": the rater exited (could not send the query)");
     }
     sent += w;
   }
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
   for (;;) {
     const size_t nl = buffer_.find('\n');
     if (nl != std::string::npos) {
@@ -244,14 +269,12 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
       throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
                        "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
     }
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
+    if (left_ms() <= 0) {
       Stop();
       throw RaterError(ctx + ": no answer within " + std::to_string(timeout_s_) + " s");
     }
     pollfd p{from_child_, POLLIN, 0};
-    const int r = poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
+    const int r = poll(&p, 1, left_ms());
     if (r < 0 && errno == EINTR) continue;
     if (r == 0) continue;  // deadline check above
     char buf[65536];

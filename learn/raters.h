@@ -7,11 +7,12 @@
 // The external rater is any program speaking the line-based JSON protocol in the README.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
-#include <sys/types.h>
 
 #include "learn/preferences.h"
 #include "sim/executor.h"
@@ -46,12 +47,12 @@ class RaterError : public std::runtime_error {
 // What a simulated rater sees in a motion (from the tracked end-effector states at the control
 // rate, over the trajectory's duration).
 struct MotionTraits {
-  double lift = 0;          // mean height above the straight start-goal line at the same time, m
-  double pointing_up = 0;   // mean z component of the pointing direction (-1 down .. 1 up)
-  double peak_speed = 0;    // end-effector, m/s
+  double lift = 0;            // mean height above the straight start-goal line at the same time, m
+  double pointing_up = 0;     // mean z component of the pointing direction (-1 down .. 1 up)
+  double peak_speed = 0;      // end-effector, m/s
   double pause_fraction = 0;  // middle 80% of the time spent below 15% of the peak speed
-  int speed_peaks = 0;      // local maxima of speed above 30% of the peak, separated by dips
-  double jerk = 0;          // RMS end-effector jerk, m/s^3
+  int speed_peaks = 0;        // surges: above 30% of the peak, separated by dips to half
+  double jerk = 0;            // RMS end-effector jerk, m/s^3
 };
 MotionTraits Traits(const TrackedMotion& m);
 

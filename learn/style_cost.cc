@@ -44,9 +44,9 @@ nlohmann::json Vec(const Eigen::VectorXd& v) {
 
 void SaveStyleCost(const std::string& path, const StyleCost& c,
                    const std::vector<std::string>& joint_names) {
-  nlohmann::json j = {{"format", "stylecost.cost"}, {"version", 1},   {"kind", c.kind},
-                      {"style", c.style},           {"joint_names", joint_names},
-                      {"training", c.training}};
+  nlohmann::json j = {
+      {"format", "stylecost.cost"}, {"version", 1},          {"kind", c.kind}, {"style", c.style},
+      {"joint_names", joint_names}, {"training", c.training}};
   if (c.featurized) {
     j["T"] = c.featurized->T();
     j["features"] = c.featurized->feature_names();
@@ -86,7 +86,8 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
     if (!v.is_array()) fail(k, "expected an array of numbers");
     Eigen::VectorXd out(v.size());
     for (size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_number()) fail(std::string(k) + "[" + std::to_string(i) + "]", "expected a number");
+      if (!v[i].is_number())
+        fail(std::string(k) + "[" + std::to_string(i) + "]", "expected a number");
       out[i] = v[i].get<double>();
     }
     return out;
@@ -100,8 +101,8 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
   c.style = j["style"].get<std::string>();
   const auto& names = get("joint_names");
   if (!names.is_array() || names != nlohmann::json(robot->joint_names))
-    fail("joint_names", "this cost was learned for joints " + names.dump() +
-                            ", the arm has " + nlohmann::json(robot->joint_names).dump());
+    fail("joint_names", "this cost was learned for joints " + names.dump() + ", the arm has " +
+                            nlohmann::json(robot->joint_names).dump());
   if (j.contains("training")) c.training = j["training"];
   try {
     if (c.kind == "featurized") {
@@ -114,7 +115,8 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
         if (!n.is_string()) fail("features", "expected an array of feature names");
         feats.push_back(n.get<std::string>());
       }
-      c.featurized = std::make_shared<FeaturizedCost>(robot, feats, numbers("weights"), T.get<int>());
+      c.featurized =
+          std::make_shared<FeaturizedCost>(robot, feats, numbers("weights"), T.get<int>());
     } else if (c.kind == "neural") {
       const auto& l = get("layers");
       if (!l.is_array()) fail("layers", "expected an array of layer sizes");
@@ -126,12 +128,11 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
       Mlp mlp(sizes, 0);
       const Eigen::VectorXd p = numbers("params");
       if (p.size() != mlp.num_params())
-        fail("params", "expected " + std::to_string(mlp.num_params()) +
-                           " parameters for layers " + l.dump() + ", got " +
-                           std::to_string(p.size()));
+        fail("params", "expected " + std::to_string(mlp.num_params()) + " parameters for layers " +
+                           l.dump() + ", got " + std::to_string(p.size()));
       mlp.set_params(p);
-      c.neural = std::make_shared<NeuralCost>(robot, mlp, numbers("input_mean"),
-                                              numbers("input_scale"));
+      c.neural =
+          std::make_shared<NeuralCost>(robot, mlp, numbers("input_mean"), numbers("input_scale"));
     } else {
       fail("kind", "expected \"featurized\" or \"neural\", got \"" + c.kind + "\"");
     }

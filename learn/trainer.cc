@@ -62,7 +62,8 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
   c.style = o.style;
   c.kind = o.kind;
   if (o.kind == "featurized") {
-    const std::vector<std::string> feats = o.features.empty() ? DefaultFeatures(o.style) : o.features;
+    const std::vector<std::string> feats =
+        o.features.empty() ? DefaultFeatures(o.style) : o.features;
     const int n = FeatureDimension(feats, o.T);
     FeaturizedCost probe(robot, feats, Eigen::VectorXd::Zero(n), o.T);
     std::vector<Eigen::VectorXd> pa, pb;
@@ -76,7 +77,8 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
     // The cost is w / ||w|| (unit norm, like the paper's w_happy and w_sad) so that lambda sets
     // the trade-off with SSD; ||w|| is the preference model's temperature, kept in the file.
     const double norm = w.norm();
-    c.featurized = std::make_shared<FeaturizedCost>(robot, feats, norm > 0 ? Eigen::VectorXd(w / norm) : w, o.T);
+    c.featurized = std::make_shared<FeaturizedCost>(robot, feats,
+                                                    norm > 0 ? Eigen::VectorXd(w / norm) : w, o.T);
     c.training["bt_scale"] = norm;
   } else if (o.kind == "neural") {
     c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
@@ -118,7 +120,8 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
       if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
     scenes.push_back(std::move(s));
   }
-  if (items.empty()) throw InputError("--tasks: no train instances in " + std::to_string(o.tasks.size()) + " tasks");
+  if (items.empty())
+    throw InputError("--tasks: no train instances in " + std::to_string(o.tasks.size()) + " tasks");
   const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
   for (const Scene& s : scenes)
     if (s.model->world().robot.joint_names != robot->joint_names)
@@ -138,9 +141,9 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
     // x0: the optimum under the current cost (SSD alone if that fails).
     auto t0 = std::chrono::steady_clock::now();
     Trajectory x0;
-    SolveResult r = sc.planner->Plan(PlanningCost(current.get(), o.lambda), item.inst.start,
-                                     item.inst.goal, o.T, o.duration,
-                                     sc.task + "/" + item.inst.name, &x0);
+    SolveResult r =
+        sc.planner->Plan(PlanningCost(current.get(), o.lambda), item.inst.start, item.inst.goal,
+                         o.T, o.duration, sc.task + "/" + item.inst.name, &x0);
     bl.plan_status = ToString(r.status);
     if (!r.ok()) {
       r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), item.inst.start, item.inst.goal, o.T,

@@ -24,9 +24,9 @@ struct TrainOptions {
   int batch = 4;                      // queries per batch; weights update after each batch
   double lambda = 1.0;                // C_style + lambda C_ssd
   int T = 10;
-  double duration = 3.0;              // s
+  double duration = 3.0;                                         // s
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
-  double l2 = 1e-4;                   // featurized: L2 on w
+  double l2 = 1e-4;                                              // featurized: L2 on w
   NeuralTrainOptions nn;
   QueryOptions queries;
   PlannerOptions planner;

@@ -63,8 +63,7 @@ double Quantile(std::vector<double> v, double q) {
 // Plans the instances of one task; writes trajectories into out (file or directory).
 int PlanTask(const std::string& task_path, const std::string& only, const std::string& cost_name,
              int T_override, double duration_override, const std::string& out, uint64_t seed,
-             double lambda,
-             const PlannerOptions& popt, bool print_messages, bool header,
+             double lambda, const PlannerOptions& popt, bool print_messages, bool header,
              std::vector<std::pair<std::string, std::string>>* written = nullptr) {
   const Task task = LoadTask(task_path);
   const auto model = MujocoModel::Load(task.scene_path);
@@ -327,10 +326,11 @@ int RunTrain(const TrainArgs& a) {
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
               o.kind.c_str(), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
   const TrainResult r = TrainStyleCost(o, rater.get(), [&](const BatchLog& b) {
-    std::printf("  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
-                "fit %s\n",
-                b.batch, b.labels, o.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
-                b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
+    std::printf(
+        "  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
+        "fit %s\n",
+        b.batch, b.labels, o.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
+        b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
     std::fflush(stdout);
   });
   const Task first = LoadTask(ResolveTaskPath(o.tasks.front()));
@@ -360,8 +360,8 @@ int RunDemo(const DemoArgs& a) {
   bool header = true;
   std::vector<std::pair<std::string, std::string>> written;  // trajectory file, split
   for (const char* t : {"carry", "place", "handover"}) {
-    failures +=
-        PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, 1.0, a.planner, false, header, &written);
+    failures += PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, 1.0, a.planner, false,
+                         header, &written);
     header = false;
   }
   // Execute every planned trajectory in MuJoCo; render the held-out ones (what a study shows).

@@ -74,7 +74,8 @@ TEST_CASE("Features measure what they say") {
   x.col(1) = robot->home;
   x.col(2) = robot->home;
   const WaypointStates s = KinematicStates(*robot, x);
-  const FeaturizedCost c(robot, FeatureNames(), Eigen::VectorXd::Zero(FeatureDimension(FeatureNames(), 3)), 3);
+  const FeaturizedCost c(robot, FeatureNames(),
+                         Eigen::VectorXd::Zero(FeatureDimension(FeatureNames(), 3)), 3);
   const Eigen::VectorXd phi = c.Features(s);
   double r = 0, h = 0, o = 0;
   for (int t = 0; t < 3; ++t) {
@@ -102,7 +103,8 @@ TEST_CASE("Rotation about the base: features unchanged; neural inputs rotate con
   std::mt19937_64 rng(5);
   const Eigen::MatrixXd x = RandomTrajectory(*robot, 10, &rng);
   const WaypointStates s = KinematicStates(*robot, x);
-  const FeaturizedCost c(robot, FeatureNames(), Eigen::VectorXd::Ones(FeatureDimension(FeatureNames(), 10)), 10);
+  const FeaturizedCost c(robot, FeatureNames(),
+                         Eigen::VectorXd::Ones(FeatureDimension(FeatureNames(), 10)), 10);
   for (double theta : {0.3, -1.2, 2.5}) {
     const WaypointStates r = RotateAboutBase(s, theta);
     CHECK((c.Features(r) - c.Features(s)).cwiseAbs().maxCoeff() < 1e-12);
@@ -147,7 +149,8 @@ TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs
     CHECK(CheckJacobian(fp, net.params()).Passed(1e-6));
     VectorFunction fz = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* J) {
       if (J) *J = Eigen::Map<const Eigen::VectorXd>(dZ.data(), dZ.size()).transpose();
-      return Eigen::VectorXd::Constant(1, loss(net, Eigen::Map<const Eigen::MatrixXd>(z.data(), 5, 6)));
+      return Eigen::VectorXd::Constant(
+          1, loss(net, Eigen::Map<const Eigen::MatrixXd>(z.data(), 5, 6)));
     };
     CHECK(CheckJacobian(fz, Eigen::Map<const Eigen::VectorXd>(Z.data(), Z.size())).Passed(1e-6));
   }
@@ -164,7 +167,8 @@ TEST_CASE("Neural cost: gradient matches finite differences; Gauss-Newton Hessia
   const auto robot = Robot();
   std::mt19937_64 rng(2);
   Mlp net({21, 42, 21, 21}, 4);
-  Eigen::VectorXd mean = Eigen::VectorXd::Random(21) * 0.1, scale = Eigen::VectorXd::Constant(21, 0.8);
+  Eigen::VectorXd mean = Eigen::VectorXd::Random(21) * 0.1,
+                  scale = Eigen::VectorXd::Constant(21, 0.8);
   const NeuralCost cost(robot, net, mean, scale);
   for (int T : {3, 10}) {
     for (int k = 0; k < 3; ++k) {
@@ -181,7 +185,7 @@ TEST_CASE("Neural cost: gradient matches finite differences; Gauss-Newton Hessia
       CHECK(es.eigenvalues().maxCoeff() > 0);
     }
   }
-  CHECK_THROWS_WITH(NeuralCost(robot, Mlp({20, 4, 3}, 1), Eigen::VectorXd::Zero(20),
-                               Eigen::VectorXd::Ones(20)),
-                    Catch::Contains("this arm needs 2 D + 7 = 21"));
+  CHECK_THROWS_WITH(
+      NeuralCost(robot, Mlp({20, 4, 3}, 1), Eigen::VectorXd::Zero(20), Eigen::VectorXd::Ones(20)),
+      Catch::Contains("this arm needs 2 D + 7 = 21"));
 }

@@ -1,0 +1,348 @@
+// Learning from preferences: recovering known costs, queries, raters, cost files.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/trainer.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::shared_ptr<const MujocoModel> Model() {
+  static const auto m = MujocoModel::Load(test::ScenePath("carry"));
+  return m;
+}
+std::shared_ptr<const RobotModel> Robot() {
+  return std::make_shared<RobotModel>(Model()->world().robot);
+}
+
+// Random smooth trajectories near home: states by forward kinematics.
+WaypointStates RandomStates(const RobotModel& r, int T, std::mt19937_64* rng) {
+  std::normal_distribution<double> n(0, 0.5);
+  Eigen::VectorXd a(r.dof()), b(r.dof());
+  for (int j = 0; j < r.dof(); ++j) {
+    a[j] = r.home[j] + n(*rng);
+    b[j] = r.home[j] + n(*rng);
+  }
+  Eigen::MatrixXd x = StraightLine(a, b, T) + SmoothPerturbation(r.dof(), T, 0.8, rng);
+  return KinematicStates(r, x);
+}
+
+// Labels drawn from a Bradley-Terry model of `cost` (lower preferred) with temperature beta.
+std::vector<LabeledPair> DrawPairs(const std::function<double(const WaypointStates&)>& cost,
+                                   double beta, int n, const RobotModel& r, std::mt19937_64* rng) {
+  std::vector<LabeledPair> out;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i) {
+    LabeledPair p;
+    p.a = RandomStates(r, 10, rng);
+    p.b = RandomStates(r, 10, rng);
+    const double pa = 1 / (1 + std::exp(-beta * (cost(p.b) - cost(p.a))));
+    p.choice = u(*rng) < pa ? Choice::kA : Choice::kB;
+    out.push_back(p);
+  }
+  return out;
+}
+
+fs::path TempDir(const char* name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("The linear trainer recovers a known linear cost from its labels") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(21);
+  const std::vector<std::string> feats = {"radius", "height", "orientation"};
+  const FeaturizedCost probe(robot, feats, Eigen::VectorXd::Zero(3), 10);
+  const Eigen::Vector3d truth = Eigen::Vector3d(0.97, 0.42, -0.50).normalized();  // paper's w_sad
+  const auto cost = [&](const WaypointStates& s) { return truth.dot(probe.Features(s)); };
+  const auto pairs = DrawPairs(cost, 20, 300, *robot, &rng);
+  std::vector<Eigen::VectorXd> pa, pb;
+  std::vector<Choice> ch;
+  for (const auto& p : pairs) {
+    pa.push_back(probe.Features(p.a));
+    pb.push_back(probe.Features(p.b));
+    ch.push_back(p.choice);
+  }
+  FitReport rep;
+  const Eigen::VectorXd w = FitLinear(pa, pb, ch, 1e-4, &rep);
+  INFO(rep.Describe() << "; w = " << w.transpose());
+  CHECK(w.normalized().dot(truth) >= 0.95);
+  CHECK(rep.iterations < 30);
+  // 16 labels (the paper's budget) still point the right way more often than not.
+  std::vector<Eigen::VectorXd> pa16(pa.begin(), pa.begin() + 16), pb16(pb.begin(), pb.begin() + 16);
+  std::vector<Choice> ch16(ch.begin(), ch.begin() + 16);
+  const Eigen::VectorXd w16 = FitLinear(pa16, pb16, ch16, 1e-4, nullptr);
+  CHECK(w16.normalized().dot(truth) > 0.5);
+  // Ties pull the costs together: a tie-only data set gives w = 0.
+  const Eigen::VectorXd wt =
+      FitLinear(pa16, pb16, std::vector<Choice>(16, Choice::kTie), 1e-4, nullptr);
+  CHECK(wt.norm() < 1e-6);
+}
+
+TEST_CASE("The neural trainer fits a known non-linear preference on held-out pairs") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(8);
+  // Preferred: the hand 0.3 m above the base on average, whatever the direction (non-linear).
+  const auto cost = [&](const WaypointStates& s) {
+    return 20 * std::abs(s.position.row(2).mean() - s.base.z() - 0.3);
+  };
+  const auto train = DrawPairs(cost, 3, 300, *robot, &rng);
+  const auto test = DrawPairs(cost, 1e6, 300, *robot, &rng);  // noise-free held-out labels
+  NeuralTrainOptions o;
+  o.steps = 600;
+  FitReport rep;
+  const NeuralCost nn = FitNeural(robot, train, o, &rep);
+  const double acc = PreferenceAccuracy([&](const WaypointStates& s) { return nn.Value(s); }, test);
+  INFO(rep.Describe() << "; held-out accuracy " << acc);
+  CHECK(acc >= 0.75);
+  // A linear cost on the same features cannot represent the V shape as well.
+  CHECK(nn.mlp().sizes() == std::vector<int>{21, 42, 21, 21});
+}
+
+TEST_CASE("Perturbations are smooth; keep the endpoints; have the norm; variations stay valid") {
+  std::mt19937_64 rng(4);
+  for (int T : {5, 10, 25}) {
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::MatrixXd d = SmoothPerturbation(7, T, 0.6, &rng);
+      CHECK(d.norm() == Approx(0.6));
+      CHECK(d.col(0).norm() == 0);
+      CHECK(d.col(T - 1).norm() == 0);
+      // Second differences: a single-waypoint move of the same norm has |d2| = 2 * 0.6 at the
+      // waypoint; the smoothed one spreads it (A^-1 of a spike is a tent).
+      double d2 = 0;
+      for (int t = 1; t + 1 < T; ++t)
+        d2 = std::max(d2, (d.col(t + 1) - 2 * d.col(t) + d.col(t - 1)).norm());
+      CHECK(d2 < (T < 10 ? 0.6 : 0.45) * 2 * 0.6);
+    }
+  }
+  const auto model = Model();
+  Planner planner(model->world(), PlannerOptions{});
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto inst = ResolveInstances(task, model->world());
+  Trajectory x0;
+  REQUIRE(
+      planner.Plan(PlanningCost(nullptr, 1), inst[0].start, inst[0].goal, 10, 3, "x0", &x0).ok());
+  QueryOptions qo;
+  int redraws = 0;
+  const auto vars = Variations(x0.waypoints, 6, &planner, qo, &rng, &redraws);
+  REQUIRE(vars.size() == 6);
+  for (const auto& v : vars) {
+    CHECK((v - x0.waypoints).norm() == Approx(qo.norm));
+    CHECK((v.col(0) - x0.waypoints.col(0)).norm() == 0);
+    const PathCheck c = planner.CheckPath(v, 0.01);
+    CHECK(c.min_clearance >= qo.clearance);
+    CHECK(c.max_limit_violation <= 0);
+    CHECK(CheckPathWithMujoco(*model, v, 50).colliding_points == 0);
+  }
+}
+
+TEST_CASE("The optimizer with each style cost returns collision-free trajectories") {
+  const auto robot = Robot();
+  std::vector<StyleCost> costs;
+  StyleCost sad;
+  sad.kind = "featurized";
+  sad.featurized = std::make_shared<FeaturizedCost>(
+      robot, std::vector<std::string>{"radius", "height", "orientation"},
+      Eigen::Vector3d(0.97, 0.42, -0.50), 10);
+  costs.push_back(sad);
+  StyleCost hes;
+  hes.kind = "featurized";
+  Eigen::VectorXd wh(12);
+  wh << 0.5, 0.4, -0.3, -0.2, -0.2, -0.2, -0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
+  hes.featurized = std::make_shared<FeaturizedCost>(
+      robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh, 10);
+  costs.push_back(hes);
+  StyleCost nn;
+  nn.kind = "neural";
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(21), scale = Eigen::VectorXd::Ones(21);
+  nn.neural = std::make_shared<NeuralCost>(robot, Mlp({21, 42, 21, 21}, 3), mean, scale);
+  costs.push_back(nn);
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    Planner planner(model->world(), PlannerOptions{});
+    const auto inst = ResolveInstances(task, model->world());
+    for (const StyleCost& c : costs)
+      for (size_t i = 0; i < inst.size(); i += 2) {
+        Trajectory traj;
+        const SolveResult r = planner.Plan(PlanningCost(&c, 1.0), inst[i].start, inst[i].goal, 10,
+                                           3, inst[i].name, &traj);
+        INFO(name << "/" << inst[i].name << " " << c.cost()->Describe() << ": " << r.message);
+        CHECK(r.ok());
+        CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
+        CHECK(r.cost_terms.front().first == "style");
+      }
+  }
+}
+
+TEST_CASE("Simulated raters see lifted; drooping; slow and hesitant motion") {
+  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  const RobotModel& r = model->world().robot;
+  Eigen::VectorXd a = r.home, b = r.home;
+  a[0] = 0.8;
+  b[0] = -0.8;
+  const Eigen::MatrixXd line = StraightLine(a, b, 10);
+  Eigen::MatrixXd lifted = line, low = line;
+  for (int t = 1; t < 9; ++t) {
+    const double bump = std::sin(M_PI * t / 9.0);
+    lifted(1, t) -= 0.35 * bump;  // shoulder back: the hand rises
+    low(1, t) += 0.2 * bump;      // forward: the hand sinks
+  }
+  // Hesitant: the same path, waypoints bunched in the middle (a pause), then a second surge.
+  Eigen::MatrixXd pause(7, 10);
+  const double s[10] = {0, 0.15, 0.35, 0.45, 0.47, 0.49, 0.51, 0.6, 0.85, 1};
+  for (int t = 0; t < 10; ++t) pause.col(t) = a + s[t] * (b - a);
+  const TrackedMotion ml = Execute(*model, Trajectory{lifted, 3});
+  const TrackedMotion mo = Execute(*model, Trajectory{low, 3});
+  const TrackedMotion ms = Execute(*model, Trajectory{line, 3});
+  const TrackedMotion mp = Execute(*model, Trajectory{pause, 3});
+  const MotionTraits tl = Traits(ml), to = Traits(mo), ts = Traits(ms), tp = Traits(mp);
+  CHECK(tl.lift > ts.lift + 0.03);
+  CHECK(to.lift < ts.lift - 0.02);
+  CHECK(tp.pause_fraction > ts.pause_fraction + 0.1);
+  CHECK(tp.speed_peaks >= 2);
+  CHECK(ts.speed_peaks == 1);
+  CHECK(StyleScore("happy", tl) < StyleScore("happy", to));
+  CHECK(StyleScore("sad", to) < StyleScore("sad", tl));
+  CHECK(StyleScore("hesitant", tp) < StyleScore("hesitant", ts));
+  CHECK_THROWS_WITH(StyleScore("angry", tl), Catch::Contains("no definition for style 'angry'"));
+  // Boltzmann rationality: a rational rater (no lapse) picks the lower score; seeded.
+  SimulatedRater sad("sad", 50, 0, 1), sad2("sad", 50, 0, 1);
+  RaterQuery q;
+  q.style = "sad";
+  q.a = &ml;
+  q.b = &mo;
+  CHECK(sad.ProbabilityA(ml, mo) < 0.01);
+  int b_count = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Choice c = sad.Answer(q);
+    CHECK(c == sad2.Answer(q));
+    b_count += c == Choice::kB;
+  }
+  CHECK(b_count == 20);
+  // A lapse of 1 answers at random.
+  SimulatedRater random("sad", 50, 1.0, 3);
+  CHECK(random.ProbabilityA(ml, mo) == Approx(0.5));
+}
+
+TEST_CASE("External raters: the protocol; a crash; garbage; a timeout") {
+  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  const RobotModel& r = model->world().robot;
+  Eigen::VectorXd a = r.home, b = r.home;
+  b[0] = 0.5;
+  const TrackedMotion m1 = Execute(*model, Trajectory{StraightLine(a, b, 10), 3});
+  const TrackedMotion m2 = Execute(*model, Trajectory{StraightLine(a, b, 10), 2});
+  RaterQuery q;
+  q.id = 7;
+  q.style = "sad";
+  q.a = &m1;
+  q.b = &m2;
+  const nlohmann::json line = nlohmann::json::parse(ExternalRater::QueryLine(q));
+  CHECK(line["type"] == "query");
+  CHECK(line["id"] == 7);
+  CHECK(line["question"] == "Which robot looks more sad?");
+  CHECK(line["a"]["waypoints_rad"].size() == 10);
+  CHECK(line["a"]["ee_position_m"].size() == static_cast<size_t>(m1.num_steps()));
+  CHECK(line["b"]["duration_s"] == 2.0);
+  CHECK(line["a"]["video"].is_null());
+
+  // A rater that reads the query and answers by the style it was asked about.
+  ExternalRater ok(
+      R"(while read -r line; do case "$line" in *'"style":"sad"'*) echo '{"choice": "B"}';; *) echo '{"choice": "tie"}';; esac; done)");
+  CHECK(ok.Answer(q) == Choice::kB);
+  q.style = "happy";
+  CHECK(ok.Answer(q) == Choice::kTie);
+  CHECK(ok.Answer(q) == Choice::kTie);  // the same process answers again
+
+  ExternalRater crash(R"(read -r line; echo '{"choice": "A"}'; read -r line; exit 3)");
+  CHECK(crash.Answer(q) == Choice::kA);
+  CHECK_THROWS_WITH(crash.Answer(q), Catch::Contains("exited with status 3 before answering"));
+  ExternalRater garbage(R"(read -r line; echo 'hello')");
+  CHECK_THROWS_WITH(garbage.Answer(q), Catch::Contains("malformed answer 'hello'"));
+  ExternalRater wrong(R"(read -r line; echo '{"choice": "C"}')");
+  CHECK_THROWS_WITH(wrong.Answer(q), Catch::Contains("malformed answer"));
+  ExternalRater slow("sleep 5", 0.3);
+  CHECK_THROWS_WITH(slow.Answer(q), Catch::Contains("no answer within"));
+}
+
+TEST_CASE("A rater crashing mid-batch stops training and loses no label given before") {
+  const fs::path dir = TempDir("stylecost_train_crash_test");
+  TrainOptions o;
+  o.style = "sad";
+  o.labels = 8;
+  o.batch = 4;
+  o.tasks = {"handover"};
+  o.label_log = (dir / "labels.jsonl").string();
+  // Answers five queries, then crashes inside the second batch.
+  ExternalRater rater(
+      R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)");
+  CHECK_THROWS_AS(TrainStyleCost(o, &rater), RaterError);
+  std::ifstream in(o.label_log);
+  int lines = 0;
+  std::string l;
+  while (std::getline(in, l)) {
+    const nlohmann::json j = nlohmann::json::parse(l);
+    CHECK(j["choice"] == "A");
+    CHECK(j["a_waypoints_rad"].size() == 10);
+    ++lines;
+  }
+  CHECK(lines == 5);
+}
+
+TEST_CASE("Training with a simulated rater; cost files round-trip and bad ones are rejected") {
+  const fs::path dir = TempDir("stylecost_train_test");
+  const auto robot = Robot();
+  for (const char* kind : {"featurized", "neural"}) {
+    TrainOptions o;
+    o.style = "happy";
+    o.kind = kind;
+    o.labels = 8;
+    o.tasks = {"handover"};
+    o.nn.steps = 100;
+    SimulatedRater rater("happy", 5, 0.05, 1);
+    int batches = 0;
+    const TrainResult r = TrainStyleCost(o, &rater, [&](const BatchLog&) { ++batches; });
+    CHECK(batches == 2);
+    CHECK(r.pairs.size() == 8);
+    const std::string path = (dir / (std::string(kind) + ".json")).string();
+    SaveStyleCost(path, r.cost, robot->joint_names);
+    const StyleCost back = LoadStyleCost(path, robot);
+    CHECK(back.kind == kind);
+    CHECK(back.style == "happy");
+    for (const LabeledPair& p : r.pairs) CHECK(back.Score(p.a) == Approx(r.cost.Score(p.a)));
+    if (back.featurized) CHECK(back.featurized->weights().norm() == Approx(1));
+  }
+  auto write = [&](const std::string& name, const nlohmann::json& j) {
+    const std::string p = (dir / name).string();
+    WriteFileAtomic(p, j.dump());
+    return p;
+  };
+  nlohmann::json good = nlohmann::json::parse(ReadFile((dir / "featurized.json").string()));
+  nlohmann::json j = good;
+  j["weights"].push_back(1.0);
+  CHECK_THROWS_WITH(LoadStyleCost(write("w.json", j), robot),
+                    Catch::Contains("w.json: featurized cost: 4 weights for features of 3 values"));
+  j = good;
+  j["joint_names"][0] = "shoulder";
+  CHECK_THROWS_WITH(LoadStyleCost(write("names.json", j), robot),
+                    Catch::Contains("names.json: joint_names: this cost was learned for joints"));
+  j = good;
+  j["kind"] = "quadratic";
+  CHECK_THROWS_WITH(
+      LoadStyleCost(write("kind.json", j), robot),
+      Catch::Contains("kind: expected \"featurized\" or \"neural\", got \"quadratic\""));
+  j = nlohmann::json::parse(ReadFile((dir / "neural.json").string()));
+  j["params"].erase(0);
+  CHECK_THROWS_WITH(LoadStyleCost(write("p.json", j), robot),
+                    Catch::Contains("p.json: params: expected 2289 parameters"));
+}
