@@ -53,6 +53,28 @@ void Mlp::set_params(const Eigen::VectorXd& p) {
   }
 }
 
+namespace {
+
+// tanh through Eigen's vectorized exp: tanh(h) = 1 - 2 / (exp(2 h) + 1); exact at +-infinity
+// (std::tanh per element was a third of a training step).
+Eigen::MatrixXd Tanh(const Eigen::MatrixXd& h) {
+  return (1.0 - 2.0 / ((2.0 * h.array()).exp() + 1.0)).matrix();
+}
+
+// splitmix64: a fast stream for the dropout masks, seeded from the caller's generator.
+struct SplitMix {
+  uint64_t s;
+  uint64_t Next() {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return (Next() >> 11) * 0x1.0p-53; }
+};
+
+}  // namespace
+
 Eigen::MatrixXd Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& Z, Cache* cache,
                              double dropout, std::mt19937_64* rng) const {
   if (Z.rows() != inputs()) throw std::invalid_argument("Mlp::Forward: wrong input size");
@@ -62,15 +84,16 @@ Eigen::MatrixXd Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXd>& Z, Cache* 
     cache->acts.assign(1, Z);
     cache->masks.clear();
   }
-  std::bernoulli_distribution keep(1 - dropout);
+  SplitMix mix{rng ? (*rng)() : 0};
+  const double keep = 1 - dropout, gain = 1 / keep;
   for (int l = 0; l < L; ++l) {
     Eigen::MatrixXd h = W_[l] * a;
     h.colwise() += b_[l];
     if (l == L - 1) return h;
-    a = h.array().tanh().matrix();
+    a = Tanh(h);
     if (dropout > 0 && rng) {
       Eigen::MatrixXd m(a.rows(), a.cols());
-      for (int i = 0; i < m.size(); ++i) m.data()[i] = keep(*rng) ? 1 / (1 - dropout) : 0;
+      for (int i = 0; i < m.size(); ++i) m.data()[i] = mix.Uniform() < keep ? gain : 0.0;
       if (cache) cache->masks.push_back(m);
       if (cache) cache->acts.push_back(a);  // tanh before dropout (for the derivative)
       a = a.cwiseProduct(m);
@@ -122,7 +145,7 @@ Eigen::MatrixXd Mlp::InputJacobian(const Eigen::Ref<const Eigen::VectorXd>& z) c
     Eigen::VectorXd h = W_[l] * a + b_[l];
     J = W_[l] * J;
     if (l == L - 1) break;
-    a = h.array().tanh().matrix();
+    a = Tanh(h);
     J = (1 - a.array().square()).matrix().asDiagonal() * J;
   }
   return J;
@@ -144,11 +167,14 @@ Eigen::MatrixXd NeuralInputs(const WaypointStates& s) {
 }
 
 NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
-                       Eigen::VectorXd input_scale)
+                       Eigen::VectorXd input_scale, double output_scale)
     : robot_(std::move(robot)),
       mlp_(std::move(mlp)),
       mean_(std::move(input_mean)),
-      scale_(std::move(input_scale)) {
+      scale_(std::move(input_scale)),
+      out_scale_(output_scale) {
+  if (!(out_scale_ > 0) || !std::isfinite(out_scale_))
+    throw InputError("neural cost: the output scale must be positive and finite");
   const int n = NeuralInputSize(robot_->dof());
   if (mlp_.num_layers() < 1 || mlp_.inputs() != n)
     throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
@@ -176,7 +202,7 @@ Eigen::MatrixXd NeuralCost::Normalized(const WaypointStates& s) const {
 }
 
 double NeuralCost::Value(const WaypointStates& s) const {
-  return mlp_.Forward(Normalized(s), nullptr).squaredNorm();
+  return out_scale_ * mlp_.Forward(Normalized(s), nullptr).squaredNorm();
 }
 
 double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {
@@ -184,8 +210,8 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
   const Eigen::MatrixXd z = Normalized(s);
   Mlp::Cache cache;
   const Eigen::MatrixXd y = mlp_.Forward(z, grad ? &cache : nullptr);
-  if (!grad) return y.squaredNorm();
-  Eigen::MatrixXd din = mlp_.Backward(cache, 2 * y, nullptr);
+  if (!grad) return out_scale_ * y.squaredNorm();
+  Eigen::MatrixXd din = mlp_.Backward(cache, 2 * out_scale_ * y, nullptr);
   din.array().colwise() /= scale_.array();
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
   const int D = s.D();
@@ -194,7 +220,7 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
                     g.Jd[t].transpose() * din.col(t).segment(2 * D + 4, 3);
     grad->col(t > 0 ? t - 1 : 0) += din.col(t).segment(D, D);
   }
-  return y.squaredNorm();
+  return out_scale_ * y.squaredNorm();
 }
 
 void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, Eigen::MatrixXd* Dcur,
@@ -224,11 +250,12 @@ void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double
     const Eigen::MatrixXd Jin = mlp_.InputJacobian(z.col(t)) * inv_scale.asDiagonal();
     InputDerivatives(g, t, &Dcur, &Dprev);
     const Eigen::MatrixXd A = Jin * Dcur;
-    H->diag[t] += 2 * weight * A.transpose() * A;
+    const double c = 2 * weight * out_scale_;
+    H->diag[t] += c * A.transpose() * A;
     if (t > 0) {
       const Eigen::MatrixXd B = Jin * Dprev;
-      H->diag[t - 1] += 2 * weight * B.transpose() * B;
-      H->lower[t - 1] += 2 * weight * A.transpose() * B;
+      H->diag[t - 1] += c * B.transpose() * B;
+      H->lower[t - 1] += c * A.transpose() * B;
     }
   }
 }

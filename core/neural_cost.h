@@ -67,8 +67,10 @@ int NeuralInputSize(int D);
 class NeuralCost final : public Cost {
  public:
   // Throws InputError when sizes do not fit (mlp inputs != 2 D + 7, mean/scale sizes).
+  // C = output_scale * sum_t ||y_t||^2 (output_scale > 0 sets the trade-off with SSD).
   NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
-             Eigen::VectorXd input_scale);
+             Eigen::VectorXd input_scale, double output_scale = 1.0);
+  double output_scale() const { return out_scale_; }
   const Mlp& mlp() const { return mlp_; }
   const Eigen::VectorXd& input_mean() const { return mean_; }
   const Eigen::VectorXd& input_scale() const { return scale_; }
@@ -90,6 +92,7 @@ class NeuralCost final : public Cost {
   std::shared_ptr<const RobotModel> robot_;
   Mlp mlp_;
   Eigen::VectorXd mean_, scale_;
+  double out_scale_ = 1.0;
 };
 
 }  // namespace stylecost

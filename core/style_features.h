@@ -102,13 +102,13 @@ class FeaturizedCost final : public Cost {
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
   void CheckT(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
-  HessianMode mode_;
   std::shared_ptr<const RobotModel> robot_;
   std::vector<std::string> names_;
   std::vector<std::shared_ptr<const Feature>> features_;
   std::vector<int> offset_;  // start of each feature's weights
   Eigen::VectorXd w_;
   int T_;
+  HessianMode mode_;
 };
 
 // Sizes of the features for T waypoints, summed.

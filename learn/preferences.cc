@@ -209,7 +209,25 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
     theta.array() -= o.learning_rate * (m1.array() / c1) / ((m2.array() / c2).sqrt() + eps);
     net.set_params(theta);
   }
-  NeuralCost cost(robot, net, mean, scale);
+  // Output scale: 1 / the spread of C over the training motions, so that the cost's differences
+  // between motions are O(1) (as for the unit-norm featurized weights) and lambda keeps its
+  // meaning. Preferences (the ordering) are unchanged by it.
+  double spread = 0;
+  {
+    const NeuralCost raw(robot, net, mean, scale);
+    std::vector<double> c;
+    for (const LabeledPair& p : pairs) {
+      c.push_back(raw.Value(p.a));
+      c.push_back(raw.Value(p.b));
+    }
+    double m = 0, m2 = 0;
+    for (double v : c) {
+      m += v / c.size();
+      m2 += v * v / c.size();
+    }
+    spread = std::sqrt(std::max(0.0, m2 - m * m));
+  }
+  NeuralCost cost(robot, net, mean, scale, spread > 1e-12 ? 1 / spread : 1.0);
   if (report) {
     report->iterations = o.steps;
     report->loss = last_loss;

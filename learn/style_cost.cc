@@ -59,6 +59,7 @@ void SaveStyleCost(const std::string& path, const StyleCost& c,
     j["params"] = Vec(m.params());
     j["input_mean"] = Vec(c.neural->input_mean());
     j["input_scale"] = Vec(c.neural->input_scale());
+    j["output_scale"] = c.neural->output_scale();
     j["inputs"] = "x[t], x[t-1], t/(T-1), ee position (m), ee pointing direction";
   } else {
     throw std::logic_error("SaveStyleCost: empty cost");

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <random>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -346,6 +347,122 @@ int RunTrain(const TrainArgs& a) {
   }
   std::printf("wrote %s (%zu labels, %.1f s); labels in %s\n", a.out.c_str(), r.pairs.size(),
               r.seconds, o.label_log.c_str());
+  return 0;
+}
+
+int RunBenchLearn(const BenchLearnArgs& a) {
+  nlohmann::json report = {{"benchmark", "learn"}, {"seed", a.seed}};
+  const Task carry = LoadTask(ResolveTaskPath("carry"));
+  const auto carry_model = MujocoModel::Load(carry.scene_path);
+  const auto robot = std::make_shared<RobotModel>(carry_model->world().robot);
+  std::mt19937_64 rng(a.seed);
+  // Random labelled pairs of random smooth motions (states by forward kinematics).
+  auto random_states = [&]() {
+    std::normal_distribution<double> n(0, 0.5);
+    Eigen::VectorXd s(robot->dof()), g(robot->dof());
+    for (int j = 0; j < robot->dof(); ++j) {
+      s[j] = robot->home[j] + n(rng);
+      g[j] = robot->home[j] + n(rng);
+    }
+    return KinematicStates(
+        *robot, StraightLine(s, g, 10) + SmoothPerturbation(robot->dof(), 10, 0.8, &rng));
+  };
+  std::vector<LabeledPair> pairs(std::max(16, a.nn_pairs));
+  std::bernoulli_distribution coin(0.5);
+  for (auto& p : pairs) {
+    p.a = random_states();
+    p.b = random_states();
+    p.choice = coin(rng) ? Choice::kA : Choice::kB;
+  }
+  std::printf("Fitting (median of repeated fits)\n");
+  {
+    const std::vector<std::string> feats = DefaultFeatures("sad");
+    FeaturizedCost probe(robot, feats, Eigen::VectorXd::Zero(3), 10);
+    std::vector<Eigen::VectorXd> pa, pb;
+    std::vector<Choice> ch;
+    for (int i = 0; i < 16; ++i) {
+      pa.push_back(probe.Features(pairs[i].a));
+      pb.push_back(probe.Features(pairs[i].b));
+      ch.push_back(pairs[i].choice);
+    }
+    std::vector<double> ms;
+    for (int k = 0; k < 200; ++k) {
+      FitReport r;
+      FitLinear(pa, pb, ch, 1e-4, &r);
+      ms.push_back(1e3 * r.seconds);
+    }
+    std::printf("  linear cost, 16 labels:      %8.3f ms\n", Median(ms));
+    report["fit_linear_16_ms"] = Median(ms);
+  }
+  {
+    std::vector<double> s;
+    const std::vector<LabeledPair> train(pairs.begin(), pairs.begin() + a.nn_pairs);
+    for (int k = 0; k < 3; ++k) {
+      FitReport r;
+      NeuralTrainOptions o;
+      o.seed = a.seed + k;
+      FitNeural(robot, train, o, &r);
+      s.push_back(r.seconds);
+    }
+    const NeuralTrainOptions o;
+    std::printf(
+        "  neural cost, %d pairs:     %8.3f s (%d Adam steps of %d pairs, %d rotated "
+        "copies each)\n",
+        a.nn_pairs, Median(s), o.steps, o.batch, o.rotations);
+    report["fit_neural_pairs"] = a.nn_pairs;
+    report["fit_neural_s"] = Median(s);
+  }
+  // Costs to plan with.
+  std::vector<std::pair<std::string, StyleCost>> costs;
+  if (a.costs.empty()) {
+    for (const char* kind : {"featurized", "neural"}) {
+      TrainOptions o;
+      o.style = "sad";
+      o.kind = kind;
+      o.labels = 16;
+      o.seed = a.seed;
+      SimulatedRater rater("sad", 5, 0.05, a.seed);
+      std::fprintf(stderr, "training a %s sad cost (16 simulated labels)...\n", kind);
+      costs.push_back({std::string(kind) + " sad (16 labels)", TrainStyleCost(o, &rater).cost});
+    }
+  } else {
+    for (const auto& f : a.costs) costs.push_back({f, LoadStyleCost(f, robot)});
+  }
+  std::printf("\nPlanning at T = 10, %d random instances per task (median ms, success)\n", a.count);
+  std::printf("%-10s %16s", "task", "ssd");
+  for (const auto& c : costs) std::printf(" %30s", c.first.c_str());
+  std::printf("\n");
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto inst = GenerateInstances(task, model->world(), a.count, a.seed);
+    Planner planner(model->world(), PlannerOptions{});
+    auto run = [&](const WeightedSumCost& cost, double* rate) {
+      std::vector<double> t;
+      int ok = 0;
+      for (const Instance& i : inst) {
+        const SolveResult r =
+            planner.Plan(cost, i.start, i.goal, 10, task.duration, i.name, nullptr);
+        t.push_back(1e3 * r.wall_time_s);
+        ok += r.ok();
+      }
+      *rate = ok / static_cast<double>(inst.size());
+      return Median(t);
+    };
+    double rate;
+    const double ssd = run(PlanningCost(nullptr, 1.0), &rate);
+    std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
+    nlohmann::json row = {{"task", name}, {"ssd_median_ms", ssd}, {"ssd_success", rate}};
+    for (const auto& c : costs) {
+      const double m = run(PlanningCost(&c.second, 1.0), &rate);
+      std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
+      row["costs"].push_back(
+          {{"cost", c.first}, {"median_ms", m}, {"success", rate}, {"ratio_to_ssd", m / ssd}});
+    }
+    std::printf("\n");
+    report["planning"].push_back(row);
+  }
+  if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
   return 0;
 }
 

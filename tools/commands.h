@@ -91,4 +91,15 @@ struct TrainArgs {
 };
 int RunTrain(const TrainArgs& a);
 
+struct BenchLearnArgs {
+  int count = 30;                   // planning instances per task
+  std::vector<std::string> costs;   // cost files; default: train sad featurized and neural
+  int nn_pairs = 1000;
+  uint64_t seed = 1;
+  std::string json;
+};
+// Benchmarks fitting (linear on 16 labels, neural on 1000 pairs) and planning with style costs
+// against SSD alone.
+int RunBenchLearn(const BenchLearnArgs& a);
+
 }  // namespace stylecost

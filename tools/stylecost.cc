@@ -151,6 +151,18 @@ int main(int argc, char** argv) {
   t->add_option("--label-log", tr.options.label_log, "Label log (default: OUT.labels.jsonl)");
   t->add_option("-o,--out", tr.out, "Output cost file (.json)")->required();
 
+  BenchLearnArgs bl;
+  auto* bls = app.add_subcommand(
+      "bench-learn", "Benchmark fitting style costs and planning with them against SSD alone");
+  bls->add_option("-n,--count", bl.count, "Planning instances per task")
+      ->check(CLI::Range(1, 10000));
+  bls->add_option("--costs", bl.costs, "Cost files (default: train sad featurized and neural)")
+      ->delimiter(',');
+  bls->add_option("--nn-pairs", bl.nn_pairs, "Pairs for the neural fit")
+      ->check(CLI::Range(16, 1000000));
+  bls->add_option("--seed", bl.seed, "Random seed");
+  bls->add_option("--json", bl.json, "Write the figures to this JSON file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -163,6 +175,7 @@ int main(int argc, char** argv) {
     if (*s) return RunSimulate(sim);
     if (*r) return RunRender(ren);
     if (*bs) return RunBenchSim(bsim);
+    if (*bls) return RunBenchLearn(bl);
     if (*t) {
       if (tr.options.kind == "nn") tr.options.kind = "neural";
       return RunTrain(tr);
