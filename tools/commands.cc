@@ -99,6 +99,10 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
       f.provenance = {{"task", task.name},     {"task_file", task.file}, {"scene", task.scene_path},
                       {"instance", inst.name}, {"split", inst.split},    {"cost", cost.Describe()},
                       {"seed", seed},          {"result", ToJson(r)}};
+      if (cost_name != "ssd") {
+        f.provenance["cost_file"] = cost_name;
+        f.provenance["lambda"] = lambda;
+      }
       const std::string path =
           single_file ? out : out + "/" + task.name + "_" + inst.name + ".json";
       WriteTrajectoryFile(path, f);

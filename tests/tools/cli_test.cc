@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -195,4 +196,60 @@ TEST_CASE("simulate and render reject bad input with a message and write nothing
   CHECK(r.code == 2);
   CHECK_THAT(r.out, Catch::Contains("--frame: 5000 is outside the clip's 106 frames"));
   CHECK_FALSE(fs::exists(dir / "x.png"));
+}
+
+TEST_CASE("stylecost train learns a cost file that plan uses; bad training requests fail clearly") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_train_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cost = (dir / "sad.cost.json").string();
+  Run r = Sh("train --style sad --cost featurized --labels 6 --batch 3 --tasks handover -o " + cost);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("batch  2:   6/6 labels") && Catch::Contains("w_sad: radius"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(cost));
+  CHECK(j["format"] == "stylecost.cost");
+  CHECK(j["kind"] == "featurized");
+  CHECK(j["training"]["labels"] == 6);
+  // One line per answer in the label log.
+  const std::string log = ReadFile(cost + ".labels.jsonl");
+  CHECK(std::count(log.begin(), log.end(), '\n') == 6);
+  r = Sh("plan handover --instance table_near_to_person --cost " + cost + " -o " +
+         (dir / "t.json").string());
+  INFO(r.out);
+  CHECK(r.code == 0);
+  const TrajectoryFile planned = ReadTrajectoryFile((dir / "t.json").string());
+  CHECK(planned.provenance["cost"] == "1 * style + 1 * ssd");
+  CHECK(planned.provenance["cost_file"] == cost);
+  CHECK(planned.provenance["result"]["cost_terms"].contains("style"));
+
+  // The neural cost with an external rater program.
+  const std::string nn = (dir / "happy.nn.json").string();
+  r = Sh("train --style happy --cost nn --labels 4 --steps 50 --tasks handover --rater external "
+         "--rater-command \"while read -r l; do echo '{\\\"choice\\\": \\\"B\\\"}'; done\" -o " +
+         nn);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(nlohmann::json::parse(ReadFile(nn))["kind"] == "neural");
+  CHECK_THAT(ReadFile(nn + ".labels.jsonl"), Catch::Contains("\"choice\":\"B\""));
+
+  // Bad requests.
+  r = Sh("train --style angry --labels 4 -o " + (dir / "x.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("no definition for style 'angry'"));
+  CHECK_FALSE(fs::exists(dir / "x.json"));
+  r = Sh("train --style sad --labels 4 --tasks handover -o " + cost);  // its log exists
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("the label log exists"));
+  r = Sh("train --style sad --labels 4 --tasks handover --rater external --rater-command "
+         "\"read -r l; echo nonsense\" -o " + (dir / "y.json").string());
+  CHECK(r.code == 4);
+  CHECK_THAT(r.out, Catch::Contains("malformed answer 'nonsense'"));
+  CHECK_FALSE(fs::exists(dir / "y.json"));
+  r = Sh("train --style sad --cost quadratic -o " + (dir / "z.json").string());
+  CHECK(r.code != 0);
+  CHECK_THAT(r.out, Catch::Contains("--cost"));
+  r = Sh("plan handover --cost " + (dir / "missing.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("missing.json: file not found"));
 }
