@@ -335,12 +335,23 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
                           const std::string& what, Trajectory* out,
                           const Eigen::MatrixXd* initial) {
   const auto t0 = std::chrono::steady_clock::now();
+  mu_ = options_.mu_init;
   SolveResult res = PlanOnce(cost, start, goal, T, duration, what, out, initial);
   std::mt19937_64 rng(options_.restart_seed);
   int iterations = res.iterations;
   double eval = res.eval_time_s, check = res.check_time_s;
+  mu_ = options_.restart_mu_init;
   for (int r = 0; r < options_.restarts; ++r) {
     if (res.ok() || res.status == SolveStatus::kInvalidInput) break;
+    if (r == 0 && options_.restart_mu_init != options_.mu_init) {
+      // The same start, with the more conservative barrier parameter.
+      res = PlanOnce(cost, start, goal, T, duration, what, out, initial);
+      iterations += res.iterations;
+      eval += res.eval_time_s;
+      check += res.check_time_s;
+      res.restarts = 1;
+      continue;
+    }
     Eigen::VectorXd dir(start.size());
     for (int j = 0; j < dir.size(); ++j) dir[j] = std::normal_distribution<double>()(rng);
     dir *= options_.restart_size / dir.norm();
@@ -354,6 +365,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     check += res.check_time_s;
     res.restarts = r + 1;
   }
+  mu_ = 0;
   res.iterations = iterations;
   res.eval_time_s = eval;
   res.check_time_s = check;
@@ -535,6 +547,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     o.SetNumericValue("max_cpu_time", options_.max_cpu_time_s);
     o.SetStringValue("mu_strategy", "monotone");
     o.SetNumericValue("bound_relax_factor", 0.0);
+    o.SetNumericValue("mu_init", mu_ > 0 ? mu_ : options_.mu_init);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) {
       res.status = SolveStatus::kSolverError;
       res.message = what + ": Ipopt failed to initialize";

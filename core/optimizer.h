@@ -27,7 +27,7 @@ struct PlannerOptions {
   // After a failed solve, restart from the straight line bent by a smooth random offset
   // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
   // drawn from restart_seed: deterministic.
-  int restarts = 3;
+  int restarts = 4;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -43,6 +43,13 @@ struct PlannerOptions {
   double tolerance = 1e-3;
   double acceptable_tolerance = 1e-2;  // Ipopt acceptable_tol (3 iterations in a row)
   double max_cpu_time_s = 30.0;
+  // Ipopt's initial barrier parameter. Ipopt's default 0.1 keeps the iterates far from active
+  // collision rows for many iterations; 1e-4 (the initial guess is feasible or nearly so) cut
+  // the median iterations of place at T = 10 from 48 to 17 and carry's from 21 to 13.
+  double mu_init = 1e-4;
+  // Restarts use Ipopt's default 0.1 (slower, more robust): the first restart retries the same
+  // initial guess with it, the others start from random bends.
+  double restart_mu_init = 0.1;
   int print_level = 0;  // Ipopt print_level (0: silent)
   // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
   // false: the cost's Hessian only, as sequential convex methods do.
@@ -140,6 +147,7 @@ class Planner {
                        Trajectory* out, const Eigen::MatrixXd* initial);
   const CollisionWorld& world_;
   PlannerOptions options_;
+  double mu_ = 0;  // barrier parameter of the current attempt
   CollisionChecker checker_;
 };
 

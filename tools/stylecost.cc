@@ -18,6 +18,8 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(CLI::PositiveNumber);
   c->add_option("--max-iterations", p->max_iterations, "Ipopt iteration limit")
       ->check(CLI::PositiveNumber);
+  c->add_option("--mu-init", p->mu_init, "Ipopt's initial barrier parameter")
+      ->check(CLI::PositiveNumber);
   c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
       ->check(CLI::Range(0, 12));
 }
