@@ -66,6 +66,8 @@ Renderer::Renderer(const MujocoModel& model, int panel_width, int height, int pa
   r.m->vis.global.offwidth = panel_width * panels;
   r.m->vis.global.offheight = height;
   r.m->vis.quality.offsamples = preset == RenderPreset::kFast ? 0 : 4;
+  // No shadows in fast: a token shadow map (MuJoCo allocates and clears it regardless).
+  if (preset == RenderPreset::kFast) r.m->vis.quality.shadowsize = 64;
   r.d = mj_makeData(r.m);
 
   mjv_defaultCamera(&r.cam);

@@ -330,6 +330,20 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
   const auto t0 = std::chrono::steady_clock::now();
   if (motions.empty() || motions.size() > 4 || labels.size() != motions.size())
     throw std::invalid_argument("RenderClip: 1 to 4 motions, one label each");
+  Renderer renderer(model, o.width, o.height, static_cast<int>(motions.size()), o.preset, o.camera);
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ClipStats s = RenderClip(&renderer, motions, labels, path, o, o.preset, still_frame);
+  s.setup_s += setup;
+  s.wall_s += setup;
+  return s;
+}
+
+ClipStats RenderClip(Renderer* renderer, const std::vector<const TrackedMotion*>& motions,
+                     const std::vector<std::string>& labels, const std::string& path,
+                     const ClipOptions& o, RenderPreset preset, int still_frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (motions.empty() || labels.size() != motions.size())
+    throw std::invalid_argument("RenderClip: one label per motion");
   if (!(o.fps > 0)) throw InputError("fps: expected a positive number");
   const bool png = Extension(path) == ".png";
   const int n = ClipFrameCount(motions, o.fps);
@@ -341,16 +355,16 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
   if (o.overlay_path)
     for (size_t i = 0; i < motions.size(); ++i)
       for (const EeState& e : motions[i]->ee) paths[i].push_back(e.position);
-  Renderer renderer(model, o.width, o.height, static_cast<int>(motions.size()), o.preset, o.camera);
   ClipStats s;
-  s.width = renderer.width();
-  s.height = renderer.height();
-  s.gl_renderer = renderer.gl_renderer();
+  s.width = renderer->width();
+  s.height = renderer->height();
+  s.gl_renderer = renderer->gl_renderer();
   std::unique_ptr<VideoWriter> video;
   if (!png)
     video = std::make_unique<VideoWriter>(
         path, s.width, s.height, o.fps,
-        o.preset == RenderPreset::kFast ? VideoQuality::kFast : VideoQuality::kStudy);
+        preset == RenderPreset::kFast ? VideoQuality::kFast : VideoQuality::kStudy);
+  s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<View> views(motions.size());
   Image frame;
   for (int i = png ? still_frame : 0; i < (png ? still_frame + 1 : n); ++i) {
@@ -361,7 +375,7 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
       views[k].path = o.overlay_path ? &paths[k] : nullptr;
     }
     const auto r0 = std::chrono::steady_clock::now();
-    renderer.Render(views, &frame);
+    renderer->Render(views, &frame);
     s.render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     if (png) {
       WritePng(path, frame);

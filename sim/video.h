@@ -62,13 +62,20 @@ struct ClipOptions {
 struct ClipStats {
   int frames = 0, width = 0, height = 0;
   double wall_s = 0, render_s = 0, encode_s = 0;  // encode: on the worker, overlapped
+  double setup_s = 0;  // OSMesa context, MuJoCo's GL context, encoder (part of wall_s)
   double fps() const { return frames / wall_s; }
   std::string gl_renderer;
 };
 int ClipFrameCount(const std::vector<const TrackedMotion*>& motions, double fps);
-// Writes an .mp4, .webm or (one frame, `still_frame`) .png.
+// Writes an .mp4, .webm or (one frame, `still_frame`) .png. Creates a renderer for the clip
+// (~0.2 s on llvmpipe: it compiles its shaders per OpenGL context).
 ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMotion*>& motions,
                      const std::vector<std::string>& labels, const std::string& path,
                      const ClipOptions& options, int still_frame = -1);
+// The same with a renderer kept across clips (its size, panel count and preset are used, not
+// the options'): what a labeling server rendering many queries does.
+ClipStats RenderClip(Renderer* renderer, const std::vector<const TrackedMotion*>& motions,
+                     const std::vector<std::string>& labels, const std::string& path,
+                     const ClipOptions& options, RenderPreset preset, int still_frame = -1);
 
 }  // namespace stylecost

@@ -259,27 +259,32 @@ int RunBenchSim(const BenchSimArgs& a) {
   const TrackedMotion& m2 = carry_motions.size() > 1 ? carry_motions[1] : carry_motions[0];
   std::printf("\nRendering carry/%s: %d frames at 640x480 30 fps, median of %d\n", "held_out",
               ClipFrameCount({&m}, 30), a.render_repeats);
-  std::printf("%-34s %8s %8s %9s %9s\n", "case", "fps", "wall_s", "render_s", "encode_s");
+  std::printf("%-42s %8s %8s %8s %9s %9s\n", "case", "fps", "wall_s", "setup_s", "render_s",
+              "encode_s");
   struct Case {
     const char* name;
     RenderPreset preset;
     std::string ext;
     bool sbs;
   };
-  const Case cases[] = {{"render only, fast", RenderPreset::kFast, "", false},
-                        {"render only, study", RenderPreset::kStudy, "", false},
-                        {"render+encode fast, mp4", RenderPreset::kFast, ".mp4", false},
-                        {"render+encode fast, webm", RenderPreset::kFast, ".webm", false},
-                        {"render+encode study, mp4", RenderPreset::kStudy, ".mp4", false},
-                        {"render+encode study, webm", RenderPreset::kStudy, ".webm", false},
-                        {"side-by-side fast, mp4 (1280x480)", RenderPreset::kFast, ".mp4", true}};
+  const Case cases[] = {
+      {"render only, fast", RenderPreset::kFast, "", false},
+      {"render only, study", RenderPreset::kStudy, "", false},
+      {"render+encode fast, mp4", RenderPreset::kFast, ".mp4", false},
+      {"render+encode fast, webm", RenderPreset::kFast, ".webm", false},
+      {"render+encode study, mp4", RenderPreset::kStudy, ".mp4", false},
+      {"render+encode study, webm", RenderPreset::kStudy, ".webm", false},
+      {"side-by-side fast, mp4 (1280x480)", RenderPreset::kFast, ".mp4", true},
+      {"render+encode fast, mp4, reused renderer", RenderPreset::kFast, ".mp4", false}};
+  Renderer reused(*carry_model, 640, 480, 1, RenderPreset::kFast, "front");
   for (const Case& c : cases) {
-    std::vector<double> fps, wall, ren, enc;
+    std::vector<double> fps, wall, ren, enc, setup;
     for (int k = 0; k < a.render_repeats; ++k) {
       ClipStats s;
       if (c.ext.empty()) {
         const auto t0 = std::chrono::steady_clock::now();
         Renderer r(*carry_model, 640, 480, 1, c.preset, "front");
+        s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const int n = ClipFrameCount({&m}, 30);
         Image im;
         std::vector<View> v(1);
@@ -300,21 +305,27 @@ int RunBenchSim(const BenchSimArgs& a) {
           ms.push_back(&m2);
           labels = {"A", "B"};
         }
-        s = RenderClip(*carry_model, ms, labels, out, o);
+        if (std::string(c.name).find("reused") != std::string::npos) {
+          s = RenderClip(&reused, ms, labels, out, o, c.preset);
+        } else {
+          s = RenderClip(*carry_model, ms, labels, out, o);
+        }
       }
       fps.push_back(s.fps());
       wall.push_back(s.wall_s);
       ren.push_back(s.render_s);
       enc.push_back(s.encode_s);
+      setup.push_back(s.setup_s);
     }
-    std::printf("%-34s %8.1f %8.3f %9.3f %9.3f\n", c.name, Median(fps), Median(wall), Median(ren),
-                Median(enc));
+    std::printf("%-42s %8.1f %8.3f %8.3f %9.3f %9.3f\n", c.name, Median(fps), Median(wall),
+                Median(setup), Median(ren), Median(enc));
     report["rendering"].push_back({{"case", c.name},
                                    {"frames", ClipFrameCount({&m}, 30)},
                                    {"median_fps", Median(fps)},
                                    {"median_wall_s", Median(wall)},
                                    {"median_render_s", Median(ren)},
-                                   {"median_encode_s", Median(enc)}});
+                                   {"median_encode_s", Median(enc)},
+                                   {"median_setup_s", Median(setup)}});
   }
   if (a.scratch.empty()) fs::remove_all(dir);
   if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
