@@ -132,8 +132,10 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
         fail("params", "expected " + std::to_string(mlp.num_params()) + " parameters for layers " +
                            l.dump() + ", got " + std::to_string(p.size()));
       mlp.set_params(p);
-      c.neural =
-          std::make_shared<NeuralCost>(robot, mlp, numbers("input_mean"), numbers("input_scale"));
+      const auto& os = get("output_scale");
+      if (!os.is_number()) fail("output_scale", "expected a positive number");
+      c.neural = std::make_shared<NeuralCost>(robot, mlp, numbers("input_mean"),
+                                              numbers("input_scale"), os.get<double>());
     } else {
       fail("kind", "expected \"featurized\" or \"neural\", got \"" + c.kind + "\"");
     }

@@ -321,6 +321,14 @@ TEST_CASE("Training with a simulated rater; cost files round-trip and bad ones a
     CHECK(back.style == "happy");
     for (const LabeledPair& p : r.pairs) CHECK(back.Score(p.a) == Approx(r.cost.Score(p.a)));
     if (back.featurized) CHECK(back.featurized->weights().norm() == Approx(1));
+    // Deterministic from the seed: the same run again gives the same labels and cost.
+    SimulatedRater rater2("happy", 5, 0.05, 1);
+    const TrainResult again = TrainStyleCost(o, &rater2);
+    REQUIRE(again.pairs.size() == r.pairs.size());
+    for (size_t i = 0; i < r.pairs.size(); ++i) {
+      CHECK(again.pairs[i].choice == r.pairs[i].choice);
+      CHECK(again.cost.Score(r.pairs[i].a) == r.cost.Score(r.pairs[i].a));
+    }
   }
   auto write = [&](const std::string& name, const nlohmann::json& j) {
     const std::string p = (dir / name).string();
