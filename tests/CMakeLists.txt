@@ -9,4 +9,5 @@ target_compile_definitions(stylecost_tests PRIVATE
   STYLECOST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   STYLECOST_BINARY="$<TARGET_FILE:stylecost>")
 add_dependencies(stylecost_tests stylecost)
-catch_discover_tests(stylecost_tests)
+# -w NoTests: a CTest entry whose name matches no test case fails instead of passing.
+catch_discover_tests(stylecost_tests EXTRA_ARGS -w NoTests)

@@ -98,7 +98,7 @@ TEST_CASE("Features measure what they say") {
   CHECK_THROWS_WITH(MakeFeature("speed"), Catch::Contains("unknown feature 'speed'"));
 }
 
-TEST_CASE("Rotation about the base: features unchanged; neural inputs rotate consistently") {
+TEST_CASE("Rotation about the base: features unchanged, neural inputs rotate consistently") {
   const auto robot = Robot();
   std::mt19937_64 rng(5);
   const Eigen::MatrixXd x = RandomTrajectory(*robot, 10, &rng);
@@ -125,7 +125,7 @@ TEST_CASE("Rotation about the base: features unchanged; neural inputs rotate con
   }
 }
 
-TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs; with dropout)") {
+TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs, with dropout)") {
   Mlp net({5, 7, 4, 3}, 3);
   const Eigen::MatrixXd Z = Eigen::MatrixXd::Random(5, 6);
   for (double dropout : {0.0, 0.3}) {
@@ -163,7 +163,7 @@ TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs
   CHECK(CheckJacobian(fy, z).Passed(1e-6));
 }
 
-TEST_CASE("Neural cost: gradient matches finite differences; Gauss-Newton Hessian is PSD") {
+TEST_CASE("Neural cost: gradient matches finite differences, Gauss-Newton Hessian is PSD") {
   const auto robot = Robot();
   std::mt19937_64 rng(2);
   Mlp net({21, 42, 21, 21}, 4);

@@ -109,7 +109,7 @@ TEST_CASE("The neural trainer fits a known non-linear preference on held-out pai
   CHECK(nn.mlp().sizes() == std::vector<int>{21, 42, 21, 21});
 }
 
-TEST_CASE("Perturbations are smooth; keep the endpoints; have the norm; variations stay valid") {
+TEST_CASE("Perturbations are smooth, keep the endpoints, have the norm, variations stay valid") {
   std::mt19937_64 rng(4);
   for (int T : {5, 10, 25}) {
     for (int k = 0; k < 20; ++k) {
@@ -185,7 +185,7 @@ TEST_CASE("The optimizer with each style cost returns collision-free trajectorie
   }
 }
 
-TEST_CASE("Simulated raters see lifted; drooping; slow and hesitant motion") {
+TEST_CASE("Simulated raters see lifted, drooping, slow and hesitant motion") {
   const auto model = MujocoModel::Load(test::ScenePath("handover"));
   const RobotModel& r = model->world().robot;
   Eigen::VectorXd a = r.home, b = r.home;
@@ -235,7 +235,7 @@ TEST_CASE("Simulated raters see lifted; drooping; slow and hesitant motion") {
   CHECK(random.ProbabilityA(ml, mo) == Approx(0.5));
 }
 
-TEST_CASE("External raters: the protocol; a crash; garbage; a timeout") {
+TEST_CASE("External raters: the protocol, a crash, garbage, a timeout") {
   const auto model = MujocoModel::Load(test::ScenePath("handover"));
   const RobotModel& r = model->world().robot;
   Eigen::VectorXd a = r.home, b = r.home;
@@ -299,7 +299,7 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
   CHECK(lines == 5);
 }
 
-TEST_CASE("Training with a simulated rater; cost files round-trip and bad ones are rejected") {
+TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones are rejected") {
   const fs::path dir = TempDir("stylecost_train_test");
   const auto robot = Robot();
   for (const char* kind : {"featurized", "neural"}) {

@@ -41,7 +41,7 @@ Trajectory PlanFirst(const std::string& task_name, std::shared_ptr<const MujocoM
 
 }  // namespace
 
-TEST_CASE("Every planned task trajectory tracks within the stated bounds; without contact") {
+TEST_CASE("Every planned task trajectory tracks within the stated bounds, without contact") {
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
@@ -118,7 +118,7 @@ TEST_CASE("A trajectory through the table is reported as colliding") {
   CHECK(m.report.max_joint_error > 0.05);
 }
 
-TEST_CASE("Tracked end-effector states: waypoint samples; velocities and pointing direction") {
+TEST_CASE("Tracked end-effector states: waypoint samples, velocities and pointing direction") {
   std::shared_ptr<const MujocoModel> model;
   const Trajectory traj = PlanFirst("handover", &model);
   const TrackedMotion m = Execute(*model, traj);

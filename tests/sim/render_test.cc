@@ -70,7 +70,7 @@ fs::path TempDir(const char* name) {
 
 }  // namespace
 
-TEST_CASE("Rendered frames are real images of the arm; with DISPLAY unset") {
+TEST_CASE("Rendered frames are real images of the arm, with DISPLAY unset") {
   unsetenv("DISPLAY");
   const auto model = MujocoModel::Load(test::ScenePath("carry"));
   const RobotModel& robot = model->world().robot;
@@ -151,7 +151,7 @@ TEST_CASE("Side-by-side panels carry their letters and each shows its own motion
   CHECK(Changed(left, right) > 1000);
 }
 
-TEST_CASE("Written videos decode back with the expected frames; size and duration") {
+TEST_CASE("Written videos decode back with the expected frames, size and duration") {
   unsetenv("DISPLAY");
   const auto model = MujocoModel::Load(test::ScenePath("carry"));
   const TrackedMotion m = ShortMotion(*model, 1.0, 0.6);

@@ -198,7 +198,7 @@ TEST_CASE("simulate and render reject bad input with a message and write nothing
   CHECK_FALSE(fs::exists(dir / "x.png"));
 }
 
-TEST_CASE("stylecost train learns a cost file that plan uses; bad training requests fail clearly") {
+TEST_CASE("stylecost train learns a cost file that plan uses, bad training requests fail clearly") {
   const fs::path dir = fs::temp_directory_path() / "stylecost_cli_train_test";
   fs::remove_all(dir);
   fs::create_directories(dir);
