@@ -43,4 +43,13 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint) {
+  const std::string text = ReadFile(path);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what() + (hint.empty() ? "" : " " + hint));
+  }
+}
+
 }  // namespace stylecost

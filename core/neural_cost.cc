@@ -206,14 +206,15 @@ double NeuralCost::Value(const WaypointStates& s) const {
 }
 
 double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {
-  const WaypointStates s = KinematicStates(*robot_, x);
+  std::vector<KinematicsData> kin;
+  const WaypointStates s = KinematicStates(*robot_, x, grad ? &kin : nullptr);
   const Eigen::MatrixXd z = Normalized(s);
   Mlp::Cache cache;
   const Eigen::MatrixXd y = mlp_.Forward(z, grad ? &cache : nullptr);
   if (!grad) return out_scale_ * y.squaredNorm();
   Eigen::MatrixXd din = mlp_.Backward(cache, 2 * out_scale_ * y, nullptr);
   din.array().colwise() /= scale_.array();
-  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
   const int D = s.D();
   for (int t = 0; t < s.T(); ++t) {
     grad->col(t) += din.col(t).head(D) + g.Jp[t].transpose() * din.col(t).segment(2 * D + 1, 3) +
@@ -241,9 +242,10 @@ void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, Eigen::Matrix
 
 void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                               BlockTridiagonal* H) const {
-  const WaypointStates s = KinematicStates(*robot_, x);
+  std::vector<KinematicsData> kin;
+  const WaypointStates s = KinematicStates(*robot_, x, &kin);
   const Eigen::MatrixXd z = Normalized(s);
-  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
   Eigen::MatrixXd Dcur, Dprev;
   const Eigen::VectorXd inv_scale = scale_.cwiseInverse();
   for (int t = 0; t < s.T(); ++t) {

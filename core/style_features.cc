@@ -10,18 +10,20 @@
 
 namespace stylecost {
 
-WaypointStates KinematicStates(const RobotModel& robot,
-                               const Eigen::Ref<const Eigen::MatrixXd>& x) {
+WaypointStates KinematicStates(const RobotModel& robot, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                               std::vector<KinematicsData>* kin) {
   WaypointStates s;
   const int T = static_cast<int>(x.cols());
   s.q = x;
   s.position.resize(3, T);
   s.direction.resize(3, T);
   s.base = robot.base_position;
-  KinematicsData kin;
+  KinematicsData one;
+  if (kin) kin->resize(T);
   for (int t = 0; t < T; ++t) {
-    kin.Compute(robot, x.col(t));
-    const Eigen::Isometry3d X = kin.EePose(robot);
+    KinematicsData& k = kin ? (*kin)[t] : one;
+    k.Compute(robot, x.col(t));
+    const Eigen::Isometry3d X = k.EePose(robot);
     s.position.col(t) = X.translation();
     s.direction.col(t) = X.linear().col(2);
   }
@@ -39,17 +41,20 @@ WaypointStates RotateAboutBase(const WaypointStates& s, double theta, int base_j
   return r;
 }
 
-FeatureGeometry MakeFeatureGeometry(const RobotModel& robot, const WaypointStates& s) {
+FeatureGeometry MakeFeatureGeometry(const RobotModel& robot, const WaypointStates& s,
+                                    std::vector<KinematicsData> kin) {
   FeatureGeometry g;
   g.robot = &robot;
   g.states = &s;
   const int T = s.T(), D = s.D();
+  const bool have_kin = static_cast<int>(kin.size()) == T;
+  g.kin = std::move(kin);
   g.kin.resize(T);
   g.Jp.assign(T, Eigen::MatrixXd::Zero(3, D));
   g.Jd.assign(T, Eigen::MatrixXd::Zero(3, D));
   Eigen::MatrixXd Jtip(3, D);
   for (int t = 0; t < T; ++t) {
-    g.kin[t].Compute(robot, s.q.col(t));
+    if (!have_kin) g.kin[t].Compute(robot, s.q.col(t));
     const Eigen::Vector3d p = s.position.col(t);
     g.kin[t].PointJacobian(robot, robot.ee_body, p, g.Jp[t]);
     g.kin[t].PointJacobian(robot, robot.ee_body, p + s.direction.col(t), Jtip);
@@ -268,10 +273,11 @@ std::string FeaturizedCost::Describe() const {
 double FeaturizedCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
                               Eigen::MatrixXd* grad) const {
   CheckT(x);
-  const WaypointStates s = KinematicStates(*robot_, x);
+  std::vector<KinematicsData> kin;
+  const WaypointStates s = KinematicStates(*robot_, x, grad ? &kin : nullptr);
   const double value = w_.dot(Features(s));
   if (grad) {
-    const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+    const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
     for (size_t k = 0; k < features_.size(); ++k)
       features_[k]->AddDerivatives(g, w_.segment(offset_[k], features_[k]->Size(T_)), grad,
                                    nullptr);
@@ -282,8 +288,9 @@ double FeaturizedCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
 void FeaturizedCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                                   BlockTridiagonal* H) const {
   CheckT(x);
-  const WaypointStates s = KinematicStates(*robot_, x);
-  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s);
+  std::vector<KinematicsData> kin;
+  const WaypointStates s = KinematicStates(*robot_, x, &kin);
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
   if (mode_ == HessianMode::kExact) {
     for (size_t k = 0; k < features_.size(); ++k) {
       const Eigen::VectorXd w = weight * w_.segment(offset_[k], features_[k]->Size(T_));

@@ -33,8 +33,10 @@ struct WaypointStates {
   int D() const { return static_cast<int>(q.rows()); }
 };
 
-// States of the waypoints x (D x T) by forward kinematics.
-WaypointStates KinematicStates(const RobotModel& robot, const Eigen::Ref<const Eigen::MatrixXd>& x);
+// States of the waypoints x (D x T) by forward kinematics; `kin` (if not null) receives the
+// forward kinematics of each waypoint, for MakeFeatureGeometry.
+WaypointStates KinematicStates(const RobotModel& robot, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                               std::vector<KinematicsData>* kin = nullptr);
 
 // The whole motion rotated by theta (rad) about the vertical axis through the base: positions
 // and directions rotate, and joint `base_joint` (a vertical joint through the base: j1 of the
@@ -55,7 +57,9 @@ struct FeatureGeometry {
   void AddDirectionHessian(int t, const Eigen::Vector3d& n, double scale,
                            Eigen::Ref<Eigen::MatrixXd> H) const;
 };
-FeatureGeometry MakeFeatureGeometry(const RobotModel& robot, const WaypointStates& s);
+// `kin`: the waypoints' forward kinematics from KinematicStates (computed here when empty).
+FeatureGeometry MakeFeatureGeometry(const RobotModel& robot, const WaypointStates& s,
+                                    std::vector<KinematicsData> kin = {});
 
 class Feature {
  public:

@@ -44,14 +44,8 @@ void WriteTrajectoryFile(const std::string& path, const TrajectoryFile& f) {
 }
 
 TrajectoryFile ReadTrajectoryFile(const std::string& path) {
-  const std::string text = ReadFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what() +
-                     " (waypoints must be finite numbers: NaN and Infinity are not JSON)");
-  }
+  const nlohmann::json j =
+      ReadJsonFile(path, "(waypoints must be finite numbers: NaN and Infinity are not JSON)");
   auto field = [&](const char* k) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(k)) throw InputError(path + ": missing field '" + k + "'");
     return j.at(k);

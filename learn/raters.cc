@@ -107,9 +107,11 @@ std::string SimulatedRater::Describe() const {
 }
 
 double SimulatedRater::ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const {
-  const double sa = StyleScore(style_, Traits(a)), sb = StyleScore(style_, Traits(b));
-  const double p = 1 / (1 + std::exp(-beta_ * (sb - sa)));
-  return (1 - lapse_) * p + lapse_ / 2;
+  return ProbabilityA(StyleScore(style_, Traits(a)), StyleScore(style_, Traits(b)));
+}
+
+double SimulatedRater::ProbabilityA(double sa, double sb) const {
+  return (1 - lapse_) / (1 + std::exp(-beta_ * (sb - sa))) + lapse_ / 2;
 }
 
 Choice SimulatedRater::Answer(const RaterQuery& q) {
@@ -117,8 +119,7 @@ Choice SimulatedRater::Answer(const RaterQuery& q) {
   std::uniform_real_distribution<double> u(0, 1);
   const double r = u(rng_);
   if (std::abs(sa - sb) < tie_band_) return Choice::kTie;
-  const double p = (1 - lapse_) / (1 + std::exp(-beta_ * (sb - sa))) + lapse_ / 2;
-  return r < p ? Choice::kA : Choice::kB;
+  return r < ProbabilityA(sa, sb) ? Choice::kA : Choice::kB;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -70,6 +70,7 @@ class SimulatedRater final : public Rater {
   double ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const;
 
  private:
+  double ProbabilityA(double score_a, double score_b) const;
   std::string style_;
   double beta_, lapse_, tie_band_;
   std::mt19937_64 rng_;

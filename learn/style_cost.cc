@@ -68,13 +68,7 @@ void SaveStyleCost(const std::string& path, const StyleCost& c,
 }
 
 StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotModel> robot) {
-  const std::string text = ReadFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = ReadJsonFile(path);
   auto fail = [&](const std::string& field, const std::string& what) {
     throw InputError(path + ": " + field + ": " + what);
   };

@@ -178,7 +178,6 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj, const Tr
   double vel6[6];
   for (int j = 0; j < m->nv; ++j) d->qvel[j] = 0;
   TakeMujocoWarnings();
-  for (int w_i = 0; w_i < mjNWARNING; ++w_i) d->warning[w_i].number = 0;
 
   PathState ref;
   Eigen::VectorXd tau(D), err(D);
@@ -469,13 +468,7 @@ void WriteTrackedFile(const std::string& path, const TrackedMotion& m,
 }
 
 TrackedMotion ReadTrackedFile(const std::string& path) {
-  const std::string text = ReadFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = ReadJsonFile(path);
   Reader rd{path};
   if (rd.Get(j, "", "format") != "stylecost.tracked")
     rd.Fail("format", "expected \"stylecost.tracked\"");

@@ -31,6 +31,7 @@ struct Renderer::Impl {
   mjvCamera cam;
   mjvOption opt;
   int panel_w = 0, h = 0, panels = 1;
+  RenderPreset preset = RenderPreset::kFast;
   std::vector<unsigned char> flipped;
   bool scene_made = false, context_made = false;
 
@@ -59,6 +60,7 @@ Renderer::Renderer(const MujocoModel& model, int panel_width, int height, int pa
     throw InputError("render size " + std::to_string(panel_width) + "x" + std::to_string(height) +
                      ": expected 16..4096 pixels per side and 1..4 panels");
   r.panel_w = panel_width;
+  r.preset = preset;
   r.h = height;
   r.panels = panels;
   InstallMujocoHandlers();
@@ -109,6 +111,7 @@ Renderer::~Renderer() = default;
 
 int Renderer::width() const { return impl_->panel_w * impl_->panels; }
 int Renderer::height() const { return impl_->h; }
+RenderPreset Renderer::preset() const { return impl_->preset; }
 
 std::string Renderer::gl_renderer() const {
   impl_->MakeCurrent();

@@ -47,6 +47,7 @@ class Renderer {
 
   int width() const;  // panel_width * panels
   int height() const;
+  RenderPreset preset() const;
   // Renders the views (one per panel) into `out` (resized as needed).
   void Render(const std::vector<View>& views, Image* out);
   Image Render(const std::vector<View>& views) {

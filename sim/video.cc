@@ -332,7 +332,7 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
     throw std::invalid_argument("RenderClip: 1 to 4 motions, one label each");
   Renderer renderer(model, o.width, o.height, static_cast<int>(motions.size()), o.preset, o.camera);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ClipStats s = RenderClip(&renderer, motions, labels, path, o, o.preset, still_frame);
+  ClipStats s = RenderClip(&renderer, motions, labels, path, o, still_frame);
   s.setup_s += setup;
   s.wall_s += setup;
   return s;
@@ -340,7 +340,7 @@ ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMo
 
 ClipStats RenderClip(Renderer* renderer, const std::vector<const TrackedMotion*>& motions,
                      const std::vector<std::string>& labels, const std::string& path,
-                     const ClipOptions& o, RenderPreset preset, int still_frame) {
+                     const ClipOptions& o, int still_frame) {
   const auto t0 = std::chrono::steady_clock::now();
   if (motions.empty() || labels.size() != motions.size())
     throw std::invalid_argument("RenderClip: one label per motion");
@@ -363,7 +363,7 @@ ClipStats RenderClip(Renderer* renderer, const std::vector<const TrackedMotion*>
   if (!png)
     video = std::make_unique<VideoWriter>(
         path, s.width, s.height, o.fps,
-        preset == RenderPreset::kFast ? VideoQuality::kFast : VideoQuality::kStudy);
+        renderer->preset() == RenderPreset::kFast ? VideoQuality::kFast : VideoQuality::kStudy);
   s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<View> views(motions.size());
   Image frame;

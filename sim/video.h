@@ -72,10 +72,10 @@ int ClipFrameCount(const std::vector<const TrackedMotion*>& motions, double fps)
 ClipStats RenderClip(const MujocoModel& model, const std::vector<const TrackedMotion*>& motions,
                      const std::vector<std::string>& labels, const std::string& path,
                      const ClipOptions& options, int still_frame = -1);
-// The same with a renderer kept across clips (its size, panel count and preset are used, not
-// the options'): what a labeling server rendering many queries does.
+// The same with a renderer kept across clips (its size, panel count, camera and preset are
+// used, not the options'): what a labeling server rendering many queries does.
 ClipStats RenderClip(Renderer* renderer, const std::vector<const TrackedMotion*>& motions,
                      const std::vector<std::string>& labels, const std::string& path,
-                     const ClipOptions& options, RenderPreset preset, int still_frame = -1);
+                     const ClipOptions& options, int still_frame = -1);
 
 }  // namespace stylecost

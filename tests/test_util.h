@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -22,6 +24,22 @@ inline Eigen::VectorXd RandomConfiguration(const RobotModel& r, std::mt19937_64*
     q[j] = std::uniform_real_distribution<double>(lo, hi)(*rng);
   }
   return q;
+}
+
+// A fresh, empty directory under the system's temporary directory.
+inline std::filesystem::path TempDir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Writes text to dir/name; returns the path.
+inline std::string WriteText(const std::filesystem::path& dir, const std::string& name,
+                             const std::string& text) {
+  const std::string p = (dir / name).string();
+  std::ofstream(p) << text;
+  return p;
 }
 
 }  // namespace stylecost::test

@@ -24,11 +24,7 @@ namespace {
 
 // "ssd", or a learned cost file: C_style + lambda C_ssd.
 WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda = 1.0) {
-  WeightedSumCost c;
-  if (name == "ssd") {
-    c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
-    return c;
-  }
+  if (name == "ssd") return PlanningCost(nullptr, 1.0);
   if (fs::path(name).extension() == ".json") {
     const StyleCost style = LoadStyleCost(name, std::make_shared<RobotModel>(robot));
     return PlanningCost(&style, lambda);
@@ -306,7 +302,7 @@ int RunBenchSim(const BenchSimArgs& a) {
           labels = {"A", "B"};
         }
         if (std::string(c.name).find("reused") != std::string::npos) {
-          s = RenderClip(&reused, ms, labels, out, o, c.preset);
+          s = RenderClip(&reused, ms, labels, out, o);
         } else {
           s = RenderClip(*carry_model, ms, labels, out, o);
         }

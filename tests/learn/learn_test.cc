@@ -49,13 +49,6 @@ std::vector<LabeledPair> DrawPairs(const std::function<double(const WaypointStat
   return out;
 }
 
-fs::path TempDir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 }  // namespace
 
 TEST_CASE("The linear trainer recovers a known linear cost from its labels") {
@@ -276,7 +269,7 @@ TEST_CASE("External raters: the protocol, a crash, garbage, a timeout") {
 }
 
 TEST_CASE("A rater crashing mid-batch stops training and loses no label given before") {
-  const fs::path dir = TempDir("stylecost_train_crash_test");
+  const fs::path dir = test::TempDir("stylecost_train_crash_test");
   TrainOptions o;
   o.style = "sad";
   o.labels = 8;
@@ -300,7 +293,7 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
 }
 
 TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones are rejected") {
-  const fs::path dir = TempDir("stylecost_train_test");
+  const fs::path dir = test::TempDir("stylecost_train_test");
   const auto robot = Robot();
   for (const char* kind : {"featurized", "neural"}) {
     TrainOptions o;

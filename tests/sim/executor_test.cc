@@ -172,11 +172,7 @@ TEST_CASE("Tracked motion files round-trip and bad ones name the field") {
   CHECK_FALSE(fs::exists(path + ".tmp"));
 
   auto write = [&](const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
-    FILE* f = fopen(p.c_str(), "w");
-    fputs(text.c_str(), f);
-    fclose(f);
-    return p;
+    return test::WriteText(dir, name, text);
   };
   CHECK_THROWS_WITH(ReadTrackedFile(write("fmt.json", R"({"format": "x", "version": 1})")),
                     Catch::Contains("fmt.json: format: expected \"stylecost.tracked\""));

@@ -61,13 +61,6 @@ TrackedMotion ShortMotion(const MujocoModel& model, double duration, double turn
   return Execute(model, Trajectory{StraightLine(r.home, goal, 5), duration});
 }
 
-fs::path TempDir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 }  // namespace
 
 TEST_CASE("Rendered frames are real images of the arm, with DISPLAY unset") {
@@ -156,7 +149,7 @@ TEST_CASE("Written videos decode back with the expected frames, size and duratio
   const auto model = MujocoModel::Load(test::ScenePath("carry"));
   const TrackedMotion m = ShortMotion(*model, 1.0, 0.6);
   const TrackedMotion m2 = ShortMotion(*model, 1.2, -0.6);
-  const fs::path dir = TempDir("stylecost_video_test");
+  const fs::path dir = test::TempDir("stylecost_video_test");
   ClipOptions o;
   o.width = 320;
   o.height = 240;
@@ -204,7 +197,7 @@ TEST_CASE("Written videos decode back with the expected frames, size and duratio
 TEST_CASE("Bad video requests fail clearly and leave no partial file") {
   unsetenv("DISPLAY");
   const auto model = MujocoModel::Load(test::ScenePath("carry"));
-  const fs::path dir = TempDir("stylecost_video_bad_test");
+  const fs::path dir = test::TempDir("stylecost_video_bad_test");
   CHECK_THROWS_WITH(VideoWriter((dir / "a.avi").string(), 64, 64, 30, VideoQuality::kFast),
                     Catch::Contains("a.avi: unknown video type '.avi'"));
   CHECK_THROWS_WITH(VideoWriter((dir / "a.mp4").string(), 63, 64, 30, VideoQuality::kFast),

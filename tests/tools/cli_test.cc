@@ -1,8 +1,8 @@
 // The stylecost program: exit codes, messages and output files.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "tests/test_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -68,11 +69,7 @@ TEST_CASE("Bad trajectory files are rejected with the field named") {
   const fs::path dir = fs::temp_directory_path() / "stylecost_io_test";
   fs::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
-    FILE* f = fopen(p.c_str(), "w");
-    fputs(text.c_str(), f);
-    fclose(f);
-    return p;
+    return test::WriteText(dir, name, text);
   };
   const std::string head =
       R"({"format": "stylecost.trajectory", "version": 1, "joint_names": ["a", "b"], )";
@@ -203,7 +200,8 @@ TEST_CASE("stylecost train learns a cost file that plan uses, bad training reque
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string cost = (dir / "sad.cost.json").string();
-  Run r = Sh("train --style sad --cost featurized --labels 6 --batch 3 --tasks handover -o " + cost);
+  Run r =
+      Sh("train --style sad --cost featurized --labels 6 --batch 3 --tasks handover -o " + cost);
   INFO(r.out);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("batch  2:   6/6 labels") && Catch::Contains("w_sad: radius"));
@@ -225,7 +223,8 @@ TEST_CASE("stylecost train learns a cost file that plan uses, bad training reque
 
   // The neural cost with an external rater program.
   const std::string nn = (dir / "happy.nn.json").string();
-  r = Sh("train --style happy --cost nn --labels 4 --steps 50 --tasks handover --rater external "
+  r =
+      Sh("train --style happy --cost nn --labels 4 --steps 50 --tasks handover --rater external "
          "--rater-command \"while read -r l; do echo '{\\\"choice\\\": \\\"B\\\"}'; done\" -o " +
          nn);
   INFO(r.out);
@@ -241,8 +240,10 @@ TEST_CASE("stylecost train learns a cost file that plan uses, bad training reque
   r = Sh("train --style sad --labels 4 --tasks handover -o " + cost);  // its log exists
   CHECK(r.code == 2);
   CHECK_THAT(r.out, Catch::Contains("the label log exists"));
-  r = Sh("train --style sad --labels 4 --tasks handover --rater external --rater-command "
-         "\"read -r l; echo nonsense\" -o " + (dir / "y.json").string());
+  r =
+      Sh("train --style sad --labels 4 --tasks handover --rater external --rater-command "
+         "\"read -r l; echo nonsense\" -o " +
+         (dir / "y.json").string());
   CHECK(r.code == 4);
   CHECK_THAT(r.out, Catch::Contains("malformed answer 'nonsense'"));
   CHECK_FALSE(fs::exists(dir / "y.json"));
