@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(stylecost VERSION 0.1.0 LANGUAGES CXX)
+project(stylecost VERSION 0.5.0 LANGUAGES CXX)
 
 # Layers, dependencies pointing one way: core <- sim <- tasks <- learn <- tools.
 set(CMAKE_CXX_STANDARD 17)

@@ -84,19 +84,63 @@ MotionTraits Traits(const TrackedMotion& m) {
   return tr;
 }
 
+double TraitWeights::Intensity(const MotionTraits& t) const {
+  return lift * t.lift + pointing_up * t.pointing_up + peak_speed * t.peak_speed +
+         pause_fraction * t.pause_fraction + speed_peaks * t.speed_peaks + jerk * t.jerk;
+}
+
+const std::vector<std::string>& TraitWeights::Names() {
+  static const std::vector<std::string> names{"lift",           "pointing_up", "peak_speed",
+                                              "pause_fraction", "speed_peaks", "jerk"};
+  return names;
+}
+
+double& TraitWeights::operator[](size_t i) {
+  double* f[] = {&lift, &pointing_up, &peak_speed, &pause_fraction, &speed_peaks, &jerk};
+  return *f[i];
+}
+
+double TraitWeights::operator[](size_t i) const { return const_cast<TraitWeights&>(*this)[i]; }
+
+bool HasBuiltinRater(const std::string& style) {
+  return style == "happy" || style == "sad" || style == "hesitant";
+}
+
+TraitWeights BuiltinTraitWeights(const std::string& style) {
+  TraitWeights w;
+  if (style == "happy" || style == "sad") {
+    const double sign = style == "happy" ? 1 : -1;
+    w.lift = sign / 0.05;
+    w.pointing_up = sign / 0.5;
+    w.peak_speed = sign / 0.8;
+  } else if (style == "hesitant") {
+    w.pause_fraction = 1 / 0.15;
+    w.speed_peaks = 1;
+    w.jerk = 1.0 / 40;
+  } else {
+    throw InputError("simulated rater: no definition for style '" + style +
+                     "' (simulated raters know happy, sad, hesitant; give trait weights or use "
+                     "an external rater)");
+  }
+  return w;
+}
+
 double StyleScore(const std::string& style, const MotionTraits& t) {
-  const double energy = t.lift / 0.05 + t.pointing_up / 0.5 + t.peak_speed / 0.8;
-  if (style == "happy") return -energy;
-  if (style == "sad") return energy;
-  if (style == "hesitant") return -(t.pause_fraction / 0.15 + (t.speed_peaks - 1) + t.jerk / 40);
-  throw InputError("simulated rater: no definition for style '" + style +
-                   "' (simulated raters know happy, sad, hesitant; use an external rater)");
+  return -BuiltinTraitWeights(style).Intensity(t);
 }
 
 SimulatedRater::SimulatedRater(std::string style, double beta, double lapse, uint64_t seed,
                                double tie_band)
-    : style_(std::move(style)), beta_(beta), lapse_(lapse), tie_band_(tie_band), rng_(seed) {
-  StyleScore(style_, MotionTraits{});  // throws for an unknown style
+    : SimulatedRater(style, BuiltinTraitWeights(style), beta, lapse, seed, tie_band) {}
+
+SimulatedRater::SimulatedRater(std::string style, const TraitWeights& w, double beta,
+                               double lapse, uint64_t seed, double tie_band)
+    : style_(std::move(style)),
+      weights_(w),
+      beta_(beta),
+      lapse_(lapse),
+      tie_band_(tie_band),
+      seed_(seed) {
   if (!(beta_ >= 0) || !(lapse_ >= 0 && lapse_ <= 1) || !(tie_band_ >= 0))
     throw InputError("simulated rater: beta >= 0, lapse in [0, 1], tie band >= 0");
 }
@@ -107,7 +151,7 @@ std::string SimulatedRater::Describe() const {
 }
 
 double SimulatedRater::ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const {
-  return ProbabilityA(StyleScore(style_, Traits(a)), StyleScore(style_, Traits(b)));
+  return ProbabilityA(-weights_.Intensity(Traits(a)), -weights_.Intensity(Traits(b)));
 }
 
 double SimulatedRater::ProbabilityA(double sa, double sb) const {
@@ -115,9 +159,10 @@ double SimulatedRater::ProbabilityA(double sa, double sb) const {
 }
 
 Choice SimulatedRater::Answer(const RaterQuery& q) {
-  const double sa = StyleScore(style_, Traits(*q.a)), sb = StyleScore(style_, Traits(*q.b));
+  const double sa = -weights_.Intensity(Traits(*q.a)), sb = -weights_.Intensity(Traits(*q.b));
+  std::mt19937_64 rng(seed_ ^ (0x9e3779b97f4a7c15ULL * (static_cast<uint64_t>(q.id) + 1)));
   std::uniform_real_distribution<double> u(0, 1);
-  const double r = u(rng_);
+  const double r = u(rng);
   if (std::abs(sa - sb) < tie_band_) return Choice::kTie;
   return r < ProbabilityA(sa, sb) ? Choice::kA : Choice::kB;
 }

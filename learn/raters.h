@@ -13,6 +13,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "learn/preferences.h"
 #include "sim/executor.h"
@@ -56,15 +57,38 @@ struct MotionTraits {
 };
 MotionTraits Traits(const TrackedMotion& m);
 
+// How much of a style a simulated rater sees: intensity = sum of weight x trait; the score is
+// -intensity (lower = more of the style). A user-defined style gives its own weights.
+struct TraitWeights {
+  double lift = 0;            // per m
+  double pointing_up = 0;     // per unit of z
+  double peak_speed = 0;      // per m/s
+  double pause_fraction = 0;  // per unit fraction
+  double speed_peaks = 0;     // per peak
+  double jerk = 0;            // per m/s^3
+  double Intensity(const MotionTraits& t) const;
+  static const std::vector<std::string>& Names();  // "lift", ... in the order above
+  double& operator[](size_t i);                     // by Names() index
+  double operator[](size_t i) const;
+};
+
+// The paper's styles; throws InputError for another style:
+//   happy:    lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s
+//   sad:      -(lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s)
+//   hesitant: pause_fraction / 0.15 + speed_peaks + jerk / 40 m/s^3
+TraitWeights BuiltinTraitWeights(const std::string& style);
+bool HasBuiltinRater(const std::string& style);
+
 // Score (lower = more of the style) of the paper's styles; throws InputError for another style.
-//   happy:    -(lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s)
-//   sad:      lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s
-//   hesitant: -(pause_fraction / 0.15 + (speed_peaks - 1) + jerk / 40 m/s^3)
 double StyleScore(const std::string& style, const MotionTraits& t);
 
 class SimulatedRater final : public Rater {
  public:
+  // Each answer draws from its own stream, seeded by (seed, query id): the answer to a query
+  // does not depend on which queries were asked before (a resumed run answers as a fresh one).
   SimulatedRater(std::string style, double beta, double lapse, uint64_t seed, double tie_band = 0);
+  SimulatedRater(std::string style, const TraitWeights& w, double beta, double lapse,
+                 uint64_t seed, double tie_band = 0);
   Choice Answer(const RaterQuery& q) override;
   std::string Describe() const override;
   double ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const;
@@ -72,8 +96,9 @@ class SimulatedRater final : public Rater {
  private:
   double ProbabilityA(double score_a, double score_b) const;
   std::string style_;
+  TraitWeights weights_;
   double beta_, lapse_, tie_band_;
-  std::mt19937_64 rng_;
+  uint64_t seed_;
 };
 
 // Runs `command` through /bin/sh once and keeps it running; writes one query per line to its

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -47,7 +51,58 @@ nlohmann::json Waypoints(const Eigen::MatrixXd& x) {
   return out;
 }
 
+double MaxDiff(const nlohmann::json& logged, const Eigen::MatrixXd& x) {
+  if (!logged.is_array() || static_cast<int>(logged.size()) != x.cols()) return INFINITY;
+  double d = 0;
+  for (int t = 0; t < x.cols(); ++t) {
+    const auto& col = logged[t];
+    if (!col.is_array() || static_cast<int>(col.size()) != x.rows()) return INFINITY;
+    for (int j = 0; j < x.rows(); ++j) {
+      if (!col[j].is_number()) return INFINITY;
+      d = std::max(d, std::abs(col[j].get<double>() - x(j, t)));
+    }
+  }
+  return d;
+}
+
+Choice ParseChoice(const std::string& s, const std::string& where) {
+  if (s == "A") return Choice::kA;
+  if (s == "B") return Choice::kB;
+  if (s == "tie") return Choice::kTie;
+  throw InputError(where + ": choice: expected A, B or tie, got '" + s + "'");
+}
+
 }  // namespace
+
+std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
+  std::map<int, nlohmann::json> out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return out;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t pos = 0, good_end = 0;
+  int line = 0;
+  while (pos < text.size()) {
+    ++line;
+    const size_t nl = text.find('\n', pos);
+    const bool last = nl == std::string::npos || nl + 1 == text.size();
+    const std::string s = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    nlohmann::json j = nlohmann::json::parse(s, nullptr, false);
+    const bool ok = nl != std::string::npos && !j.is_discarded() && j.is_object() &&
+                    j.contains("query") && j["query"].is_number_integer() &&
+                    j.contains("choice") && j["choice"].is_string();
+    if (!ok) {
+      if (last) break;  // a crash cut the final write short: that answer was never committed
+      throw InputError(path + ":" + std::to_string(line) +
+                       ": expected one JSON answer object with query and choice");
+    }
+    out[j["query"].get<int>()] = j;
+    pos = nl + 1;
+    good_end = pos;
+  }
+  if (good_end < text.size() && truncate(path.c_str(), static_cast<off_t>(good_end)) != 0)
+    throw InputError(path + ": cannot cut off the unfinished last line");
+  return out;
+}
 
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
   WeightedSumCost c;
@@ -116,8 +171,19 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
     s.task = task.name;
     s.model = MujocoModel::Load(task.scene_path);
     s.planner = std::make_unique<Planner>(s.model->world(), o.planner);
-    for (const Instance& i : ResolveInstances(task, s.model->world(), o.seed))
-      if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
+    const auto chosen = o.train_instances.find(task.name);
+    const std::vector<Instance> all = ResolveInstances(task, s.model->world(), o.seed);
+    if (chosen == o.train_instances.end()) {
+      for (const Instance& i : all)
+        if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
+    } else {
+      for (const std::string& n : chosen->second) {
+        auto it = std::find_if(all.begin(), all.end(), [&](const Instance& i) { return i.name == n; });
+        if (it == all.end())
+          throw InputError(task.file + ": no instance named '" + n + "' (asked for training)");
+        items.push_back({static_cast<int>(scenes.size()), *it});
+      }
+    }
     scenes.push_back(std::move(s));
   }
   if (items.empty())
@@ -176,12 +242,32 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
       q.b = &motions[ib];
       q.task = sc.task;
       q.instance = item.inst.name;
-      const Choice c = rater->Answer(q);
+      const Eigen::MatrixXd& xa = ia == 0 ? x0.waypoints : vars[ia - 1];
+      const Eigen::MatrixXd& xb = vars[ib - 1];
+      Choice c;
+      const auto logged = o.replay.find(q.id);
+      if (logged != o.replay.end()) {
+        const nlohmann::json& e = logged->second;
+        const std::string where = o.label_log + ": query " + std::to_string(q.id);
+        if (e.value("style", "") != o.style || e.value("task", "") != sc.task ||
+            e.value("instance", "") != item.inst.name ||
+            MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), xa) > 1e-9 ||
+            MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), xb) > 1e-9)
+          throw InputError(where +
+                           ": the logged query differs from the one this setup asks (the "
+                           "configuration or the code changed); start a fresh run");
+        c = ParseChoice(e.value("choice", ""), where);
+        ++bl.replayed;
+      } else {
+        c = rater->Answer(q);
+        ++bl.asked;
+      }
       LabeledPair p;
       p.a = TrackedStates(motions[ia], robot->base_position);
       p.b = TrackedStates(motions[ib], robot->base_position);
       p.choice = c;
       out.pairs.push_back(p);
+      if (logged != o.replay.end()) continue;
       log.Append({{"query", q.id},
                   {"batch", bl.batch},
                   {"style", o.style},
@@ -190,12 +276,13 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
                   {"rater", rater->Describe()},
                   {"choice", ToString(c)},
                   {"duration_s", o.duration},
-                  {"a_waypoints_rad", Waypoints(ia == 0 ? x0.waypoints : vars[ia - 1])},
-                  {"b_waypoints_rad", Waypoints(vars[ib - 1])}});
+                  {"a_waypoints_rad", Waypoints(xa)},
+                  {"b_waypoints_rad", Waypoints(xb)}});
     }
     bl.rate_ms = Ms(t0);
     bl.labels = static_cast<int>(out.pairs.size());
     current = std::make_unique<StyleCost>(FitStyleCost(o, robot, out.pairs, &bl.fit));
+    if (o.evaluate) bl.heldout_accuracy = o.evaluate(*current);
     out.batches.push_back(bl);
     if (progress) progress(bl);
   }

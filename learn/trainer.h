@@ -2,7 +2,9 @@
 // execute them in MuJoCo, ask the rater, update; until the label budget is spent.
 #pragma once
 
+#include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,13 +34,27 @@ struct TrainOptions {
   PlannerOptions planner;
   uint64_t seed = 1;
   std::string label_log;  // JSON lines, one per answer, flushed and synced as it arrives
+  // Train instances per task name (file stem); a task not listed uses its file's train split.
+  std::map<std::string, std::vector<std::string>> train_instances;
+  // Answers already given (from a label log, by query id): such a query is not asked again;
+  // its logged motions must equal the regenerated ones (else InputError: the setup changed).
+  std::map<int, nlohmann::json> replay;
+  // Called after each update with the current cost; its value is the batch's heldout_accuracy.
+  std::function<double(const StyleCost&)> evaluate;
 };
+
+// Reads a label log written by TrainStyleCost: its complete lines by query id. A last line
+// cut short by a crash (no newline, or not JSON) was never committed: it is cut off the file.
+// Throws InputError naming the file and line of a bad line elsewhere.
+std::map<int, nlohmann::json> ReadLabelLog(const std::string& path);
 
 struct BatchLog {
   int batch = 0, labels = 0;
   std::string task, instance;
   std::string plan_status;
   double plan_ms = 0, execute_ms = 0, rate_ms = 0;
+  int asked = 0, replayed = 0;  // queries put to the rater, answers taken from the log
+  double heldout_accuracy = std::nan("");
   FitReport fit;
 };
 

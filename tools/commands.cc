@@ -587,4 +587,22 @@ int RunBench(const BenchArgs& a) {
   return 0;
 }
 
+int RunExperimentCommand(const RunArgs& a) {
+  const ExperimentConfig c = LoadExperiment(a.file);
+  if (a.check_only) {
+    std::printf("%s: valid (%zu styles, %zu costs, %zu tasks)\n", a.file.c_str(), c.styles.size(),
+                c.costs.size(), c.tasks.size());
+    return 0;
+  }
+  const RunSummary s = RunExperiment(c, a.options);
+  std::printf("experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "
+              "%d plans, %d failed\n",
+              c.name.c_str(), s.seconds, s.labels_asked, s.labels_replayed, s.plans,
+              s.plans_failed);
+  for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
+  std::printf("report: %s/report.html  metrics: %s/metrics.json\n", s.out_dir.c_str(),
+              s.out_dir.c_str());
+  return s.plans_failed == 0 ? 0 : 1;
+}
+
 }  // namespace stylecost

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/optimizer.h"
+#include "learn/experiment.h"
 #include "learn/trainer.h"
 #include "sim/executor.h"
 #include "sim/video.h"
@@ -90,6 +91,14 @@ struct TrainArgs {
   double beta = 5, lapse = 0.05;    // simulated rater
 };
 int RunTrain(const TrainArgs& a);
+
+struct RunArgs {
+  std::string file;
+  RunOptions options;
+  bool check_only = false;
+};
+// `stylecost run`: 0 when every plan succeeded, 1 when some failed (the run is complete).
+int RunExperimentCommand(const RunArgs& a);
 
 struct BenchLearnArgs {
   int count = 30;                   // planning instances per task

@@ -153,6 +153,21 @@ int main(int argc, char** argv) {
   t->add_option("--label-log", tr.options.label_log, "Label log (default: OUT.labels.jsonl)");
   t->add_option("-o,--out", tr.out, "Output cost file (.json)")->required();
 
+  RunArgs run;
+  auto* ru = app.add_subcommand(
+      "run", "Run an experiment file: learn, plan held-out instances, studies, plots, report");
+  ru->add_option("experiment", run.file, "Experiment YAML (experiments/quickstart.yaml)")
+      ->required();
+  ru->add_option("-o,--out", run.options.out, "Output directory (default: the file's output.dir)");
+  ru->add_option("-j,--jobs", run.options.jobs, "Parallel learning jobs (0: one per core)")
+      ->check(CLI::Range(0, 256));
+  ru->add_option("--video", run.options.video, "Override the file's video: off, fast, study")
+      ->check(CLI::IsMember({"off", "fast", "study"}));
+  ru->add_flag("--fresh", run.options.fresh,
+               "Replace an earlier run in the output directory instead of resuming it");
+  ru->add_flag("-q,--quiet", run.options.quiet, "No progress lines");
+  ru->add_flag("--check", run.check_only, "Only validate the experiment file");
+
   BenchLearnArgs bl;
   auto* bls = app.add_subcommand(
       "bench-learn", "Benchmark fitting style costs and planning with them against SSD alone");
@@ -178,6 +193,7 @@ int main(int argc, char** argv) {
     if (*r) return RunRender(ren);
     if (*bs) return RunBenchSim(bsim);
     if (*bls) return RunBenchLearn(bl);
+    if (*ru) return RunExperimentCommand(run);
     if (*t) {
       if (tr.options.kind == "nn") tr.options.kind = "neural";
       return RunTrain(tr);
