@@ -7,9 +7,9 @@ tasks:
   - task: handover
 styles:
   - name: happy
-    labels: 16
+    labels: 32
   - name: sad
-    labels: 16
+    labels: 32
 costs: [featurized, neural, ssd]
 batch: 4
 lambda: 1.0

@@ -747,7 +747,9 @@ void Run::Report() {
   if (c_.plots || c_.report) {
     const auto t = Clock::now();
     const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/report.py";
-    const std::string cmd = "python3 '" + script + "' '" + dir_ + "'" +
+    // Debian's interpreter, where python3-matplotlib and python3-scipy are installed.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + dir_ + "'" +
                             (c_.plots ? "" : " --no-plots") + (c_.report ? "" : " --no-report");
     const std::string out = Shell(cmd + " 2>&1");
     // The script prints the files it wrote as one JSON line at the end.

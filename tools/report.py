@@ -1,0 +1,376 @@
+#!/usr/bin/python3
+"""Plots, statistics and the HTML report of a `stylecost run` output directory.
+
+Usage: report.py RUN_DIR [--no-plots] [--no-report]
+
+Reads metrics.json, plot_data.json, study1_ratings.csv, study1_choices.csv, study2_ranks.csv
+and manifest.json; writes stats.json, plots/*.png and report.html (each to a temporary name,
+then renamed). Its last line on stdout is JSON: {"files": [paths relative to RUN_DIR]}.
+Needs Debian's python3-matplotlib and python3-scipy.
+"""
+import argparse
+import collections
+import csv
+import html
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
+
+COLORS = {"featurized": "tab:orange", "neural": "tab:blue", "ssd": "black"}
+LABELS = {"featurized": "featurized (F)", "neural": "neural (NN)", "ssd": "SSD"}
+WRITTEN = []
+
+
+def atomic_write(run, rel, text):
+    path = os.path.join(run, rel)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".partial"
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    WRITTEN.append(rel)
+
+
+def save_fig(run, fig, rel):
+    path = os.path.join(run, rel)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".partial.png"
+    fig.savefig(tmp, dpi=110, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+    os.replace(tmp, path)
+    WRITTEN.append(rel)
+
+
+def read_csv(run, rel):
+    with open(os.path.join(run, rel), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def holm(pvalues):
+    """Holm-Bonferroni adjusted p-values, in the input order."""
+    order = sorted(range(len(pvalues)), key=lambda i: pvalues[i])
+    adj = [0.0] * len(pvalues)
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (len(pvalues) - rank) * pvalues[i]))
+        adj[i] = running
+    return adj
+
+
+def paired_test(diffs):
+    """One-sided Wilcoxon signed-rank test that the per-participant differences are > 0."""
+    d = np.asarray(diffs, dtype=float)
+    out = {"n": int(d.size), "mean_difference": float(d.mean()) if d.size else None}
+    if d.size == 0 or np.all(d == 0):
+        out.update({"statistic": None, "p": 1.0})
+        return out
+    r = stats.wilcoxon(d, alternative="greater", zero_method="wilcox")
+    out.update({"statistic": float(r.statistic), "p": float(r.pvalue)})
+    return out
+
+
+def compute_stats(metrics, ratings, choices, ranks):
+    styles = metrics["standardization"]["styles"]
+    learned = sorted({m["cost"] for m in metrics["motions"] if m["cost"] != "ssd"},
+                     key=lambda c: ["featurized", "neural"].index(c) if c in ("featurized", "neural") else 9)
+    tests = []
+    # Study 1: each participant's mean style rating of the learned cost's motions minus SSD's.
+    per = collections.defaultdict(list)
+    for r in ratings:
+        if r["rated_style"] == r["group_style"]:
+            per[(r["participant"], r["group_style"], r["cost"])].append(int(r["rating"]))
+    participants1 = sorted({r["participant"] for r in ratings}, key=int)
+    for s in styles:
+        for c in learned:
+            diffs = [np.mean(per[(p, s, c)]) - np.mean(per[(p, s, "ssd")])
+                     for p in participants1 if per[(p, s, c)] and per[(p, s, "ssd")]]
+            t = paired_test(diffs)
+            t.update({"study": 1, "measure": "style rating", "style": s, "cost": c,
+                      "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
+            tests.append(t)
+    # Study 1 forced choice: is the learned cost chosen more often than 1/3 (chance)?
+    groups = collections.Counter(ch["style"] for ch in choices)
+    chosen = collections.Counter((ch["style"], ch["chosen_cost"]) for ch in choices)
+    n_options = len(learned) + 1
+    for s in styles:
+        for c in learned:
+            k, n = chosen[(s, c)], groups[s]
+            p = float(stats.binomtest(k, n, 1.0 / n_options, alternative="greater").pvalue) if n else 1.0
+            tests.append({"study": 1, "measure": "forced choice", "style": s, "cost": c, "n": n,
+                          "chosen": k, "fraction": k / n if n else None, "p": p,
+                          "test": "binomial, one-sided (chosen more often than 1/%d)" % n_options})
+    # Study 2: the ranking score of the learned cost's motion of the asked style minus SSD's.
+    sc = collections.defaultdict(list)
+    for r in ranks:
+        if r["motion_cost"] == "ssd":
+            sc[(r["participant"], r["ranked_style"], "ssd")].append(int(r["score"]))
+        elif r["motion_style"] == r["ranked_style"]:
+            sc[(r["participant"], r["ranked_style"], r["motion_cost"])].append(int(r["score"]))
+    participants2 = sorted({r["participant"] for r in ranks}, key=int)
+    for s in styles:
+        for c in learned:
+            diffs = [np.mean(sc[(p, s, c)]) - np.mean(sc[(p, s, "ssd")])
+                     for p in participants2 if sc[(p, s, c)] and sc[(p, s, "ssd")]]
+            t = paired_test(diffs)
+            t.update({"study": 2, "measure": "ranking score", "style": s, "cost": c,
+                      "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
+            tests.append(t)
+    for t, p in zip(tests, holm([t["p"] for t in tests])):
+        t["p_holm"] = p
+        t["significant_0.05"] = p < 0.05
+    return {"alpha": 0.05, "correction": "Holm over all %d tests" % len(tests), "tests": tests,
+            "study1_participants": len(participants1), "study2_participants": len(participants2)}
+
+
+def first_instance(motions, task):
+    for m in motions:
+        if m["task"] == task:
+            return m["instance"]
+    return None
+
+
+def plots(run, metrics, data, styles, learned):
+    motions = data["motions"]
+    tasks = list(dict.fromkeys(m["task"] for m in motions))
+    out = []
+    # Fig. 2 analogue: end-effector height over time per style (first held-out instance).
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.4), squeeze=False)
+    style_colors = dict(zip(styles, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    for ax, task in zip(axes[0], tasks):
+        inst = first_instance(motions, task)
+        for m in motions:
+            if m["task"] != task or m["instance"] != inst:
+                continue
+            if m["cost"] == "ssd":
+                ax.plot(m["t_s"], m["z_m"], color="black", lw=2, label="SSD")
+            else:
+                ax.plot(m["t_s"], m["z_m"], color=style_colors[m["style"]],
+                        ls="-" if m["cost"] == "featurized" else "--",
+                        label="%s (%s)" % (m["style"], "F" if m["cost"] == "featurized" else "NN"))
+        ax.set_title("%s: %s" % (task, inst), fontsize=9)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("end-effector height (m)")
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    save_fig(run, fig, "plots/height_over_time.png")
+    out.append(("End-effector height over time per style (the paper's Fig. 2 analogue); solid: featurized, dashed: neural, black: SSD.", "plots/height_over_time.png"))
+    # Fig. 5/7 analogue: end-effector paths, featurized vs neural vs SSD, per task and style.
+    for task in tasks:
+        inst = first_instance(motions, task)
+        fig, axes = plt.subplots(2, len(styles), figsize=(3.6 * len(styles), 6.4), squeeze=False)
+        for j, s in enumerate(styles):
+            for m in motions:
+                if m["task"] != task or m["instance"] != inst:
+                    continue
+                if m["cost"] != "ssd" and m["style"] != s:
+                    continue
+                kw = {"color": COLORS.get(m["cost"], "gray"), "label": LABELS.get(m["cost"], m["cost"]),
+                      "lw": 2 if m["cost"] == "ssd" else 1.5}
+                axes[0][j].plot(m["x_m"], m["y_m"], **kw)
+                axes[1][j].plot(m["x_m"], m["z_m"], **kw)
+                axes[0][j].plot(m["x_m"][0], m["y_m"][0], "o", color="gray", ms=4)
+                axes[1][j].plot(m["x_m"][0], m["z_m"][0], "o", color="gray", ms=4)
+            axes[0][j].set_title("%s, %s" % (task, s), fontsize=9)
+            axes[0][j].set_xlabel("x (m)")
+            axes[0][j].set_ylabel("y (m)")
+            axes[0][j].set_aspect("equal", adjustable="datalim")
+            axes[1][j].set_xlabel("x (m)")
+            axes[1][j].set_ylabel("z (m)")
+            for a in (axes[0][j], axes[1][j]):
+                a.grid(alpha=0.3)
+        axes[0][0].legend(fontsize=7)
+        rel = "plots/paths_%s.png" % task
+        save_fig(run, fig, rel)
+        out.append(("End-effector paths in %s (%s), top (x-y) and side (x-z) views, world frame; the dot is the start (the paper's Fig. 5 and 7 analogues)." % (task, inst), rel))
+    # Velocity profiles: hesitant (or every style whose rater looks at pauses or peaks).
+    vel_styles = [s for s in styles if s == "hesitant"] or styles[-1:]
+    for s in vel_styles:
+        fig, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.2), squeeze=False)
+        for ax, task in zip(axes[0], tasks):
+            inst = first_instance(motions, task)
+            for m in motions:
+                if m["task"] == task and m["instance"] == inst and (m["cost"] == "ssd" or m["style"] == s):
+                    ax.plot(m["t_s"], m["speed_m_s"], color=COLORS.get(m["cost"], "gray"),
+                            label=LABELS.get(m["cost"], m["cost"]))
+            ax.set_title("%s, %s: %s" % (s, task, inst), fontsize=9)
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel("end-effector speed (m/s)")
+            ax.grid(alpha=0.3)
+        axes[0][0].legend(fontsize=7)
+        rel = "plots/velocity_%s.png" % s
+        save_fig(run, fig, rel)
+        out.append(("End-effector speed profiles of the %s motions (MuJoCo-tracked)." % s, rel))
+    # Study results (Fig. 4 and 6 analogues).
+    costs = learned + ["ssd"]
+    for key, title, rel, ylabel in [
+            ("style_rating", "Study 1: style rating (7-point)", "plots/study1_ratings.png", "mean style rating"),
+            ("forced_choice", "Study 1: forced choice", "plots/study1_choice.png", "fraction chosen as most [style]"),
+            ("ranking_score", "Study 2: correct identification", "plots/study2_ranking.png", "ranking score (higher is better)")]:
+        rows = metrics["study1" if key != "ranking_score" else "study2"][key]
+        fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(styles), 3.4))
+        w = 0.8 / len(costs)
+        for i, c in enumerate(costs):
+            vals = [next(r for r in rows if r["style"] == s and r["cost"] == c) for s in styles]
+            ys = [v["mean"] if key != "forced_choice" else v["fraction"] for v in vals]
+            err = [v.get("se", 0) for v in vals] if key != "forced_choice" else None
+            ax.bar(np.arange(len(styles)) + (i - (len(costs) - 1) / 2) * w, ys, w, yerr=err,
+                   color=COLORS.get(c, "gray"), label=LABELS.get(c, c), capsize=3)
+        ax.set_xticks(np.arange(len(styles)))
+        ax.set_xticklabels(styles)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        if key == "style_rating":
+            ax.set_ylim(1, 7)
+        ax.legend(fontsize=7)
+        ax.grid(axis="y", alpha=0.3)
+        save_fig(run, fig, rel)
+        out.append((title + " with simulated participants; error bars: standard error.", rel))
+    # Learning curves.
+    fig, ax = plt.subplots(figsize=(5.2, 3.4))
+    for s in styles:
+        for e in metrics["learning"]:
+            if e["style"] != s:
+                continue
+            xs = [p["labels"] for p in e["curve"] if p["heldout_accuracy"] is not None]
+            ys = [p["heldout_accuracy"] for p in e["curve"] if p["heldout_accuracy"] is not None]
+            ax.plot(xs, ys, marker="o", color=style_colors[s], ls="-" if e["cost"] == "featurized" else "--",
+                    label="%s %s" % (s, "F" if e["cost"] == "featurized" else "NN"))
+    ax.axhline(0.5, color="gray", lw=1, ls=":")
+    ax.set_xlabel("labels")
+    ax.set_ylabel("held-out preference accuracy")
+    ax.set_ylim(0, 1)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    save_fig(run, fig, "plots/learning_curves.png")
+    out.append(("Learning curves: accuracy of each learned cost on labelled held-out pairs against its rater, after each batch (dotted: chance).", "plots/learning_curves.png"))
+    return out
+
+
+def fmt(v, digits=3):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return "%.*g" % (digits, v)
+    return str(v)
+
+
+def table(headers, rows):
+    h = "".join("<th>%s</th>" % html.escape(str(x)) for x in headers)
+    b = "".join("<tr>%s</tr>" % "".join("<td>%s</td>" % html.escape(fmt(x)) for x in r) for r in rows)
+    return "<table><tr>%s</tr>%s</table>" % (h, b)
+
+
+def report(run, manifest, metrics, st, figures, data):
+    cfg = manifest["config"]
+    styles = metrics["standardization"]["styles"]
+    parts = []
+    parts.append("<h1>stylecost experiment: %s</h1>" % html.escape(cfg["name"]))
+    parts.append("<p>Seed %s; commit %s%s; stylecost %s; started %s.</p>" % (
+        cfg["seed"], html.escape(manifest.get("git_commit", "?")[:12]),
+        " (uncommitted changes)" if manifest.get("git_dirty") else "",
+        html.escape(manifest.get("stylecost_version", "?")), html.escape(manifest.get("started", "?"))))
+    tasks = ", ".join("%s (train: %s; held out: %s)" % (t["task"], ", ".join(t["train"]), ", ".join(t["held_out"])) for t in cfg["tasks"])
+    parts.append("<h2>What was compared</h2><p>Styles %s, each learned as %s costs from pairwise "
+                 "preferences (label budgets %s, batches of %d), against the SSD baseline, with "
+                 "lambda = %g, T = %d waypoints over %g s. Tasks: %s. Every learned cost and SSD "
+                 "planned each held-out start/goal; the motions were executed in MuJoCo and the "
+                 "tracked motion was shown to simulated participants: Study 1 with %d "
+                 "participants (task between subjects), Study 2 with %d (all within). The "
+                 "participants' model is in learn/study.h: each sees the style score of a rater "
+                 "(traits of the tracked motion, not the cost's features), with rationality "
+                 "log-uniform in [%g, %g], lapse %g.</p>" % (
+                     ", ".join(styles), " and ".join(c for c in cfg["costs"] if c != "ssd"),
+                     ", ".join("%s %d" % (s["name"], s["labels"]) for s in cfg["styles"]),
+                     cfg["batch"], cfg["lambda"], cfg["T"], cfg["duration"], html.escape(tasks),
+                     cfg["evaluation"]["study1_participants"], cfg["evaluation"]["study2_participants"],
+                     cfg["evaluation"]["participants"]["beta"][0], cfg["evaluation"]["participants"]["beta"][1],
+                     cfg["evaluation"]["participants"]["lapse"]))
+    # Headline: learned vs SSD.
+    rows = []
+    for t in st["tests"]:
+        rows.append([t["study"], t["measure"], t["style"], t["cost"], t.get("n"),
+                     t.get("mean_difference", t.get("fraction")), t["p"], t["p_holm"],
+                     "yes" if t["significant_0.05"] else "no"])
+    parts.append("<h2>Does the learned cost beat SSD?</h2><p>%s; %s.</p>" % (
+        "One-sided tests per style and cost type", html.escape(st["correction"])))
+    parts.append(table(["study", "measure", "style", "cost", "n", "mean diff / fraction", "p", "p (Holm)", "significant"], rows))
+    # Study means.
+    for key, name, study in [("style_rating", "Study 1: mean style rating (1-7)", "study1"),
+                             ("forced_choice", "Study 1: forced choice (fraction chosen)", "study1"),
+                             ("ranking_score", "Study 2: ranking score of the correct motion", "study2")]:
+        r = metrics[study][key]
+        val = "fraction" if key == "forced_choice" else "mean"
+        costs = list(dict.fromkeys(x["cost"] for x in r))
+        trs = [[s] + ["%s%s" % (fmt(next(x for x in r if x["style"] == s and x["cost"] == c)[val]),
+                                ("" if key == "forced_choice" else " ± %s" % fmt(next(x for x in r if x["style"] == s and x["cost"] == c)["se"], 2)))
+                      for c in costs] for s in styles]
+        parts.append("<h3>%s</h3>" % name + table(["style"] + costs, trs))
+    # Weights.
+    w = metrics.get("featurized_weights", {})
+    if w:
+        feats = list(dict.fromkeys(f for s in w for f in w[s]))
+        parts.append("<h2>Learned featurized weights</h2><p>Unit norm, as the paper's w_happy, w_sad (lower cost = more of the style).</p>")
+        parts.append(table(["cost"] + feats, [["w_" + s] + [w[s].get(f) for f in feats] for s in w]))
+    # Learning.
+    lr = [[e["style"], e["cost"], e["labels"], e["heldout_pairs"], e["heldout_accuracy"]] for e in metrics["learning"]]
+    parts.append("<h2>Learning</h2>" + table(["style", "cost", "labels", "held-out pairs", "held-out accuracy"], lr))
+    # Plans.
+    pr = [[m["task"], m["instance"], m["style"] or "", m["cost"], m["status"], m["iterations"], m["min_clearance_m"], "yes" if m["tracking_ok"] else "no"] for m in metrics["motions"]]
+    parts.append("<h2>Held-out motions</h2>" + table(["task", "instance", "style", "cost", "plan", "iterations", "min clearance (m)", "tracking ok"], pr))
+    if metrics.get("warnings"):
+        parts.append("<h3>Warnings</h3><ul>%s</ul>" % "".join("<li>%s</li>" % html.escape(x) for x in metrics["warnings"]))
+    for caption, rel in figures:
+        parts.append('<figure><img src="%s" alt="%s"><figcaption>%s</figcaption></figure>' % (html.escape(rel), html.escape(rel), html.escape(caption)))
+    vids = [m for m in data["motions"] if m.get("video")]
+    if vids:
+        parts.append("<h2>Videos</h2>")
+        for m in vids:
+            parts.append('<figure class="v"><video src="%s" controls loop muted width="320"></video><figcaption>%s / %s: %s %s</figcaption></figure>' % (
+                html.escape(m["video"]), html.escape(m["task"]), html.escape(m["instance"]), html.escape(m["style"] or ""), html.escape(m["cost"])))
+    timing = manifest.get("timing", {})
+    parts.append("<h2>Files</h2><p>metrics.json, motions.csv, study1_ratings.csv, study1_choices.csv, study2_ranks.csv, learning_curve.csv, weights.csv, stats.json; learned costs in costs/, label logs in labels/, trajectories/ and tracked/ per held-out instance; manifest.json lists every file.</p>")
+    css = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;font-size:13px}th{background:#f3f3f3}img{max-width:100%}figure{margin:1em 0}figure.v{display:inline-block}figcaption{font-size:13px;color:#555}"
+    text = "<!DOCTYPE html><html><head><meta charset='utf-8'><title>%s</title><style>%s</style></head><body>%s</body></html>\n" % (
+        html.escape(cfg["name"]), css, "\n".join(parts))
+    atomic_write(run, "report.html", text)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run")
+    ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--no-report", action="store_true")
+    a = ap.parse_args()
+    run = a.run
+    try:
+        metrics = json.load(open(os.path.join(run, "metrics.json")))
+        data = json.load(open(os.path.join(run, "plot_data.json")))
+        manifest = json.load(open(os.path.join(run, "manifest.json")))
+        ratings = read_csv(run, "study1_ratings.csv")
+        choices = read_csv(run, "study1_choices.csv")
+        ranks = read_csv(run, "study2_ranks.csv")
+    except (OSError, ValueError) as e:
+        print("report.py: %s: %s" % (run, e), file=sys.stderr)
+        return 2
+    styles = metrics["standardization"]["styles"]
+    learned = list(dict.fromkeys(m["cost"] for m in metrics["motions"] if m["cost"] != "ssd"))
+    st = compute_stats(metrics, ratings, choices, ranks)
+    atomic_write(run, "stats.json", json.dumps(st, indent=1) + "\n")
+    figures = [] if a.no_plots else plots(run, metrics, data, styles, learned)
+    if not a.no_report:
+        report(run, manifest, metrics, st, figures, data)
+    print(json.dumps({"files": WRITTEN}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
