@@ -2,21 +2,21 @@
 #include "learn/experiment.h"
 
 #include <fcntl.h>
+#include <mujoco/mujoco.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <cstdarg>
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <mujoco/mujoco.h>
 #include <set>
 #include <sstream>
 
@@ -138,8 +138,8 @@ class Run {
   std::shared_ptr<const RobotModel> robot_;
   // Held-out labelled pairs per style: the learning curves and held-out accuracy.
   std::vector<std::vector<LabeledPair>> heldout_pairs_;
-  std::vector<Motion> ssd_;      // SSD motion per held-out instance (pool origin)
-  std::vector<Motion> motions_;  // every evaluated motion
+  std::vector<Motion> ssd_;                 // SSD motion per held-out instance (pool origin)
+  std::vector<Motion> motions_;             // every evaluated motion
   std::map<std::string, StyleCost> costs_;  // "sad_featurized"
   std::map<std::string, json> learning_;    // job results
   StudyResult study_;
@@ -168,12 +168,14 @@ void Run::Prepare() {
   if (fs::exists(dir_) && !fs::is_empty(dir_)) {
     if (o_.fresh) {
       if (!fs::exists(manifest))
-        throw InputError(dir_ + ": not empty and holds no stylecost run (manifest.json); refusing "
+        throw InputError(dir_ +
+                         ": not empty and holds no stylecost run (manifest.json); refusing "
                          "to delete it with --fresh");
       fs::remove_all(dir_);
     } else {
       if (!fs::exists(manifest))
-        throw InputError(dir_ + ": not empty and holds no stylecost run (manifest.json); give "
+        throw InputError(dir_ +
+                         ": not empty and holds no stylecost run (manifest.json); give "
                          "another --out");
       const json m = ReadJsonFile(manifest, "the run's manifest");
       if (m.value("fingerprint", "") != fp)
@@ -284,9 +286,9 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
   t.replay = ReadLabelLog(t.label_log);
   const auto& pairs = heldout_pairs_[st];
   t.evaluate = [&pairs](const StyleCost& sc) {
-    return pairs.empty() ? std::nan("")
-                         : PreferenceAccuracy([&](const WaypointStates& w) { return sc.Score(w); },
-                                              pairs);
+    return pairs.empty()
+               ? std::nan("")
+               : PreferenceAccuracy([&](const WaypointStates& w) { return sc.Score(w); }, pairs);
   };
   std::unique_ptr<Rater> rater;
   if (s.rater.kind == "simulated")
@@ -303,36 +305,39 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
     replayed += b.replayed;
     const double el = Since(t_job);
     const double eta = el / b.labels * (s.labels - b.labels);
-    Progress("%s/%s: %d/%d labels (batch %d, %d asked, %d from the log), held-out accuracy %.2f, "
-             "ETA %.0f s",
-             s.name.c_str(), cost.c_str(), b.labels, s.labels, b.batch, b.asked, b.replayed,
-             b.heldout_accuracy, eta);
+    Progress(
+        "%s/%s: %d/%d labels (batch %d, %d asked, %d from the log), held-out accuracy %.2f, "
+        "ETA %.0f s",
+        s.name.c_str(), cost.c_str(), b.labels, s.labels, b.batch, b.asked, b.replayed,
+        b.heldout_accuracy, eta);
     batches.push_back({{"batch", b.batch},
                        {"labels", b.labels},
                        {"task", b.task},
                        {"instance", b.instance},
                        {"plan_status", b.plan_status},
-                       {"heldout_accuracy", std::isnan(b.heldout_accuracy) ? json(nullptr) : json(b.heldout_accuracy)},
+                       {"heldout_accuracy",
+                        std::isnan(b.heldout_accuracy) ? json(nullptr) : json(b.heldout_accuracy)},
                        {"training_accuracy", b.fit.accuracy},
                        {"training_loss", b.fit.loss}});
-    times.push_back({{"batch", b.batch}, {"plan_ms", b.plan_ms}, {"execute_ms", b.execute_ms},
-                     {"rate_ms", b.rate_ms}, {"fit_s", b.fit.seconds}});
+    times.push_back({{"batch", b.batch},
+                     {"plan_ms", b.plan_ms},
+                     {"execute_ms", b.execute_ms},
+                     {"rate_ms", b.rate_ms},
+                     {"fit_s", b.fit.seconds}});
   });
   (void)replayable;
   fs::create_directories(Path("costs"));
   SaveStyleCost(Path("costs/" + key + ".cost.json"), r.cost, robot_->joint_names);
-  json result = {{"style", s.name},
-                 {"cost", cost},
-                 {"labels", r.pairs.size()},
-                 {"rater", rater->Describe()},
-                 {"batches", batches},
-                 {"fingerprint", Fingerprint(c_)}};
+  json result = {{"style", s.name},          {"cost", cost},
+                 {"labels", r.pairs.size()}, {"rater", rater->Describe()},
+                 {"batches", batches},       {"fingerprint", Fingerprint(c_)}};
   fs::create_directories(Path("learning"));
   WriteFileAtomic(Path("learning/" + key + ".json"), result.dump(1) + "\n");
-  WriteFileAtomic(Path("learning/" + key + ".timing.json"),
-                  json({{"seconds", r.seconds}, {"asked", asked}, {"replayed", replayed},
-                        {"batches", times}})
-                      .dump(1) + "\n");
+  WriteFileAtomic(
+      Path("learning/" + key + ".timing.json"),
+      json({{"seconds", r.seconds}, {"asked", asked}, {"replayed", replayed}, {"batches", times}})
+              .dump(1) +
+          "\n");
 }
 
 void Run::Learn() {
@@ -344,8 +349,10 @@ void Run::Learn() {
   };
   std::deque<Job> todo;
   std::vector<Job> all;
+  std::set<std::string> ran;  // jobs run by this invocation
   for (const StyleConfig& s : c_.styles)
-    for (const std::string& cost : c_.LearnedCosts()) all.push_back({&s, cost, s.name + "_" + cost});
+    for (const std::string& cost : c_.LearnedCosts())
+      all.push_back({&s, cost, s.name + "_" + cost});
   for (const Job& j : all) {
     const std::string res = Path("learning/" + j.key + ".json");
     bool done = false;
@@ -353,8 +360,10 @@ void Run::Learn() {
       const json r = ReadJsonFile(res, "a learning result");
       done = r.value("fingerprint", "") == Fingerprint(c_);
     }
+    if (!done) ran.insert(j.key);
     if (done)
-      Progress("%s/%s: already learned in this run directory", j.style->name.c_str(), j.cost.c_str());
+      Progress("%s/%s: already learned in this run directory", j.style->name.c_str(),
+               j.cost.c_str());
     else
       todo.push_back(j);
   }
@@ -412,8 +421,9 @@ void Run::Learn() {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code != 0 && first_error.empty()) {
       const std::string ef = Path("learning/" + j.key + ".error");
-      std::string msg = fs::exists(ef) ? ReadFile(ef) : "the job's process died (status " +
-                                                            std::to_string(code) + ")";
+      std::string msg = fs::exists(ef)
+                            ? ReadFile(ef)
+                            : "the job's process died (status " + std::to_string(code) + ")";
       while (!msg.empty() && msg.back() == '\n') msg.pop_back();
       first_error = j.style->name + "/" + j.cost + ": " + msg;
       first_code = code;
@@ -436,8 +446,10 @@ void Run::Learn() {
     if (fs::exists(tf)) {
       const json tj = ReadJsonFile(tf, "a learning timing");
       timing_["learning"][j.key] = tj;
-      summary_.labels_asked += tj.value("asked", 0);
-      summary_.labels_replayed += tj.value("replayed", 0);
+      if (ran.count(j.key)) {
+        summary_.labels_asked += tj.value("asked", 0);
+        summary_.labels_replayed += tj.value("replayed", 0);
+      }
       Wrote("learning/" + j.key + ".timing.json");
     }
   }
@@ -463,8 +475,9 @@ void Run::Evaluate() {
           m.cost = cost;
           const StyleCost& sc = costs_.at(m.Key());
           const auto tp = Clock::now();
-          m.result = s.planner->Plan(PlanningCost(&sc, c_.lambda), inst.start, inst.goal, c_.T,
-                                     c_.duration, m.task + "/" + m.instance + " " + m.Key(), &m.traj);
+          m.result =
+              s.planner->Plan(PlanningCost(&sc, c_.lambda), inst.start, inst.goal, c_.T,
+                              c_.duration, m.task + "/" + m.instance + " " + m.Key(), &m.traj);
           timing_["plans_ms"][m.task + "/" + m.instance + "/" + m.Key()] = 1e3 * Since(tp);
           m.planned_ok = m.result.ok();
           ++summary_.plans;
@@ -489,11 +502,16 @@ void Run::Evaluate() {
           TrajectoryFile f;
           f.joint_names = robot_->joint_names;
           f.trajectory = m.traj;
-          f.provenance = {{"task", m.task},         {"task_file", s.task.file},
-                          {"scene", s.task.scene_path}, {"instance", m.instance},
-                          {"split", "held_out"},     {"style", m.style.empty() ? json(nullptr) : json(m.style)},
-                          {"cost", m.cost},          {"lambda", c_.lambda},
-                          {"planned_ok", m.planned_ok}, {"result", ToJson(m.result)}};
+          f.provenance = {{"task", m.task},
+                          {"task_file", s.task.file},
+                          {"scene", s.task.scene_path},
+                          {"instance", m.instance},
+                          {"split", "held_out"},
+                          {"style", m.style.empty() ? json(nullptr) : json(m.style)},
+                          {"cost", m.cost},
+                          {"lambda", c_.lambda},
+                          {"planned_ok", m.planned_ok},
+                          {"result", ToJson(m.result)}};
           m.traj_file = "trajectories/" + base + ".json";
           fs::create_directories(fs::path(Path(m.traj_file)).parent_path());
           WriteTrajectoryFile(Path(m.traj_file), f);
@@ -510,12 +528,13 @@ void Run::Evaluate() {
         if (video != "off") {
           const auto tr = Clock::now();
           const RenderPreset preset = video == "study" ? RenderPreset::kStudy : RenderPreset::kFast;
-          if (!renderer) renderer = std::make_unique<Renderer>(*s.model, 640, 480, 1, preset, "front");
+          if (!renderer)
+            renderer = std::make_unique<Renderer>(*s.model, 640, 480, 1, preset, "front");
           m.video_file = "videos/" + base + ".mp4";
           fs::create_directories(fs::path(Path(m.video_file)).parent_path());
           ClipOptions co;
           co.preset = preset;
-          RenderClip(renderer.get(), {&m.tracked}, {}, Path(m.video_file), co);
+          RenderClip(renderer.get(), {&m.tracked}, {""}, Path(m.video_file), co);
           Wrote(m.video_file);
           render_s += Since(tr);
         }
@@ -598,13 +617,24 @@ void Run::WritePlotData() {
       z.push_back(e.position.z());
       v.push_back(e.velocity.norm());
     }
-    j.push_back({{"task", m.task}, {"instance", m.instance},
-                 {"style", m.style.empty() ? json(nullptr) : json(m.style)}, {"cost", m.cost},
-                 {"planned_ok", m.planned_ok}, {"t_s", t}, {"x_m", x}, {"y_m", y}, {"z_m", z},
-                 {"speed_m_s", v}, {"video", m.video_file.empty() ? json(nullptr) : json(m.video_file)}});
+    j.push_back({{"task", m.task},
+                 {"instance", m.instance},
+                 {"style", m.style.empty() ? json(nullptr) : json(m.style)},
+                 {"cost", m.cost},
+                 {"planned_ok", m.planned_ok},
+                 {"t_s", t},
+                 {"x_m", x},
+                 {"y_m", y},
+                 {"z_m", z},
+                 {"speed_m_s", v},
+                 {"video", m.video_file.empty() ? json(nullptr) : json(m.video_file)}});
   }
-  Write("plot_data.json", json({{"base_position_m", {robot_->base_position.x(), robot_->base_position.y(), robot_->base_position.z()}},
-                                {"motions", j}}).dump() + "\n");
+  Write("plot_data.json",
+        json({{"base_position_m",
+               {robot_->base_position.x(), robot_->base_position.y(), robot_->base_position.z()}},
+              {"motions", j}})
+                .dump() +
+            "\n");
 }
 
 void Run::Report() {
@@ -620,7 +650,8 @@ void Run::Report() {
     json entry = {{"style", r["style"]}, {"cost", r["cost"]}, {"labels", r["labels"]}};
     json curve = json::array();
     for (const auto& b : r["batches"]) {
-      curve.push_back({{"labels", b["labels"]}, {"heldout_accuracy", b["heldout_accuracy"]},
+      curve.push_back({{"labels", b["labels"]},
+                       {"heldout_accuracy", b["heldout_accuracy"]},
                        {"training_accuracy", b["training_accuracy"]}});
       lc += r["style"].get<std::string>() + "," + r["cost"].get<std::string>() + "," +
             std::to_string(b["labels"].get<int>()) + "," +
@@ -630,7 +661,8 @@ void Run::Report() {
     entry["heldout_accuracy"] = curve.empty() ? json(nullptr) : curve.back()["heldout_accuracy"];
     entry["heldout_pairs"] =
         heldout_pairs_[std::find(styles.begin(), styles.end(), r["style"].get<std::string>()) -
-                       styles.begin()].size();
+                       styles.begin()]
+            .size();
     entry["curve"] = curve;
     metrics["learning"].push_back(entry);
   }
@@ -640,34 +672,45 @@ void Run::Report() {
     for (const auto& [key, sc] : costs_)
       if (sc.featurized) {
         const auto labels = sc.featurized->WeightLabels();
-        for (size_t i = 0; i < labels.size(); ++i) w[sc.style][labels[i]] = sc.featurized->weights()[i];
+        for (size_t i = 0; i < labels.size(); ++i)
+          w[sc.style][labels[i]] = sc.featurized->weights()[i];
       }
     metrics["featurized_weights"] = w;
   }
   // Plans and motions.
-  std::string pc = "task,instance,style,cost,status,planned_ok,iterations,min_clearance_m,"
-                   "tracking_ok,max_joint_error_rad";
+  std::string pc =
+      "task,instance,style,cost,status,planned_ok,iterations,min_clearance_m,"
+      "tracking_ok,max_joint_error_rad";
   for (const auto& n : TraitWeights::Names()) pc += "," + n;
   for (const auto& s : styles) pc += ",score_" + s;
   pc += "\n";
   for (size_t i = 0; i < motions_.size(); ++i) {
     const Motion& m = motions_[i];
-    const double tv[] = {m.traits.lift, m.traits.pointing_up, m.traits.peak_speed,
-                         m.traits.pause_fraction, static_cast<double>(m.traits.speed_peaks),
+    const double tv[] = {m.traits.lift,
+                         m.traits.pointing_up,
+                         m.traits.peak_speed,
+                         m.traits.pause_fraction,
+                         static_cast<double>(m.traits.speed_peaks),
                          m.traits.jerk};
     json traits = json::object();
-    for (size_t k = 0; k < TraitWeights::Names().size(); ++k) traits[TraitWeights::Names()[k]] = tv[k];
+    for (size_t k = 0; k < TraitWeights::Names().size(); ++k)
+      traits[TraitWeights::Names()[k]] = tv[k];
     json scores = json::object();
     for (size_t k = 0; k < styles.size(); ++k) scores[styles[k]] = stimuli_[i].score[k];
-    metrics["motions"].push_back({{"task", m.task}, {"instance", m.instance},
+    metrics["motions"].push_back({{"task", m.task},
+                                  {"instance", m.instance},
                                   {"style", m.style.empty() ? json(nullptr) : json(m.style)},
-                                  {"cost", m.cost}, {"status", ToString(m.result.status)},
-                                  {"planned_ok", m.planned_ok}, {"iterations", m.result.iterations},
+                                  {"cost", m.cost},
+                                  {"status", ToString(m.result.status)},
+                                  {"planned_ok", m.planned_ok},
+                                  {"iterations", m.result.iterations},
                                   {"min_clearance_m", m.result.check.min_clearance},
                                   {"tracking_ok", m.tracked.report.ok()},
                                   {"max_joint_error_rad", m.tracked.report.max_joint_error},
-                                  {"traits", traits}, {"scores", scores},
-                                  {"trajectory", m.traj_file}, {"tracked", m.tracked_file},
+                                  {"traits", traits},
+                                  {"scores", scores},
+                                  {"trajectory", m.traj_file},
+                                  {"tracked", m.tracked_file},
                                   {"video", m.video_file}});
     pc += m.task + "," + m.instance + "," + m.style + "," + m.cost + "," +
           ToString(m.result.status) + "," + (m.planned_ok ? "1" : "0") + "," +
@@ -679,21 +722,24 @@ void Run::Report() {
   }
   Write("motions.csv", pc);
   // Studies: raw rows.
-  std::string r1 = "participant,beta,task,instance,group_style,cost,motion_style,rated_style,rating\n";
+  std::string r1 =
+      "participant,beta,task,instance,group_style,cost,motion_style,rated_style,rating\n";
   for (const RatingRow& r : study_.ratings)
-    r1 += std::to_string(r.participant) + "," + Num(study_.study1_participants[r.participant - 1].beta) +
-          "," + r.task + "," + r.instance + "," + r.group_style + "," + r.cost + "," +
-          r.motion_style + "," + r.rated_style + "," + std::to_string(r.rating) + "\n";
+    r1 += std::to_string(r.participant) + "," +
+          Num(study_.study1_participants[r.participant - 1].beta) + "," + r.task + "," +
+          r.instance + "," + r.group_style + "," + r.cost + "," + r.motion_style + "," +
+          r.rated_style + "," + std::to_string(r.rating) + "\n";
   Write("study1_ratings.csv", r1);
   std::string c1 = "participant,task,instance,style,chosen_cost\n";
   for (const ChoiceRow& r : study_.choices)
     c1 += std::to_string(r.participant) + "," + r.task + "," + r.instance + "," + r.style + "," +
           r.chosen_cost + "\n";
   Write("study1_choices.csv", c1);
-  std::string r2 = "participant,task,instance,set_cost,ranked_style,motion_cost,motion_style,position,score\n";
+  std::string r2 =
+      "participant,task,instance,set_cost,ranked_style,motion_cost,motion_style,position,score\n";
   for (const RankRow& r : study_.ranks)
-    r2 += std::to_string(r.participant) + "," + r.task + "," + r.instance + "," + r.set_cost +
-          "," + r.ranked_style + "," + r.motion_cost + "," + r.motion_style + "," +
+    r2 += std::to_string(r.participant) + "," + r.task + "," + r.instance + "," + r.set_cost + "," +
+          r.ranked_style + "," + r.motion_cost + "," + r.motion_style + "," +
           std::to_string(r.position) + "," + std::to_string(r.score) + "\n";
   Write("study2_ranks.csv", r2);
   // Study summaries: style rating = the rating on the style the motion's cost was learned for;
@@ -718,24 +764,40 @@ void Run::Report() {
           ++groups;
           chosen += r.chosen_cost == c;
         }
-      metrics["study1"]["style_rating"].push_back({{"style", s}, {"cost", c}, {"mean", m}, {"se", se}, {"n", v.size()}});
-      metrics["study1"]["forced_choice"].push_back({{"style", s}, {"cost", c}, {"fraction", groups ? double(chosen) / groups : 0.0}, {"chosen", chosen}, {"n", groups}});
+      metrics["study1"]["style_rating"].push_back(
+          {{"style", s}, {"cost", c}, {"mean", m}, {"se", se}, {"n", v.size()}});
+      metrics["study1"]["forced_choice"].push_back(
+          {{"style", s},
+           {"cost", c},
+           {"fraction", groups ? double(chosen) / groups : 0.0},
+           {"chosen", chosen},
+           {"n", groups}});
       std::vector<double> sc;
       for (const RankRow& r : study_.ranks)
-        if (r.ranked_style == s && ((c == "ssd" && r.motion_cost == "ssd") ||
-                                    (c != "ssd" && r.set_cost == c && r.motion_cost == c && r.motion_style == s)))
+        if (r.ranked_style == s &&
+            ((c == "ssd" && r.motion_cost == "ssd") ||
+             (c != "ssd" && r.set_cost == c && r.motion_cost == c && r.motion_style == s)))
           sc.push_back(r.score);
       const auto [m2, se2] = mean_se(sc);
-      metrics["study2"]["ranking_score"].push_back({{"style", s}, {"cost", c}, {"mean", m2}, {"se", se2}, {"n", sc.size()}});
+      metrics["study2"]["ranking_score"].push_back(
+          {{"style", s}, {"cost", c}, {"mean", m2}, {"se", se2}, {"n", sc.size()}});
     }
   }
   metrics["study1"]["participants"] = study_.study1_participants.size();
   metrics["study2"]["participants"] = study_.study2_participants.size();
-  metrics["study1"]["design"] = "task between subjects (participant p sees task p mod #tasks); groups {featurized, neural, ssd} per style and held-out instance";
-  metrics["study2"]["design"] = "all within; per task instance and learned cost type, rank the motions of every style plus SSD for each style; score = n + 1 - position";
+  metrics["study1"]["design"] =
+      "task between subjects (participant p sees task p mod #tasks); groups {featurized, neural, "
+      "ssd} per style and held-out instance";
+  metrics["study2"]["design"] =
+      "all within; per task instance and learned cost type, rank the motions of every style plus "
+      "SSD for each style; score = n + 1 - position";
   json part = json::array();
-  for (const auto& p : study_.study1_participants) part.push_back({{"study", 1}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
-  for (const auto& p : study_.study2_participants) part.push_back({{"study", 2}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+  for (const auto& p : study_.study1_participants)
+    part.push_back(
+        {{"study", 1}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+  for (const auto& p : study_.study2_participants)
+    part.push_back(
+        {{"study", 2}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
   metrics["participants"] = part;
   metrics["standardization"] = {{"styles", styles}, {"mean", study_.mean}, {"sd", study_.sd}};
   metrics["plans"] = {{"total", summary_.plans}, {"failed", summary_.plans_failed}};
@@ -774,25 +836,36 @@ void Run::WriteManifest(const std::string& status) {
   m["stylecost_version"] = STYLECOST_VERSION;
   const std::string src = STYLECOST_SOURCE_DIR;
   m["git_commit"] = Shell("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
-  m["git_dirty"] = !Shell("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null").empty();
+  m["git_dirty"] =
+      !Shell("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null").empty();
   m["config"] = ToJson(c_);
   m["config"]["output"]["dir"] = dir_;
   m["fingerprint"] = Fingerprint(c_);
   m["seed"] = c_.seed;
   m["started"] = started_;
   if (status != "running") m["finished"] = Iso8601Now();
-  m["libraries"] = {{"mujoco", mj_version()},
-                    {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION)},
-                    {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
+  m["libraries"] = {
+      {"mujoco", mj_version()},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
   static std::string debian;
   if (debian.empty())
-    debian = Shell("dpkg-query -W -f='${Package}=${Version} ' libmujoco-dev coinor-libipopt-dev libfcl-dev libyaml-cpp-dev libeigen3-dev libavcodec-dev libosmesa6-dev python3-matplotlib python3-scipy 2>/dev/null");
+    debian = Shell(
+        "dpkg-query -W -f='${Package}=${Version} ' libmujoco-dev coinor-libipopt-dev libfcl-dev "
+        "libyaml-cpp-dev libeigen3-dev libavcodec-dev libosmesa6-dev python3-matplotlib "
+        "python3-scipy 2>/dev/null");
   m["debian_packages"] = debian;
   m["host"] = Shell("uname -srm");
   m["files"] = std::vector<std::string>(files_.begin(), files_.end());
   m["timing"] = timing_;
-  m["summary"] = {{"labels_asked", summary_.labels_asked}, {"labels_replayed", summary_.labels_replayed},
-                  {"plans", summary_.plans}, {"plans_failed", summary_.plans_failed}, {"warnings", summary_.warnings}};
+  m["summary"] = {{"labels_asked", summary_.labels_asked},
+                  {"labels_replayed", summary_.labels_replayed},
+                  {"plans", summary_.plans},
+                  {"plans_failed", summary_.plans_failed},
+                  {"warnings", summary_.warnings}};
   WriteFileAtomic(Path("manifest.json"), m.dump(1) + "\n");
 }
 

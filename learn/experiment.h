@@ -37,8 +37,8 @@ struct StyleConfig {
 };
 
 struct TaskConfig {
-  std::string task;  // shipped name ("carry") or a path to a task file
-  std::string name;  // the task file's stem
+  std::string task;                          // shipped name ("carry") or a path to a task file
+  std::string name;                          // the task file's stem
   std::vector<std::string> train, held_out;  // instance names; empty: the file's own split
   bool train_given = false, held_out_given = false;
   std::string where;
@@ -85,11 +85,11 @@ ExperimentConfig LoadExperiment(const std::string& path);
 nlohmann::json ToJson(const ExperimentConfig& c);
 
 struct RunOptions {
-  std::string out;    // overrides the file's output directory
-  int jobs = -1;      // overrides the file's jobs (-1: keep)
-  std::string video;  // overrides the file's video mode
-  bool fresh = false; // delete an earlier run in the output directory instead of resuming it
-  bool quiet = false; // no progress lines
+  std::string out;     // overrides the file's output directory
+  int jobs = -1;       // overrides the file's jobs (-1: keep)
+  std::string video;   // overrides the file's video mode
+  bool fresh = false;  // delete an earlier run in the output directory instead of resuming it
+  bool quiet = false;  // no progress lines
 };
 
 struct RunSummary {

@@ -133,8 +133,8 @@ SimulatedRater::SimulatedRater(std::string style, double beta, double lapse, uin
                                double tie_band)
     : SimulatedRater(style, BuiltinTraitWeights(style), beta, lapse, seed, tie_band) {}
 
-SimulatedRater::SimulatedRater(std::string style, const TraitWeights& w, double beta,
-                               double lapse, uint64_t seed, double tie_band)
+SimulatedRater::SimulatedRater(std::string style, const TraitWeights& w, double beta, double lapse,
+                               uint64_t seed, double tie_band)
     : style_(std::move(style)),
       weights_(w),
       beta_(beta),

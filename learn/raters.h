@@ -68,7 +68,7 @@ struct TraitWeights {
   double jerk = 0;            // per m/s^3
   double Intensity(const MotionTraits& t) const;
   static const std::vector<std::string>& Names();  // "lift", ... in the order above
-  double& operator[](size_t i);                     // by Names() index
+  double& operator[](size_t i);                    // by Names() index
   double operator[](size_t i) const;
 };
 
@@ -87,8 +87,8 @@ class SimulatedRater final : public Rater {
   // Each answer draws from its own stream, seeded by (seed, query id): the answer to a query
   // does not depend on which queries were asked before (a resumed run answers as a fresh one).
   SimulatedRater(std::string style, double beta, double lapse, uint64_t seed, double tie_band = 0);
-  SimulatedRater(std::string style, const TraitWeights& w, double beta, double lapse,
-                 uint64_t seed, double tie_band = 0);
+  SimulatedRater(std::string style, const TraitWeights& w, double beta, double lapse, uint64_t seed,
+                 double tie_band = 0);
   Choice Answer(const RaterQuery& q) override;
   std::string Describe() const override;
   double ProbabilityA(const TrackedMotion& a, const TrackedMotion& b) const;

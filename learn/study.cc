@@ -39,7 +39,8 @@ std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uin
     std::normal_distribution<double> g(0, 1);
     Participant p;
     p.id = i + 1;
-    p.beta = std::exp(std::log(c.beta_min) + u(rng) * (std::log(c.beta_max) - std::log(c.beta_min)));
+    p.beta =
+        std::exp(std::log(c.beta_min) + u(rng) * (std::log(c.beta_max) - std::log(c.beta_min)));
     p.lapse = c.lapse;
     p.bias = c.bias_sd * g(rng);
     out.push_back(p);
@@ -49,9 +50,8 @@ std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uin
 
 StudyResult RunStudies(const std::vector<std::string>& styles,
                        const std::vector<std::string>& learned_costs,
-                       const std::vector<std::string>& tasks,
-                       const std::vector<Stimulus>& stimuli, int n1, int n2,
-                       const ParticipantConfig& pc, uint64_t seed) {
+                       const std::vector<std::string>& tasks, const std::vector<Stimulus>& stimuli,
+                       int n1, int n2, const ParticipantConfig& pc, uint64_t seed) {
   StudyResult r;
   const size_t S = styles.size();
   for (const Stimulus& s : stimuli)
@@ -103,7 +103,8 @@ StudyResult RunStudies(const std::vector<std::string>& styles,
               const double latent = 4 + 1.5 * (z(*s, k) + Logistic(&rng) / p.beta) + p.bias;
               rating = std::clamp(static_cast<int>(std::lround(latent)), 1, 7);
             }
-            r.ratings.push_back({p.id, task, inst, styles[gs], s->cost, s->style, styles[k], rating});
+            r.ratings.push_back(
+                {p.id, task, inst, styles[gs], s->cost, s->style, styles[k], rating});
           }
         }
         // Forced choice: the most [style] of the group.
@@ -115,7 +116,8 @@ StudyResult RunStudies(const std::vector<std::string>& styles,
           double mx = -INFINITY;
           for (size_t j = 0; j < group.size(); ++j) mx = std::max(mx, p.beta * z(*group[j], gs));
           double tot = 0;
-          for (size_t j = 0; j < group.size(); ++j) tot += w[j] = std::exp(p.beta * z(*group[j], gs) - mx);
+          for (size_t j = 0; j < group.size(); ++j)
+            tot += w[j] = std::exp(p.beta * z(*group[j], gs) - mx);
           double x = u(rng) * tot;
           pick = group.size() - 1;
           for (size_t j = 0; j < group.size(); ++j) {
@@ -149,12 +151,12 @@ StudyResult RunStudies(const std::vector<std::string>& styles,
               key[j] = (lapse ? 0 : p.beta * z(*set[j], k)) + Gumbel(&rng);
             std::vector<size_t> order(set.size());
             std::iota(order.begin(), order.end(), 0);
-            std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key[a] > key[b]; });
+            std::sort(order.begin(), order.end(),
+                      [&](size_t a, size_t b) { return key[a] > key[b]; });
             for (size_t pos = 0; pos < order.size(); ++pos) {
               const Stimulus* s = set[order[pos]];
               r.ranks.push_back({p.id, task, inst, c, styles[k], s->cost, s->style,
-                                 static_cast<int>(pos) + 1,
-                                 static_cast<int>(set.size() - pos)});
+                                 static_cast<int>(pos) + 1, static_cast<int>(set.size() - pos)});
             }
           }
         }

@@ -26,8 +26,8 @@ namespace stylecost {
 
 struct Stimulus {
   std::string task, instance;
-  std::string style;  // the style its cost was learned for; "" for SSD
-  std::string cost;   // featurized | neural | ssd
+  std::string style;          // the style its cost was learned for; "" for SSD
+  std::string cost;           // featurized | neural | ssd
   std::vector<double> score;  // per rated style, the simulated rater's score (lower = more)
 };
 
@@ -65,8 +65,8 @@ struct StudyResult {
 // stimuli: for every task instance, one SSD stimulus and one per (style, learned cost).
 StudyResult RunStudies(const std::vector<std::string>& styles,
                        const std::vector<std::string>& learned_costs,
-                       const std::vector<std::string>& tasks,
-                       const std::vector<Stimulus>& stimuli, int study1_participants,
-                       int study2_participants, const ParticipantConfig& pc, uint64_t seed);
+                       const std::vector<std::string>& tasks, const std::vector<Stimulus>& stimuli,
+                       int study1_participants, int study2_participants,
+                       const ParticipantConfig& pc, uint64_t seed);
 
 }  // namespace stylecost

@@ -3,11 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
-
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "core/error.h"
@@ -88,8 +87,8 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
     const std::string s = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
     nlohmann::json j = nlohmann::json::parse(s, nullptr, false);
     const bool ok = nl != std::string::npos && !j.is_discarded() && j.is_object() &&
-                    j.contains("query") && j["query"].is_number_integer() &&
-                    j.contains("choice") && j["choice"].is_string();
+                    j.contains("query") && j["query"].is_number_integer() && j.contains("choice") &&
+                    j["choice"].is_string();
     if (!ok) {
       if (last) break;  // a crash cut the final write short: that answer was never committed
       throw InputError(path + ":" + std::to_string(line) +
@@ -178,7 +177,8 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
         if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
     } else {
       for (const std::string& n : chosen->second) {
-        auto it = std::find_if(all.begin(), all.end(), [&](const Instance& i) { return i.name == n; });
+        auto it =
+            std::find_if(all.begin(), all.end(), [&](const Instance& i) { return i.name == n; });
         if (it == all.end())
           throw InputError(task.file + ": no instance named '" + n + "' (asked for training)");
         items.push_back({static_cast<int>(scenes.size()), *it});
@@ -289,14 +289,15 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
   out.cost = *current;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const nlohmann::json fit_info = out.cost.training;
-  out.cost.training = {{"labels", out.pairs.size()},
-                       {"batch", o.batch},
-                       {"lambda", o.lambda},
-                       {"seed", o.seed},
-                       {"rater", rater->Describe()},
-                       {"tasks", o.tasks},
-                       {"training_accuracy", out.batches.back().fit.accuracy},
-                       {"seconds", out.seconds}};
+  out.cost.training = {
+      {"labels", out.pairs.size()},
+      {"batch", o.batch},
+      {"lambda", o.lambda},
+      {"seed", o.seed},
+      {"rater", rater->Describe()},
+      {"tasks", o.tasks},
+      {"training_accuracy",
+       out.batches.back().fit.accuracy}};  // no wall time: the same seed gives the same file
   out.cost.training.update(fit_info);
   return out;
 }

@@ -595,10 +595,10 @@ int RunExperimentCommand(const RunArgs& a) {
     return 0;
   }
   const RunSummary s = RunExperiment(c, a.options);
-  std::printf("experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "
-              "%d plans, %d failed\n",
-              c.name.c_str(), s.seconds, s.labels_asked, s.labels_replayed, s.plans,
-              s.plans_failed);
+  std::printf(
+      "experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "
+      "%d plans, %d failed\n",
+      c.name.c_str(), s.seconds, s.labels_asked, s.labels_replayed, s.plans, s.plans_failed);
   for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
   std::printf("report: %s/report.html  metrics: %s/metrics.json\n", s.out_dir.c_str(),
               s.out_dir.c_str());

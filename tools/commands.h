@@ -101,8 +101,8 @@ struct RunArgs {
 int RunExperimentCommand(const RunArgs& a);
 
 struct BenchLearnArgs {
-  int count = 30;                   // planning instances per task
-  std::vector<std::string> costs;   // cost files; default: train sad featurized and neural
+  int count = 30;                  // planning instances per task
+  std::vector<std::string> costs;  // cost files; default: train sad featurized and neural
   int nn_pairs = 1000;
   uint64_t seed = 1;
   std::string json;

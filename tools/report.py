@@ -124,6 +124,18 @@ def compute_stats(metrics, ratings, choices, ranks):
             t.update({"study": 2, "measure": "ranking score", "style": s, "cost": c,
                       "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
             tests.append(t)
+    # Pooled over styles: each participant's mean difference across the styles.
+    for c in learned:
+        diffs = []
+        for p in participants1:
+            d = [np.mean(per[(p, s, c)]) - np.mean(per[(p, s, "ssd")]) for s in styles
+                 if per[(p, s, c)] and per[(p, s, "ssd")]]
+            if d:
+                diffs.append(np.mean(d))
+        t = paired_test(diffs)
+        t.update({"study": 1, "measure": "style rating", "style": "all", "cost": c,
+                  "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant, mean over styles"})
+        tests.append(t)
     for t, p in zip(tests, holm([t["p"] for t in tests])):
         t["p_holm"] = p
         t["significant_0.05"] = p < 0.05

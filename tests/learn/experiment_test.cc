@@ -1,0 +1,283 @@
+// The experiment runner: configuration errors, the end-to-end regression, determinism and
+// resuming an interrupted run.
+#include "learn/experiment.h"
+
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/trainer.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kSmall = R"(name: small
+seed: 3
+tasks:
+  - task: handover
+styles:
+  - name: sad
+    labels: 8
+costs: [featurized, neural, ssd]
+evaluation:
+  heldout_pairs: 10
+  study1_participants: 10
+  study2_participants: 5
+output:
+  plots: false
+  report: false
+)";
+
+std::string Slurp(const fs::path& p) { return ReadFile(p.string()); }
+
+// The message LoadExperiment gives for a file with this text.
+std::string ConfigError(const std::string& text) {
+  const fs::path d = test::TempDir("stylecost_experiment_config");
+  const std::string path = test::WriteText(d, "bad.yaml", text);
+  try {
+    LoadExperiment(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t p = s.find(from);
+  REQUIRE(p != std::string::npos);
+  return s.replace(p, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("experiment files: defaults and the shipped experiments load") {
+  const fs::path d = test::TempDir("stylecost_experiment_ok");
+  const ExperimentConfig c = LoadExperiment(test::WriteText(d, "small.yaml", kSmall));
+  CHECK(c.name == "small");
+  CHECK(c.seed == 3);
+  CHECK(c.T == 10);
+  CHECK(c.batch == 4);
+  REQUIRE(c.styles.size() == 1);
+  CHECK(c.styles[0].features == std::vector<std::string>{"radius", "height", "orientation"});
+  CHECK(c.styles[0].rater.kind == "simulated");
+  CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
+  CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
+  CHECK(c.out == "out/runs/small");
+  for (const char* f : {"quickstart", "paper", "custom_style"}) {
+    INFO(f);
+    const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
+    CHECK_NOTHROW(LoadExperiment(path));
+  }
+  const ExperimentConfig paper =
+      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/paper.yaml");
+  CHECK(paper.styles.size() == 3);
+  CHECK(paper.styles[0].labels == 16);
+  CHECK(paper.styles[2].labels == 15);
+  CHECK(paper.tasks.size() == 3);
+}
+
+TEST_CASE("experiment files: bad configurations fail before any work, naming file, line and key") {
+  // Each case: the edit and a piece of the message.
+  CHECK_THAT(ConfigError(std::string(kSmall) + "colour: blue\n"),
+             Catch::Contains("bad.yaml:16: colour: unknown key"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nbatch: four")),
+             Catch::Contains("bad.yaml:3: batch: expected an integer, got 'four'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
+             Catch::Contains("bad.yaml:7: styles[0].labels: expected a positive label budget"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nT: 2")),
+             Catch::Contains("bad.yaml:3: T: expected an integer >= 3, got 2"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "  - task: handover",
+                                 "  - task: handover\n    train: [table_left_to_person]\n"
+                                 "    held_out: [held_out_table_to_person, table_left_to_person]")),
+             Catch::Contains("bad.yaml:6: tasks[0].held_out[1]: instance 'table_left_to_person' "
+                             "is also a training instance"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "name: sad", "name: proud")),
+             Catch::Contains("styles[0].rater: style 'proud' has no rater"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: ~")),
+             Catch::Contains("styles[0].rater: style 'sad' has no rater"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    features: [height, wiggle]")),
+             Catch::Contains("bad.yaml:8: styles[0].features[1]: unknown feature 'wiggle'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: robot}")),
+             Catch::Contains("styles[0].rater.kind: expected one of simulated, external, human"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: human}")),
+             Catch::Contains("human labeling needs the web labeling server"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: external}")),
+             Catch::Contains("styles[0].rater.command: an external rater needs a command"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, neural]")),
+             Catch::Contains("bad.yaml:8: costs: expected the ssd baseline"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, nn, ssd]")),
+             Catch::Contains("costs[1]: expected one of featurized, neural, ssd, got 'nn'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "task: handover", "task: juggle")),
+             Catch::Contains("tasks[0].task:"));
+  CHECK_THAT(
+      ConfigError(Replace(kSmall, "  - task: handover", "  - task: handover\n    train: [nope]")),
+      Catch::Contains("tasks[0].train[0]: task 'handover' has no instance 'nope'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "heldout_pairs: 10",
+                                 "heldout_pairs: 10\n  participants: {beta: [5, 1]}")),
+             Catch::Contains("evaluation.participants.beta: expected [min, max]"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nvideo: hd")),
+             Catch::Contains("bad.yaml:2: video: expected one of off, fast, study, got 'hd'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nrobot: ur5")),
+             Catch::Contains("robot: the scene of task 'handover'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n  - name: sad")),
+             Catch::Contains("styles[1].name: style 'sad' is listed twice"));
+  CHECK_THAT(ConfigError("name: [1, 2\n"), Catch::Contains("bad.yaml:"));
+}
+
+TEST_CASE(
+    "a small experiment: both learned costs beat SSD in the simulated Study 1, and the manifest "
+    "lists every file") {
+  const fs::path d = test::TempDir("stylecost_experiment_quickstart");
+  ExperimentConfig c =
+      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/quickstart.yaml");
+  RunOptions o;
+  o.out = (d / "run").string();
+  o.quiet = true;
+  const RunSummary s = RunExperiment(c, o);
+  CHECK(s.plans_failed == 0);
+  const nlohmann::json m = ReadJsonFile((d / "run/metrics.json").string(), "metrics");
+  // Style rating (held-out instances): each learned cost above SSD for every style.
+  std::map<std::pair<std::string, std::string>, double> rating;
+  for (const auto& r : m["study1"]["style_rating"])
+    rating[{r["style"].get<std::string>(), r["cost"].get<std::string>()}] = r["mean"].get<double>();
+  for (const auto& st : c.styles)
+    for (const char* cost : {"featurized", "neural"}) {
+      INFO(st.name << " " << cost);
+      CHECK(rating.at({st.name, cost}) > rating.at({st.name, "ssd"}));
+    }
+  // The pooled significance test (tools/report.py, scipy) for each learned cost.
+  const nlohmann::json stats = ReadJsonFile((d / "run/stats.json").string(), "stats");
+  int pooled = 0;
+  for (const auto& t : stats["tests"])
+    if (t["style"] == "all") {
+      INFO(t.dump());
+      CHECK(t["p_holm"].get<double>() < 0.05);
+      ++pooled;
+    }
+  CHECK(pooled == 2);
+  // Every file the manifest lists is there and not empty, and the expected kinds are listed.
+  const nlohmann::json man = ReadJsonFile((d / "run/manifest.json").string(), "manifest");
+  CHECK(man["status"] == "complete");
+  CHECK(man["git_commit"].get<std::string>().size() == 40);
+  std::set<std::string> listed;
+  for (const auto& f : man["files"]) {
+    const fs::path p = d / "run" / f.get<std::string>();
+    INFO(p);
+    CHECK(fs::exists(p));
+    CHECK(fs::file_size(p) > 0);
+    listed.insert(f.get<std::string>());
+  }
+  for (const char* f :
+       {"metrics.json", "stats.json", "report.html", "weights.csv", "motions.csv",
+        "study1_ratings.csv", "study1_choices.csv", "study2_ranks.csv", "learning_curve.csv",
+        "labels/sad_neural.jsonl", "costs/happy_featurized.cost.json", "plots/height_over_time.png",
+        "plots/paths_carry.png", "plots/study1_ratings.png", "plots/learning_curves.png",
+        "trajectories/handover/held_out_table_to_person/ssd.json",
+        "tracked/carry/held_out_left_to_right/sad_neural.json"}) {
+    INFO(f);
+    CHECK(listed.count(f) == 1);
+  }
+  // No temporary file survived.
+  for (const auto& e : fs::recursive_directory_iterator(d / "run"))
+    CHECK(e.path().string().find(".partial") == std::string::npos);
+}
+
+TEST_CASE("the same seed gives byte-identical metrics, whatever the number of parallel jobs") {
+  const fs::path d = test::TempDir("stylecost_experiment_determinism");
+  const ExperimentConfig c = LoadExperiment(test::WriteText(d, "small.yaml", kSmall));
+  RunOptions o;
+  o.quiet = true;
+  o.out = (d / "one").string();
+  o.jobs = 1;
+  RunExperiment(c, o);
+  o.out = (d / "two").string();
+  o.jobs = 2;
+  RunExperiment(c, o);
+  for (const char* f : {"metrics.json", "motions.csv", "study1_ratings.csv", "study2_ranks.csv",
+                        "costs/sad_neural.cost.json", "labels/sad_featurized.jsonl"}) {
+    INFO(f);
+    CHECK(Slurp(d / "one" / f) == Slurp(d / "two" / f));
+  }
+  // Another seed gives other motions (the comparison above can fail).
+  const ExperimentConfig c2 =
+      LoadExperiment(test::WriteText(d, "seed4.yaml", Replace(kSmall, "seed: 3", "seed: 4")));
+  o.out = (d / "other").string();
+  RunExperiment(c2, o);
+  CHECK(Slurp(d / "one/metrics.json") != Slurp(d / "other/metrics.json"));
+}
+
+TEST_CASE("an interrupted run resumes from its label log and never asks an answered query again") {
+  const fs::path d = test::TempDir("stylecost_experiment_resume");
+  // The rater logs every query id it is asked; once armed, it kills the whole run (SIGKILL to
+  // the process group) when asked its 7th query, mid-batch.
+  const std::string rater = test::WriteText(d, "rater.sh", R"(#!/bin/sh
+dir=$(dirname "$0")
+n=0
+while IFS= read -r line; do
+  n=$((n+1))
+  id=$(printf '%s' "$line" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+  echo "$id" >> "$dir/asked.txt"
+  if [ -f "$dir/armed" ] && [ "$n" -ge 7 ]; then
+    rm -f "$dir/armed"
+    pg=$(cut -d' ' -f5 /proc/$$/stat)
+    kill -KILL -"$pg"
+  fi
+  echo '{"choice": "A"}'
+done
+)");
+  std::string cfg =
+      Replace(kSmall, "labels: 8",
+              "labels: 12\n    rater: {kind: external, command: \"sh " + rater + "\"}");
+  cfg = Replace(cfg, "[featurized, neural, ssd]", "[featurized, ssd]");
+  const std::string yaml = test::WriteText(d, "resume.yaml", cfg);
+  test::WriteText(d, "armed", "");
+  const std::string run = "setsid " + std::string(STYLECOST_BINARY) + " run " + yaml + " -q -o " +
+                          (d / "run").string() + " > " + (d / "log.txt").string() + " 2>&1";
+  const int st = std::system(run.c_str());
+  INFO(ReadFile((d / "log.txt").string()));
+  REQUIRE(st != 0);  // killed
+  REQUIRE_FALSE(fs::exists(d / "armed"));
+  const std::string log = (d / "run/labels/sad_featurized.jsonl").string();
+  const auto answered = ReadLabelLog(log);
+  CHECK(answered.size() == 6);  // the 7th was asked but never answered
+  fs::remove(d / "asked.txt");
+  // Re-run: continues from the log.
+  REQUIRE(std::system(run.c_str()) == 0);
+  std::ifstream asked(d / "asked.txt");
+  std::vector<int> again;
+  for (int id; asked >> id;) again.push_back(id);
+  CHECK(again.size() == 6);
+  for (int id : again) {
+    INFO(id);
+    CHECK(answered.count(id) == 0);
+  }
+  const auto all = ReadLabelLog(log);
+  CHECK(all.size() == 12);
+  CHECK(all.begin()->first == 1);
+  CHECK(all.rbegin()->first == 12);
+  // The resumed run's results equal those of an uninterrupted run.
+  const std::string clean = std::string(STYLECOST_BINARY) + " run " + yaml + " -q -o " +
+                            (d / "clean").string() + " > /dev/null 2>&1";
+  REQUIRE(std::system(clean.c_str()) == 0);
+  CHECK(Slurp(d / "run/metrics.json") == Slurp(d / "clean/metrics.json"));
+  CHECK(Slurp(d / "run/labels/sad_featurized.jsonl") ==
+        Slurp(d / "clean/labels/sad_featurized.jsonl"));
+  // A run directory of another configuration is refused, not overwritten.
+  const std::string other = test::WriteText(d, "other.yaml", Replace(cfg, "seed: 3", "seed: 9"));
+  const std::string refuse = std::string(STYLECOST_BINARY) + " run " + other + " -q -o " +
+                             (d / "run").string() + " > " + (d / "log2.txt").string() + " 2>&1";
+  const int rc = std::system(refuse.c_str());
+  CHECK(WEXITSTATUS(rc) == 2);
+  CHECK_THAT(ReadFile((d / "log2.txt").string()),
+             Catch::Contains("holds a run of a different configuration"));
+}
