@@ -281,3 +281,21 @@ done
   CHECK_THAT(ReadFile((d / "log2.txt").string()),
              Catch::Contains("holds a run of a different configuration"));
 }
+
+TEST_CASE("stylecost run: a bad experiment file exits 2 with its message and writes nothing") {
+  const fs::path d = test::TempDir("stylecost_experiment_cli");
+  const std::string bad = test::WriteText(d, "bad.yaml", Replace(kSmall, "labels: 8", "labels: 0"));
+  const std::string cmd = std::string(STYLECOST_BINARY) + " run " + bad + " -o " +
+                          (d / "run").string() + " > " + (d / "log.txt").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(rc) == 2);
+  CHECK_THAT(ReadFile((d / "log.txt").string()),
+             Catch::Contains("bad.yaml:7: styles[0].labels: expected a positive label budget"));
+  CHECK_FALSE(fs::exists(d / "run"));
+  // --check validates a good file without running it.
+  const std::string good = test::WriteText(d, "good.yaml", kSmall);
+  const std::string check = std::string(STYLECOST_BINARY) + " run " + good + " --check -o " +
+                            (d / "run").string() + " > /dev/null 2>&1";
+  CHECK(std::system(check.c_str()) == 0);
+  CHECK_FALSE(fs::exists(d / "run"));
+}
