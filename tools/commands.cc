@@ -443,12 +443,13 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   std::printf("%-10s %16s", "task", "ssd");
   for (const auto& c : costs) std::printf(" %30s", c.first.c_str());
   std::printf("\n");
+  std::vector<std::vector<double>> pooled(costs.size() + 1);  // solve times over all tasks
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
     const auto inst = GenerateInstances(task, model->world(), a.count, a.seed);
     Planner planner(model->world(), PlannerOptions{});
-    auto run = [&](const WeightedSumCost& cost, double* rate) {
+    auto run = [&](const WeightedSumCost& cost, double* rate, std::vector<double>* all) {
       std::vector<double> t;
       int ok = 0;
       for (const Instance& i : inst) {
@@ -458,14 +459,16 @@ int RunBenchLearn(const BenchLearnArgs& a) {
         ok += r.ok();
       }
       *rate = ok / static_cast<double>(inst.size());
+      all->insert(all->end(), t.begin(), t.end());
       return Median(t);
     };
     double rate;
-    const double ssd = run(PlanningCost(nullptr, 1.0), &rate);
+    const double ssd = run(PlanningCost(nullptr, 1.0), &rate, &pooled[0]);
     std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
     nlohmann::json row = {{"task", name}, {"ssd_median_ms", ssd}, {"ssd_success", rate}};
-    for (const auto& c : costs) {
-      const double m = run(PlanningCost(&c.second, 1.0), &rate);
+    for (size_t k = 0; k < costs.size(); ++k) {
+      const auto& c = costs[k];
+      const double m = run(PlanningCost(&c.second, 1.0), &rate, &pooled[k + 1]);
       std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
       row["costs"].push_back(
           {{"cost", c.first}, {"median_ms", m}, {"success", rate}, {"ratio_to_ssd", m / ssd}});
@@ -473,6 +476,18 @@ int RunBenchLearn(const BenchLearnArgs& a) {
     std::printf("\n");
     report["planning"].push_back(row);
   }
+  // Pooled over the three tasks: the median of every solve.
+  const double ssd_all = Median(pooled[0]);
+  std::printf("%-10s %9.1f       ", "all", ssd_all);
+  nlohmann::json row = {{"task", "all"}, {"ssd_median_ms", ssd_all}};
+  for (size_t k = 0; k < costs.size(); ++k) {
+    const double m = Median(pooled[k + 1]);
+    std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
+    row["costs"].push_back(
+        {{"cost", costs[k].first}, {"median_ms", m}, {"ratio_to_ssd", m / ssd_all}});
+  }
+  std::printf("\n");
+  report["planning"].push_back(row);
   if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
   return 0;
 }
