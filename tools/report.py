@@ -15,6 +15,7 @@ import html
 import json
 import os
 import sys
+import warnings
 
 import matplotlib
 
@@ -73,7 +74,9 @@ def paired_test(diffs):
     if d.size == 0 or np.all(d == 0):
         out.update({"statistic": None, "p": 1.0})
         return out
-    r = stats.wilcoxon(d, alternative="greater", zero_method="wilcox")
+    with warnings.catch_warnings():  # zero differences: scipy falls back to the normal approximation
+        warnings.simplefilter("ignore", UserWarning)
+        r = stats.wilcoxon(d, alternative="greater", zero_method="wilcox")
     out.update({"statistic": float(r.statistic), "p": float(r.pvalue)})
     return out
 
@@ -89,14 +92,19 @@ def compute_stats(metrics, ratings, choices, ranks):
         if r["rated_style"] == r["group_style"]:
             per[(r["participant"], r["group_style"], r["cost"])].append(int(r["rating"]))
     participants1 = sorted({r["participant"] for r in ratings}, key=int)
-    for s in styles:
-        for c in learned:
-            diffs = [np.mean(per[(p, s, c)]) - np.mean(per[(p, s, "ssd")])
-                     for p in participants1 if per[(p, s, c)] and per[(p, s, "ssd")]]
-            t = paired_test(diffs)
-            t.update({"study": 1, "measure": "style rating", "style": s, "cost": c,
-                      "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
-            tests.append(t)
+
+    def learned_vs_ssd(values, participants, study, measure):
+        """Per style and learned cost: each participant's mean value minus SSD's, tested > 0."""
+        for s in styles:
+            for c in learned:
+                diffs = [np.mean(values[(p, s, c)]) - np.mean(values[(p, s, "ssd")])
+                         for p in participants if values[(p, s, c)] and values[(p, s, "ssd")]]
+                t = paired_test(diffs)
+                t.update({"study": study, "measure": measure, "style": s, "cost": c,
+                          "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
+                tests.append(t)
+
+    learned_vs_ssd(per, participants1, 1, "style rating")
     # Study 1 forced choice: is the learned cost chosen more often than 1/3 (chance)?
     groups = collections.Counter(ch["style"] for ch in choices)
     chosen = collections.Counter((ch["style"], ch["chosen_cost"]) for ch in choices)
@@ -116,14 +124,7 @@ def compute_stats(metrics, ratings, choices, ranks):
         elif r["motion_style"] == r["ranked_style"]:
             sc[(r["participant"], r["ranked_style"], r["motion_cost"])].append(int(r["score"]))
     participants2 = sorted({r["participant"] for r in ranks}, key=int)
-    for s in styles:
-        for c in learned:
-            diffs = [np.mean(sc[(p, s, c)]) - np.mean(sc[(p, s, "ssd")])
-                     for p in participants2 if sc[(p, s, c)] and sc[(p, s, "ssd")]]
-            t = paired_test(diffs)
-            t.update({"study": 2, "measure": "ranking score", "style": s, "cost": c,
-                      "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
-            tests.append(t)
+    learned_vs_ssd(sc, participants2, 2, "ranking score")
     # Pooled over styles: each participant's mean difference across the styles.
     for c in learned:
         diffs = []
