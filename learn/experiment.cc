@@ -216,7 +216,10 @@ void Run::HeldOutPool() {
   int n_inst = 0;
   for (const Scene& s : scenes_) n_inst += s.held_out.size();
   const int per = c_.heldout_pairs > 0 ? (c_.heldout_pairs + n_inst - 1) / n_inst : 0;
-  std::vector<std::pair<TrackedMotion, TrackedMotion>> pool;
+  // Each pool motion's traits and states once; pairs index them.
+  std::vector<MotionTraits> traits;
+  std::vector<WaypointStates> states;
+  std::vector<std::pair<size_t, size_t>> pool;
   for (Scene& s : scenes_) {
     for (const Instance& inst : s.held_out) {
       Motion m;
@@ -235,21 +238,26 @@ void Run::HeldOutPool() {
       if (per == 0) continue;
       std::mt19937_64 rng(Mix(c_.seed, "heldout/" + m.task + "/" + m.instance));
       const auto vars = Variations(m.traj.waypoints, per + 1, s.planner.get(), c_.queries, &rng);
-      std::vector<TrackedMotion> tr;
-      tr.push_back(m.tracked);
-      for (const auto& v : vars) tr.push_back(Execute(*s.model, Trajectory{v, c_.duration}));
-      for (size_t k = 0; k + 1 < tr.size() && static_cast<int>(k) < per; ++k)
-        pool.push_back({tr[k % 2 == 0 ? 0 : k], tr[k + 1]});
+      const size_t first = traits.size();
+      auto add = [&](const TrackedMotion& tm) {
+        traits.push_back(Traits(tm));
+        states.push_back(TrackedStates(tm, robot_->base_position));
+      };
+      add(m.tracked);
+      for (const auto& v : vars) add(Execute(*s.model, Trajectory{v, c_.duration}));
+      const size_t n = traits.size() - first;
+      for (size_t k = 0; k + 1 < n && static_cast<int>(k) < per; ++k)
+        pool.push_back({first + (k % 2 == 0 ? 0 : k), first + k + 1});
     }
   }
   heldout_pairs_.assign(c_.styles.size(), {});
   for (size_t st = 0; st < c_.styles.size(); ++st) {
     for (const auto& [a, b] : pool) {
-      const double sa = Score(st, Traits(a)), sb = Score(st, Traits(b));
+      const double sa = Score(st, traits[a]), sb = Score(st, traits[b]);
       if (std::abs(sa - sb) < 1e-9) continue;
       LabeledPair p;
-      p.a = TrackedStates(a, robot_->base_position);
-      p.b = TrackedStates(b, robot_->base_position);
+      p.a = states[a];
+      p.b = states[b];
       p.choice = sa < sb ? Choice::kA : Choice::kB;
       heldout_pairs_[st].push_back(p);
     }
@@ -297,7 +305,6 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
   else
     rater = std::make_unique<ExternalRater>(s.rater.command, s.rater.timeout_s);
   const auto t_job = Clock::now();
-  const size_t replayable = t.replay.size();
   json batches = json::array(), times = json::array();
   int asked = 0, replayed = 0;
   const TrainResult r = TrainStyleCost(t, rater.get(), [&](const BatchLog& b) {
@@ -325,7 +332,6 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
                      {"rate_ms", b.rate_ms},
                      {"fit_s", b.fit.seconds}});
   });
-  (void)replayable;
   fs::create_directories(Path("costs"));
   SaveStyleCost(Path("costs/" + key + ".cost.json"), r.cost, robot_->joint_names);
   json result = {{"style", s.name},          {"cost", cost},

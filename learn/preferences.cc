@@ -21,6 +21,12 @@ const char* ToString(Choice c) {
   }
 }
 
+std::optional<Choice> ChoiceFromString(const std::string& s) {
+  for (Choice c : {Choice::kA, Choice::kB, Choice::kTie})
+    if (s == ToString(c)) return c;
+  return std::nullopt;
+}
+
 double LabelOf(Choice c) { return c == Choice::kA ? 1.0 : c == Choice::kB ? 0.0 : 0.5; }
 
 std::string FitReport::Describe() const {

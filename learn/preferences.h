@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@ namespace stylecost {
 
 enum class Choice { kA, kB, kTie };
 const char* ToString(Choice c);
+// "A", "B", "tie" (ToString's inverse); nullopt for anything else.
+std::optional<Choice> ChoiceFromString(const std::string& s);
 double LabelOf(Choice c);  // P(A preferred): 1, 0, 0.5
 
 struct LabeledPair {

@@ -308,9 +308,7 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
       const std::string c = j.is_object() && j.contains("choice") && j["choice"].is_string()
                                 ? j["choice"].get<std::string>()
                                 : "";
-      if (c == "A") return Choice::kA;
-      if (c == "B") return Choice::kB;
-      if (c == "tie") return Choice::kTie;
+      if (const auto choice = ChoiceFromString(c)) return *choice;
       Stop();
       throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
                        "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");

@@ -65,9 +65,7 @@ double MaxDiff(const nlohmann::json& logged, const Eigen::MatrixXd& x) {
 }
 
 Choice ParseChoice(const std::string& s, const std::string& where) {
-  if (s == "A") return Choice::kA;
-  if (s == "B") return Choice::kB;
-  if (s == "tie") return Choice::kTie;
+  if (const auto c = ChoiceFromString(s)) return *c;
   throw InputError(where + ": choice: expected A, B or tie, got '" + s + "'");
 }
 
