@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <mujoco/mujoco.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,12 +18,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "learn/human_rater.h"
+#include "learn/label_db.h"
 #include "learn/study.h"
 #include "learn/trainer.h"
 #include "sim/video.h"
@@ -80,6 +84,39 @@ std::string Num(double v) {
   return buf;
 }
 
+}  // namespace
+
+std::optional<std::vector<std::string>> RunReportScript(const std::string& dir, bool plots,
+                                                        bool report, std::string* output) {
+  const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/report.py";
+  // Debian's interpreter, where python3-matplotlib and python3-scipy are installed.
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script + "' '" + dir + "'" +
+                          (plots ? "" : " --no-plots") + (report ? "" : " --no-report");
+  const std::string out = Shell(cmd + " 2>&1");
+  if (output) *output = out;
+  // The script prints the files it wrote as one JSON line at the end.
+  const size_t nl = out.rfind('\n');
+  const std::string last = nl == std::string::npos ? out : out.substr(nl + 1);
+  const json j = json::parse(last, nullptr, false);
+  if (j.is_discarded() || !j.contains("files")) return std::nullopt;
+  std::vector<std::string> files;
+  for (const auto& f : j["files"]) files.push_back(f.get<std::string>());
+  return files;
+}
+
+void AddToManifest(const std::string& dir, const std::vector<std::string>& files) {
+  const std::string path = dir + "/manifest.json";
+  json m = ReadJsonFile(path, "the run's manifest");
+  std::set<std::string> all;
+  for (const auto& f : m.value("files", json::array())) all.insert(f.get<std::string>());
+  for (const auto& f : files) all.insert(f);
+  m["files"] = std::vector<std::string>(all.begin(), all.end());
+  WriteFileAtomic(path, m.dump(1) + "\n");
+}
+
+namespace {
+
 struct Scene {
   TaskConfig cfg;
   Task task;
@@ -103,6 +140,7 @@ struct Motion {
 class Run {
  public:
   Run(const ExperimentConfig& c, const RunOptions& o) : c_(c), o_(o) {}
+  ~Run() { StopServer(); }
   RunSummary Go();
 
  private:
@@ -118,6 +156,13 @@ class Run {
   void LoadScenes();
   void HeldOutPool();
   void Learn();
+  bool AnyHuman() const {
+    for (const StyleConfig& s : c_.styles)
+      if (s.rater.kind == "human") return true;
+    return false;
+  }
+  void StartServer();
+  void StopServer();
   void RunJob(const StyleConfig& s, const std::string& cost);
   void Evaluate();
   void Studies();
@@ -147,6 +192,7 @@ class Run {
   std::set<std::string> files_;
   json timing_ = json::object();
   RunSummary summary_;
+  pid_t server_pid_ = -1;
 };
 
 void Run::Progress(const char* fmt, ...) {
@@ -267,6 +313,68 @@ void Run::HeldOutPool() {
            pool.size(), Since(t));
 }
 
+// The labeling page's server runs in its own process, forked before the learning jobs, with its
+// own database connection; it reports its URL (or why it could not bind) through a pipe.
+void Run::StartServer() {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    close(fds[0]);
+    std::string msg;
+    try {
+      ServerOptions so = o_.server;
+      so.run_dir = dir_;
+      so.label = true;
+      WebServer ws(so);
+      ws.Bind();
+      msg = "OK " + ws.Url("/label") + "\n";
+      if (::write(fds[1], msg.data(), msg.size()) < 0) _exit(1);
+      close(fds[1]);
+      ws.Serve();
+      _exit(0);
+    } catch (const std::exception& e) {
+      msg = std::string("ERR ") + e.what() + "\n";
+      if (::write(fds[1], msg.data(), msg.size()) < 0) _exit(1);
+      _exit(2);
+    }
+  }
+  close(fds[1]);
+  std::string line;
+  char buf[512];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0) {
+    line.append(buf, n);
+    if (line.find('\n') != std::string::npos) break;
+  }
+  close(fds[0]);
+  while (!line.empty() && line.back() == '\n') line.pop_back();
+  server_pid_ = pid;
+  if (line.rfind("OK ", 0) != 0) {
+    StopServer();
+    throw InputError(line.rfind("ERR ", 0) == 0 ? line.substr(4)
+                                               : "the labeling server did not start");
+  }
+  const std::string url = line.substr(3);
+  timing_["label_url"] = url;
+  // Always printed (also with --quiet): a person has to open it.
+  const std::string m = "labeling page: " + url + "\n";
+  if (::write(2, m.data(), m.size()) < 0) return;
+  if (o_.on_serving) o_.on_serving(url);
+}
+
+void Run::StopServer() {
+  if (server_pid_ <= 0) return;
+  kill(server_pid_, SIGTERM);
+  int st;
+  waitpid(server_pid_, &st, 0);
+  server_pid_ = -1;
+}
+
 void Run::RunJob(const StyleConfig& s, const std::string& cost) {
   const std::string key = s.name + "_" + cost;
   const size_t st = &s - c_.styles.data();
@@ -302,8 +410,18 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
   if (s.rater.kind == "simulated")
     rater = std::make_unique<SimulatedRater>(s.name, s.traits, s.rater.beta, s.rater.lapse,
                                              Mix(c_.seed, "rater/" + key), s.rater.tie_band);
-  else
+  else if (s.rater.kind == "external")
     rater = std::make_unique<ExternalRater>(s.rater.command, s.rater.timeout_s);
+  else {
+    HumanRaterOptions ho;
+    ho.run_dir = dir_;
+    ho.db = PeopleDbPath(dir_);
+    ho.job = key;
+    ho.undo_window_s = o_.undo_window_s;
+    ho.timeout_s = s.rater.timeout_s;
+    ho.progress = [this](const std::string& m) { Progress("%s", m.c_str()); };
+    rater = std::make_unique<HumanRater>(ho);
+  }
   const auto t_job = Clock::now();
   json batches = json::array(), times = json::array();
   int asked = 0, replayed = 0;
@@ -332,6 +450,7 @@ void Run::RunJob(const StyleConfig& s, const std::string& cost) {
                      {"rate_ms", b.rate_ms},
                      {"fit_s", b.fit.seconds}});
   });
+  if (auto* h = dynamic_cast<HumanRater*>(rater.get())) h->Done();
   fs::create_directories(Path("costs"));
   SaveStyleCost(Path("costs/" + key + ".cost.json"), r.cost, robot_->joint_names);
   json result = {{"style", s.name},          {"cost", cost},
@@ -377,6 +496,18 @@ void Run::Learn() {
   if (jobs <= 0) jobs = std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   fs::create_directories(Path("labels"));
   fs::create_directories(Path("learning"));
+  if (AnyHuman()) {
+    {  // closed before any fork: an SQLite connection must not cross one
+      LabelDb db(PeopleDbPath(dir_));
+      for (const Job& j : all)
+        if (j.style->rater.kind == "human") {
+          db.RegisterJob(j.key, j.style->name, j.style->labels);
+          db.SetJobStatus(j.key, ran.count(j.key) ? "preparing" : "done");
+        }
+    }
+    Wrote("people.sqlite");
+    StartServer();
+  }
   // Each job runs in its own process (fork): Ipopt/MUMPS, MuJoCo's callbacks and the raters
   // keep no shared state between jobs, and a job's results depend only on its own seed.
   std::map<pid_t, Job> running;
@@ -391,6 +522,8 @@ void Run::Learn() {
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("fork failed");
       if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed run leaves no job behind
+        if (getppid() == 1) _exit(3);
         int code = 0;
         std::string msg;
         try {
@@ -814,21 +947,13 @@ void Run::Report() {
   // Plots, statistics and the report: tools/report.py (matplotlib, scipy).
   if (c_.plots || c_.report) {
     const auto t = Clock::now();
-    const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/report.py";
-    // Debian's interpreter, where python3-matplotlib and python3-scipy are installed.
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script + "' '" + dir_ + "'" +
-                            (c_.plots ? "" : " --no-plots") + (c_.report ? "" : " --no-report");
-    const std::string out = Shell(cmd + " 2>&1");
-    // The script prints the files it wrote as one JSON line at the end.
-    const size_t nl = out.rfind('\n');
-    const std::string last = nl == std::string::npos ? out : out.substr(nl + 1);
-    const json j = json::parse(last, nullptr, false);
-    if (j.is_discarded() || !j.contains("files")) {
+    std::string out;
+    const auto files = RunReportScript(dir_, c_.plots, c_.report, &out);
+    if (!files) {
       summary_.warnings.push_back("plots and report failed (tools/report.py): " + out);
       Progress("warning: %s", summary_.warnings.back().c_str());
     } else {
-      for (const auto& f : j["files"]) Wrote(f.get<std::string>());
+      for (const auto& f : *files) Wrote(f);
     }
     timing_["report_s"] = Since(t);
   }
@@ -886,6 +1011,7 @@ RunSummary Run::Go() {
   Evaluate();
   Studies();
   Report();
+  StopServer();
   summary_.out_dir = dir_;
   summary_.seconds = Since(t0_);
   timing_["total_s"] = summary_.seconds;
@@ -896,6 +1022,16 @@ RunSummary Run::Go() {
 }  // namespace
 
 RunSummary RunExperiment(const ExperimentConfig& c, const RunOptions& o) {
+  if (o.human_all) {
+    ExperimentConfig h = c;
+    for (StyleConfig& s : h.styles) {
+      s.rater = RaterConfig();
+      s.rater.kind = "human";
+      s.rater.timeout_s = 0;
+    }
+    Run r(h, o);
+    return r.Go();
+  }
   Run r(c, o);
   return r.Go();
 }

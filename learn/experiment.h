@@ -8,23 +8,25 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/optimizer.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
+#include "learn/label_server.h"
 #include "learn/raters.h"
 
 namespace stylecost {
 
 struct RaterConfig {
-  std::string kind = "simulated";  // simulated | external (human: the labeling issue)
+  std::string kind = "simulated";  // simulated | external | human (the labeling page)
   double beta = 5;                 // simulated: rationality, per unit of score
   double lapse = 0.05;             // simulated: probability of a random answer
   double tie_band = 0;             // simulated: |score difference| below this is a tie
   std::string command;             // external: run through /bin/sh
-  double timeout_s = 30;           // external: per answer
+  double timeout_s = 30;           // external: per answer; human: per batch (0: none)
 };
 
 struct StyleConfig {
@@ -90,6 +92,13 @@ struct RunOptions {
   std::string video;   // overrides the file's video mode
   bool fresh = false;  // delete an earlier run in the output directory instead of resuming it
   bool quiet = false;  // no progress lines
+  // People in the loop: every style's rater becomes the labeling page (stylecost label).
+  bool human_all = false;
+  // The labeling page's server, started when a style's rater is human (run_dir is set by the
+  // run). Its URL is printed; on_serving (if set) gets it too.
+  ServerOptions server;
+  double undo_window_s = 1.0;  // a complete batch waits this long for an undo, s
+  std::function<void(const std::string& url)> on_serving;
 };
 
 struct RunSummary {
@@ -104,5 +113,13 @@ struct RunSummary {
 // output directory. Throws InputError for bad input and RaterError when a rater fails (every
 // answer given before is in the run's label logs).
 RunSummary RunExperiment(const ExperimentConfig& c, const RunOptions& o);
+
+// Runs tools/report.py (Debian's python3) on a run directory: plots, stats.json, report.html,
+// with the human study results when RUN_DIR/human/ holds them. Returns the files it wrote, or
+// nullopt (output holds what it printed) when it failed.
+std::optional<std::vector<std::string>> RunReportScript(const std::string& dir, bool plots,
+                                                        bool report, std::string* output);
+// Adds files (relative) to the run's manifest.json.
+void AddToManifest(const std::string& dir, const std::vector<std::string>& files);
 
 }  // namespace stylecost

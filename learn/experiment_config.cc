@@ -79,10 +79,8 @@ void ReadRater(const YamlReader& r, const YAML::Node& n, const std::string& key,
   r.ExpectMap(n, key, {"kind", "beta", "lapse", "tie_band", "command", "timeout_s", "traits"});
   if (r.Has(n, "kind")) {
     rc->kind = OneOf(r, n["kind"], key + ".kind", {"simulated", "external", "human"});
-    if (rc->kind == "human")
-      r.Fail(n["kind"], key + ".kind",
-             "human labeling needs the web labeling server, which this version does not have yet "
-             "(use simulated or external)");
+    // A person on the labeling page: no timeout unless one is given.
+    if (rc->kind == "human" && !r.Has(n, "timeout_s")) rc->timeout_s = 0;
   }
   if (r.Has(n, "beta")) rc->beta = NonNegative(r, n["beta"], key + ".beta");
   if (r.Has(n, "lapse")) rc->lapse = Probability(r, n["lapse"], key + ".lapse");
@@ -430,9 +428,11 @@ nlohmann::json ToJson(const ExperimentConfig& c) {
       rater["beta"] = s.rater.beta;
       rater["lapse"] = s.rater.lapse;
       rater["tie_band"] = s.rater.tie_band;
-    } else {
+    } else if (s.rater.kind == "external") {
       rater["command"] = s.rater.command;
       rater["timeout_s"] = s.rater.timeout_s;
+    } else {
+      rater["timeout_s"] = s.rater.timeout_s;  // 0: none
     }
     rater["traits"] = traits;
     j["styles"].push_back(

@@ -9,7 +9,9 @@
 
 #include <sys/types.h>
 
+#include <Eigen/Dense>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -27,6 +29,10 @@ struct RaterQuery {
   const TrackedMotion* b = nullptr;
   std::string video_a, video_b;  // empty when not rendered
   std::string task, instance;
+  int batch = 0;
+  const MujocoModel* model = nullptr;  // the scene the motions ran in (for rendering)
+  const Eigen::MatrixXd* waypoints_a = nullptr;  // D x T, rad
+  const Eigen::MatrixXd* waypoints_b = nullptr;
 };
 
 // The question put to people: "Which robot looks more sad?"
@@ -37,6 +43,12 @@ class Rater {
   virtual ~Rater() = default;
   // Throws RaterError when the rater cannot answer (crash, timeout, malformed answer).
   virtual Choice Answer(const RaterQuery& q) = 0;
+  // A batch of queries, answered in any order: on_answer(index, choice) is called once per
+  // query as its answer becomes final. The default asks them one by one with Answer().
+  virtual void AnswerBatch(const std::vector<RaterQuery>& qs,
+                           const std::function<void(size_t, Choice)>& on_answer) {
+    for (size_t i = 0; i < qs.size(); ++i) on_answer(i, Answer(qs[i]));
+  }
   virtual std::string Describe() const = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <random>
 
 #include "core/error.h"
@@ -230,52 +231,70 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
     bl.execute_ms = Ms(t0);
     // Queries: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...
     t0 = std::chrono::steady_clock::now();
-    for (size_t k = 0; k < vars.size(); ++k) {
-      const int ia = (k % 2 == 1) ? static_cast<int>(k) : 0;  // motions index (0 is x0)
-      const int ib = static_cast<int>(k) + 1;
-      RaterQuery q;
+    const size_t nq = vars.size();
+    std::vector<RaterQuery> qs(nq);
+    std::vector<int> ia(nq), ib(nq);
+    std::vector<std::optional<Choice>> choices(nq);
+    std::vector<size_t> ask;  // indices of the queries put to the rater
+    for (size_t k = 0; k < nq; ++k) {
+      ia[k] = (k % 2 == 1) ? static_cast<int>(k) : 0;  // motions index (0 is x0)
+      ib[k] = static_cast<int>(k) + 1;
+      RaterQuery& q = qs[k];
       q.id = ++query_id;
       q.style = o.style;
-      q.a = &motions[ia];
-      q.b = &motions[ib];
+      q.a = &motions[ia[k]];
+      q.b = &motions[ib[k]];
       q.task = sc.task;
       q.instance = item.inst.name;
-      const Eigen::MatrixXd& xa = ia == 0 ? x0.waypoints : vars[ia - 1];
-      const Eigen::MatrixXd& xb = vars[ib - 1];
-      Choice c;
+      q.batch = bl.batch;
+      q.model = sc.model.get();
+      q.waypoints_a = ia[k] == 0 ? &x0.waypoints : &vars[ia[k] - 1];
+      q.waypoints_b = &vars[ib[k] - 1];
       const auto logged = o.replay.find(q.id);
-      if (logged != o.replay.end()) {
-        const nlohmann::json& e = logged->second;
-        const std::string where = o.label_log + ": query " + std::to_string(q.id);
-        if (e.value("style", "") != o.style || e.value("task", "") != sc.task ||
-            e.value("instance", "") != item.inst.name ||
-            MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), xa) > 1e-9 ||
-            MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), xb) > 1e-9)
-          throw InputError(where +
-                           ": the logged query differs from the one this setup asks (the "
-                           "configuration or the code changed); start a fresh run");
-        c = ParseChoice(e.value("choice", ""), where);
-        ++bl.replayed;
-      } else {
-        c = rater->Answer(q);
-        ++bl.asked;
+      if (logged == o.replay.end()) {
+        ask.push_back(k);
+        continue;
       }
+      const nlohmann::json& e = logged->second;
+      const std::string where = o.label_log + ": query " + std::to_string(q.id);
+      if (e.value("style", "") != o.style || e.value("task", "") != sc.task ||
+          e.value("instance", "") != item.inst.name ||
+          MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), *q.waypoints_a) > 1e-9 ||
+          MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), *q.waypoints_b) > 1e-9)
+        throw InputError(where +
+                         ": the logged query differs from the one this setup asks (the "
+                         "configuration or the code changed); start a fresh run");
+      choices[k] = ParseChoice(e.value("choice", ""), where);
+      ++bl.replayed;
+    }
+    if (!ask.empty()) {
+      std::vector<RaterQuery> batch;
+      for (size_t k : ask) batch.push_back(qs[k]);
+      // Each answer goes to the log as it becomes final.
+      rater->AnswerBatch(batch, [&](size_t i, Choice c) {
+        const size_t k = ask.at(i);
+        if (choices[k]) throw std::logic_error("a rater answered a query twice");
+        choices[k] = c;
+        ++bl.asked;
+        log.Append({{"query", qs[k].id},
+                    {"batch", bl.batch},
+                    {"style", o.style},
+                    {"task", sc.task},
+                    {"instance", item.inst.name},
+                    {"rater", rater->Describe()},
+                    {"choice", ToString(c)},
+                    {"duration_s", o.duration},
+                    {"a_waypoints_rad", Waypoints(*qs[k].waypoints_a)},
+                    {"b_waypoints_rad", Waypoints(*qs[k].waypoints_b)}});
+      });
+    }
+    for (size_t k = 0; k < nq; ++k) {
+      if (!choices[k]) throw RaterError(rater->Describe() + ": gave no answer to a query");
       LabeledPair p;
-      p.a = TrackedStates(motions[ia], robot->base_position);
-      p.b = TrackedStates(motions[ib], robot->base_position);
-      p.choice = c;
+      p.a = TrackedStates(motions[ia[k]], robot->base_position);
+      p.b = TrackedStates(motions[ib[k]], robot->base_position);
+      p.choice = *choices[k];
       out.pairs.push_back(p);
-      if (logged != o.replay.end()) continue;
-      log.Append({{"query", q.id},
-                  {"batch", bl.batch},
-                  {"style", o.style},
-                  {"task", sc.task},
-                  {"instance", item.inst.name},
-                  {"rater", rater->Describe()},
-                  {"choice", ToString(c)},
-                  {"duration_s", o.duration},
-                  {"a_waypoints_rad", Waypoints(xa)},
-                  {"b_waypoints_rad", Waypoints(xb)}});
     }
     bl.rate_ms = Ms(t0);
     bl.labels = static_cast<int>(out.pairs.size());

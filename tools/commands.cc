@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "learn/human_study.h"
+#include "learn/label_server.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
 
@@ -618,6 +620,41 @@ int RunExperimentCommand(const RunArgs& a) {
   std::printf("report: %s/report.html  metrics: %s/metrics.json\n", s.out_dir.c_str(),
               s.out_dir.c_str());
   return s.plans_failed == 0 ? 0 : 1;
+}
+
+int RunStudyCommand(const StudyArgs& a) {
+  const StudyDesign d = LoadStudyDesign(a.run_dir);
+  if (a.export_only) {
+    const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir));
+    std::printf("%s: %d study 1 and %d study 2 participants finished (%d unfinished, in "
+                "human/participants.csv only)\n",
+                a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished);
+    for (const auto& f : e.files) std::printf("  wrote %s/%s\n", a.run_dir.c_str(), f.c_str());
+    std::string out;
+    const auto files = RunReportScript(a.run_dir, true, true, &out);
+    if (!files) {
+      std::fprintf(stderr, "error: tools/report.py failed:\n%s\n", out.c_str());
+      return 3;
+    }
+    std::vector<std::string> all = e.files;
+    all.insert(all.end(), files->begin(), files->end());
+    AddToManifest(a.run_dir, all);
+    std::printf("report: %s/report.html (with the human results)\n", a.run_dir.c_str());
+    return 0;
+  }
+  ServerOptions so = a.server;
+  so.run_dir = a.run_dir;
+  so.label = false;
+  so.study = true;
+  WebServer ws(so);
+  ws.Bind();
+  std::fprintf(stderr,
+               "study pages (%zu motions, styles %zu): Study 1: %s&s=1  Study 2: %s&s=2\n"
+               "answers go to %s; stop with Ctrl-C, then run stylecost study %s --export\n",
+               d.motions.size(), d.styles.size(), ws.Url("/study").c_str(),
+               ws.Url("/study").c_str(), PeopleDbPath(a.run_dir).c_str(), a.run_dir.c_str());
+  ws.Serve();
+  return 0;
 }
 
 }  // namespace stylecost

@@ -100,6 +100,14 @@ struct RunArgs {
 // `stylecost run`: 0 when every plan succeeded, 1 when some failed (the run is complete).
 int RunExperimentCommand(const RunArgs& a);
 
+struct StudyArgs {
+  std::string run_dir;
+  bool export_only = false;
+  ServerOptions server;
+};
+// `stylecost study`: serves the study pages until interrupted, or exports the answers.
+int RunStudyCommand(const StudyArgs& a);
+
 struct BenchLearnArgs {
   int count = 30;                  // planning instances per task
   std::vector<std::string> costs;  // cost files; default: train sad featurized and neural

@@ -24,6 +24,14 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(CLI::Range(0, 12));
 }
 
+void AddServerOptions(CLI::App* c, ServerOptions* o) {
+  c->add_option("--bind", o->bind, "Address to listen on (non-loopback needs the token)");
+  c->add_option("--port", o->port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
+  c->add_option("--token", o->token,
+                "Access token (default: random when the address is not loopback)");
+  c->add_flag("--log-requests", o->log_requests, "Print each request");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -167,6 +175,39 @@ int main(int argc, char** argv) {
                "Replace an earlier run in the output directory instead of resuming it");
   ru->add_flag("-q,--quiet", run.options.quiet, "No progress lines");
   ru->add_flag("--check", run.check_only, "Only validate the experiment file");
+  AddServerOptions(ru, &run.options.server);
+  ru->add_option("--undo-window", run.options.undo_window_s,
+                 "Seconds a complete batch of human labels waits for an undo")
+      ->check(CLI::Range(0.0, 600.0));
+
+  RunArgs label;
+  label.options.human_all = true;
+  auto* la = app.add_subcommand(
+      "label",
+      "Run an experiment with a person as every style's rater: serves the labeling page, "
+      "learns from its answers (stored in RUN_DIR/people.sqlite), then evaluates as run does");
+  la->add_option("experiment", label.file, "Experiment YAML")->required();
+  la->add_option("-o,--out", label.options.out,
+                 "Output directory (default: the file's output.dir)");
+  la->add_option("-j,--jobs", label.options.jobs, "Parallel learning jobs (0: one per core)")
+      ->check(CLI::Range(0, 256));
+  la->add_option("--video", label.options.video, "Held-out videos: off, fast, study")
+      ->check(CLI::IsMember({"off", "fast", "study"}));
+  la->add_flag("--fresh", label.options.fresh, "Replace an earlier run instead of resuming it");
+  la->add_flag("-q,--quiet", label.options.quiet, "No progress lines");
+  AddServerOptions(la, &label.options.server);
+  la->add_option("--undo-window", label.options.undo_window_s,
+                 "Seconds a complete batch waits for an undo")
+      ->check(CLI::Range(0.0, 600.0));
+
+  StudyArgs study;
+  auto* sa = app.add_subcommand(
+      "study",
+      "Serve the user-study pages of a complete run (its videos), or export the answers");
+  sa->add_option("run_dir", study.run_dir, "A complete run directory (with videos)")->required();
+  sa->add_flag("--export", study.export_only,
+               "Write RUN_DIR/human/*.csv from the database and rebuild the report; no server");
+  AddServerOptions(sa, &study.server);
 
   BenchLearnArgs bl;
   auto* bls = app.add_subcommand(
@@ -194,6 +235,8 @@ int main(int argc, char** argv) {
     if (*bs) return RunBenchSim(bsim);
     if (*bls) return RunBenchLearn(bl);
     if (*ru) return RunExperimentCommand(run);
+    if (*la) return RunExperimentCommand(label);
+    if (*sa) return RunStudyCommand(study);
     if (*t) {
       if (tr.options.kind == "nn") tr.options.kind = "neural";
       return RunTrain(tr);

@@ -1,0 +1,272 @@
+#include "learn/human_study.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/label_db.h"
+
+namespace stylecost {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+uint64_t Fnv(uint64_t seed, const std::string& s) {
+  uint64_t h = 1469598103934665603ULL ^ seed;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+std::string Csv(const std::string& s) {  // RFC 4180 quoting when needed
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// Rotates v by r positions.
+json Rotate(const json& v, size_t r) {
+  json o = json::array();
+  for (size_t i = 0; i < v.size(); ++i) o.push_back(v[(i + r) % v.size()]);
+  return o;
+}
+
+}  // namespace
+
+const StudyDesign::Item* StudyDesign::Find(const std::string& task, const std::string& instance,
+                                           const std::string& style,
+                                           const std::string& cost) const {
+  for (const Item& m : motions)
+    if (m.task == task && m.instance == instance && m.style == style && m.cost == cost) return &m;
+  return nullptr;
+}
+
+StudyDesign LoadStudyDesign(const std::string& run_dir) {
+  StudyDesign d;
+  d.run_dir = run_dir;
+  const std::string mf = run_dir + "/manifest.json";
+  if (!fs::exists(mf))
+    throw InputError(run_dir + ": not a stylecost run directory (no manifest.json)");
+  const json m = ReadJsonFile(mf, "the run's manifest");
+  if (m.value("status", "") != "complete")
+    throw InputError(mf + ": status: the run is '" + m.value("status", "?") +
+                     "', expected complete: finish it with stylecost run first");
+  const json metrics = ReadJsonFile(run_dir + "/metrics.json", "the run's metrics");
+  try {
+    const json& cfg = m.at("config");
+    d.name = cfg.at("name").get<std::string>();
+    d.seed = cfg.at("seed").get<uint64_t>();
+    for (const auto& s : cfg.at("styles")) d.styles.push_back(s.at("name").get<std::string>());
+    for (const auto& c : cfg.at("costs"))
+      if (c.get<std::string>() != "ssd") d.learned_costs.push_back(c.get<std::string>());
+    for (const auto& x : metrics.at("motions")) {
+      StudyDesign::Item it;
+      it.task = x.at("task").get<std::string>();
+      it.instance = x.at("instance").get<std::string>();
+      it.style = x.at("style").is_null() ? "" : x.at("style").get<std::string>();
+      it.cost = x.at("cost").get<std::string>();
+      it.video = x.value("video", "");
+      if (std::find(d.tasks.begin(), d.tasks.end(), it.task) == d.tasks.end())
+        d.tasks.push_back(it.task);
+      d.motions.push_back(it);
+    }
+  } catch (const json::exception& e) {
+    throw InputError(run_dir + ": manifest.json or metrics.json: " + e.what());
+  }
+  for (const auto& it : d.motions) {
+    if (it.video.empty() || !fs::exists(run_dir + "/" + it.video))
+      throw InputError(run_dir + ": motion " + it.task + "/" + it.instance + " " +
+                       (it.style.empty() ? "ssd" : it.style + "_" + it.cost) +
+                       " has no video: the study shows videos; run the experiment again with "
+                       "--video study (learning is reused)");
+    d.videos.insert(it.video);
+  }
+  if (d.learned_costs.empty() || d.styles.empty() || d.motions.empty())
+    throw InputError(run_dir + ": the run has no learned costs to study");
+  return d;
+}
+
+json StudyPlan(const StudyDesign& d, int study, int number) {
+  std::mt19937_64 rng(Fnv(d.seed, "human-study/" + std::to_string(study) + "/" +
+                                       std::to_string(number)));
+  json pages = json::array();
+  auto motion = [&](const StudyDesign::Item* it) {
+    return json{{"video", it->video}, {"style", it->style}, {"cost", it->cost}};
+  };
+  // Instances per task, in the run's order.
+  std::map<std::string, std::vector<std::string>> inst;
+  for (const auto& m : d.motions) {
+    auto& v = inst[m.task];
+    if (std::find(v.begin(), v.end(), m.instance) == v.end()) v.push_back(m.instance);
+  }
+  if (study == 1) {
+    const std::string task = d.tasks[(number - 1) % d.tasks.size()];
+    for (const std::string& s : d.styles)
+      for (const std::string& i : inst[task]) {
+        json ms = json::array();
+        for (const std::string& c : d.learned_costs)
+          if (const auto* it = d.Find(task, i, s, c)) ms.push_back(motion(it));
+        if (const auto* it = d.Find(task, i, "", "ssd")) ms.push_back(motion(it));
+        pages.push_back({{"kind", "study1"}, {"task", task}, {"instance", i}, {"style", s},
+                         {"motions", ms}});
+      }
+  } else {
+    for (const std::string& task : d.tasks)
+      for (const std::string& i : inst[task])
+        for (const std::string& c : d.learned_costs) {
+          json ms = json::array();
+          for (const std::string& s : d.styles)
+            if (const auto* it = d.Find(task, i, s, c)) ms.push_back(motion(it));
+          if (const auto* it = d.Find(task, i, "", "ssd")) ms.push_back(motion(it));
+          pages.push_back({{"kind", "study2"}, {"task", task}, {"instance", i}, {"set_cost", c},
+                           {"motions", ms}});
+        }
+  }
+  std::vector<size_t> order(pages.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::shuffle(order.begin(), order.end(), rng);
+  json out = json::array();
+  for (size_t k = 0; k < order.size(); ++k) {
+    json p = pages[order[k]];
+    p["motions"] = Rotate(p["motions"], (number - 1 + k) % std::max<size_t>(1, p["motions"].size()));
+    out.push_back(p);
+  }
+  return out;
+}
+
+json PublicPage(const StudyDesign& d, const json& page) {
+  json videos = json::array();
+  for (const auto& m : page["motions"]) videos.push_back(m["video"]);
+  json p = {{"kind", page["kind"]}, {"videos", videos}, {"styles", d.styles}};
+  if (page["kind"] == "study1") {
+    p["style"] = page["style"];
+    p["free_question"] = "What style or emotion would you attribute to this robot?";
+  }
+  return p;
+}
+
+std::string CheckPageAnswer(const StudyDesign& d, const json& page, const json& a) {
+  if (!a.is_object()) return "answer: expected a JSON object";
+  const size_t n = page["motions"].size();
+  if (page["kind"] == "study1") {
+    for (const auto& [k, v] : a.items())
+      if (k != "free" && k != "ratings" && k != "choice")
+        return "answer." + k + ": unknown field (expected free, ratings, choice)";
+    if (!a.contains("free") || !a["free"].is_array() || a["free"].size() != n)
+      return "answer.free: expected " + std::to_string(n) + " texts";
+    for (size_t i = 0; i < n; ++i)
+      if (!a["free"][i].is_string() || a["free"][i].get<std::string>().size() > 2000)
+        return "answer.free[" + std::to_string(i) + "]: expected a text of at most 2000 bytes";
+    if (!a.contains("ratings") || !a["ratings"].is_array() || a["ratings"].size() != n)
+      return "answer.ratings: expected " + std::to_string(n) + " objects";
+    for (size_t i = 0; i < n; ++i) {
+      const json& r = a["ratings"][i];
+      const std::string w = "answer.ratings[" + std::to_string(i) + "]";
+      if (!r.is_object() || r.size() != d.styles.size())
+        return w + ": expected a rating of each of " + std::to_string(d.styles.size()) + " styles";
+      for (const std::string& s : d.styles)
+        if (!r.contains(s) || !r[s].is_number_integer() || r[s].get<int>() < 1 ||
+            r[s].get<int>() > 7)
+          return w + "." + s + ": expected an integer 1..7";
+    }
+    if (!a.contains("choice") || !a["choice"].is_number_integer() || a["choice"].get<int>() < 0 ||
+        a["choice"].get<int>() >= static_cast<int>(n))
+      return "answer.choice: expected a motion index 0.." + std::to_string(n - 1);
+    return "";
+  }
+  for (const auto& [k, v] : a.items())
+    if (k != "ranks") return "answer." + k + ": unknown field (expected ranks)";
+  if (!a.contains("ranks") || !a["ranks"].is_object() || a["ranks"].size() != d.styles.size())
+    return "answer.ranks: expected a ranking for each of " + std::to_string(d.styles.size()) +
+           " styles";
+  for (const std::string& s : d.styles) {
+    const std::string w = "answer.ranks." + s;
+    if (!a["ranks"].contains(s) || !a["ranks"][s].is_array() || a["ranks"][s].size() != n)
+      return w + ": expected " + std::to_string(n) + " motion indices";
+    std::vector<int> seen(n, 0);
+    for (const auto& v : a["ranks"][s]) {
+      if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() >= static_cast<int>(n) ||
+          seen[v.get<int>()]++)
+        return w + ": expected each motion index 0.." + std::to_string(n - 1) + " once";
+    }
+  }
+  return "";
+}
+
+ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path) {
+  LabelDb db(db_path);
+  ExportSummary out;
+  const auto parts = db.Participants();
+  const auto answers = db.PageAnswers();
+  std::map<std::string, std::vector<const LabelDb::PageAnswer*>> by;
+  for (const auto& a : answers) by[a.participant].push_back(&a);
+  std::string pcsv = "study,participant,id,started,finished,code,pages_answered,pages\n";
+  std::string r1 =
+      "participant,task,instance,group_style,cost,motion_style,rated_style,rating,position\n";
+  std::string c1 = "participant,task,instance,style,chosen_cost\n";
+  std::string f1 = "participant,task,instance,group_style,cost,motion_style,position,response\n";
+  std::string r2 =
+      "participant,task,instance,set_cost,ranked_style,motion_cost,motion_style,position,score\n";
+  for (const auto& p : parts) {
+    const json plan = json::parse(p.plan);
+    const auto& ans = by[p.id];
+    pcsv += std::to_string(p.study) + "," + std::to_string(p.number) + "," + Csv(p.id) + "," +
+            p.started + "," + p.finished + "," + Csv(p.code) + "," + std::to_string(ans.size()) +
+            "," + std::to_string(plan.size()) + "\n";
+    if (p.finished.empty()) {
+      ++out.unfinished;
+      continue;
+    }
+    (p.study == 1 ? out.study1_finished : out.study2_finished)++;
+    const std::string pn = std::to_string(p.number);
+    for (const auto* a : ans) {
+      const json& page = plan.at(a->page);
+      const json ja = json::parse(a->json);
+      const json& ms = page["motions"];
+      const std::string task = page["task"], instance = page["instance"];
+      if (p.study == 1) {
+        const std::string gs = page["style"];
+        for (size_t i = 0; i < ms.size(); ++i) {
+          const std::string cost = ms[i]["cost"], mst = ms[i]["style"];
+          for (const std::string& s : d.styles)
+            r1 += pn + "," + task + "," + instance + "," + gs + "," + cost + "," + mst + "," + s +
+                  "," + std::to_string(ja["ratings"][i][s].get<int>()) + "," +
+                  std::to_string(i + 1) + "\n";
+          f1 += pn + "," + task + "," + instance + "," + gs + "," + cost + "," + mst + "," +
+                std::to_string(i + 1) + "," + Csv(ja["free"][i].get<std::string>()) + "\n";
+        }
+        c1 += pn + "," + task + "," + instance + "," + gs + "," +
+              ms[ja["choice"].get<int>()]["cost"].get<std::string>() + "\n";
+      } else {
+        const std::string sc = page["set_cost"];
+        const int n = static_cast<int>(ms.size());
+        for (const std::string& s : d.styles) {
+          const json& order = ja["ranks"][s];
+          for (int pos = 0; pos < n; ++pos) {
+            const json& m = ms[order[pos].get<int>()];
+            r2 += pn + "," + task + "," + instance + "," + sc + "," + s + "," +
+                  m["cost"].get<std::string>() + "," + m["style"].get<std::string>() + "," +
+                  std::to_string(pos + 1) + "," + std::to_string(n - pos) + "\n";
+          }
+        }
+      }
+    }
+  }
+  fs::create_directories(d.run_dir + "/human");
+  const std::pair<const char*, std::string*> files[] = {{"human/participants.csv", &pcsv},
+                                                        {"human/study1_ratings.csv", &r1},
+                                                        {"human/study1_choices.csv", &c1},
+                                                        {"human/study1_free.csv", &f1},
+                                                        {"human/study2_ranks.csv", &r2}};
+  for (const auto& [rel, text] : files) {
+    WriteFileAtomic(d.run_dir + "/" + rel, *text);
+    out.files.push_back(rel);
+  }
+  return out;
+}
+
+}  // namespace stylecost

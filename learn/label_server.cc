@@ -1,0 +1,313 @@
+#include "learn/label_server.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/label_db.h"
+#include "learn/preferences.h"
+
+// Last: it pulls in <resolv.h>, whose _res macro breaks Eigen's headers included after it.
+#include <httplib.h>
+#undef _res
+
+namespace stylecost {
+using nlohmann::json;
+
+namespace {
+
+std::string RandomHex(int bytes) {
+  std::random_device rd;  // /dev/urandom
+  std::string s;
+  char buf[4];
+  for (int i = 0; i < bytes; ++i) {
+    std::snprintf(buf, sizeof buf, "%02x", static_cast<unsigned>(rd() & 0xff));
+    s += buf;
+  }
+  return s;
+}
+
+void Reply(httplib::Response& res, int status, const json& j) {
+  res.status = status;
+  res.set_content(j.dump(), "application/json");
+  res.set_header("Cache-Control", "no-store");
+}
+void Error(httplib::Response& res, int status, const std::string& msg) {
+  Reply(res, status, {{"error", msg}});
+}
+
+bool GoodName(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (unsigned char c : s)
+    if (!(std::isalnum(c) || c == ' ' || c == '_' || c == '-' || c == '.' || c == '@'))
+      return false;
+  return true;
+}
+
+// Parses a JSON object body; on failure replies 400 and returns false.
+bool ParseBody(const httplib::Request& req, httplib::Response& res, json* out) {
+  *out = json::parse(req.body, nullptr, false);
+  if (out->is_discarded() || !out->is_object()) {
+    Error(res, 400, "malformed request body: expected a JSON object");
+    return false;
+  }
+  return true;
+}
+
+json QueryJson(const DbQuery& q) {
+  return {{"id", q.id},         {"job", q.job},           {"style", q.style},
+          {"question", q.question}, {"task", q.task},     {"instance", q.instance},
+          {"batch", q.batch},   {"video_a", q.video_a},   {"video_b", q.video_b}};
+}
+
+}  // namespace
+
+std::string PeopleDbPath(const std::string& run_dir) { return run_dir + "/people.sqlite"; }
+
+bool IsLoopback(const std::string& b) {
+  return b == "127.0.0.1" || b == "localhost" || b == "::1" || b.rfind("127.", 0) == 0;
+}
+
+struct WebServer::Impl {
+  ServerOptions o;
+  bool need_token = false;
+  int port = 0;
+  httplib::Server svr;
+  std::unique_ptr<LabelDb> db;
+  std::unique_ptr<StudyDesign> design;
+  std::string label_html, study_html;
+
+  void Routes();
+  json LabelState(const std::string& labeler);
+  json StudyState(const LabelDb::Participant& p);
+};
+
+WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.o = std::move(o);
+  if (m.o.port < 0 || m.o.port > 65535)
+    throw InputError("--port: expected 0..65535, got " + std::to_string(m.o.port));
+  m.need_token = !IsLoopback(m.o.bind) || !m.o.token.empty();
+  if (m.need_token && m.o.token.empty()) m.o.token = RandomHex(16);
+  const std::string web = std::string(STYLECOST_SOURCE_DIR) + "/assets/web/";
+  m.label_html = ReadFile(web + "label.html");
+  m.study_html = ReadFile(web + "study.html");
+  if (m.o.study) m.design = std::make_unique<StudyDesign>(LoadStudyDesign(m.o.run_dir));
+  m.db = std::make_unique<LabelDb>(PeopleDbPath(m.o.run_dir));
+  m.Routes();
+}
+
+WebServer::~WebServer() = default;
+
+const std::string& WebServer::token() const { return impl_->o.token; }
+
+std::string WebServer::Url(const std::string& page) const {
+  const std::string host = impl_->o.bind == "0.0.0.0" ? "127.0.0.1" : impl_->o.bind;
+  std::string u = "http://" + host + ":" + std::to_string(impl_->port) + page;
+  if (impl_->need_token) u += "?token=" + impl_->o.token;
+  return u;
+}
+
+int WebServer::Bind() {
+  Impl& m = *impl_;
+  if (m.o.port == 0) {
+    m.port = m.svr.bind_to_any_port(m.o.bind);
+    if (m.port < 0) throw InputError("--bind " + m.o.bind + ": cannot listen on this address");
+  } else {
+    if (!m.svr.bind_to_port(m.o.bind, m.o.port))
+      throw InputError("--bind " + m.o.bind + " --port " + std::to_string(m.o.port) +
+                       ": cannot listen (address in use or not on this machine)");
+    m.port = m.o.port;
+  }
+  return m.port;
+}
+
+void WebServer::Serve() { impl_->svr.listen_after_bind(); }
+void WebServer::Stop() { impl_->svr.stop(); }
+
+json WebServer::Impl::LabelState(const std::string& labeler) {
+  const LabelProgress p = db->Progress();
+  json per = json::object();
+  for (const auto& [s, v] : p.per_style) per[s] = {{"answered", v.first}, {"budget", v.second}};
+  const auto q = db->Next(labeler, o.lease_s);
+  return {{"query", q ? QueryJson(*q) : json(nullptr)},
+          {"progress",
+           {{"answered", p.answered},
+            {"budget", p.budget},
+            {"mine", db->AnsweredBy(labeler)},
+            {"per_style", per}}},
+          {"can_undo", db->CanUndo(labeler)},
+          {"preparing", p.preparing > 0},
+          {"done", p.jobs > 0 && p.done == p.jobs}};
+}
+
+json WebServer::Impl::StudyState(const LabelDb::Participant& p) {
+  const json plan = json::parse(p.plan);
+  const int k = db->PagesAnswered(p.id);
+  json s = {{"participant", p.id},
+            {"study", p.study},
+            {"page_index", k},
+            {"pages", plan.size()},
+            {"page", k < static_cast<int>(plan.size()) ? PublicPage(*design, plan[k]) : json(nullptr)},
+            {"code", p.code.empty() ? json(nullptr) : json(p.code)}};
+  return s;
+}
+
+void WebServer::Impl::Routes() {
+  svr.set_payload_max_length(1 << 20);
+  svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!need_token) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string t = req.has_param("token") ? req.get_param_value("token")
+                                                  : req.get_header_value("X-Stylecost-Token");
+    if (t == o.token) return httplib::Server::HandlerResponse::Unhandled;
+    Error(res, 401, "missing or wrong access token: this server is not on loopback; open the URL "
+                    "it printed (with ?token=...)");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  svr.set_exception_handler([](const httplib::Request&, httplib::Response& res,
+                               std::exception_ptr ep) {
+    std::string what = "internal error";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    Error(res, 500, what);
+  });
+  if (o.log_requests)
+    svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+      std::fprintf(stderr, "%s %s %d\n", req.method.c_str(), req.path.c_str(), res.status);
+    });
+  svr.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+    res.status = 302;
+    std::string to = o.study && !o.label ? "/study" : "/label";
+    if (need_token) to += "?token=" + o.token;
+    res.set_header("Location", to);
+  });
+  auto page = [](const std::string& html) {
+    return [&html](const httplib::Request&, httplib::Response& res) {
+      res.set_content(html, "text/html; charset=utf-8");
+      res.set_header("Cache-Control", "no-store");
+    };
+  };
+  if (o.label) svr.Get("/label", page(label_html));
+  if (o.study) svr.Get("/study", page(study_html));
+  // Videos: only those the database or the study design names.
+  svr.Get(R"(/videos/(.+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string rel = req.matches[1];
+    const bool ok = (o.label && db->IsQueryVideo(rel)) || (design && design->videos.count(rel));
+    if (!ok) return Error(res, 404, "no video '" + rel + "' in this run");
+    std::ifstream in(o.run_dir + "/" + rel, std::ios::binary);
+    if (!in) return Error(res, 404, "the video '" + rel + "' is missing from the run directory");
+    std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    res.set_content(std::move(data), rel.size() > 5 && rel.substr(rel.size() - 5) == ".webm"
+                                         ? "video/webm"
+                                         : "video/mp4");
+  });
+  if (o.label) {
+    svr.Get("/api/label/next", [this](const httplib::Request& req, httplib::Response& res) {
+      const std::string who = req.get_param_value("labeler");
+      if (!GoodName(who))
+        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+      Reply(res, 200, LabelState(who));
+    });
+    svr.Post("/api/label/answer", [this](const httplib::Request& req, httplib::Response& res) {
+      json b;
+      if (!ParseBody(req, res, &b)) return;
+      if (!b.contains("labeler") || !b["labeler"].is_string() ||
+          !GoodName(b["labeler"].get<std::string>()))
+        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+      if (!b.contains("query") || !b["query"].is_string())
+        return Error(res, 400, "query: expected a query id (text)");
+      if (!b.contains("choice") || !b["choice"].is_string() ||
+          !ChoiceFromString(b["choice"].get<std::string>()))
+        return Error(res, 400, "choice: expected \"A\", \"B\" or \"tie\"");
+      const std::string who = b["labeler"], q = b["query"];
+      std::string by;
+      switch (db->Answer(q, who, b["choice"], &by)) {
+        case AnswerStatus::kOk:
+          return Reply(res, 200, LabelState(who));
+        case AnswerStatus::kUnknownQuery:
+          return Error(res, 404, "query '" + q + "': no such query in this run");
+        case AnswerStatus::kAlreadyAnswered:
+          return Error(res, 409, "query '" + q + "': already answered by " + by);
+        case AnswerStatus::kConsumed:
+          return Error(res, 409, "query '" + q + "': already used for learning");
+      }
+    });
+    svr.Post("/api/label/undo", [this](const httplib::Request& req, httplib::Response& res) {
+      json b;
+      if (!ParseBody(req, res, &b)) return;
+      if (!b.contains("labeler") || !b["labeler"].is_string() ||
+          !GoodName(b["labeler"].get<std::string>()))
+        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+      const std::string who = b["labeler"];
+      std::string q;
+      switch (db->UndoLast(who, &q)) {
+        case UndoStatus::kOk: {
+          json s = LabelState(who);
+          s["undone"] = q;
+          return Reply(res, 200, s);
+        }
+        case UndoStatus::kNothing:
+          return Error(res, 409, "nothing to undo: " + who + " has no answer");
+        case UndoStatus::kConsumed:
+          return Error(res, 409, "query '" + q +
+                                     "': the answer was already used for learning and cannot "
+                                     "be undone");
+      }
+    });
+  }
+  if (o.study) {
+    svr.Post("/api/study/start", [this](const httplib::Request& req, httplib::Response& res) {
+      json b;
+      if (!ParseBody(req, res, &b)) return;
+      if (!b.contains("study") || !b["study"].is_number_integer() ||
+          (b["study"] != 1 && b["study"] != 2))
+        return Error(res, 400, "study: expected 1 or 2");
+      const int study = b["study"];
+      const auto p = db->NewParticipant(study, RandomHex(8), [&](int n) {
+        return StudyPlan(*design, study, n).dump();
+      });
+      Reply(res, 200, StudyState(p));
+    });
+    svr.Get("/api/study/state", [this](const httplib::Request& req, httplib::Response& res) {
+      const auto p = db->FindParticipant(req.get_param_value("participant"));
+      if (!p) return Error(res, 404, "participant: no such participant");
+      Reply(res, 200, StudyState(*p));
+    });
+    svr.Post("/api/study/answer", [this](const httplib::Request& req, httplib::Response& res) {
+      json b;
+      if (!ParseBody(req, res, &b)) return;
+      if (!b.contains("participant") || !b["participant"].is_string())
+        return Error(res, 400, "participant: expected a participant id (text)");
+      const auto p = db->FindParticipant(b["participant"]);
+      if (!p) return Error(res, 404, "participant: no such participant");
+      if (!b.contains("page") || !b["page"].is_number_integer())
+        return Error(res, 400, "page: expected a page index");
+      const json plan = json::parse(p->plan);
+      const int k = b["page"];
+      if (k < 0 || k >= static_cast<int>(plan.size()))
+        return Error(res, 404, "page: no page " + std::to_string(k));
+      const std::string bad = CheckPageAnswer(*design, plan[k], b.value("answer", json()));
+      if (!bad.empty()) return Error(res, 400, bad);
+      switch (db->AnswerPage(p->id, k, b["answer"].dump())) {
+        case AnswerStatus::kOk:
+          break;
+        case AnswerStatus::kAlreadyAnswered:
+          return Error(res, 409, "page " + std::to_string(k) + ": already answered");
+        default:
+          return Error(res, 409, "page " + std::to_string(k) + ": answer the pages in order");
+      }
+      if (k + 1 == static_cast<int>(plan.size()))
+        db->Finish(p->id, RandomHex(4) + "-" + std::to_string(p->study));
+      Reply(res, 200, StudyState(*db->FindParticipant(p->id)));
+    });
+  }
+}
+
+}  // namespace stylecost
