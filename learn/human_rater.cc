@@ -104,6 +104,7 @@ void HumanRater::AnswerBatch(const std::vector<RaterQuery>& qs,
     if (complete && Since(complete_since) >= o_.undo_window_s) {
       std::map<std::string, DbAnswer> got;
       if (db_->Consume(ids, &got)) {
+        db_->SetJobStatus(o_.job, "preparing");  // the next batch
         for (size_t i = 0; i < ids.size(); ++i) {
           const auto c = ChoiceFromString(got.at(ids[i]).choice);
           if (!c) throw RaterError(o_.db + ": query " + ids[i] + ": bad stored choice");

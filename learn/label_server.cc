@@ -107,7 +107,8 @@ const std::string& WebServer::token() const { return impl_->o.token; }
 std::string WebServer::Url(const std::string& page) const {
   const std::string host = impl_->o.bind == "0.0.0.0" ? "127.0.0.1" : impl_->o.bind;
   std::string u = "http://" + host + ":" + std::to_string(impl_->port) + page;
-  if (impl_->need_token) u += "?token=" + impl_->o.token;
+  if (impl_->need_token)
+    u += (page.find('?') == std::string::npos ? "?token=" : "&token=") + impl_->o.token;
   return u;
 }
 

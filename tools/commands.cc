@@ -649,10 +649,10 @@ int RunStudyCommand(const StudyArgs& a) {
   WebServer ws(so);
   ws.Bind();
   std::fprintf(stderr,
-               "study pages (%zu motions, styles %zu): Study 1: %s&s=1  Study 2: %s&s=2\n"
+               "study pages (%zu motions, %zu styles): Study 1: %s  Study 2: %s\n"
                "answers go to %s; stop with Ctrl-C, then run stylecost study %s --export\n",
-               d.motions.size(), d.styles.size(), ws.Url("/study").c_str(),
-               ws.Url("/study").c_str(), PeopleDbPath(a.run_dir).c_str(), a.run_dir.c_str());
+               d.motions.size(), d.styles.size(), ws.Url("/study?s=1").c_str(),
+               ws.Url("/study?s=2").c_str(), PeopleDbPath(a.run_dir).c_str(), a.run_dir.c_str());
   ws.Serve();
   return 0;
 }
