@@ -30,7 +30,7 @@ struct ServerOptions {
   std::string run_dir;  // the database is run_dir/people.sqlite
   bool label = true;    // serve the labeling page
   bool study = false;   // serve the study pages (needs a complete run with videos)
-  double lease_s = 120;  // a query shown to a labeler is held for them this long, s
+  double lease_s = 60;  // a query shown to a labeler is held for them this long, s
   bool log_requests = false;
 };
 

@@ -12,3 +12,14 @@ target_compile_definitions(stylecost_tests PRIVATE
 add_dependencies(stylecost_tests stylecost)
 # -w NoTests: a CTest entry whose name matches no test case fails instead of passing.
 catch_discover_tests(stylecost_tests EXTRA_ARGS -w NoTests)
+
+# The labeling and study pages in headless Chromium (Debian's chromium, chromium-driver and
+# python3-selenium; tools/test.sh installs them). The study test uses the labeling test's run.
+set(WEB_WORK "${CMAKE_CURRENT_BINARY_DIR}/web_runs")
+foreach(t labeling study bad_requests)
+  add_test(NAME web.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_test.py
+    --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK} ${t})
+  set_tests_properties(web.${t} PROPERTIES TIMEOUT 600)
+endforeach()
+set_tests_properties(web.labeling PROPERTIES FIXTURES_SETUP web_run)
+set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)

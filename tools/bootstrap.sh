@@ -7,8 +7,10 @@ BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
-  python3 python3-matplotlib python3-scipy
+  python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev
   )
+# The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver).
+if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

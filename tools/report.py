@@ -151,6 +151,64 @@ def first_instance(motions, task):
     return None
 
 
+def study_plots(run, summ, styles, learned, prefix, who):
+    """Bar charts of the study summaries (Fig. 4 and 6 analogues); summ as metrics.json's."""
+    out = []
+    costs = learned + ["ssd"]
+    for key, title, rel, ylabel in [
+            ("style_rating", "Study 1: style rating (7-point)", "study1_ratings.png", "mean style rating"),
+            ("forced_choice", "Study 1: forced choice", "study1_choice.png", "fraction chosen as most [style]"),
+            ("ranking_score", "Study 2: correct identification", "study2_ranking.png", "ranking score (higher is better)")]:
+        rows = summ["study1" if key != "ranking_score" else "study2"][key]
+        if not any(r["n"] for r in rows):
+            continue
+        fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(styles), 3.4))
+        w = 0.8 / len(costs)
+        for i, c in enumerate(costs):
+            vals = [next(r for r in rows if r["style"] == s and r["cost"] == c) for s in styles]
+            ys = [v["mean"] if key != "forced_choice" else v["fraction"] for v in vals]
+            err = [v.get("se", 0) for v in vals] if key != "forced_choice" else None
+            ax.bar(np.arange(len(styles)) + (i - (len(costs) - 1) / 2) * w, ys, w, yerr=err,
+                   color=COLORS.get(c, "gray"), label=LABELS.get(c, c), capsize=3)
+        ax.set_xticks(np.arange(len(styles)))
+        ax.set_xticklabels(styles)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title + ("" if prefix == "plots/" else " (people)"), fontsize=10)
+        if key == "style_rating":
+            ax.set_ylim(1, 7)
+        ax.legend(fontsize=7)
+        ax.grid(axis="y", alpha=0.3)
+        save_fig(run, fig, prefix + rel)
+        out.append((title + " with %s; error bars: standard error." % who, prefix + rel))
+    return out
+
+
+def summarize(ratings, choices, ranks, styles, costs):
+    """The study means of raw rows, in metrics.json's layout (as the runner computes them)."""
+    def mean_se(v):
+        v = np.asarray(v, dtype=float)
+        if v.size == 0:
+            return 0.0, 0.0
+        return float(v.mean()), float(v.std(ddof=1) / np.sqrt(v.size)) if v.size > 1 else 0.0
+    out = {"study1": {"style_rating": [], "forced_choice": []}, "study2": {"ranking_score": []}}
+    for s in styles:
+        groups = sum(1 for ch in choices if ch["style"] == s)
+        for c in costs:
+            v = [int(r["rating"]) for r in ratings
+                 if r["group_style"] == s and r["cost"] == c and r["rated_style"] == s]
+            m, se = mean_se(v)
+            out["study1"]["style_rating"].append({"style": s, "cost": c, "mean": m, "se": se, "n": len(v)})
+            k = sum(1 for ch in choices if ch["style"] == s and ch["chosen_cost"] == c)
+            out["study1"]["forced_choice"].append({"style": s, "cost": c, "fraction": k / groups if groups else 0.0,
+                                                   "chosen": k, "n": groups})
+            sc = [int(r["score"]) for r in ranks if r["ranked_style"] == s and (
+                (c == "ssd" and r["motion_cost"] == "ssd") or
+                (c != "ssd" and r["set_cost"] == c and r["motion_cost"] == c and r["motion_style"] == s))]
+            m2, se2 = mean_se(sc)
+            out["study2"]["ranking_score"].append({"style": s, "cost": c, "mean": m2, "se": se2, "n": len(sc)})
+    return out
+
+
 def plots(run, metrics, data, styles, learned):
     motions = data["motions"]
     tasks = list(dict.fromkeys(m["task"] for m in motions))
@@ -223,30 +281,7 @@ def plots(run, metrics, data, styles, learned):
         save_fig(run, fig, rel)
         out.append(("End-effector speed profiles of the %s motions (MuJoCo-tracked)." % s, rel))
     # Study results (Fig. 4 and 6 analogues).
-    costs = learned + ["ssd"]
-    for key, title, rel, ylabel in [
-            ("style_rating", "Study 1: style rating (7-point)", "plots/study1_ratings.png", "mean style rating"),
-            ("forced_choice", "Study 1: forced choice", "plots/study1_choice.png", "fraction chosen as most [style]"),
-            ("ranking_score", "Study 2: correct identification", "plots/study2_ranking.png", "ranking score (higher is better)")]:
-        rows = metrics["study1" if key != "ranking_score" else "study2"][key]
-        fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(styles), 3.4))
-        w = 0.8 / len(costs)
-        for i, c in enumerate(costs):
-            vals = [next(r for r in rows if r["style"] == s and r["cost"] == c) for s in styles]
-            ys = [v["mean"] if key != "forced_choice" else v["fraction"] for v in vals]
-            err = [v.get("se", 0) for v in vals] if key != "forced_choice" else None
-            ax.bar(np.arange(len(styles)) + (i - (len(costs) - 1) / 2) * w, ys, w, yerr=err,
-                   color=COLORS.get(c, "gray"), label=LABELS.get(c, c), capsize=3)
-        ax.set_xticks(np.arange(len(styles)))
-        ax.set_xticklabels(styles)
-        ax.set_ylabel(ylabel)
-        ax.set_title(title, fontsize=10)
-        if key == "style_rating":
-            ax.set_ylim(1, 7)
-        ax.legend(fontsize=7)
-        ax.grid(axis="y", alpha=0.3)
-        save_fig(run, fig, rel)
-        out.append((title + " with simulated participants; error bars: standard error.", rel))
+    out += study_plots(run, metrics, styles, learned, "plots/", "simulated participants")
     # Learning curves.
     fig, ax = plt.subplots(figsize=(5.2, 3.4))
     for s in styles:
@@ -282,7 +317,53 @@ def table(headers, rows):
     return "<table><tr>%s</tr>%s</table>" % (h, b)
 
 
-def report(run, manifest, metrics, st, figures, data):
+def tests_table(st):
+    rows = []
+    for t in st["tests"]:
+        rows.append([t["study"], t["measure"], t["style"], t["cost"], t.get("n"),
+                     t.get("mean_difference", t.get("fraction")), t["p"], t["p_holm"],
+                     "yes" if t["significant_0.05"] else "no"])
+    return table(["study", "measure", "style", "cost", "n", "mean diff / fraction", "p", "p (Holm)", "significant"], rows)
+
+
+def means_tables(summ, styles):
+    parts = []
+    for key, name, study in [("style_rating", "Study 1: mean style rating (1-7)", "study1"),
+                             ("forced_choice", "Study 1: forced choice (fraction chosen)", "study1"),
+                             ("ranking_score", "Study 2: ranking score of the correct motion", "study2")]:
+        r = summ[study][key]
+        val = "fraction" if key == "forced_choice" else "mean"
+        costs = list(dict.fromkeys(x["cost"] for x in r))
+        trs = [[s] + ["%s%s" % (fmt(next(x for x in r if x["style"] == s and x["cost"] == c)[val]),
+                                ("" if key == "forced_choice" else " ± %s" % fmt(next(x for x in r if x["style"] == s and x["cost"] == c)["se"], 2)))
+                      for c in costs] for s in styles]
+        parts.append("<h3>%s</h3>" % name + table(["style"] + costs, trs))
+    return parts
+
+
+def human_section(human, styles):
+    parts = ["<h2>Human participants</h2>"]
+    ps = human["participants"]
+    fin = [p for p in ps if p["finished"]]
+    parts.append("<p>%d participants started, %d finished (Study 1: %d, Study 2: %d); only finished "
+                 "participants are analysed. Answers from stylecost study, exported to human/*.csv.</p>" % (
+                     len(ps), len(fin), sum(1 for p in fin if p["study"] == "1"),
+                     sum(1 for p in fin if p["study"] == "2")))
+    parts.append("<h3>Does the learned cost beat SSD? (people)</h3><p>%s.</p>" % html.escape(human["stats"]["correction"]))
+    parts.append(tests_table(human["stats"]))
+    parts += means_tables(human["summary"], styles)
+    for caption, rel in human.get("figures", []):
+        parts.append('<figure><img src="%s" alt="%s"><figcaption>%s</figcaption></figure>' % (
+            html.escape(rel), html.escape(rel), html.escape(caption)))
+    if human["free"]:
+        rows = [[r["participant"], r["task"], r["instance"], r["group_style"], r["cost"], r["response"]]
+                for r in human["free"] if r["response"].strip()]
+        parts.append("<h3>Free responses (Study 1)</h3>" + table(
+            ["participant", "task", "instance", "group", "cost", "What style or emotion would you attribute to this robot?"], rows))
+    return parts
+
+
+def report(run, manifest, metrics, st, figures, data, human=None):
     cfg = manifest["config"]
     styles = metrics["standardization"]["styles"]
     parts = []
@@ -308,25 +389,12 @@ def report(run, manifest, metrics, st, figures, data):
                      cfg["evaluation"]["participants"]["beta"][0], cfg["evaluation"]["participants"]["beta"][1],
                      cfg["evaluation"]["participants"]["lapse"]))
     # Headline: learned vs SSD.
-    rows = []
-    for t in st["tests"]:
-        rows.append([t["study"], t["measure"], t["style"], t["cost"], t.get("n"),
-                     t.get("mean_difference", t.get("fraction")), t["p"], t["p_holm"],
-                     "yes" if t["significant_0.05"] else "no"])
     parts.append("<h2>Does the learned cost beat SSD?</h2><p>%s; %s.</p>" % (
-        "One-sided tests per style and cost type", html.escape(st["correction"])))
-    parts.append(table(["study", "measure", "style", "cost", "n", "mean diff / fraction", "p", "p (Holm)", "significant"], rows))
-    # Study means.
-    for key, name, study in [("style_rating", "Study 1: mean style rating (1-7)", "study1"),
-                             ("forced_choice", "Study 1: forced choice (fraction chosen)", "study1"),
-                             ("ranking_score", "Study 2: ranking score of the correct motion", "study2")]:
-        r = metrics[study][key]
-        val = "fraction" if key == "forced_choice" else "mean"
-        costs = list(dict.fromkeys(x["cost"] for x in r))
-        trs = [[s] + ["%s%s" % (fmt(next(x for x in r if x["style"] == s and x["cost"] == c)[val]),
-                                ("" if key == "forced_choice" else " ± %s" % fmt(next(x for x in r if x["style"] == s and x["cost"] == c)["se"], 2)))
-                      for c in costs] for s in styles]
-        parts.append("<h3>%s</h3>" % name + table(["style"] + costs, trs))
+        "One-sided tests per style and cost type, simulated participants", html.escape(st["correction"])))
+    parts.append(tests_table(st))
+    parts += means_tables(metrics, styles)
+    if human:
+        parts += human_section(human, styles)
     # Weights.
     w = metrics.get("featurized_weights", {})
     if w:
@@ -377,10 +445,26 @@ def main():
     styles = metrics["standardization"]["styles"]
     learned = list(dict.fromkeys(m["cost"] for m in metrics["motions"] if m["cost"] != "ssd"))
     st = compute_stats(metrics, ratings, choices, ranks)
+    # People's answers (stylecost study RUN_DIR --export): the same analysis and plots.
+    human = None
+    if os.path.exists(os.path.join(run, "human", "study1_ratings.csv")):
+        try:
+            h = {k: read_csv(run, "human/%s.csv" % k) for k in
+                 ("study1_ratings", "study1_choices", "study2_ranks", "study1_free", "participants")}
+        except (OSError, ValueError) as e:
+            print("report.py: %s/human: %s" % (run, e), file=sys.stderr)
+            return 2
+        human = {"stats": compute_stats(metrics, h["study1_ratings"], h["study1_choices"], h["study2_ranks"]),
+                 "summary": summarize(h["study1_ratings"], h["study1_choices"], h["study2_ranks"], styles,
+                                      learned + ["ssd"]),
+                 "free": h["study1_free"], "participants": h["participants"]}
+        st["human"] = human["stats"]
     atomic_write(run, "stats.json", json.dumps(st, indent=1) + "\n")
     figures = [] if a.no_plots else plots(run, metrics, data, styles, learned)
+    if human and not a.no_plots:
+        human["figures"] = study_plots(run, human["summary"], styles, learned, "plots/human_", "people")
     if not a.no_report:
-        report(run, manifest, metrics, st, figures, data)
+        report(run, manifest, metrics, st, figures, data, human)
     print(json.dumps({"files": WRITTEN}))
     return 0
 

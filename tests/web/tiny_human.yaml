@@ -1,12 +1,12 @@
 # A small experiment with a person as the rater, for the browser tests: one style, the
-# featurized cost and SSD, one task, two batches of 4 labels; fast videos for the study.
+# featurized cost and SSD, one task, three batches of 4 labels; fast videos for the study.
 name: tiny_human
 seed: 3
 tasks:
   - task: carry
 styles:
   - name: happy
-    labels: 8
+    labels: 12
     rater: {kind: human}
 costs: [featurized, ssd]
 batch: 4
