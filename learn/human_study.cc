@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <cstdio>
 #include <random>
 
 #include "core/error.h"
@@ -43,6 +44,19 @@ const StudyDesign::Item* StudyDesign::Find(const std::string& task, const std::s
   for (const Item& m : motions)
     if (m.task == task && m.instance == instance && m.style == style && m.cost == cost) return &m;
   return nullptr;
+}
+
+std::string StudyDesign::PublicName(const std::string& video) const {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "stimuli/%016llx.mp4",
+                static_cast<unsigned long long>(Fnv(seed ^ 0x5bd1e995ULL, video)));
+  return buf;
+}
+
+std::string StudyDesign::Resolve(const std::string& public_name) const {
+  for (const std::string& v : videos)
+    if (PublicName(v) == public_name) return v;
+  return "";
 }
 
 StudyDesign LoadStudyDesign(const std::string& run_dir) {
@@ -140,7 +154,7 @@ json StudyPlan(const StudyDesign& d, int study, int number) {
 
 json PublicPage(const StudyDesign& d, const json& page) {
   json videos = json::array();
-  for (const auto& m : page["motions"]) videos.push_back(m["video"]);
+  for (const auto& m : page["motions"]) videos.push_back(d.PublicName(m["video"]));
   json p = {{"kind", page["kind"]}, {"videos", videos}, {"styles", d.styles}};
   if (page["kind"] == "study1") {
     p["style"] = page["style"];

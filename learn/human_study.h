@@ -28,7 +28,11 @@ struct StudyDesign {
     std::string task, instance, style, cost, video;  // style "" for SSD; video relative
   };
   std::vector<Item> motions;
-  std::set<std::string> videos;  // what the server may serve
+  std::set<std::string> videos;  // the stimuli's videos, relative to the run directory
+  // Participants see each video under an opaque name ("stimuli/3f2a....mp4") that does not tell
+  // which cost made it; Resolve maps it back ("" when it names no stimulus).
+  std::string PublicName(const std::string& video) const;
+  std::string Resolve(const std::string& public_name) const;
   const Item* Find(const std::string& task, const std::string& instance, const std::string& style,
                    const std::string& cost) const;
 };

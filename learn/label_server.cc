@@ -199,9 +199,10 @@ void WebServer::Impl::Routes() {
   if (o.study) svr.Get("/study", page(study_html));
   // Videos: only those the database or the study design names.
   svr.Get(R"(/videos/(.+))", [this](const httplib::Request& req, httplib::Response& res) {
-    const std::string rel = req.matches[1];
-    const bool ok = (o.label && db->IsQueryVideo(rel)) || (design && design->videos.count(rel));
-    if (!ok) return Error(res, 404, "no video '" + rel + "' in this run");
+    std::string rel = req.matches[1];
+    if (design && rel.rfind("stimuli/", 0) == 0) rel = design->Resolve(rel);
+    else if (!(o.label && db->IsQueryVideo(rel))) rel.clear();
+    if (rel.empty()) return Error(res, 404, "no video '" + std::string(req.matches[1]) + "' in this run");
     std::ifstream in(o.run_dir + "/" + rel, std::ios::binary);
     if (!in) return Error(res, 404, "the video '" + rel + "' is missing from the run directory");
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

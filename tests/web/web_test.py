@@ -338,6 +338,9 @@ def test_study():
     styles = json.load(open(os.path.join(run, "manifest.json")))["config"]["styles"]
     styles = [s["name"] for s in styles]
     codes = {}
+    real = json.load(open(os.path.join(run, "metrics.json")))["motions"][0]["video"]
+    st, _ = get(base + "/videos/" + real)
+    check(st == 404, "a stimulus served under its real name (which names its cost): %s" % st)
     try:
         for study in (1, 2):
             d.get(base + "/study?s=%d" % study)

@@ -1,0 +1,247 @@
+// People in the loop without a browser: the run's SQLite store (queries, leases, answers,
+// undo, use for learning, study pages) and the study design (pages, counterbalancing, answer
+// checks). The pages themselves are tested in Chromium by tests/web/web_test.py.
+#include <sqlite3.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/error.h"
+#include "learn/human_study.h"
+#include "learn/label_db.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+DbQuery Q(int n, const std::string& digest = "d") {
+  DbQuery q;
+  q.id = "sad_featurized/" + std::to_string(n);
+  q.job = "sad_featurized";
+  q.number = n;
+  q.batch = (n - 1) / 4 + 1;
+  q.style = "sad";
+  q.question = "Which robot looks more sad?";
+  q.task = "carry";
+  q.instance = "i";
+  q.video_a = "label_videos/sad_featurized/q" + std::to_string(n) + "_a.mp4";
+  q.video_b = "label_videos/sad_featurized/q" + std::to_string(n) + "_b.mp4";
+  q.digest = digest + std::to_string(n);
+  return q;
+}
+
+StudyDesign Design() {
+  StudyDesign d;
+  d.seed = 7;
+  d.styles = {"happy", "sad", "hesitant"};
+  d.learned_costs = {"featurized", "neural"};
+  d.tasks = {"carry", "place"};
+  for (const std::string& t : d.tasks)
+    for (const std::string i : {"i1", "i2"}) {
+      d.motions.push_back({t, i, "", "ssd", "videos/" + t + "/" + i + "/ssd.mp4"});
+      for (const auto& s : d.styles)
+        for (const auto& c : d.learned_costs)
+          d.motions.push_back({t, i, s, c, "videos/" + t + "/" + i + "/" + s + "_" + c + ".mp4"});
+    }
+  for (const auto& m : d.motions) d.videos.insert(m.video);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("label database: leases, answers, undo and use for learning") {
+  const fs::path dir = test::TempDir("stylecost_label_db");
+  const std::string path = (dir / "people.sqlite").string();
+  std::vector<std::string> ids;
+  {
+    LabelDb db(path);
+    db.RegisterJob("sad_featurized", "sad", 8);
+    std::vector<DbQuery> qs;
+    for (int n = 1; n <= 4; ++n) {
+      qs.push_back(Q(n));
+      ids.push_back(qs.back().id);
+    }
+    db.Publish(qs);
+    db.Publish(qs);  // again after a restart: nothing changes
+    CHECK(db.IsQueryVideo("label_videos/sad_featurized/q2_b.mp4"));
+    CHECK_FALSE(db.IsQueryVideo("manifest.json"));
+    // Two labelers get different queries; each keeps theirs while the lease lasts.
+    const auto a = db.Next("alice", 60), b = db.Next("bob", 60);
+    REQUIRE(a);
+    REQUIRE(b);
+    CHECK(a->id == ids[0]);
+    CHECK(b->id == ids[1]);
+    CHECK(db.Next("alice", 60)->id == ids[0]);
+    CHECK(db.Next("carol", 60)->id == ids[2]);
+    // An expired lease (0 s) frees the query for another labeler.
+    CHECK(db.Next("dave", 0)->id == ids[0]);
+    CHECK(db.Answer(ids[0], "alice", "A") == AnswerStatus::kOk);
+    std::string by;
+    CHECK(db.Answer(ids[0], "bob", "B", &by) == AnswerStatus::kAlreadyAnswered);
+    CHECK(by == "alice");
+    CHECK(db.Answer("sad_featurized/99", "bob", "B") == AnswerStatus::kUnknownQuery);
+    CHECK(db.Answer(ids[1], "bob", "B") == AnswerStatus::kOk);
+    CHECK(db.Answer(ids[2], "alice", "tie") == AnswerStatus::kOk);
+    CHECK(db.Progress().answered == 3);
+    CHECK(db.Progress().budget == 8);
+    CHECK(db.AnsweredBy("alice") == 2);
+    // Not all answered: not used.
+    std::map<std::string, DbAnswer> got;
+    CHECK_FALSE(db.Consume(ids, &got));
+    // Undo withdraws alice's last answer and gives her that query back first.
+    std::string undone;
+    CHECK(db.UndoLast("alice", &undone) == UndoStatus::kOk);
+    CHECK(undone == ids[2]);
+    CHECK(db.Answers(ids).size() == 2);
+    CHECK(db.Next("alice", 60)->id == ids[2]);
+    CHECK(db.Answer(ids[2], "alice", "B") == AnswerStatus::kOk);
+    CHECK(db.Answer(ids[3], "bob", "A") == AnswerStatus::kOk);
+    CHECK(db.CanUndo("alice"));
+    REQUIRE(db.Consume(ids, &got));
+    CHECK(got.at(ids[2]).choice == "B");
+    CHECK(got.at(ids[0]).labeler == "alice");
+    // Used for learning: no more undo or answers.
+    CHECK_FALSE(db.CanUndo("alice"));
+    CHECK(db.UndoLast("alice") == UndoStatus::kConsumed);
+    CHECK(db.Answers(ids).size() == 4);
+    CHECK(db.UndoLast("nobody") == UndoStatus::kNothing);
+    CHECK_FALSE(db.Next("alice", 60));
+    // A regenerated query that differs from the published one is refused.
+    CHECK_THROWS_WITH(db.Publish({Q(2, "other")}),
+                      Catch::Contains("differs from the one this setup asks"));
+  }
+  {  // Everything committed is there after reopening.
+    LabelDb db(path);
+    const auto got = db.Answers(ids);
+    REQUIRE(got.size() == 4);
+    CHECK(got.at(ids[0]).choice == "A");
+    CHECK(got.at(ids[1]).choice == "B");
+    CHECK(got.at(ids[2]).choice == "B");
+    CHECK(got.at(ids[3]).choice == "A");
+    CHECK_FALSE(got.at(ids[0]).time.empty());
+  }
+  // A file that is not a stylecost database, and one of another schema version.
+  const std::string junk = test::WriteText(dir, "junk.sqlite", "this is not a database at all");
+  CHECK_THROWS_WITH(LabelDb(junk), Catch::Contains("junk.sqlite"));
+  {
+    sqlite3* raw = nullptr;
+    REQUIRE(sqlite3_open(path.c_str(), &raw) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(raw, "UPDATE meta SET value = '99' WHERE key = 'schema'", nullptr,
+                         nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  CHECK_THROWS_WITH(LabelDb(path), Catch::Contains("another schema version (99"));
+}
+
+TEST_CASE("label database: study participants answer their pages in order, once") {
+  const fs::path dir = test::TempDir("stylecost_study_db");
+  LabelDb db((dir / "people.sqlite").string());
+  const auto p1 = db.NewParticipant(1, "aaa", [](int n) { return "[1,2]"; });
+  const auto p2 = db.NewParticipant(1, "bbb", [](int n) { return "[1,2]"; });
+  const auto q1 = db.NewParticipant(2, "ccc", [](int n) { return "[" + std::to_string(n) + "]"; });
+  CHECK(p1.number == 1);
+  CHECK(p2.number == 2);
+  CHECK(q1.number == 1);  // numbered per study
+  CHECK(db.AnswerPage("aaa", 1, "{}") == AnswerStatus::kUnknownQuery);  // not the next page
+  CHECK(db.AnswerPage("aaa", 0, "{\"x\":1}") == AnswerStatus::kOk);
+  CHECK(db.AnswerPage("aaa", 0, "{}") == AnswerStatus::kAlreadyAnswered);
+  CHECK(db.PagesAnswered("aaa") == 1);
+  db.Finish("aaa", "code-1");
+  db.Finish("aaa", "code-2");  // the first code stays
+  CHECK(db.FindParticipant("aaa")->code == "code-1");
+  CHECK_FALSE(db.FindParticipant("zzz"));
+  CHECK(db.PageAnswers().size() == 1);
+}
+
+TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
+  const StudyDesign d = Design();
+  // Study 1: participant n sees task (n - 1) mod 2; one page per style and instance, with the
+  // learned costs and SSD.
+  std::map<std::pair<std::string, int>, int> position;  // (cost, position) -> count
+  std::set<std::string> orders;
+  for (int n = 1; n <= 12; ++n) {
+    const json plan = StudyPlan(d, 1, n);
+    CHECK(plan == StudyPlan(d, 1, n));  // deterministic
+    REQUIRE(plan.size() == 3 * 2);
+    std::set<std::string> pages;
+    for (const auto& p : plan) {
+      CHECK(p["task"] == d.tasks[(n - 1) % 2]);
+      CHECK(p["kind"] == "study1");
+      pages.insert(p["style"].get<std::string>() + "/" + p["instance"].get<std::string>());
+      REQUIRE(p["motions"].size() == 3);
+      std::set<std::string> costs;
+      for (size_t k = 0; k < 3; ++k) {
+        const json& m = p["motions"][k];
+        costs.insert(m["cost"]);
+        if (m["cost"] != "ssd") CHECK(m["style"] == p["style"]);
+        ++position[{m["cost"], static_cast<int>(k)}];
+      }
+      CHECK(costs == std::set<std::string>{"featurized", "neural", "ssd"});
+    }
+    CHECK(pages.size() == plan.size());
+    std::string o;
+    for (const auto& p : plan) o += p["style"].get<std::string>() + p["instance"].get<std::string>();
+    orders.insert(o);
+  }
+  CHECK(orders.size() > 3);  // page orders differ between participants
+  for (const std::string c : {"featurized", "neural", "ssd"})
+    for (int k = 0; k < 3; ++k) CHECK(position[{c, k}] == 12 * 6 / 3);
+  // Study 2: every instance x learned cost, each with every style's motion plus SSD.
+  const json plan2 = StudyPlan(d, 2, 1);
+  REQUIRE(plan2.size() == 2 * 2 * 2);
+  for (const auto& p : plan2) {
+    REQUIRE(p["motions"].size() == 4);
+    for (const auto& m : p["motions"])
+      CHECK((m["cost"] == "ssd" || m["cost"] == p["set_cost"]));
+  }
+  // What the browser sees does not say which cost made which motion.
+  const json pub = PublicPage(d, plan2[0]);
+  CHECK(pub.dump().find("featurized") == std::string::npos);
+  CHECK(pub.dump().find("neural") == std::string::npos);
+  CHECK(pub["videos"].size() == 4);
+  for (const auto& v : pub["videos"]) {
+    CHECK(v.get<std::string>().rfind("stimuli/", 0) == 0);
+    CHECK(d.videos.count(d.Resolve(v)) == 1);
+  }
+  CHECK(d.Resolve("stimuli/0000000000000000.mp4") == "");
+  CHECK(d.Resolve("videos/carry/i1/ssd.mp4") == "");  // real names are not served
+}
+
+TEST_CASE("study answers: malformed answers are refused with the field that is wrong") {
+  const StudyDesign d = Design();
+  const json p1 = StudyPlan(d, 1, 1)[0];
+  json good = {{"free", {"a", "b", ""}},
+               {"ratings",
+                {{{"happy", 1}, {"sad", 7}, {"hesitant", 4}},
+                 {{"happy", 2}, {"sad", 2}, {"hesitant", 2}},
+                 {{"happy", 3}, {"sad", 3}, {"hesitant", 3}}}},
+               {"choice", 2}};
+  CHECK(CheckPageAnswer(d, p1, good) == "");
+  json bad = good;
+  bad["ratings"][1]["sad"] = 8;
+  CHECK(CheckPageAnswer(d, p1, bad) == "answer.ratings[1].sad: expected an integer 1..7");
+  bad = good;
+  bad["choice"] = 3;
+  CHECK(CheckPageAnswer(d, p1, bad) == "answer.choice: expected a motion index 0..2");
+  bad = good;
+  bad["free"] = {"x"};
+  CHECK(CheckPageAnswer(d, p1, bad) == "answer.free: expected 3 texts");
+  bad = good;
+  bad["extra"] = 1;
+  CHECK(CheckPageAnswer(d, p1, bad).find("answer.extra: unknown field") == 0);
+  bad = good;
+  bad["ratings"][0].erase("hesitant");
+  CHECK(CheckPageAnswer(d, p1, bad).find("answer.ratings[0]") == 0);
+  const json p2 = StudyPlan(d, 2, 1)[0];
+  json r = {{"ranks", {{"happy", {0, 1, 2, 3}}, {"sad", {3, 2, 1, 0}}, {"hesitant", {1, 0, 3, 2}}}}};
+  CHECK(CheckPageAnswer(d, p2, r) == "");
+  r["ranks"]["sad"] = {0, 0, 1, 2};
+  CHECK(CheckPageAnswer(d, p2, r) == "answer.ranks.sad: expected each motion index 0..3 once");
+  CHECK(CheckPageAnswer(d, p2, json::array()) == "answer: expected a JSON object");
+}
