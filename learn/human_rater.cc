@@ -18,20 +18,27 @@ double Since(Clock::time_point t) {
 }
 }  // namespace
 
-std::string QueryDigest(const RaterQuery& q) {
-  uint64_t h = 1469598103934665603ULL;
-  auto mix = [&](const Eigen::MatrixXd* x) {
-    if (!x) return;
-    for (int i = 0; i < x->size(); ++i) {
-      const long long v = std::llround((*x)(i) * 1e9);
-      for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ULL;
-    }
-  };
-  mix(q.waypoints_a);
-  mix(q.waypoints_b);
+namespace {
+// FNV-1a over waypoints rounded to 1e-9 rad.
+void Mix(const Eigen::MatrixXd* x, uint64_t* h) {
+  if (!x) return;
+  for (int i = 0; i < x->size(); ++i) {
+    const long long v = std::llround((*x)(i) * 1e9);
+    for (int b = 0; b < 8; ++b) *h = (*h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ULL;
+  }
+}
+std::string Hex(uint64_t h) {
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+}  // namespace
+
+std::string QueryDigest(const RaterQuery& q) {
+  uint64_t h = 1469598103934665603ULL;
+  Mix(q.waypoints_a, &h);
+  Mix(q.waypoints_b, &h);
+  return Hex(h);
 }
 
 HumanRater::HumanRater(HumanRaterOptions o) : o_(std::move(o)) {
@@ -47,19 +54,22 @@ Choice HumanRater::Answer(const RaterQuery& q) {
   return out;
 }
 
+// One video per motion, named by its waypoints: a motion in two queries of a batch (x0 and the
+// odd variations are) is rendered once, and a restart finds what it rendered before.
 std::string HumanRater::Render(const RaterQuery& q, const TrackedMotion& m,
-                               const std::string& side) {
-  const std::string rel = "label_videos/" + o_.job + "/q" + std::to_string(q.id) + "_" + side +
-                          ".mp4";
+                               const Eigen::MatrixXd* waypoints) {
+  uint64_t h = 1469598103934665603ULL;
+  Mix(waypoints, &h);
+  const std::string rel = "label_videos/" + o_.job + "/" + Hex(h) + ".mp4";
   const std::string path = o_.run_dir + "/" + rel;
-  if (fs::exists(path)) return rel;  // rendered before a restart
+  if (fs::exists(path)) return rel;
   if (!q.model) throw std::logic_error("HumanRater: a query without its scene");
   auto& r = renderers_[q.model];
   if (!r) r = std::make_unique<Renderer>(*q.model, o_.width, o_.height, 1, o_.preset, "front");
   fs::create_directories(fs::path(path).parent_path());
   ClipOptions co;
   co.preset = o_.preset;
-  RenderClip(r.get(), {&m}, {side == "a" ? "A" : "B"}, path, co);
+  RenderClip(r.get(), {&m}, {""}, path, co);  // the page labels the sides A and B
   return rel;
 }
 
@@ -80,8 +90,8 @@ void HumanRater::AnswerBatch(const std::vector<RaterQuery>& qs,
     d.question = StyleQuestion(q.style);
     d.task = q.task;
     d.instance = q.instance;
-    d.video_a = Render(q, *q.a, "a");
-    d.video_b = Render(q, *q.b, "b");
+    d.video_a = Render(q, *q.a, q.waypoints_a);
+    d.video_b = Render(q, *q.b, q.waypoints_b);
     d.digest = QueryDigest(q);
     ids.push_back(d.id);
     pub.push_back(d);

@@ -37,7 +37,7 @@ class HumanRater final : public Rater {
   void Done();  // tells the page this job asks no more
 
  private:
-  std::string Render(const RaterQuery& q, const TrackedMotion& m, const std::string& side);
+  std::string Render(const RaterQuery& q, const TrackedMotion& m, const Eigen::MatrixXd* waypoints);
   HumanRaterOptions o_;
   std::unique_ptr<LabelDb> db_;
   std::map<const MujocoModel*, std::unique_ptr<Renderer>> renderers_;

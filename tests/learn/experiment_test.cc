@@ -73,7 +73,7 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
   CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
   CHECK(c.out == "out/runs/small");
-  for (const char* f : {"quickstart", "paper", "custom_style"}) {
+  for (const char* f : {"quickstart", "paper", "custom_style", "human_labels"}) {
     INFO(f);
     const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
     CHECK_NOTHROW(LoadExperiment(path));
@@ -84,6 +84,10 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(paper.styles[0].labels == 16);
   CHECK(paper.styles[2].labels == 15);
   CHECK(paper.tasks.size() == 3);
+  const ExperimentConfig human =
+      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/human_labels.yaml");
+  CHECK(human.styles[0].rater.kind == "human");
+  CHECK(human.styles[0].rater.timeout_s == 0);  // a person: no timeout unless given
 }
 
 TEST_CASE("experiment files: bad configurations fail before any work, naming file, line and key") {
@@ -110,7 +114,10 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: robot}")),
              Catch::Contains("styles[0].rater.kind: expected one of simulated, external, human"));
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: human}")),
-             Catch::Contains("human labeling needs the web labeling server"));
+             Catch::Equals("(no error)"));  // a person on the labeling page
+  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8",
+                                 "labels: 8\n    rater: {kind: human, timeout_s: -1}")),
+             Catch::Contains("styles[0].rater.timeout_s"));
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: external}")),
              Catch::Contains("styles[0].rater.command: an external rater needs a command"));
   CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, neural]")),

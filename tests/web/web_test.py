@@ -435,7 +435,7 @@ def test_bad_requests():
         secret = os.path.join(run, "manifest.json")
         for path in ["/videos/../manifest.json", "/videos/..%2Fmanifest.json", "/videos/%2e%2e/manifest.json",
                      "/videos/" + secret, "/videos/label_videos/../../../etc/passwd",
-                     "/videos/label_videos/happy_featurized/q999_a.mp4"]:
+                     "/videos/label_videos/happy_featurized/0000000000000000.mp4"]:
             st, body = get(base + path + t)
             check(st in (400, 403, 404) and b"stylecost.run" not in body and b"root:" not in body,
                   "%s served: %s" % (path, st))
