@@ -351,6 +351,15 @@ LabelProgress LabelDb::Progress() {
     p.waiting += st == "waiting";
     p.done += st == "done";
   }
+  // A job whose published queries are all answered is about to use them: preparing too.
+  Stmt w(db_, path_,
+         "SELECT COUNT(*) FROM jobs j WHERE status = 'waiting' AND NOT EXISTS (SELECT 1 FROM "
+         "queries q WHERE q.job = j.job AND q.consumed = 0 AND NOT EXISTS (SELECT 1 FROM answers a "
+         "WHERE a.query = q.id AND a.undone IS NULL))");
+  if (w.Step()) {
+    p.preparing += w.Int(0);
+    p.waiting -= w.Int(0);
+  }
   Stmt a(db_, path_,
          "SELECT q.style, COUNT(*) FROM answers a JOIN queries q ON q.id = a.query WHERE a.undone "
          "IS NULL GROUP BY q.style");

@@ -213,6 +213,24 @@ TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
   CHECK(d.Resolve("videos/carry/i1/ssd.mp4") == "");  // real names are not served
 }
 
+TEST_CASE("study design: an unfinished run or one without videos is refused with what to do") {
+  const fs::path dir = test::TempDir("stylecost_study_design");
+  CHECK_THROWS_WITH(LoadStudyDesign((dir / "none").string()),
+                    Catch::Contains("not a stylecost run directory (no manifest.json)"));
+  test::WriteText(dir, "manifest.json", R"({"status": "running", "config": {}})");
+  CHECK_THROWS_WITH(LoadStudyDesign(dir.string()),
+                    Catch::Contains("status: the run is 'running', expected complete"));
+  test::WriteText(dir, "manifest.json",
+                  R"({"status": "complete", "config": {"name": "x", "seed": 1,
+                      "styles": [{"name": "sad"}], "costs": ["featurized", "ssd"]}})");
+  test::WriteText(dir, "metrics.json",
+                  R"({"motions": [{"task": "carry", "instance": "i", "style": null,
+                      "cost": "ssd", "video": ""}]})");
+  CHECK_THROWS_WITH(LoadStudyDesign(dir.string()),
+                    Catch::Contains("has no video: the study shows videos; run the experiment "
+                                    "again with --video study"));
+}
+
 TEST_CASE("study answers: malformed answers are refused with the field that is wrong") {
   const StudyDesign d = Design();
   const json p1 = StudyPlan(d, 1, 1)[0];

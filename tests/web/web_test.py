@@ -216,7 +216,9 @@ def test_labeling():
         t_last = time.time()
         check({(x["query"], x["choice"]) for x in current(run)} ==
               {(q1, "A"), (q2, "B"), (q3, "B"), (q4, "A")}, "batch 1 in the database: %s" % current(run))
-        # Once the batch is used for learning, undo is refused.
+        # The page says the next queries are being prepared; then undo is refused.
+        WebDriverWait(a, 30, 0.05).until(
+            lambda d: "Preparing new queries" in d.find_element(By.ID, "status").text)
         q5 = wait_query(a, timeout=120)
         print("next batch shown %.1f s after the last answer of batch 1" % (time.time() - t_last))
         check(q5 == "happy_featurized/5", "first query of batch 2: %s" % q5)
