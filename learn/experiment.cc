@@ -357,7 +357,7 @@ void Run::StartServer() {
   if (line.rfind("OK ", 0) != 0) {
     StopServer();
     throw InputError(line.rfind("ERR ", 0) == 0 ? line.substr(4)
-                                               : "the labeling server did not start");
+                                                : "the labeling server did not start");
   }
   const std::string url = line.substr(3);
   timing_["label_url"] = url;

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "core/optimizer.h"
+#include "learn/label_server.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
-#include "learn/label_server.h"
 #include "learn/raters.h"
 
 namespace stylecost {

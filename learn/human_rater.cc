@@ -23,7 +23,7 @@ namespace {
 void Mix(const Eigen::MatrixXd* x, uint64_t* h) {
   if (!x) return;
   for (int i = 0; i < x->size(); ++i) {
-    const long long v = std::llround((*x)(i) * 1e9);
+    const long long v = std::llround((*x)(i)*1e9);
     for (int b = 0; b < 8; ++b) *h = (*h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ULL;
   }
 }

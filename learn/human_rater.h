@@ -15,14 +15,14 @@
 namespace stylecost {
 
 struct HumanRaterOptions {
-  std::string run_dir;  // videos go to run_dir/label_videos/JOB/
-  std::string db;       // the run's database
-  std::string job;      // "sad_featurized": query ids are JOB/NUMBER
+  std::string run_dir;            // videos go to run_dir/label_videos/JOB/
+  std::string db;                 // the run's database
+  std::string job;                // "sad_featurized": query ids are JOB/NUMBER
   int width = 480, height = 360;  // per video, px
   RenderPreset preset = RenderPreset::kFast;
-  double poll_s = 0.05;         // how often the database is read while waiting, s
-  double undo_window_s = 1.0;   // a complete batch waits this long for an undo, s
-  double timeout_s = 0;         // per batch; 0: wait as long as it takes
+  double poll_s = 0.05;        // how often the database is read while waiting, s
+  double undo_window_s = 1.0;  // a complete batch waits this long for an undo, s
+  double timeout_s = 0;        // per batch; 0: wait as long as it takes
   std::function<void(const std::string&)> progress;  // status lines
 };
 

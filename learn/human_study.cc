@@ -1,9 +1,9 @@
 #include "learn/human_study.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
-#include <cstdio>
 #include <random>
 
 #include "core/error.h"
@@ -105,8 +105,8 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
 }
 
 json StudyPlan(const StudyDesign& d, int study, int number) {
-  std::mt19937_64 rng(Fnv(d.seed, "human-study/" + std::to_string(study) + "/" +
-                                       std::to_string(number)));
+  std::mt19937_64 rng(
+      Fnv(d.seed, "human-study/" + std::to_string(study) + "/" + std::to_string(number)));
   json pages = json::array();
   auto motion = [&](const StudyDesign::Item* it) {
     return json{{"video", it->video}, {"style", it->style}, {"cost", it->cost}};
@@ -125,8 +125,8 @@ json StudyPlan(const StudyDesign& d, int study, int number) {
         for (const std::string& c : d.learned_costs)
           if (const auto* it = d.Find(task, i, s, c)) ms.push_back(motion(it));
         if (const auto* it = d.Find(task, i, "", "ssd")) ms.push_back(motion(it));
-        pages.push_back({{"kind", "study1"}, {"task", task}, {"instance", i}, {"style", s},
-                         {"motions", ms}});
+        pages.push_back(
+            {{"kind", "study1"}, {"task", task}, {"instance", i}, {"style", s}, {"motions", ms}});
       }
   } else {
     for (const std::string& task : d.tasks)
@@ -136,7 +136,10 @@ json StudyPlan(const StudyDesign& d, int study, int number) {
           for (const std::string& s : d.styles)
             if (const auto* it = d.Find(task, i, s, c)) ms.push_back(motion(it));
           if (const auto* it = d.Find(task, i, "", "ssd")) ms.push_back(motion(it));
-          pages.push_back({{"kind", "study2"}, {"task", task}, {"instance", i}, {"set_cost", c},
+          pages.push_back({{"kind", "study2"},
+                           {"task", task},
+                           {"instance", i},
+                           {"set_cost", c},
                            {"motions", ms}});
         }
   }
@@ -146,7 +149,8 @@ json StudyPlan(const StudyDesign& d, int study, int number) {
   json out = json::array();
   for (size_t k = 0; k < order.size(); ++k) {
     json p = pages[order[k]];
-    p["motions"] = Rotate(p["motions"], (number - 1 + k) % std::max<size_t>(1, p["motions"].size()));
+    p["motions"] =
+        Rotate(p["motions"], (number - 1 + k) % std::max<size_t>(1, p["motions"].size()));
     out.push_back(p);
   }
   return out;

@@ -14,8 +14,7 @@ constexpr int kSchemaVersion = 1;
 
 // Unix time in s and ISO 8601 UTC with milliseconds.
 double UnixNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 std::string IsoNow() {
   const double t = UnixNow();
@@ -117,7 +116,8 @@ DbQuery ReadQuery(const Stmt& s) {  // columns in kQueryColumns order
   q.digest = s.Text(10);
   return q;
 }
-#define QUERY_COLUMNS "id, job, number, batch, style, question, task, instance, video_a, video_b, digest"
+#define QUERY_COLUMNS \
+  "id, job, number, batch, style, question, task, instance, video_a, video_b, digest"
 
 }  // namespace
 
@@ -141,7 +141,8 @@ LabelDb::LabelDb(const std::string& path) : path_(path) {
         "NOT NULL, status TEXT NOT NULL, updated REAL NOT NULL);"
         "CREATE TABLE IF NOT EXISTS queries(seq INTEGER PRIMARY KEY AUTOINCREMENT, id TEXT UNIQUE "
         "NOT NULL, job TEXT NOT NULL, number INTEGER NOT NULL, batch INTEGER NOT NULL, style TEXT "
-        "NOT NULL, question TEXT NOT NULL, task TEXT NOT NULL, instance TEXT NOT NULL, video_a TEXT "
+        "NOT NULL, question TEXT NOT NULL, task TEXT NOT NULL, instance TEXT NOT NULL, video_a "
+        "TEXT "
         "NOT NULL, video_b TEXT NOT NULL, digest TEXT NOT NULL, published TEXT NOT NULL, consumed "
         "INTEGER NOT NULL DEFAULT 0, leased_by TEXT, leased_at REAL);"
         "CREATE TABLE IF NOT EXISTS answers(seq INTEGER PRIMARY KEY AUTOINCREMENT, query TEXT NOT "
@@ -174,9 +175,10 @@ void LabelDb::Exec(const std::string& sql) {
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string m = err ? err : "?";
     sqlite3_free(err);
-    throw InputError(path_ + ": " + m + (m.find("not a database") != std::string::npos
-                                             ? " (expected a stylecost SQLite database)"
-                                             : ""));
+    throw InputError(path_ + ": " + m +
+                     (m.find("not a database") != std::string::npos
+                          ? " (expected a stylecost SQLite database)"
+                          : ""));
   }
 }
 

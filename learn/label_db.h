@@ -32,8 +32,8 @@ struct DbAnswer {
 };
 
 struct LabelProgress {
-  int answered = 0;  // current answers to published queries
-  int budget = 0;    // total labels the registered jobs will ask for
+  int answered = 0;   // current answers to published queries
+  int budget = 0;     // total labels the registered jobs will ask for
   int preparing = 0;  // jobs preparing queries (planning, executing, rendering)
   int waiting = 0;    // jobs waiting for answers
   int done = 0, jobs = 0;

@@ -58,9 +58,10 @@ bool ParseBody(const httplib::Request& req, httplib::Response& res, json* out) {
 }
 
 json QueryJson(const DbQuery& q) {
-  return {{"id", q.id},         {"job", q.job},           {"style", q.style},
-          {"question", q.question}, {"task", q.task},     {"instance", q.instance},
-          {"batch", q.batch},   {"video_a", q.video_a},   {"video_b", q.video_b}};
+  return {
+      {"id", q.id},          {"job", q.job},           {"style", q.style}, {"question", q.question},
+      {"task", q.task},      {"instance", q.instance}, {"batch", q.batch}, {"video_a", q.video_a},
+      {"video_b", q.video_b}};
 }
 
 }  // namespace
@@ -148,12 +149,13 @@ json WebServer::Impl::LabelState(const std::string& labeler) {
 json WebServer::Impl::StudyState(const LabelDb::Participant& p) {
   const json plan = json::parse(p.plan);
   const int k = db->PagesAnswered(p.id);
-  json s = {{"participant", p.id},
-            {"study", p.study},
-            {"page_index", k},
-            {"pages", plan.size()},
-            {"page", k < static_cast<int>(plan.size()) ? PublicPage(*design, plan[k]) : json(nullptr)},
-            {"code", p.code.empty() ? json(nullptr) : json(p.code)}};
+  json s = {
+      {"participant", p.id},
+      {"study", p.study},
+      {"page_index", k},
+      {"pages", plan.size()},
+      {"page", k < static_cast<int>(plan.size()) ? PublicPage(*design, plan[k]) : json(nullptr)},
+      {"code", p.code.empty() ? json(nullptr) : json(p.code)}};
   return s;
 }
 
@@ -162,23 +164,24 @@ void WebServer::Impl::Routes() {
   svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!need_token) return httplib::Server::HandlerResponse::Unhandled;
     const std::string t = req.has_param("token") ? req.get_param_value("token")
-                                                  : req.get_header_value("X-Stylecost-Token");
+                                                 : req.get_header_value("X-Stylecost-Token");
     if (t == o.token) return httplib::Server::HandlerResponse::Unhandled;
-    Error(res, 401, "missing or wrong access token: this server is not on loopback; open the URL "
-                    "it printed (with ?token=...)");
+    Error(res, 401,
+          "missing or wrong access token: this server is not on loopback; open the URL "
+          "it printed (with ?token=...)");
     return httplib::Server::HandlerResponse::Handled;
   });
-  svr.set_exception_handler([](const httplib::Request&, httplib::Response& res,
-                               std::exception_ptr ep) {
-    std::string what = "internal error";
-    try {
-      std::rethrow_exception(ep);
-    } catch (const std::exception& e) {
-      what = e.what();
-    } catch (...) {
-    }
-    Error(res, 500, what);
-  });
+  svr.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "internal error";
+        try {
+          std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        Error(res, 500, what);
+      });
   if (o.log_requests)
     svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
       std::fprintf(stderr, "%s %s %d\n", req.method.c_str(), req.path.c_str(), res.status);
@@ -200,9 +203,12 @@ void WebServer::Impl::Routes() {
   // Videos: only those the database or the study design names.
   svr.Get(R"(/videos/(.+))", [this](const httplib::Request& req, httplib::Response& res) {
     std::string rel = req.matches[1];
-    if (design && rel.rfind("stimuli/", 0) == 0) rel = design->Resolve(rel);
-    else if (!(o.label && db->IsQueryVideo(rel))) rel.clear();
-    if (rel.empty()) return Error(res, 404, "no video '" + std::string(req.matches[1]) + "' in this run");
+    if (design && rel.rfind("stimuli/", 0) == 0)
+      rel = design->Resolve(rel);
+    else if (!(o.label && db->IsQueryVideo(rel)))
+      rel.clear();
+    if (rel.empty())
+      return Error(res, 404, "no video '" + std::string(req.matches[1]) + "' in this run");
     std::ifstream in(o.run_dir + "/" + rel, std::ios::binary);
     if (!in) return Error(res, 404, "the video '" + rel + "' is missing from the run directory");
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -258,9 +264,10 @@ void WebServer::Impl::Routes() {
         case UndoStatus::kNothing:
           return Error(res, 409, "nothing to undo: " + who + " has no answer");
         case UndoStatus::kConsumed:
-          return Error(res, 409, "query '" + q +
-                                     "': the answer was already used for learning and cannot "
-                                     "be undone");
+          return Error(res, 409,
+                       "query '" + q +
+                           "': the answer was already used for learning and cannot "
+                           "be undone");
       }
     });
   }
@@ -272,9 +279,8 @@ void WebServer::Impl::Routes() {
           (b["study"] != 1 && b["study"] != 2))
         return Error(res, 400, "study: expected 1 or 2");
       const int study = b["study"];
-      const auto p = db->NewParticipant(study, RandomHex(8), [&](int n) {
-        return StudyPlan(*design, study, n).dump();
-      });
+      const auto p = db->NewParticipant(study, RandomHex(8),
+                                        [&](int n) { return StudyPlan(*design, study, n).dump(); });
       Reply(res, 200, StudyState(p));
     });
     svr.Get("/api/study/state", [this](const httplib::Request& req, httplib::Response& res) {

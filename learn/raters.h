@@ -30,7 +30,7 @@ struct RaterQuery {
   std::string video_a, video_b;  // empty when not rendered
   std::string task, instance;
   int batch = 0;
-  const MujocoModel* model = nullptr;  // the scene the motions ran in (for rendering)
+  const MujocoModel* model = nullptr;            // the scene the motions ran in (for rendering)
   const Eigen::MatrixXd* waypoints_a = nullptr;  // D x T, rad
   const Eigen::MatrixXd* waypoints_b = nullptr;
 };

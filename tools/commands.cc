@@ -626,9 +626,10 @@ int RunStudyCommand(const StudyArgs& a) {
   const StudyDesign d = LoadStudyDesign(a.run_dir);
   if (a.export_only) {
     const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir));
-    std::printf("%s: %d study 1 and %d study 2 participants finished (%d unfinished, in "
-                "human/participants.csv only)\n",
-                a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished);
+    std::printf(
+        "%s: %d study 1 and %d study 2 participants finished (%d unfinished, in "
+        "human/participants.csv only)\n",
+        a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished);
     for (const auto& f : e.files) std::printf("  wrote %s/%s\n", a.run_dir.c_str(), f.c_str());
     std::string out;
     const auto files = RunReportScript(a.run_dir, true, true, &out);

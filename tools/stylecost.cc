@@ -202,8 +202,7 @@ int main(int argc, char** argv) {
 
   StudyArgs study;
   auto* sa = app.add_subcommand(
-      "study",
-      "Serve the user-study pages of a complete run (its videos), or export the answers");
+      "study", "Serve the user-study pages of a complete run (its videos), or export the answers");
   sa->add_option("run_dir", study.run_dir, "A complete run directory (with videos)")->required();
   sa->add_flag("--export", study.export_only,
                "Write RUN_DIR/human/*.csv from the database and rebuild the report; no server");

@@ -132,8 +132,8 @@ TEST_CASE("label database: leases, answers, undo and use for learning") {
   {
     sqlite3* raw = nullptr;
     REQUIRE(sqlite3_open(path.c_str(), &raw) == SQLITE_OK);
-    REQUIRE(sqlite3_exec(raw, "UPDATE meta SET value = '99' WHERE key = 'schema'", nullptr,
-                         nullptr, nullptr) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(raw, "UPDATE meta SET value = '99' WHERE key = 'schema'", nullptr, nullptr,
+                         nullptr) == SQLITE_OK);
     sqlite3_close(raw);
   }
   CHECK_THROWS_WITH(LabelDb(path), Catch::Contains("another schema version (99"));
@@ -147,7 +147,7 @@ TEST_CASE("label database: study participants answer their pages in order, once"
   const auto q1 = db.NewParticipant(2, "ccc", [](int n) { return "[" + std::to_string(n) + "]"; });
   CHECK(p1.number == 1);
   CHECK(p2.number == 2);
-  CHECK(q1.number == 1);  // numbered per study
+  CHECK(q1.number == 1);                                                // numbered per study
   CHECK(db.AnswerPage("aaa", 1, "{}") == AnswerStatus::kUnknownQuery);  // not the next page
   CHECK(db.AnswerPage("aaa", 0, "{\"x\":1}") == AnswerStatus::kOk);
   CHECK(db.AnswerPage("aaa", 0, "{}") == AnswerStatus::kAlreadyAnswered);
@@ -186,7 +186,8 @@ TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
     }
     CHECK(pages.size() == plan.size());
     std::string o;
-    for (const auto& p : plan) o += p["style"].get<std::string>() + p["instance"].get<std::string>();
+    for (const auto& p : plan)
+      o += p["style"].get<std::string>() + p["instance"].get<std::string>();
     orders.insert(o);
   }
   CHECK(orders.size() > 3);  // page orders differ between participants
@@ -197,8 +198,7 @@ TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
   REQUIRE(plan2.size() == 2 * 2 * 2);
   for (const auto& p : plan2) {
     REQUIRE(p["motions"].size() == 4);
-    for (const auto& m : p["motions"])
-      CHECK((m["cost"] == "ssd" || m["cost"] == p["set_cost"]));
+    for (const auto& m : p["motions"]) CHECK((m["cost"] == "ssd" || m["cost"] == p["set_cost"]));
   }
   // What the browser sees does not say which cost made which motion.
   const json pub = PublicPage(d, plan2[0]);
@@ -257,7 +257,8 @@ TEST_CASE("study answers: malformed answers are refused with the field that is w
   bad["ratings"][0].erase("hesitant");
   CHECK(CheckPageAnswer(d, p1, bad).find("answer.ratings[0]") == 0);
   const json p2 = StudyPlan(d, 2, 1)[0];
-  json r = {{"ranks", {{"happy", {0, 1, 2, 3}}, {"sad", {3, 2, 1, 0}}, {"hesitant", {1, 0, 3, 2}}}}};
+  json r = {
+      {"ranks", {{"happy", {0, 1, 2, 3}}, {"sad", {3, 2, 1, 0}}, {"hesitant", {1, 0, 3, 2}}}}};
   CHECK(CheckPageAnswer(d, p2, r) == "");
   r["ranks"]["sad"] = {0, 0, 1, 2};
   CHECK(CheckPageAnswer(d, p2, r) == "answer.ranks.sad: expected each motion index 0..3 once");
