@@ -101,7 +101,7 @@ class Transaction {
   bool done_ = false;
 };
 
-DbQuery ReadQuery(const Stmt& s) {  // columns in kQueryColumns order
+DbQuery ReadQuery(const Stmt& s) {  // columns in QUERY_COLUMNS order
   DbQuery q;
   q.id = s.Text(0);
   q.job = s.Text(1);

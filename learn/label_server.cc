@@ -94,8 +94,15 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
   m.need_token = !IsLoopback(m.o.bind) || !m.o.token.empty();
   if (m.need_token && m.o.token.empty()) m.o.token = RandomHex(16);
   const std::string web = std::string(STYLECOST_SOURCE_DIR) + "/assets/web/";
-  m.label_html = ReadFile(web + "label.html");
-  m.study_html = ReadFile(web + "study.html");
+  const std::string common = ReadFile(web + "common.js");
+  auto inline_common = [&](std::string html, const std::string& file) {
+    const std::string marker = "/*STYLECOST_COMMON_JS*/";
+    const size_t at = html.find(marker);
+    if (at == std::string::npos) throw InputError(file + ": no " + marker + " marker");
+    return html.replace(at, marker.size(), common);
+  };
+  m.label_html = inline_common(ReadFile(web + "label.html"), web + "label.html");
+  m.study_html = inline_common(ReadFile(web + "study.html"), web + "study.html");
   if (m.o.study) m.design = std::make_unique<StudyDesign>(LoadStudyDesign(m.o.run_dir));
   m.db = std::make_unique<LabelDb>(PeopleDbPath(m.o.run_dir));
   m.Routes();
