@@ -164,11 +164,13 @@ double CollisionChecker::LowerBound(int p) const {
   return (ca - shape_pose_[pr[1]].translation()).norm() - a.BoundingRadius() - b.BoundingRadius();
 }
 
-PairDistance CollisionChecker::Distance(int p, double cap) {
+PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) {
   PairDistance out;
-  if (LowerBound(p) >= cap) {
+  const double lb = LowerBound(p);
+  if (lb >= cap) {
     out.distance = cap;
     out.capped = true;
+    if (lower_bound) *lower_bound = lb;
     return out;
   }
   const auto& pr = world_.pairs[p];
@@ -210,6 +212,7 @@ PairDistance CollisionChecker::Distance(int p, double cap) {
   out.normal = n;
   out.point_a = ca - ra * n;
   out.point_b = cb + rb * n;
+  if (lower_bound) *lower_bound = out.distance;
   return out;
 }
 

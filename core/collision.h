@@ -54,8 +54,9 @@ class CollisionChecker {
   const Eigen::Isometry3d& shape_pose(int i) const { return shape_pose_[i]; }
 
   // Distance of pair p. If a cheap lower bound already shows distance >= cap the result is
-  // {cap, capped = true} without calling FCL.
-  PairDistance Distance(int p, double cap = 1e9);
+  // {cap, capped = true} without calling FCL; *lower_bound (if given) then receives that bound
+  // (>= cap), else the distance.
+  PairDistance Distance(int p, double cap = 1e9, double* lower_bound = nullptr);
   // Gradient (dim dof) of Distance(p) with respect to q: n^T (J_a(point_a) - J_b(point_b)).
   void DistanceGradient(int p, const PairDistance& d, Eigen::Ref<Eigen::VectorXd> grad);
   // Smallest distance over all pairs; *pair (may be null) receives its index.

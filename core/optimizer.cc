@@ -272,7 +272,12 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
   Eigen::VectorXd pp = Eigen::VectorXd::Constant(P, cap);
   Eigen::VectorXd pj = Eigen::VectorXd::Constant(r.dof(), 1e9);
   std::vector<Eigen::Isometry3d> last(na);
-  auto check = [&](double tau) {
+  // Conservative advancement: a pair whose distance was d at its last evaluation, with every
+  // point of every arm shape moved by at most `moved` since (the sum of the step travels), is
+  // still >= d - 2 moved apart. While that bound exceeds the pair's smallest distance so far it
+  // cannot lower it, so it is not evaluated. The results equal those of evaluating every pair.
+  std::vector<double> bound(P, -1e9), moved(P, 0.0);
+  auto check = [&](double tau, double step_travel) {
     const Eigen::VectorXd q = PathPoint(x, tau);
     for (int j = 0; j < r.dof(); ++j) {
       const double room = std::min(q[j] - r.lower[j], r.upper[j] - q[j]);
@@ -283,7 +288,12 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
       }
     }
     for (int p = 0; p < P; ++p) {
-      const PairDistance d = checker_.Distance(p, pp[p]);
+      moved[p] += step_travel;
+      if (options_.check_skipping && bound[p] - 2.0 * moved[p] > pp[p] + 1e-12) continue;
+      double lb;
+      const PairDistance d = checker_.Distance(p, pp[p], &lb);
+      bound[p] = lb;
+      moved[p] = 0.0;
       if (d.capped || d.distance >= pp[p]) continue;
       pp[p] = d.distance;
       if (d.distance < out.min_clearance) {
@@ -307,7 +317,7 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
     return m;
   };
   checker_.SetConfiguration(PathPoint(x, 0.0));
-  check(0.0);
+  check(0.0, 0.0);
   double tau = 0.0, step = 0.125;
   const double end = T - 1;
   while (tau < end) {
@@ -320,7 +330,7 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
       checker_.SetConfiguration(PathPoint(x, next));
       m = travel();
     }
-    check(next);
+    check(next, m);
     tau = next;
     if (out.min_clearance < stop_below) break;
     if (m < 0.5 * spacing) step *= 1.5;

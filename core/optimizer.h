@@ -57,6 +57,9 @@ struct PlannerOptions {
   // m between checked path points in the post-solve check: between two of them the clearance
   // can dip below the smaller of theirs by at most half of this.
   double dense_check_spacing = 0.01;
+  // Path checks skip a pair while its distance at its last evaluation, less twice the travel
+  // since, still exceeds its minimum so far (same results, fewer distance queries).
+  bool check_skipping = true;
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;

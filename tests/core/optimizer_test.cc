@@ -1,6 +1,7 @@
 #include "core/optimizer.h"
 
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "tests/test_util.h"
 
@@ -46,6 +47,37 @@ TEST_CASE("The carry task needs collision avoidance: the straight line hits the 
       CheckPathWithMujoco(*model, StraightLine(inst[0].start, inst[0].goal, task.T), 50);
   CHECK(m.colliding_points > 0);
   CHECK_THAT(m.first_contact, Catch::Contains("vase"));
+}
+
+TEST_CASE("Path checks that skip far pairs find exactly what checking every pair finds") {
+  int compared = 0;
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    PlannerOptions all;
+    all.check_skipping = false;
+    Planner skip(model->world(), PlannerOptions{}), full(model->world(), all);
+    const auto inst = GenerateInstances(task, model->world(), 6, 11);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n(0, 0.3);
+    for (const auto& i : inst) {
+      Eigen::MatrixXd x = StraightLine(i.start, i.goal, 10);
+      for (int t = 1; t < 9; ++t)
+        for (int j = 0; j < x.rows(); ++j) x(j, t) += n(rng);  // bent paths
+      for (double spacing : {0.01, 0.03}) {
+        Eigen::VectorXd pa, pb, ja, jb;
+        const PathCheck a = skip.CheckPath(x, spacing, &pa, &ja);
+        const PathCheck b = full.CheckPath(x, spacing, &pb, &jb);
+        CHECK(a.min_clearance == b.min_clearance);
+        CHECK(a.closest_pair == b.closest_pair);
+        CHECK(a.closest_phase == b.closest_phase);
+        CHECK(pa == pb);
+        CHECK(ja == jb);
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared == 36);
 }
 
 TEST_CASE("Planning is deterministic") {
