@@ -273,6 +273,12 @@ std::optional<DbQuery> LabelDb::Next(const std::string& labeler, double lease_s)
   return q;
 }
 
+void LabelDb::Release(const std::string& labeler) {
+  std::lock_guard<std::mutex> l(mu_);
+  Stmt s(db_, path_, "UPDATE queries SET leased_by = NULL, leased_at = NULL WHERE leased_by = ?");
+  s.Bind(1, labeler).Run();
+}
+
 std::optional<DbQuery> LabelDb::Query(const std::string& id) {
   std::lock_guard<std::mutex> l(mu_);
   Stmt s(db_, path_, "SELECT " QUERY_COLUMNS " FROM queries WHERE id = ?");

@@ -70,6 +70,8 @@ class LabelDb {
   // leases it to this labeler. Queries come in publication order.
   std::optional<DbQuery> Next(const std::string& labeler, double lease_s);
   std::optional<DbQuery> Query(const std::string& id);
+  // Gives back the queries this labeler holds (the page was closed).
+  void Release(const std::string& labeler);
   AnswerStatus Answer(const std::string& query, const std::string& labeler,
                       const std::string& choice, std::string* answered_by = nullptr);
   // Withdraws this labeler's last answer if its batch was not yet used for learning.

@@ -254,6 +254,16 @@ void WebServer::Impl::Routes() {
           return Error(res, 409, "query '" + q + "': already used for learning");
       }
     });
+    // The page gives its query back when it is closed (navigator.sendBeacon on pagehide).
+    svr.Post("/api/label/release", [this](const httplib::Request& req, httplib::Response& res) {
+      json b;
+      if (!ParseBody(req, res, &b)) return;
+      if (!b.contains("labeler") || !b["labeler"].is_string() ||
+          !GoodName(b["labeler"].get<std::string>()))
+        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+      db->Release(b["labeler"]);
+      Reply(res, 200, {{"released", true}});
+    });
     svr.Post("/api/label/undo", [this](const httplib::Request& req, httplib::Response& res) {
       json b;
       if (!ParseBody(req, res, &b)) return;

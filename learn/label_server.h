@@ -9,6 +9,7 @@
 //                                           progress, can_undo, preparing, done}
 //   POST /api/label/answer {labeler, query, choice: "A" | "B" | "tie"}
 //   POST /api/label/undo   {labeler}
+//   POST /api/label/release {labeler}      (the page was closed: its query goes back)
 // Study API:
 //   POST /api/study/start  {study: 1 | 2}   -> {participant}
 //   GET  /api/study/state?participant=ID    -> {page_index, pages, page | null, code}

@@ -81,6 +81,9 @@ TEST_CASE("label database: leases, answers, undo and use for learning") {
     CHECK(db.Next("carol", 60)->id == ids[2]);
     // An expired lease (0 s) frees the query for another labeler.
     CHECK(db.Next("dave", 0)->id == ids[0]);
+    // So does closing the page: carol's query goes to erin.
+    db.Release("carol");
+    CHECK(db.Next("erin", 60)->id == ids[2]);
     CHECK(db.Answer(ids[0], "alice", "A") == AnswerStatus::kOk);
     std::string by;
     CHECK(db.Answer(ids[0], "bob", "B", &by) == AnswerStatus::kAlreadyAnswered);

@@ -235,7 +235,7 @@ def test_labeling():
             seen = {"alice": [], "bob": []}
             errors = []
 
-            def batch2_done():
+            def batch2_done():  # noqa: E306
                 return len([x for x in current(run) if 5 <= int(x["query"].split("/")[1]) <= 8]) == 4
 
             def work(d, who, choice):
@@ -255,9 +255,7 @@ def test_labeling():
             # Both pages hold a query (leased to each) before either answers.
             WebDriverWait(b, 60, 0.05).until(lambda d: shown(d) and d.find_element(By.ID, "btn-a").is_enabled())
             check(shown(b) != shown(a), "both pages show %s" % shown(a))
-            ta.start(); tb.start(); tb.join()
-            b.quit()  # before batch 3 is published: bob's page would hold its first query
-            ta.join()
+            ta.start(); tb.start(); tb.join(); ta.join()
             check(not errors, "two browsers: %s" % errors)
             cur = [x for x in current(run) if 5 <= int(x["query"].split("/")[1]) <= 8]
             check(sorted(x["query"] for x in cur) == ["happy_featurized/%d" % i for i in range(5, 9)],
@@ -266,8 +264,17 @@ def test_labeling():
             for x in cur:  # each answered with their own button
                 check(x["choice"] == ("A" if x["labeler"] == "alice" else "B"), "answer %s" % x)
             check(not set(seen["alice"]) & set(seen["bob"]), "both were shown the same query: %s" % seen)
+            # Batch 3: bob's page takes its first query; closing it gives the query back at once
+            # (without waiting for the lease), so alice's page gets it.
+            a.get("about:blank")
+            WebDriverWait(b, 120, 0.05).until(lambda d: shown(d) and d.find_element(By.ID, "btn-a").is_enabled())
+            check(shown(b) == "happy_featurized/9", "bob's page shows %s" % shown(b))
+            b.get("about:blank")
+            WebDriverWait(b, 10, 0.1).until(lambda d: not db(run).execute(
+                "SELECT COUNT(*) FROM queries WHERE leased_by = 'bob'").fetchone()[0])
         finally:
             b.quit()
+        a.get(page)
         # Batch 3: two answers, then SIGKILL of the whole run mid-batch.
         q9 = wait_query(a, timeout=120)
         check(q9 == "happy_featurized/9", "batch 3 starts with %s" % q9)
@@ -434,6 +441,10 @@ def test_bad_requests():
         check(st == 400 and "labeler" in body["error"], "bad labeler: %s %s" % (st, body))
         st, body = post(base + "/api/label/undo" + t, {"labeler": "nobody"})
         check(st == 409, "undo with no answer: %s" % st)
+        st, body = post(base + "/api/label/release" + t, {"labeler": "nobody"})
+        check(st == 200 and body.get("released"), "release: %s %s" % (st, body))
+        st, body = post(base + "/api/label/release", {"labeler": "nobody"})
+        check(st == 401, "release without token: %s" % st)
         secret = os.path.join(run, "manifest.json")
         for path in ["/videos/../manifest.json", "/videos/..%2Fmanifest.json", "/videos/%2e%2e/manifest.json",
                      "/videos/" + secret, "/videos/label_videos/../../../etc/passwd",
