@@ -133,9 +133,15 @@ def wait_videos(d):
     WebDriverWait(d, 30, 0.1).until(lambda d: d.execute_script(
         "const a=document.getElementById('video-a'),b=document.getElementById('video-b');"
         "return a.readyState>=2&&b.readyState>=2&&a.videoWidth>0&&!a.paused&&!b.paused"))
-    t = d.execute_script("const a=document.getElementById('video-a'),b=document.getElementById('video-b');"
-                         "return [a.currentTime,b.currentTime,a.videoWidth,a.videoHeight]")
-    check(abs(t[0] - t[1]) < 0.25, "videos out of sync: %s" % t)
+    gaps = []
+    for _ in range(10):  # in sync: the two play positions agree (a loaded machine may lag once)
+        t = d.execute_script("const a=document.getElementById('video-a'),b=document.getElementById('video-b');"
+                             "return [a.currentTime,b.currentTime,a.videoWidth,a.videoHeight]")
+        gaps.append(abs(t[0] - t[1]))
+        if gaps[-1] < 0.15:
+            break
+        time.sleep(0.1)
+    check(min(gaps) < 0.15, "videos out of sync: %s" % gaps)
     check(t[2] == 480 and t[3] == 360, "unexpected video size %s" % t)
 
 
