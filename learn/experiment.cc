@@ -553,6 +553,13 @@ void Run::Learn() {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) break;
+    if (pid == server_pid_) {  // nobody can answer the jobs waiting for people now
+      server_pid_ = -1;
+      for (const auto& [jp, jj] : running) kill(jp, SIGKILL);
+      for (size_t k = 0; k < running.size(); ++k) waitpid(-1, nullptr, 0);
+      throw std::runtime_error("the labeling server stopped (status " + std::to_string(status) +
+                               "); run the same command again to resume");
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const Job j = it->second;
