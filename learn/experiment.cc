@@ -25,6 +25,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "learn/fnv.h"
 #include "learn/human_rater.h"
 #include "learn/label_db.h"
 #include "learn/study.h"
@@ -50,12 +51,8 @@ std::string Iso8601Now() {
   return buf;
 }
 
-// FNV-1a: stable seeds for named jobs (std::hash is not specified across libraries).
-uint64_t Mix(uint64_t seed, const std::string& s) {
-  uint64_t h = 1469598103934665603ULL ^ seed;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
+// Stable seeds for named jobs.
+uint64_t Mix(uint64_t seed, const std::string& s) { return Fnv1a(seed, s); }
 
 std::string Shell(const std::string& cmd) {
   std::string out;

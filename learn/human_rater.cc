@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "learn/fnv.h"
 #include "sim/video.h"
 
 namespace stylecost {
@@ -24,7 +25,7 @@ void Mix(const Eigen::MatrixXd* x, uint64_t* h) {
   if (!x) return;
   for (int i = 0; i < x->size(); ++i) {
     const long long v = std::llround((*x)(i)*1e9);
-    for (int b = 0; b < 8; ++b) *h = (*h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ULL;
+    *h = Fnv1a(*h, &v, sizeof v);  // its bytes, low first (x86-64), as before
   }
 }
 std::string Hex(uint64_t h) {
@@ -35,7 +36,7 @@ std::string Hex(uint64_t h) {
 }  // namespace
 
 std::string QueryDigest(const RaterQuery& q) {
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = kFnvOffset;
   Mix(q.waypoints_a, &h);
   Mix(q.waypoints_b, &h);
   return Hex(h);
@@ -58,7 +59,7 @@ Choice HumanRater::Answer(const RaterQuery& q) {
 // odd variations are) is rendered once, and a restart finds what it rendered before.
 std::string HumanRater::Render(const RaterQuery& q, const TrackedMotion& m,
                                const Eigen::MatrixXd* waypoints) {
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = kFnvOffset;
   Mix(waypoints, &h);
   const std::string rel = "label_videos/" + o_.job + "/" + Hex(h) + ".mp4";
   const std::string path = o_.run_dir + "/" + rel;

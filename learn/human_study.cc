@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "learn/fnv.h"
 #include "learn/label_db.h"
 
 namespace stylecost {
@@ -15,12 +16,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-uint64_t Fnv(uint64_t seed, const std::string& s) {
-  uint64_t h = 1469598103934665603ULL ^ seed;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
 
 std::string Csv(const std::string& s) {  // RFC 4180 quoting when needed
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -49,7 +44,7 @@ const StudyDesign::Item* StudyDesign::Find(const std::string& task, const std::s
 std::string StudyDesign::PublicName(const std::string& video) const {
   char buf[40];
   std::snprintf(buf, sizeof buf, "stimuli/%016llx.mp4",
-                static_cast<unsigned long long>(Fnv(seed ^ 0x5bd1e995ULL, video)));
+                static_cast<unsigned long long>(Fnv1a(seed ^ 0x5bd1e995ULL, video)));
   return buf;
 }
 
@@ -106,7 +101,7 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
 
 json StudyPlan(const StudyDesign& d, int study, int number) {
   std::mt19937_64 rng(
-      Fnv(d.seed, "human-study/" + std::to_string(study) + "/" + std::to_string(number)));
+      Fnv1a(d.seed, "human-study/" + std::to_string(study) + "/" + std::to_string(number)));
   json pages = json::array();
   auto motion = [&](const StudyDesign::Item* it) {
     return json{{"video", it->video}, {"style", it->style}, {"cost", it->cost}};

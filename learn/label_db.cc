@@ -221,6 +221,10 @@ void LabelDb::Publish(const std::vector<DbQuery>& queries) {
 
 std::map<std::string, DbAnswer> LabelDb::Answers(const std::vector<std::string>& ids) {
   std::lock_guard<std::mutex> l(mu_);
+  return CurrentAnswers(ids);
+}
+
+std::map<std::string, DbAnswer> LabelDb::CurrentAnswers(const std::vector<std::string>& ids) {
   std::map<std::string, DbAnswer> out;
   Stmt s(db_, path_,
          "SELECT query, labeler, choice, time FROM answers WHERE query = ? AND undone IS NULL");
@@ -236,16 +240,7 @@ bool LabelDb::Consume(const std::vector<std::string>& ids,
                       std::map<std::string, DbAnswer>* answers) {
   std::lock_guard<std::mutex> l(mu_);
   Transaction t(db_, path_);
-  std::map<std::string, DbAnswer> got;
-  {
-    Stmt s(db_, path_,
-           "SELECT query, labeler, choice, time FROM answers WHERE query = ? AND undone IS NULL");
-    for (const std::string& id : ids) {
-      s.Bind(1, id);
-      if (s.Step()) got[id] = {s.Text(0), s.Text(1), s.Text(2), s.Text(3)};
-      s.Reset();
-    }
-  }
+  std::map<std::string, DbAnswer> got = CurrentAnswers(ids);
   if (got.size() != ids.size()) return false;
   Stmt u(db_, path_, "UPDATE queries SET consumed = 1 WHERE id = ?");
   for (const std::string& id : ids) u.Bind(1, id).Run();

@@ -108,6 +108,7 @@ class LabelDb {
 
  private:
   void Exec(const std::string& sql);
+  std::map<std::string, DbAnswer> CurrentAnswers(const std::vector<std::string>& ids);  // unlocked
   std::string path_;
   sqlite3* db_ = nullptr;
   std::mutex mu_;

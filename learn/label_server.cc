@@ -57,6 +57,17 @@ bool ParseBody(const httplib::Request& req, httplib::Response& res, json* out) {
   return true;
 }
 
+// The labeler's name from a request body; on failure replies 400 and returns false.
+bool BodyLabeler(const json& b, httplib::Response& res, std::string* who) {
+  if (!b.contains("labeler") || !b["labeler"].is_string() ||
+      !GoodName(b["labeler"].get<std::string>())) {
+    Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+    return false;
+  }
+  *who = b["labeler"].get<std::string>();
+  return true;
+}
+
 json QueryJson(const DbQuery& q) {
   return {
       {"id", q.id},          {"job", q.job},           {"style", q.style}, {"question", q.question},
@@ -233,15 +244,14 @@ void WebServer::Impl::Routes() {
     svr.Post("/api/label/answer", [this](const httplib::Request& req, httplib::Response& res) {
       json b;
       if (!ParseBody(req, res, &b)) return;
-      if (!b.contains("labeler") || !b["labeler"].is_string() ||
-          !GoodName(b["labeler"].get<std::string>()))
-        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
+      std::string who;
+      if (!BodyLabeler(b, res, &who)) return;
       if (!b.contains("query") || !b["query"].is_string())
         return Error(res, 400, "query: expected a query id (text)");
       if (!b.contains("choice") || !b["choice"].is_string() ||
           !ChoiceFromString(b["choice"].get<std::string>()))
         return Error(res, 400, "choice: expected \"A\", \"B\" or \"tie\"");
-      const std::string who = b["labeler"], q = b["query"];
+      const std::string q = b["query"];
       std::string by;
       switch (db->Answer(q, who, b["choice"], &by)) {
         case AnswerStatus::kOk:
@@ -258,19 +268,16 @@ void WebServer::Impl::Routes() {
     svr.Post("/api/label/release", [this](const httplib::Request& req, httplib::Response& res) {
       json b;
       if (!ParseBody(req, res, &b)) return;
-      if (!b.contains("labeler") || !b["labeler"].is_string() ||
-          !GoodName(b["labeler"].get<std::string>()))
-        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
-      db->Release(b["labeler"]);
+      std::string who;
+      if (!BodyLabeler(b, res, &who)) return;
+      db->Release(who);
       Reply(res, 200, {{"released", true}});
     });
     svr.Post("/api/label/undo", [this](const httplib::Request& req, httplib::Response& res) {
       json b;
       if (!ParseBody(req, res, &b)) return;
-      if (!b.contains("labeler") || !b["labeler"].is_string() ||
-          !GoodName(b["labeler"].get<std::string>()))
-        return Error(res, 400, "labeler: expected a name of 1-64 letters, digits, spaces, _-.@");
-      const std::string who = b["labeler"];
+      std::string who;
+      if (!BodyLabeler(b, res, &who)) return;
       std::string q;
       switch (db->UndoLast(who, &q)) {
         case UndoStatus::kOk: {
