@@ -274,14 +274,6 @@ void LabelDb::Release(const std::string& labeler) {
   s.Bind(1, labeler).Run();
 }
 
-std::optional<DbQuery> LabelDb::Query(const std::string& id) {
-  std::lock_guard<std::mutex> l(mu_);
-  Stmt s(db_, path_, "SELECT " QUERY_COLUMNS " FROM queries WHERE id = ?");
-  s.Bind(1, id);
-  if (!s.Step()) return std::nullopt;
-  return ReadQuery(s);
-}
-
 AnswerStatus LabelDb::Answer(const std::string& query, const std::string& labeler,
                              const std::string& choice, std::string* answered_by) {
   std::lock_guard<std::mutex> l(mu_);

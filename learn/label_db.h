@@ -69,7 +69,6 @@ class LabelDb {
   // The first published, unanswered query not held by another labeler (a lease of lease_s);
   // leases it to this labeler. Queries come in publication order.
   std::optional<DbQuery> Next(const std::string& labeler, double lease_s);
-  std::optional<DbQuery> Query(const std::string& id);
   // Gives back the queries this labeler holds (the page was closed).
   void Release(const std::string& labeler);
   AnswerStatus Answer(const std::string& query, const std::string& labeler,

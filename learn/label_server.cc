@@ -121,8 +121,6 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
 
 WebServer::~WebServer() = default;
 
-const std::string& WebServer::token() const { return impl_->o.token; }
-
 std::string WebServer::Url(const std::string& page) const {
   const std::string host = impl_->o.bind == "0.0.0.0" ? "127.0.0.1" : impl_->o.bind;
   std::string u = "http://" + host + ":" + std::to_string(impl_->port) + page;

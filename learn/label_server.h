@@ -48,7 +48,6 @@ class WebServer {
   void Serve();  // blocks until Stop()
   void Stop();
   std::string Url(const std::string& page) const;  // with the token when one is required
-  const std::string& token() const;
 
  private:
   struct Impl;
