@@ -15,6 +15,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)          # target: fcl (do not use pkg-config fcl: it forces -std=c++11)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)  # banded Cholesky of the KKT system
 find_package(mujoco 2.2 REQUIRED)
 # Debian's mujoco target names a missing qhull include dir; drop it so generation succeeds.
 get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)

@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <IpTNLPAdapter.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,10 @@
 #include "core/error.h"
 #include "core/ik.h"
 #include "core/interpolation.h"
+#if STYLECOST_CONDENSED_KKT
+#include "core/kkt_solver.h"
+#include "core/third_party/ipopt/IpAlgBuilder.hpp"
+#endif
 
 namespace stylecost {
 
@@ -34,7 +39,24 @@ const char* ToString(SolveStatus s) {
   return "unknown";
 }
 
+const char* PlannerOptions::DefaultLinearSolver() {
+#if STYLECOST_CONDENSED_KKT
+  return "condensed";
+#else
+  return "mumps";
+#endif
+}
+
 std::string PlannerOptions::Validate() const {
+#if STYLECOST_CONDENSED_KKT
+  if (linear_solver != "condensed" && linear_solver != "mumps")
+    return "linear_solver: expected condensed or mumps, got '" + linear_solver + "'";
+#else
+  if (linear_solver != "mumps")
+    return "linear_solver: expected mumps (this build has no condensed solver: Ipopt is not "
+           "3.11.9), got '" +
+           linear_solver + "'";
+#endif
   if (!(path.margin >= 0)) return "path.margin: must be >= 0 m";
   if (!(path.cap_distance > path.margin)) return "path.cap_distance: must exceed path.margin";
   if (path.samples_per_segment < 2) return "path.samples_per_segment: must be >= 2";
@@ -564,7 +586,20 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
       res.wall_time_s = elapsed();
       return res;
     }
+#if STYLECOST_CONDENSED_KKT
+    if (options_.linear_solver == "condensed") {
+      o.SetStringValue("linear_solver", "custom");
+      Ipopt::SmartPtr<Ipopt::AugSystemSolver> kkt = new CondensedKktSolver;
+      Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder = new Ipopt::AlgorithmBuilder(kkt);
+      Ipopt::SmartPtr<Ipopt::NLP> adapter =
+          new Ipopt::TNLPAdapter(Ipopt::GetRawPtr(nlp), Ipopt::ConstPtr(app->Jnlst()));
+      st = app->OptimizeNLP(adapter, builder);
+    } else {
+      st = app->OptimizeTNLP(nlp);
+    }
+#else
     st = app->OptimizeTNLP(nlp);
+#endif
     auto stats = app->Statistics();
     if (IsValid(stats)) res.iterations += stats->IterationCount();
     x = nlp->solution();

@@ -51,6 +51,10 @@ struct PlannerOptions {
   // initial guess with it, the others start from random bends.
   double restart_mu_init = 0.1;
   int print_level = 0;  // Ipopt print_level (0: silent)
+  // The KKT systems: "condensed" (core/kkt_solver.h: slacks and multipliers eliminated, banded
+  // Cholesky; needs the Ipopt 3.11.9 this builds with) or "mumps" (Ipopt's sparse LDL').
+  std::string linear_solver = DefaultLinearSolver();
+  static const char* DefaultLinearSolver();
   // Add the collision rows' curvature to the Lagrangian Hessian (see PathConstraints::AddHessian);
   // false: the cost's Hessian only, as sequential convex methods do.
   bool constraint_hessian = true;

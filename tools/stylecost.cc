@@ -22,6 +22,9 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(CLI::PositiveNumber);
   c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
       ->check(CLI::Range(0, 12));
+  c->add_option("--linear-solver", p->linear_solver,
+                "KKT solver: condensed (banded Cholesky) or mumps")
+      ->check(CLI::IsMember({"condensed", "mumps"}));
 }
 
 void AddServerOptions(CLI::App* c, ServerOptions* o) {

@@ -80,6 +80,34 @@ TEST_CASE("Path checks that skip far pairs find exactly what checking every pair
   CHECK(compared == 36);
 }
 
+#if STYLECOST_CONDENSED_KKT
+TEST_CASE("The condensed KKT solver and MUMPS plan the same trajectories") {
+  int compared = 0;
+  for (const char* name : {"carry", "place", "handover"}) {
+    const Task task = LoadTask(ResolveTaskPath(name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    PlannerOptions mumps;
+    mumps.linear_solver = "mumps";
+    REQUIRE(PlannerOptions{}.linear_solver == "condensed");
+    Planner a(model->world(), PlannerOptions{}), b(model->world(), mumps);
+    const WeightedSumCost cost = Ssd();
+    for (const auto& i : GenerateInstances(task, model->world(), 5, 21)) {
+      Trajectory ta, tb;
+      const SolveResult ra = a.Plan(cost, i.start, i.goal, 10, task.duration, i.name, &ta);
+      const SolveResult rb = b.Plan(cost, i.start, i.goal, 10, task.duration, i.name, &tb);
+      INFO(name << "/" << i.name << ": " << ra.message << " | " << rb.message);
+      REQUIRE(ra.ok());
+      REQUIRE(rb.ok());
+      // Same local optimum to the solver's tolerance (1e-3 scaled KKT error).
+      CHECK(std::abs(ra.cost - rb.cost) <= 2e-3 * std::max(1.0, rb.cost));
+      CHECK((ta.waypoints - tb.waypoints).cwiseAbs().maxCoeff() < 0.02);
+      ++compared;
+    }
+  }
+  CHECK(compared == 15);
+}
+#endif
+
 TEST_CASE("Planning is deterministic") {
   const Task task = LoadTask(ResolveTaskPath("carry"));
   const auto model = MujocoModel::Load(task.scene_path);
