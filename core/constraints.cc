@@ -328,12 +328,13 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
             Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
         }
         const Eigen::MatrixXd& Hq = hk[k * P + p];
-        for (int a = 0; a < ncw; ++a)
-          for (int b = 0; b < ncw; ++b)
-            for (int ja = 0; ja < J; ++ja)
-              for (int jb = 0; jb < J; ++jb)
-                Hw(a * J + ja, b * J + jb) +=
-                    w[e] * cw[a] * cw[b] * Hq(grp.joints[ja], grp.joints[jb]);
+        Eigen::MatrixXd& HqJ = hess_qj_;  // Hq on the group's joints
+        HqJ.resize(J, J);
+        for (int jb = 0; jb < J; ++jb)
+          for (int ja = 0; ja < J; ++ja) HqJ(ja, jb) = Hq(grp.joints[ja], grp.joints[jb]);
+        for (int b = 0; b < ncw; ++b)
+          for (int a = 0; a < ncw; ++a)
+            Hw.block(a * J, b * J, J, J) += (w[e] * cw[a] * cw[b]) * HqJ;
       }
       // Soft-min curvature: -(1/tau) (sum_k w_k G_k G_k^T - Gbar Gbar^T).
       const Eigen::Map<const Eigen::VectorXd> wv(w.data(), w.size());

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <map>
+#include <utility>
 
 #include "core/third_party/ipopt/IpTripletHelper.hpp"
 
@@ -58,6 +60,35 @@ void CondensedKktSolver::Read(const Ipopt::Matrix* M, Triplets* t) {
   }
 }
 
+void CondensedKktSolver::Group(const Triplets& t, int m, RowGroups* out) {
+  out->row = t.row;
+  out->col = t.col;
+  out->m = m;
+  out->groups.clear();
+  // Each row's entries in ascending column order; a duplicated entry keeps its own slot.
+  std::vector<std::vector<std::pair<int, int>>> rows(m);  // (column, entry)
+  for (size_t k = 0; k < t.row.size(); ++k)
+    rows[t.row[k]].push_back({t.col[k], static_cast<int>(k)});
+  std::map<std::vector<int>, int> index;
+  std::vector<int> cols;
+  for (int r = 0; r < m; ++r) {
+    auto& e = rows[r];
+    if (e.empty()) continue;
+    std::sort(e.begin(), e.end());
+    cols.clear();
+    for (const auto& ce : e) cols.push_back(ce.first);
+    auto it = index.find(cols);
+    if (it == index.end()) {
+      it = index.emplace(cols, static_cast<int>(out->groups.size())).first;
+      out->groups.push_back({});
+      out->groups.back().cols = cols;
+    }
+    RowGroups::G& g = out->groups[it->second];
+    g.rows.push_back(r);
+    for (const auto& ce : e) g.entries.push_back(ce.second);
+  }
+}
+
 bool CondensedKktSolver::Factor(const Ipopt::SymMatrix* W, double W_factor,
                                 const Ipopt::Vector* D_x, double delta_x, const Ipopt::Vector* D_s,
                                 double delta_s, const Ipopt::Matrix* J_c, const Ipopt::Vector* D_c,
@@ -107,29 +138,28 @@ bool CondensedKktSolver::Factor(const Ipopt::SymMatrix* W, double W_factor,
   }
   const Eigen::VectorXd dx = Values(D_x, n);
   for (int j = 0; j < n; ++j) band_(0, j) += dx[j] + delta_x;
-  // J' Sigma J, row by row (rows gathered from the triplets).
-  auto add_rows = [&](const Triplets& t, int m, const Eigen::VectorXd& sigma) {
-    std::vector<int> start(m + 1, 0);
-    for (int r : t.row) ++start[r + 1];
-    for (int r = 0; r < m; ++r) start[r + 1] += start[r];
-    std::vector<int> order(t.row.size()), fill(start.begin(), start.end() - 1);
-    for (size_t k = 0; k < t.row.size(); ++k) order[fill[t.row[k]]++] = static_cast<int>(k);
-    for (int r = 0; r < m; ++r) {
-      const double s = sigma[r];
-      for (int a = start[r]; a < start[r + 1]; ++a) {
-        const int ka = order[a];
-        const double va = s * t.val[ka];
-        for (int b = start[r]; b < start[r + 1]; ++b) {
-          const int kb = order[b];
-          // Every ordered pair whose first column is the larger: each lower-triangle product
-          // once, and duplicated entries of a column summed correctly.
-          if (t.col[ka] >= t.col[kb]) band_(t.col[ka] - t.col[kb], t.col[kb]) += va * t.val[kb];
-        }
+  // J' Sigma J by groups of rows with the same columns (a trajectory's rows share their
+  // segment's window): one small dense product per group.
+  auto add_rows = [&](const Triplets& t, int m, const Eigen::VectorXd& sigma, RowGroups* cache) {
+    if (!(cache->row == t.row && cache->col == t.col && cache->m == m)) Group(t, m, cache);
+    for (const RowGroups::G& g : cache->groups) {
+      const int k = static_cast<int>(g.rows.size()), w = static_cast<int>(g.cols.size());
+      Eigen::MatrixXd& V = scratch_v_;
+      V.resize(k, w);
+      for (int i = 0; i < k; ++i) {
+        const double sq = std::sqrt(sigma[g.rows[i]]);
+        for (int c = 0; c < w; ++c) V(i, c) = sq * t.val[g.entries[i * w + c]];
       }
+      Eigen::MatrixXd& M = scratch_m_;
+      M.setZero(w, w);
+      M.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose());
+      for (int b = 0; b < w; ++b)
+        for (int a = b; a < w; ++a)  // two slots of one column: both products of the pair
+          add(g.cols[a], g.cols[b], (a != b && g.cols[a] == g.cols[b] ? 2 : 1) * M(a, b));
     }
   };
-  add_rows(jd_, md, sigma_d_);
-  add_rows(jc_, mc, sigma_c_);
+  add_rows(jd_, md, sigma_d_, &groups_d_);
+  add_rows(jc_, mc, sigma_c_, &groups_c_);
 
   ++factorizations_;
   Eigen::MatrixXd copy = band_;

@@ -63,6 +63,18 @@ class CondensedKktSolver : public Ipopt::AugSystemSolver {
               const Ipopt::Vector* D_c, double delta_c, const Ipopt::Matrix* J_d,
               const Ipopt::Vector* D_d, double delta_d, int n, int mc, int md);
   static void Read(const Ipopt::Matrix* M, Triplets* t);
+  // Rows of a triplet matrix grouped by their column lists, for J' Sigma J.
+  struct RowGroups {
+    struct G {
+      std::vector<int> cols;     // ascending (a duplicated entry appears twice)
+      std::vector<int> rows;     // rows of the group
+      std::vector<int> entries;  // triplet index of rows[i]'s c-th column: [i * cols + c]
+    };
+    std::vector<int> row, col;  // the structure this grouping is for
+    int m = -1;
+    std::vector<G> groups;
+  };
+  static void Group(const Triplets& t, int m, RowGroups* out);
 
   Tags tags_;
   bool have_factor_ = false;
@@ -73,7 +85,9 @@ class CondensedKktSolver : public Ipopt::AugSystemSolver {
   Triplets jc_, jd_, w_;
   Eigen::VectorXd a_s_, sigma_d_, sigma_c_;
   Eigen::MatrixXd band_;  // (kd + 1) x n, LAPACK lower band storage; Cholesky factor once factored
-  Eigen::MatrixXd dense_lu_input_;  // S when it is not positive definite (for a plain solve)
+  Eigen::MatrixXd dense_lu_input_;
+  RowGroups groups_c_, groups_d_;
+  Eigen::MatrixXd scratch_v_, scratch_m_;  // S when it is not positive definite (for a plain solve)
 };
 
 }  // namespace stylecost

@@ -271,11 +271,18 @@ std::string Fmt(const char* f, double v) {
 
 }  // namespace
 
+struct Planner::IpoptState {
+  ::Ipopt::SmartPtr<::Ipopt::IpoptApplication> app;
+  bool initialized = false;
+};
+
 Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
-    : world_(world), options_(options), checker_(world) {
+    : world_(world), options_(options), checker_(world), ipopt_(std::make_unique<IpoptState>()) {
   const std::string err = options.Validate();
   if (!err.empty()) throw InputError("planner options: " + err);
 }
+
+Planner::~Planner() = default;
 
 std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double threshold) {
   checker_.SetConfiguration(q);
@@ -563,8 +570,11 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     cons.RelaxEndLimitRows(start, goal);
     Ipopt::SmartPtr<TrajectoryNlp> nlp =
         new TrajectoryNlp(cost, cons, &checker_, robot, x, options_.constraint_hessian);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->RethrowNonIpoptException(true);
+    if (Ipopt::IsNull(ipopt_->app)) {
+      ipopt_->app = IpoptApplicationFactory();
+      ipopt_->app->RethrowNonIpoptException(true);
+    }
+    Ipopt::IpoptApplication* app = Ipopt::GetRawPtr(ipopt_->app);
     auto& o = *app->Options();
     o.SetIntegerValue("print_level", options_.print_level);
     o.SetStringValue("sb", "yes");
@@ -580,12 +590,13 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     o.SetStringValue("mu_strategy", "monotone");
     o.SetNumericValue("bound_relax_factor", 0.0);
     o.SetNumericValue("mu_init", mu_ > 0 ? mu_ : options_.mu_init);
-    if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    if (!ipopt_->initialized && app->Initialize("") != Ipopt::Solve_Succeeded) {
       res.status = SolveStatus::kSolverError;
       res.message = what + ": Ipopt failed to initialize";
       res.wall_time_s = elapsed();
       return res;
     }
+    ipopt_->initialized = true;
 #if STYLECOST_CONDENSED_KKT
     if (options_.linear_solver == "condensed") {
       o.SetStringValue("linear_solver", "custom");
@@ -595,6 +606,7 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
           new Ipopt::TNLPAdapter(Ipopt::GetRawPtr(nlp), Ipopt::ConstPtr(app->Jnlst()));
       st = app->OptimizeNLP(adapter, builder);
     } else {
+      o.SetStringValue("linear_solver", "mumps");
       st = app->OptimizeTNLP(nlp);
     }
 #else

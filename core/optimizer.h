@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -123,6 +124,7 @@ struct SolveResult {
 class Planner {
  public:
   Planner(const CollisionWorld& world, const PlannerOptions& options);
+  ~Planner();
   const PlannerOptions& options() const { return options_; }
   // Plans from start to goal with T waypoints. `what` names the problem in messages
   // ("carry/train_1"). initial (D x T) seeds the solve; default: the straight line.
@@ -156,6 +158,8 @@ class Planner {
   PlannerOptions options_;
   double mu_ = 0;  // barrier parameter of the current attempt
   CollisionChecker checker_;
+  struct IpoptState;  // one IpoptApplication for every solve (option registration is not free)
+  std::unique_ptr<IpoptState> ipopt_;
 };
 
 }  // namespace stylecost

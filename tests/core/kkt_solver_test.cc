@@ -77,6 +77,12 @@ System Random(std::mt19937_64* rng, int n, int mc, int md, double w_shift, bool 
         v.push_back(g(*rng));
         (*dense)(row, c0 + k) += v.back();
       }
+      if (row % 5 == 1) {  // a duplicated entry: Ipopt sums them
+        r.push_back(row + 1);
+        c.push_back(c0 + 1);
+        v.push_back(g(*rng));
+        (*dense)(row, c0) += v.back();
+      }
     }
     SmartPtr<Ipopt::GenTMatrixSpace> sp =
         new Ipopt::GenTMatrixSpace(m, n, static_cast<int>(r.size()), r.data(), c.data());
