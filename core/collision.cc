@@ -118,6 +118,78 @@ double PointBoxDistance(const Eigen::Vector3d& p, const Eigen::Isometry3d& X,
 
 }  // namespace
 
+double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
+                              const Eigen::Vector3d& p1, const Eigen::Vector3d& d1) {
+  // Ericson, Real-Time Collision Detection, 5.1.9: closest points of p0 + s d0 and p1 + t d1,
+  // s, t in [0, 1].
+  const Eigen::Vector3d r = p0 - p1;
+  const double a = d0.squaredNorm(), e = d1.squaredNorm(), f = d1.dot(r);
+  constexpr double kEps = 1e-18;
+  double sp = 0, tp = 0;
+  if (a <= kEps && e <= kEps) return r.norm();
+  if (a <= kEps) {
+    tp = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d0.dot(r);
+    if (e <= kEps) {
+      sp = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d0.dot(d1), denom = a * e - b * b;
+      sp = denom > kEps * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      tp = (b * sp + f) / e;
+      if (tp < 0) {
+        tp = 0;
+        sp = std::clamp(-c / a, 0.0, 1.0);
+      } else if (tp > 1) {
+        tp = 1;
+        sp = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + sp * d0 - p1 - tp * d1).norm();
+}
+
+double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d,
+                          const Eigen::Vector3d& h) {
+  // dist^2(t) = sum_i max(|a_i + t d_i| - h_i, 0)^2 is quadratic between the parameters where
+  // a coordinate crosses a face plane: minimize it exactly on each such interval.
+  double cut[8];
+  int nc = 0;
+  cut[nc++] = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) continue;
+    for (double side : {-h[i], h[i]}) {
+      const double t = (side - a[i]) / d[i];
+      if (t > 0.0 && t < 1.0) cut[nc++] = t;
+    }
+  }
+  cut[nc++] = 1.0;
+  for (int i = 1; i < nc; ++i)  // insertion sort of at most 8
+    for (int j = i; j > 0 && cut[j - 1] > cut[j]; --j) std::swap(cut[j - 1], cut[j]);
+  double best = 1e300;
+  for (int k = 0; k + 1 < nc; ++k) {
+    const double t0 = cut[k], t1 = cut[k + 1], tm = 0.5 * (t0 + t1);
+    double A = 0, B = 0, C = 0;  // A t^2 + B t + C on [t0, t1]
+    for (int i = 0; i < 3; ++i) {
+      const double x = a[i] + tm * d[i];
+      double o;  // offset of the face plane the coordinate is beyond
+      if (x > h[i])
+        o = a[i] - h[i];
+      else if (x < -h[i])
+        o = a[i] + h[i];
+      else
+        continue;
+      A += d[i] * d[i];
+      B += 2 * o * d[i];
+      C += o * o;
+    }
+    const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : t0;
+    best = std::min(best, (A * t + B) * t + C);
+    if (t1 == t0) break;
+  }
+  return std::sqrt(std::max(0.0, best));
+}
+
 CollisionChecker::CollisionChecker(const CollisionWorld& world)
     : world_(world), impl_(std::make_unique<Impl>()) {
   const int n = world.num_shapes();
@@ -154,19 +226,55 @@ void CollisionChecker::SetConfiguration(const Eigen::Ref<const Eigen::VectorXd>&
   }
 }
 
-double CollisionChecker::LowerBound(int p) const {
+double CollisionChecker::LowerBound(int p, double cap) const {
   const auto& pr = world_.pairs[p];
   const Shape& a = world_.shape(pr[0]);
   const Shape& b = world_.shape(pr[1]);
-  const Eigen::Vector3d ca = shape_pose_[pr[0]].translation();
-  if (b.type == Shape::Type::kBox)
-    return PointBoxDistance(ca, shape_pose_[pr[1]], b.size) - a.BoundingRadius();
-  return (ca - shape_pose_[pr[1]].translation()).norm() - a.BoundingRadius() - b.BoundingRadius();
+  const Eigen::Isometry3d& Xa = shape_pose_[pr[0]];
+  const Eigen::Isometry3d& Xb = shape_pose_[pr[1]];
+  const Eigen::Vector3d ca = Xa.translation();
+  // Bounding spheres first (box: the box itself against a's sphere). Valid only while they do
+  // not overlap: a penetrating core's depth can go below it.
+  const double sphere =
+      b.type == Shape::Type::kBox
+          ? PointBoxDistance(ca, Xb, b.size) - a.BoundingRadius()
+          : (ca - Xb.translation()).norm() - a.BoundingRadius() - b.BoundingRadius();
+  if (sphere >= 0 && sphere >= cap) return sphere;
+  // a's core: a segment (capsule) or a point (sphere), world frame, against b.
+  const double ha = a.type == Shape::Type::kCapsule ? a.size[1] : 0.0;
+  const Eigen::Vector3d a0 = ca - ha * Xa.linear().col(2), da = 2 * ha * Xa.linear().col(2);
+  double core = 0;
+  switch (b.type) {
+    case Shape::Type::kBox: {  // exact outside
+      const Eigen::Matrix3d Rt = Xb.linear().transpose();
+      core = SegmentBoxDistance(Rt * (a0 - Xb.translation()), Rt * da, b.size);
+      // The core touches or enters the box: Distance's depth (the deepest of points along the
+      // core) is at least minus the smallest half-extent.
+      if (core <= 0) return -b.size.minCoeff() - a.size[0] - 2e-7;
+      break;
+    }
+    case Shape::Type::kSphere:  // exact; below the depth of any core point inside
+      core = SegmentSegmentDistance(a0, da, Xb.translation(), Eigen::Vector3d::Zero()) - b.size[0];
+      break;
+    case Shape::Type::kCapsule:     // the same
+    case Shape::Type::kCylinder: {  // the capsule about the cylinder's axis contains it
+      const Eigen::Vector3d zb = Xb.linear().col(2);
+      core = SegmentSegmentDistance(a0, da, Xb.translation() - b.size[1] * zb, 2 * b.size[1] * zb) -
+             b.size[0];
+      break;
+    }
+  }
+  // libccd's GJK comes out up to ~1.3e-4 (relative) below the exact distance (measured on
+  // random capsule-box pairs), and Distance treats cores within 1e-7 m as touching: with this
+  // slack a pair the bound caps is one FCL would report at or above the cap too, so results
+  // equal those of calling FCL for every pair.
+  const double lb = core - 1e-3 * std::abs(core) - 2e-7 - a.size[0];
+  return sphere >= 0 ? std::max(sphere, lb) : lb;
 }
 
 PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) {
   PairDistance out;
-  const double lb = LowerBound(p);
+  const double lb = LowerBound(p, cap);
   if (lb >= cap) {
     out.distance = cap;
     out.capped = true;

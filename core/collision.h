@@ -65,7 +65,9 @@ class CollisionChecker {
   std::vector<std::string> PairsCloserThan(double threshold);
 
  private:
-  double LowerBound(int p) const;
+  // A lower bound of pair p's distance: bounding spheres, and where they are below cap, the
+  // core against the obstacle (exact for boxes, spheres and capsules; cylinders as capsules).
+  double LowerBound(int p, double cap) const;
   const CollisionWorld& world_;
   KinematicsData kin_;
   std::vector<Eigen::Isometry3d> shape_pose_;  // world
@@ -73,5 +75,12 @@ class CollisionChecker {
   std::unique_ptr<Impl> impl_;
   Eigen::MatrixXd Ja_, Jb_;
 };
+
+// Distance between the segments p0 + s d0 and p1 + t d1 (s, t in [0, 1]); d = 0 is a point.
+double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
+                              const Eigen::Vector3d& p1, const Eigen::Vector3d& d1);
+// Distance from the segment a + t d (t in [0, 1]) to the box [-h, h] (same frame); 0 inside.
+double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d,
+                          const Eigen::Vector3d& h);
 
 }  // namespace stylecost
