@@ -302,11 +302,12 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
   Eigen::VectorXd pj = Eigen::VectorXd::Constant(r.dof(), 1e9);
   std::vector<Eigen::Isometry3d> last(na);
   // Conservative advancement: a pair whose distance was d at its last evaluation, with every
-  // point of every arm shape moved by at most `moved` since (the sum of the step travels), is
-  // still >= d - 2 moved apart. While that bound exceeds the pair's smallest distance so far it
-  // cannot lower it, so it is not evaluated. The results equal those of evaluating every pair.
-  std::vector<double> bound(P, -1e9), moved(P, 0.0);
-  auto check = [&](double tau, double step_travel) {
+  // point of its shapes moved by at most `moved` since (the sum of both shapes' step travels;
+  // an obstacle does not move), is still >= d - moved apart. While that bound exceeds the
+  // pair's smallest distance so far it cannot lower it, so it is not evaluated. The results
+  // equal those of evaluating every pair.
+  std::vector<double> bound(P, -1e9), moved(P, 0.0), shape_travel(na, 0.0);
+  auto check = [&](double tau) {
     const Eigen::VectorXd q = PathPoint(x, tau);
     for (int j = 0; j < r.dof(); ++j) {
       const double room = std::min(q[j] - r.lower[j], r.upper[j] - q[j]);
@@ -317,8 +318,9 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
       }
     }
     for (int p = 0; p < P; ++p) {
-      moved[p] += step_travel;
-      if (options_.check_skipping && bound[p] - 2.0 * moved[p] > pp[p] + 1e-12) continue;
+      const auto& pr = world_.pairs[p];
+      moved[p] += shape_travel[pr[0]] + (pr[1] < na ? shape_travel[pr[1]] : 0.0);
+      if (options_.check_skipping && bound[p] - moved[p] > pp[p] + 1e-12) continue;
       double lb;
       const PairDistance d = checker_.Distance(p, pp[p], &lb);
       bound[p] = lb;
@@ -333,20 +335,21 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
     }
     for (int i = 0; i < na; ++i) last[i] = checker_.shape_pose(i);
   };
-  // Largest travel of any point of any arm shape from the last checked pose (m): centre travel
-  // plus rotation angle times the shape's bounding radius.
+  // Largest travel of any point of each arm shape from the last checked pose (m): centre
+  // travel plus rotation angle times the shape's bounding radius; returns the largest.
   auto travel = [&]() {
     double m = 0;
     for (int i = 0; i < na; ++i) {
       const Eigen::Isometry3d& X = checker_.shape_pose(i);
       const double angle = Eigen::AngleAxisd(X.linear() * last[i].linear().transpose()).angle();
-      m = std::max(m, (X.translation() - last[i].translation()).norm() +
-                          angle * r.shapes[i].BoundingRadius());
+      shape_travel[i] =
+          (X.translation() - last[i].translation()).norm() + angle * r.shapes[i].BoundingRadius();
+      m = std::max(m, shape_travel[i]);
     }
     return m;
   };
   checker_.SetConfiguration(PathPoint(x, 0.0));
-  check(0.0, 0.0);
+  check(0.0);
   double tau = 0.0, step = 0.125;
   const double end = T - 1;
   while (tau < end) {
@@ -359,7 +362,7 @@ PathCheck Planner::CheckPath(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
       checker_.SetConfiguration(PathPoint(x, next));
       m = travel();
     }
-    check(next, m);
+    check(next);
     tau = next;
     if (out.min_clearance < stop_below) break;
     if (m < 0.5 * spacing) step *= 1.5;
@@ -416,17 +419,18 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
 }
 
 Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
-                                      int T, Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint,
-                                      bool* checks_valid) {
+                                      int T, Eigen::VectorXd* per_pair,
+                                      Eigen::VectorXd* per_joint) {
   const Eigen::MatrixXd line = StraightLine(start, goal, T);
   const RobotModel& r = world_.robot;
   // The straight line's check is complete (no early stop): it serves row selection if kept.
   double best = CheckPath(line, options_.guess_check_spacing, per_pair, per_joint).min_clearance;
-  *checks_valid = true;
   Eigen::MatrixXd out = line;
   if (best >= options_.path.margin || options_.guess_bend <= 0) return out;
   // The straight line collides: try it bent (sin(pi t / (T - 1)) profile) along each joint
-  // with less than a full turn of range, both ways, and keep the clearest.
+  // with less than a full turn of range, both ways, and keep the clearest. A candidate's check
+  // stops once it falls below the best so far; the best one's is complete.
+  Eigen::VectorXd pp, pj;
   for (int j = 0; j < r.dof(); ++j) {
     if (!(r.upper[j] - r.lower[j] < 2 * M_PI)) continue;
     for (double sign : {1.0, -1.0}) {
@@ -435,10 +439,12 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
         x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
                              r.lower[j], r.upper[j]);
       const double c =
-          CheckPath(x, options_.guess_check_spacing, nullptr, nullptr, 0.3, best).min_clearance;
-      if (c > best) {
+          CheckPath(x, options_.guess_check_spacing, &pp, &pj, 0.3, best).min_clearance;
+      if (c > best) {  // then the check did not stop early: it serves row selection
         best = c;
         out = x;
+        *per_pair = pp;
+        *per_joint = pj;
       }
     }
   }
@@ -483,14 +489,15 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
         x.col(t) = (1 - a) * via[i - 1] + a * via[i];
       }
       const double c =
-          CheckPath(x, options_.guess_check_spacing, nullptr, nullptr, 0.3, best).min_clearance;
+          CheckPath(x, options_.guess_check_spacing, &pp, &pj, 0.3, best).min_clearance;
       if (c > best) {
         best = c;
         out = x;
+        *per_pair = pp;
+        *per_joint = pj;
       }
     }
   }
-  *checks_valid = (out.array() == line.array()).all();  // no candidate beat the line
   return out;
 }
 
@@ -532,9 +539,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
   };
   auto tc = std::chrono::steady_clock::now();
   Eigen::VectorXd guess_pp, guess_pj;
-  bool guess_checked = false;
-  Eigen::MatrixXd x =
-      initial ? *initial : InitialGuess(start, goal, T, &guess_pp, &guess_pj, &guess_checked);
+  Eigen::MatrixXd x = initial ? *initial : InitialGuess(start, goal, T, &guess_pp, &guess_pj);
+  const bool guess_checked = !initial;
   if (x.rows() != D || x.cols() != T)
     return fail_input(what + ": initial guess has the wrong size");
   x.col(0) = start;

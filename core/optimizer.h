@@ -146,11 +146,10 @@ class Planner {
   std::vector<std::string> Contacts(const Eigen::VectorXd& q, double threshold = 0.0);
 
  private:
-  // The initial guess (see guess_bend). If *checks_valid is set on return, per_pair and
-  // per_joint hold the complete path check of the returned guess.
+  // The initial guess (see guess_bend); per_pair and per_joint receive the complete path
+  // check of the returned guess (for row selection).
   Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
-                               Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint,
-                               bool* checks_valid);
+                               Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint);
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
                        Trajectory* out, const Eigen::MatrixXd* initial);
