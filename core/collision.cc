@@ -286,6 +286,7 @@ PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) 
   const Shape& sb = world_.shape(pr[1]);
   const bool b_arm = world_.IsArmShape(pr[1]);
   const double ra = sa.size[0], rb = b_arm ? sb.size[0] : 0.0;
+  ++fcl_queries_;
   fcl::DistanceResultd res;
   fcl::distance(impl_->objects[pr[0]].get(), impl_->objects[pr[1]].get(), impl_->request, res);
   Eigen::Vector3d ca = res.nearest_points[0], cb = res.nearest_points[1];

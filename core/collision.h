@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,8 @@ class CollisionChecker {
   void DistanceGradient(int p, const PairDistance& d, Eigen::Ref<Eigen::VectorXd> grad);
   // Smallest distance over all pairs; *pair (may be null) receives its index.
   double MinDistance(int* pair, double cap = 1e9);
+  // FCL distance queries made so far (pairs the lower bound capped are not counted).
+  uint64_t fcl_queries() const { return fcl_queries_; }
   // Names of the pairs closer than `threshold` ("hand_g / table (-0.013 m)").
   std::vector<std::string> PairsCloserThan(double threshold);
 
@@ -74,6 +77,7 @@ class CollisionChecker {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Eigen::MatrixXd Ja_, Jb_;
+  uint64_t fcl_queries_ = 0;
 };
 
 // Distance between the segments p0 + s d0 and p1 + t d1 (s, t in [0, 1]); d = 0 is a point.

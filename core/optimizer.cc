@@ -65,6 +65,7 @@ std::string PlannerOptions::Validate() const {
   if (!(tolerance > 0)) return "tolerance: must be > 0";
   if (!(dense_check_spacing > 0)) return "dense_check_spacing: must be > 0 m";
   if (!(guess_check_spacing > 0)) return "guess_check_spacing: must be > 0 m";
+  if (!(guess_screen_factor >= 1)) return "guess_screen_factor: must be >= 1";
   if (max_refinements < 0) return "max_refinements: must be >= 0";
   return "";
 }
@@ -377,6 +378,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
                           const std::string& what, Trajectory* out,
                           const Eigen::MatrixXd* initial) {
   const auto t0 = std::chrono::steady_clock::now();
+  const uint64_t q0 = checker_.fcl_queries();
   mu_ = options_.mu_init;
   SolveResult res = PlanOnce(cost, start, goal, T, duration, what, out, initial);
   std::mt19937_64 rng(options_.restart_seed);
@@ -412,6 +414,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   res.eval_time_s = eval;
   res.check_time_s = check;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.fcl_queries = checker_.fcl_queries() - q0;
   if (res.restarts > 0)
     res.message += " (after " + std::to_string(res.restarts) + " restart" +
                    (res.restarts > 1 ? "s" : "") + ")";
@@ -429,8 +432,18 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
   if (best >= options_.path.margin || options_.guess_bend <= 0) return out;
   // The straight line collides: try it bent (sin(pi t / (T - 1)) profile) along each joint
   // with less than a full turn of range, both ways, and keep the clearest. A candidate's check
-  // stops once it falls below the best so far; the best one's is complete.
+  // stops once it falls below the best so far; the best one's is complete. A coarse pass
+  // (guess_screen_factor times the spacing) first rejects candidates that already dip below
+  // the best.
   Eigen::VectorXd pp, pj;
+  auto candidate_clearance = [&](const Eigen::MatrixXd& x) {
+    if (options_.guess_screen_factor > 1 &&
+        CheckPath(x, options_.guess_screen_factor * options_.guess_check_spacing, nullptr, nullptr,
+                  0.3, best)
+                .min_clearance <= best)
+      return -1e9;
+    return CheckPath(x, options_.guess_check_spacing, &pp, &pj, 0.3, best).min_clearance;
+  };
   for (int j = 0; j < r.dof(); ++j) {
     if (!(r.upper[j] - r.lower[j] < 2 * M_PI)) continue;
     for (double sign : {1.0, -1.0}) {
@@ -438,8 +451,7 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
       for (int t = 1; t + 1 < T; ++t)
         x(j, t) = std::clamp(x(j, t) + sign * options_.guess_bend * std::sin(M_PI * t / (T - 1)),
                              r.lower[j], r.upper[j]);
-      const double c =
-          CheckPath(x, options_.guess_check_spacing, &pp, &pj, 0.3, best).min_clearance;
+      const double c = candidate_clearance(x);
       if (c > best) {  // then the check did not stop early: it serves row selection
         best = c;
         out = x;
@@ -488,8 +500,7 @@ Eigen::MatrixXd Planner::InitialGuess(const Eigen::VectorXd& start, const Eigen:
         const double a = std::clamp((at - len[i - 1]) / seg, 0.0, 1.0);
         x.col(t) = (1 - a) * via[i - 1] + a * via[i];
       }
-      const double c =
-          CheckPath(x, options_.guess_check_spacing, &pp, &pj, 0.3, best).min_clearance;
+      const double c = candidate_clearance(x);
       if (c > best) {
         best = c;
         out = x;

@@ -34,6 +34,9 @@ struct PlannerOptions {
   // guess_check_spacing). 0 disables bending.
   double guess_bend = 0.5;
   double guess_check_spacing = 0.03;  // m
+  // Candidates are first checked at this many times guess_check_spacing; those that come
+  // closer than the best so far there are not checked finely (1: no coarse pass).
+  double guess_screen_factor = 4.0;
   // Also try reaching the goal (and leaving the start) along the hand's pointing axis from
   // guess_approach metres back (0 disables).
   double guess_approach = 0.15;
@@ -113,8 +116,9 @@ struct SolveResult {
   int pairs_used = 0;       // pairs with collision rows in the final solve
   int constraint_rows = 0;  // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
-  int rounds = 0;    // solves (selection and refinement rounds)
-  int restarts = 0;  // restarts after failed solves
+  int rounds = 0;            // solves (selection and refinement rounds)
+  int restarts = 0;          // restarts after failed solves
+  uint64_t fcl_queries = 0;  // FCL distance queries, all phases (a machine-independent work count)
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }

@@ -558,8 +558,10 @@ int RunBench(const BenchArgs& a) {
                            {"margin_m", a.planner.path.margin},
                            {"samples_per_segment", a.planner.path.samples_per_segment},
                            {"results", nlohmann::json::array()}};
-  std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %8s %8s %7s\n", "task", "T", "n", "success",
-              "median_ms", "p90_ms", "max_ms", "med_iter", "eval_ms", "check_ms", "gen_s");
+  std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %8s %8s %8s %7s\n", "task", "T", "n", "success",
+              "median_ms", "p90_ms", "max_ms", "med_iter", "eval_ms", "check_ms", "fcl_k", "gen_s");
+  std::map<int, std::vector<double>> pooled;  // solve times over all tasks, by T
+  std::map<int, int> pooled_ok;
   for (const std::string& name : a.tasks) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
@@ -570,7 +572,7 @@ int RunBench(const BenchArgs& a) {
     WeightedSumCost cost = MakeCost(a.cost, model->world().robot, a.lambda);
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
-      std::vector<double> times, iters, evals, checks;  // ms; eval: costs and constraints
+      std::vector<double> times, iters, evals, checks, queries;  // ms; eval: costs, constraints
       int ok = 0;
       std::map<std::string, int> statuses;
       for (size_t i = 0; i < instances.size(); ++i) {
@@ -581,16 +583,19 @@ int RunBench(const BenchArgs& a) {
         iters.push_back(r.iterations);
         evals.push_back(1e3 * r.eval_time_s);
         checks.push_back(1e3 * r.check_time_s);
+        queries.push_back(static_cast<double>(r.fcl_queries));
+        pooled[T].push_back(1e3 * r.wall_time_s);
+        pooled_ok[T] += r.ok();
         ok += r.ok();
         statuses[ToString(r.status)]++;
         std::fprintf(stderr, "\r%s T=%d: %zu/%zu", name.c_str(), T, i + 1, instances.size());
       }
       std::fprintf(stderr, "\r%*s\r", 40, "");
       const double rate = ok / static_cast<double>(instances.size());
-      std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %7.2f\n",
+      std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %8.2f %7.2f\n",
                   name.c_str(), T, instances.size(), 100 * rate, Median(times),
                   Quantile(times, 0.9), *std::max_element(times.begin(), times.end()),
-                  Median(iters), Median(evals), Median(checks), gen_s);
+                  Median(iters), Median(evals), Median(checks), 1e-3 * Median(queries), gen_s);
       report["results"].push_back({{"task", name},
                                    {"T", T},
                                    {"n", instances.size()},
@@ -601,9 +606,21 @@ int RunBench(const BenchArgs& a) {
                                    {"median_iterations", Median(iters)},
                                    {"median_eval_ms", Median(evals)},
                                    {"median_check_ms", Median(checks)},
+                                   {"median_fcl_queries", Median(queries)},
                                    {"statuses", statuses},
                                    {"times_ms", times}});
     }
+  }
+  report["pooled"] = nlohmann::json::array();
+  for (const auto& [T, times] : pooled) {  // the figure the speed targets are about
+    const double rate = pooled_ok[T] / static_cast<double>(times.size());
+    std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f\n", "all", T, times.size(), 100 * rate,
+                Median(times), Quantile(times, 0.9), *std::max_element(times.begin(), times.end()));
+    report["pooled"].push_back({{"T", T},
+                                {"n", times.size()},
+                                {"success_rate", rate},
+                                {"median_ms", Median(times)},
+                                {"p90_ms", Quantile(times, 0.9)}});
   }
   if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
   return 0;
