@@ -157,6 +157,7 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
   c.pd.resize((T_ - 1) * S * P);
   if (jac) c.grad.resize(dof_, (T_ - 1) * S * P);
   c.q.resize(dof_, (T_ - 1) * S);
+  if (jac) c.kin.resize((T_ - 1) * S);
   Eigen::VectorXd q(dof_);
   for (int s = 0; s + 1 < T_; ++s)
     for (int k = 0; k <= K; ++k) {
@@ -176,6 +177,7 @@ void PathConstraints::Eval(const Eigen::Ref<const Eigen::MatrixXd>& x, Collision
         continue;
       }
       checker->SetConfiguration(q);
+      if (jac) c.kin[s * S + k] = checker->kinematics();
       for (int p : used_pairs_) {
         const int id = (s * S + k) * P + p;
         const PairDistance d = checker->Distance(p, opt_.cap_distance);
@@ -255,27 +257,22 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
     std::vector<Eigen::MatrixXd>& hk = hess_kin_;
     hk.resize(S * P);
     for (int k = FirstSample(s); k <= LastSample(s); ++k) {
-      bool configured = false;
+      // The sample's kinematics from Eval (k = 0 is the previous segment's last sample).
+      const KinematicsData& kin = c.kin[k == 0 && s > 0 ? (s - 1) * S + K : s * S + k];
       for (int gi = 0; gi < G; ++gi) {
         if (lambda[s * G + gi] == 0.0) continue;
         for (int p : groups_[gi].pairs) {
           const int id = (s * S + k) * P + p;
           if (!c.active[id]) continue;
-          if (!configured) {
-            checker->SetConfiguration(c.q.col(s * S + k));
-            configured = true;
-          }
           Eigen::MatrixXd& Hq = hk[k * P + p];
           Hq.setZero(dof_, dof_);
           const PairDistance& d = c.pd[id];
           const auto& pr = world_.pairs[p];
           const Shape& sa = world_.shape(pr[0]);
-          checker->kinematics().AddPointHessian(r, sa.body, d.point_a + sa.size[0] * d.normal,
-                                                d.normal, 1.0, Hq);
+          kin.AddPointHessian(r, sa.body, d.point_a + sa.size[0] * d.normal, d.normal, 1.0, Hq);
           if (world_.IsArmShape(pr[1])) {
             const Shape& sb = world_.shape(pr[1]);
-            checker->kinematics().AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal,
-                                                  d.normal, -1.0, Hq);
+            kin.AddPointHessian(r, sb.body, d.point_b - sb.size[0] * d.normal, d.normal, -1.0, Hq);
           }
         }
       }

@@ -95,6 +95,7 @@ class PathConstraints {
     std::vector<double> dist;
     std::vector<char> active;
     std::vector<PairDistance> pd;
+    std::vector<KinematicsData> kin;  // forward kinematics of each sample (for AddHessian)
     bool has_grad = false;
   };
   mutable Cache cache_;
