@@ -4,7 +4,7 @@
 //      g = softmin_{k, p} min(cap, d_p(q(s, alpha_k))) >= margin,  alpha_k = k / K, k = 0..K,
 //    over the samples k (and the pairs p of the group):
 //    a smooth lower bound of the minimum; capping lets far pairs skip FCL entirely. Few rows
-//    keep Ipopt's KKT factorization (MUMPS) cheap;
+//    keep the KKT factorization (core/kkt_solver.h) cheap;
 //  - joint limits between waypoints: one linear row per (segment, interior sample, limited
 //    joint): lower <= q_j(s, alpha_k) <= upper (the spline can overshoot a waypoint).
 // The Jacobian sparsity is fixed at construction: row (s, a) touches the interior waypoints among

@@ -108,7 +108,7 @@ struct SolveResult {
   double wall_time_s = 0;
   double eval_time_s = 0;   // of which in cost, constraint and Hessian evaluation,
   double check_time_s = 0;  // in path checks (initial guess, row selection, dense check);
-                            // the rest is Ipopt itself (linear algebra: MUMPS)
+                            // the rest is Ipopt itself (KKT solves, line search)
   double cost = 0;          // total weighted cost
   std::vector<std::pair<std::string, double>> cost_terms;  // unweighted value of each term
   double max_constraint_violation = 0;                     // at the solver's samples (m or rad)
