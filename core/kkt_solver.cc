@@ -127,6 +127,22 @@ bool CondensedKktSolver::Factor(const Ipopt::SymMatrix* W, double W_factor,
   row_spans(jd_, md);
   kd_ = std::min(kd_, std::max(0, n - 1));
 
+  w_factor_ = W_factor;
+  dx_ = Values(D_x, n).array() + delta_x;
+  AssembleBand();
+  ++factorizations_;
+  const int ldab = kd_ + 1;
+  int info = 0;
+  if (n > 0) dpbtrf_("L", &n, &kd_, band_.data(), &ldab, &info, 1);
+  positive_definite_ = info == 0;
+  neg_evals_ = mc + md + (positive_definite_ ? 0 : 1);
+  lu_ready_ = false;
+  have_factor_ = true;
+  return true;
+}
+
+void CondensedKktSolver::AssembleBand() {
+  const int n = n_;
   band_.setZero(kd_ + 1, n);  // band_(i - j, j) = S(i, j), i >= j
   auto add = [&](int i, int j, double v) {
     if (i < j) std::swap(i, j);
@@ -134,10 +150,9 @@ bool CondensedKktSolver::Factor(const Ipopt::SymMatrix* W, double W_factor,
   };
   for (size_t k = 0; k < w_.row.size(); ++k) {
     // A symmetric triplet matrix stores one triangle; an off-diagonal entry stands for two.
-    add(w_.row[k], w_.col[k], W_factor * w_.val[k]);
+    add(w_.row[k], w_.col[k], w_factor_ * w_.val[k]);
   }
-  const Eigen::VectorXd dx = Values(D_x, n);
-  for (int j = 0; j < n; ++j) band_(0, j) += dx[j] + delta_x;
+  for (int j = 0; j < n; ++j) band_(0, j) += dx_[j];
   // J' Sigma J by groups of rows with the same columns (a trajectory's rows share their
   // segment's window): one small dense product per group.
   auto add_rows = [&](const Triplets& t, int m, const Eigen::VectorXd& sigma, RowGroups* cache) {
@@ -158,27 +173,8 @@ bool CondensedKktSolver::Factor(const Ipopt::SymMatrix* W, double W_factor,
           add(g.cols[a], g.cols[b], (a != b && g.cols[a] == g.cols[b] ? 2 : 1) * M(a, b));
     }
   };
-  add_rows(jd_, md, sigma_d_, &groups_d_);
-  add_rows(jc_, mc, sigma_c_, &groups_c_);
-
-  ++factorizations_;
-  Eigen::MatrixXd copy = band_;
-  const int ldab = kd_ + 1;
-  int info = 0;
-  if (n > 0) dpbtrf_("L", &n, &kd_, band_.data(), &ldab, &info, 1);
-  positive_definite_ = info == 0;
-  neg_evals_ = mc + md + (positive_definite_ ? 0 : 1);
-  if (!positive_definite_) {
-    // Kept for a solve without an inertia check (Ipopt rarely asks for one).
-    dense_lu_input_.setZero(n, n);
-    for (int j = 0; j < n; ++j)
-      for (int o = 0; o <= kd_ && j + o < n; ++o) {
-        dense_lu_input_(j + o, j) = copy(o, j);
-        dense_lu_input_(j, j + o) = copy(o, j);
-      }
-  }
-  have_factor_ = true;
-  return true;
+  add_rows(jd_, md_, sigma_d_, &groups_d_);
+  add_rows(jc_, mc_, sigma_c_, &groups_c_);
 }
 
 ESymSolverStatus CondensedKktSolver::MultiSolve(
@@ -237,8 +233,15 @@ ESymSolverStatus CondensedKktSolver::MultiSolve(
       if (n > 0) dpbtrs_("L", &n, &kd_, &one, band_.data(), &ldab, x.data(), &n, &info, 1);
       if (info != 0) return Ipopt::SYMSOLVER_FATAL_ERROR;
     } else {
-      Eigen::PartialPivLU<Eigen::MatrixXd> lu(dense_lu_input_);
-      x = lu.solve(x);
+      if (!lu_ready_) {  // a solve without an inertia check (Ipopt rarely asks for one)
+        AssembleBand();  // the failed Cholesky overwrote it
+        Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+        for (int j = 0; j < n; ++j)
+          for (int o = 0; o <= kd_ && j + o < n; ++o) S(j + o, j) = S(j, j + o) = band_(o, j);
+        lu_.compute(S);
+        lu_ready_ = true;
+      }
+      x = lu_.solve(x);
       if (!x.allFinite()) return Ipopt::SYMSOLVER_SINGULAR;
     }
     const Eigen::VectorXd d = sigma_d_.cwiseProduct(mult(jd_, x, md) - rd_s);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <vector>
 
 #include "core/third_party/ipopt/IpAugSystemSolver.hpp"
@@ -63,6 +64,8 @@ class CondensedKktSolver : public Ipopt::AugSystemSolver {
               const Ipopt::Vector* D_c, double delta_c, const Ipopt::Matrix* J_d,
               const Ipopt::Vector* D_d, double delta_d, int n, int mc, int md);
   static void Read(const Ipopt::Matrix* M, Triplets* t);
+  // S into band_ from the triplets, Sigmas, w_factor_ and dx_ of the last Factor.
+  void AssembleBand();
   // Rows of a triplet matrix grouped by their column lists, for J' Sigma J.
   struct RowGroups {
     struct G {
@@ -85,7 +88,10 @@ class CondensedKktSolver : public Ipopt::AugSystemSolver {
   Triplets jc_, jd_, w_;
   Eigen::VectorXd a_s_, sigma_d_, sigma_c_;
   Eigen::MatrixXd band_;  // (kd + 1) x n, LAPACK lower band storage; Cholesky factor once factored
-  Eigen::MatrixXd dense_lu_input_;
+  double w_factor_ = 1;
+  Eigen::VectorXd dx_;                       // D_x + delta_x
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // of S when it is not positive definite
+  bool lu_ready_ = false;
   RowGroups groups_c_, groups_d_;
   Eigen::MatrixXd scratch_v_, scratch_m_;  // S when it is not positive definite (for a plain solve)
 };
