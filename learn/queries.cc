@@ -47,4 +47,10 @@ std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Pl
   return out;
 }
 
+std::vector<std::pair<int, int>> QueryPairs(int variations) {
+  std::vector<std::pair<int, int>> out;
+  for (int k = 0; k < variations; ++k) out.push_back({k % 2 == 1 ? k : 0, k + 1});
+  return out;
+}
+
 }  // namespace stylecost

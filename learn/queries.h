@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/optimizer.h"
@@ -28,5 +29,10 @@ struct QueryOptions {
 std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Planner* checker,
                                         const QueryOptions& o, std::mt19937_64* rng,
                                         int* redraws = nullptr);
+
+// The queries over the motions {x0, x'_1, ..., x'_n} (index 0 is x0, k is x'_k), as the paper
+// pairs them: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...; n pairs for n variations.
+// The learning loop and the held-out pool both pair this way.
+std::vector<std::pair<int, int>> QueryPairs(int variations);
 
 }  // namespace stylecost

@@ -338,11 +338,22 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
   }
 }
 
-std::unique_ptr<Rater> MakeRater(const std::string& kind, const std::string& style, double beta,
-                                 double lapse, uint64_t seed, const std::string& command) {
-  if (kind == "simulated") return std::make_unique<SimulatedRater>(style, beta, lapse, seed);
-  if (kind == "external") return std::make_unique<ExternalRater>(command);
-  throw InputError("rater: unknown kind '" + kind + "' (expected simulated or external)");
+const char* ToString(RaterKind k) {
+  switch (k) {
+    case RaterKind::kSimulated:
+      return "simulated";
+    case RaterKind::kExternal:
+      return "external";
+    case RaterKind::kHuman:
+      return "human";
+  }
+  return "?";
+}
+
+std::optional<RaterKind> RaterKindFromString(const std::string& s) {
+  for (RaterKind k : {RaterKind::kSimulated, RaterKind::kExternal, RaterKind::kHuman})
+    if (s == ToString(k)) return k;
+  return std::nullopt;
 }
 
 }  // namespace stylecost

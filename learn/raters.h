@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ class Rater {
     for (size_t i = 0; i < qs.size(); ++i) on_answer(i, Answer(qs[i]));
   }
   virtual std::string Describe() const = 0;
+  // Called once when the learning job asks no more (the labeling page is told so).
+  virtual void Finish() {}
 };
 
 class RaterError : public std::runtime_error {
@@ -134,7 +137,19 @@ class ExternalRater final : public Rater {
   std::string buffer_;
 };
 
-std::unique_ptr<Rater> MakeRater(const std::string& kind, const std::string& style, double beta,
-                                 double lapse, uint64_t seed, const std::string& command);
+// Who answers a style's queries, as an experiment file or `stylecost train` describes it. The
+// one factory that builds a Rater from it is learn/people/rater_factory.h (it knows people too).
+enum class RaterKind { kSimulated, kExternal, kHuman };
+const char* ToString(RaterKind k);  // "simulated", "external", "human"
+std::optional<RaterKind> RaterKindFromString(const std::string& s);
+
+struct RaterConfig {
+  RaterKind kind = RaterKind::kSimulated;
+  double beta = 5;        // simulated: rationality, per unit of score
+  double lapse = 0.05;    // simulated: probability of a random answer
+  double tie_band = 0;    // simulated: |score difference| below this is a tie
+  std::string command;    // external: run through /bin/sh
+  double timeout_s = 30;  // external: per answer; human: per batch (0: none)
+};
 
 }  // namespace stylecost

@@ -102,6 +102,42 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
   return out;
 }
 
+std::vector<TrainingScene> LoadTrainingScenes(
+    const std::vector<std::string>& tasks,
+    const std::map<std::string, std::vector<std::string>>& train_instances,
+    const PlannerOptions& planner, uint64_t seed, const std::string& field) {
+  std::vector<TrainingScene> scenes;
+  for (size_t k = 0; k < tasks.size(); ++k) {
+    Task task;
+    try {
+      task = LoadTask(ResolveTaskPath(tasks[k]));
+    } catch (const InputError& e) {
+      throw InputError(field + "[" + std::to_string(k) + "]: " + e.what());
+    }
+    TrainingScene s;
+    s.task = task.name;
+    s.source = tasks[k];
+    s.model = MujocoModel::Load(task.scene_path);
+    s.planner = std::make_shared<Planner>(s.model->world(), planner);
+    const std::vector<Instance> all = ResolveInstances(task, s.model->world(), seed);
+    const auto chosen = train_instances.find(task.name);
+    if (chosen == train_instances.end()) {
+      for (const Instance& i : all)
+        if (i.split == "train") s.train.push_back(i);
+    } else {
+      for (const std::string& n : chosen->second) {
+        auto it =
+            std::find_if(all.begin(), all.end(), [&](const Instance& i) { return i.name == n; });
+        if (it == all.end())
+          throw InputError(task.file + ": no instance named '" + n + "' (asked for training)");
+        s.train.push_back(*it);
+      }
+    }
+    scenes.push_back(std::move(s));
+  }
+  return scenes;
+}
+
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
   WeightedSumCost c;
   if (style) c.AddCost("style", style->cost(), 1.0);
@@ -136,61 +172,48 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
   } else if (o.kind == "neural") {
     c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
   } else {
-    throw InputError("--cost: unknown cost kind '" + o.kind + "' (expected featurized or neural)");
+    throw InputError(o.fields.kind + ": unknown cost kind '" + o.kind +
+                     "' (expected featurized or neural)");
   }
   return c;
 }
 
-TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
-                           const std::function<void(const BatchLog&)>& progress) {
+TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScene>& scenes,
+                           Rater* rater, const std::function<void(const BatchLog&)>& progress) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (o.labels < 1) throw InputError("--labels: expected a positive label budget");
-  if (o.batch < 1) throw InputError("--batch: expected at least one query per batch");
-  if (o.T < 3) throw InputError("--T: expected at least 3 waypoints");
+  const TrainFields& f = o.fields;
+  if (o.labels < 1) throw InputError(f.labels + ": expected a positive label budget");
+  if (o.batch < 1) throw InputError(f.batch + ": expected at least one query per batch");
+  if (o.T < 3) throw InputError(f.T + ": expected at least 3 waypoints");
   if (o.kind != "featurized" && o.kind != "neural")
-    throw InputError("--cost: unknown cost kind '" + o.kind + "' (expected featurized or neural)");
-  if (o.kind == "featurized")
-    for (const auto& f : o.features) MakeFeature(f);
-  // The training instances of every task, each with its scene.
-  struct Scene {
-    std::string task;
-    std::shared_ptr<const MujocoModel> model;
-    std::unique_ptr<Planner> planner;
-  };
-  std::vector<Scene> scenes;
-  struct Item {
-    int scene;
-    Instance inst;
-  };
-  std::vector<Item> items;
-  for (const std::string& name : o.tasks) {
-    const Task task = LoadTask(ResolveTaskPath(name));
-    Scene s;
-    s.task = task.name;
-    s.model = MujocoModel::Load(task.scene_path);
-    s.planner = std::make_unique<Planner>(s.model->world(), o.planner);
-    const auto chosen = o.train_instances.find(task.name);
-    const std::vector<Instance> all = ResolveInstances(task, s.model->world(), o.seed);
-    if (chosen == o.train_instances.end()) {
-      for (const Instance& i : all)
-        if (i.split == "train") items.push_back({static_cast<int>(scenes.size()), i});
-    } else {
-      for (const std::string& n : chosen->second) {
-        auto it =
-            std::find_if(all.begin(), all.end(), [&](const Instance& i) { return i.name == n; });
-        if (it == all.end())
-          throw InputError(task.file + ": no instance named '" + n + "' (asked for training)");
-        items.push_back({static_cast<int>(scenes.size()), *it});
+    throw InputError(f.kind + ": unknown cost kind '" + o.kind +
+                     "' (expected featurized or neural)");
+  if (o.kind == "featurized") {
+    for (size_t i = 0; i < o.features.size(); ++i) {
+      try {
+        MakeFeature(o.features[i]);
+      } catch (const InputError& e) {
+        throw InputError(f.features + "[" + std::to_string(i) + "]: " + e.what());
       }
     }
-    scenes.push_back(std::move(s));
+  }
+  struct Item {
+    int scene;
+    const Instance* inst;
+  };
+  std::vector<Item> items;
+  std::vector<std::string> sources;
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    for (const Instance& i : scenes[k].train) items.push_back({static_cast<int>(k), &i});
+    sources.push_back(scenes[k].source);
   }
   if (items.empty())
-    throw InputError("--tasks: no train instances in " + std::to_string(o.tasks.size()) + " tasks");
+    throw InputError(o.fields.tasks + ": no train instances in " + std::to_string(scenes.size()) +
+                     " tasks");
   const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
-  for (const Scene& s : scenes)
+  for (const TrainingScene& s : scenes)
     if (s.model->world().robot.joint_names != robot->joint_names)
-      throw InputError("--tasks: the tasks' scenes hold different arms");
+      throw InputError(o.fields.tasks + ": the tasks' scenes hold different arms");
   LabelLog log(o.label_log);
   std::mt19937_64 rng(o.seed);
   TrainResult out;
@@ -199,29 +222,29 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
   for (int b = 0; static_cast<int>(out.pairs.size()) < o.labels; ++b) {
     BatchLog bl;
     bl.batch = b + 1;
-    const Item& item = items[b % items.size()];
-    Scene& sc = scenes[item.scene];
+    const Item& it = items[b % items.size()];
+    const TrainingScene& sc = scenes[it.scene];
+    const Instance& inst = *it.inst;
     bl.task = sc.task;
-    bl.instance = item.inst.name;
+    bl.instance = inst.name;
     // x0: the optimum under the current cost (SSD alone if that fails).
     auto t0 = std::chrono::steady_clock::now();
     Trajectory x0;
-    SolveResult r =
-        sc.planner->Plan(PlanningCost(current.get(), o.lambda), item.inst.start, item.inst.goal,
-                         o.T, o.duration, sc.task + "/" + item.inst.name, &x0);
+    SolveResult r = sc.planner->Plan(PlanningCost(current.get(), o.lambda), inst.start, inst.goal,
+                                     o.T, o.duration, sc.task + "/" + inst.name, &x0);
     bl.plan_status = ToString(r.status);
     if (!r.ok()) {
-      r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), item.inst.start, item.inst.goal, o.T,
-                           o.duration, sc.task + "/" + item.inst.name, &x0);
+      r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), inst.start, inst.goal, o.T, o.duration,
+                           sc.task + "/" + inst.name, &x0);
       bl.plan_status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
-      if (!r.ok()) throw InputError(sc.task + "/" + item.inst.name + ": cannot plan: " + r.message);
+      if (!r.ok()) throw InputError(sc.task + "/" + inst.name + ": cannot plan: " + r.message);
     }
     bl.plan_ms = Ms(t0);
     const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
     const std::vector<Eigen::MatrixXd> vars =
         Variations(x0.waypoints, want, sc.planner.get(), o.queries, &rng);
     if (vars.empty())
-      throw InputError(sc.task + "/" + item.inst.name +
+      throw InputError(sc.task + "/" + inst.name +
                        ": no collision-free variation found; lower the perturbation norm");
     // Execute x0 and the variations.
     t0 = std::chrono::steady_clock::now();
@@ -229,23 +252,23 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
     motions.push_back(Execute(*sc.model, x0));
     for (const auto& v : vars) motions.push_back(Execute(*sc.model, Trajectory{v, o.duration}));
     bl.execute_ms = Ms(t0);
-    // Queries: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...
     t0 = std::chrono::steady_clock::now();
-    const size_t nq = vars.size();
+    const auto pairs = QueryPairs(static_cast<int>(vars.size()));
+    const size_t nq = pairs.size();
     std::vector<RaterQuery> qs(nq);
     std::vector<int> ia(nq), ib(nq);
     std::vector<std::optional<Choice>> choices(nq);
     std::vector<size_t> ask;  // indices of the queries put to the rater
     for (size_t k = 0; k < nq; ++k) {
-      ia[k] = (k % 2 == 1) ? static_cast<int>(k) : 0;  // motions index (0 is x0)
-      ib[k] = static_cast<int>(k) + 1;
+      ia[k] = pairs[k].first;  // motions index (0 is x0)
+      ib[k] = pairs[k].second;
       RaterQuery& q = qs[k];
       q.id = ++query_id;
       q.style = o.style;
       q.a = &motions[ia[k]];
       q.b = &motions[ib[k]];
       q.task = sc.task;
-      q.instance = item.inst.name;
+      q.instance = inst.name;
       q.batch = bl.batch;
       q.model = sc.model.get();
       q.waypoints_a = ia[k] == 0 ? &x0.waypoints : &vars[ia[k] - 1];
@@ -258,7 +281,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
       const nlohmann::json& e = logged->second;
       const std::string where = o.label_log + ": query " + std::to_string(q.id);
       if (e.value("style", "") != o.style || e.value("task", "") != sc.task ||
-          e.value("instance", "") != item.inst.name ||
+          e.value("instance", "") != inst.name ||
           MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), *q.waypoints_a) > 1e-9 ||
           MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), *q.waypoints_b) > 1e-9)
         throw InputError(where +
@@ -280,7 +303,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
                     {"batch", bl.batch},
                     {"style", o.style},
                     {"task", sc.task},
-                    {"instance", item.inst.name},
+                    {"instance", inst.name},
                     {"rater", rater->Describe()},
                     {"choice", ToString(c)},
                     {"duration_s", o.duration},
@@ -312,7 +335,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
       {"lambda", o.lambda},
       {"seed", o.seed},
       {"rater", rater->Describe()},
-      {"tasks", o.tasks},
+      {"tasks", sources},
       {"training_accuracy",
        out.batches.back().fit.accuracy}};  // no wall time: the same seed gives the same file
   out.cost.training.update(fit_info);

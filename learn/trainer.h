@@ -15,8 +15,25 @@
 #include "learn/queries.h"
 #include "learn/raters.h"
 #include "learn/style_cost.h"
+#include "tasks/task.h"
 
 namespace stylecost {
+
+// One task's scene, loaded once by the caller (the runner's scenes, or LoadTrainingScenes for
+// the CLI): its model, a planner on it and the instances to train on.
+struct TrainingScene {
+  std::string task;    // the task's name (file stem)
+  std::string source;  // what the caller named it by (a shipped name or a task-file path)
+  std::shared_ptr<const MujocoModel> model;
+  std::shared_ptr<Planner> planner;
+  std::vector<Instance> train;
+};
+
+// Where a bad option came from, for the error message: a CLI flag or an experiment-file field.
+struct TrainFields {
+  std::string labels = "--labels", batch = "--batch", T = "--T", kind = "--cost",
+              features = "--features", tasks = "--tasks";
+};
 
 struct TrainOptions {
   std::string style = "sad";
@@ -26,22 +43,27 @@ struct TrainOptions {
   int batch = 4;                      // queries per batch; weights update after each batch
   double lambda = 1.0;                // C_style + lambda C_ssd
   int T = 10;
-  double duration = 3.0;                                         // s
-  std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
-  double l2 = 1e-4;                                              // featurized: L2 on w
+  double duration = 3.0;  // s
+  double l2 = 1e-4;       // featurized: L2 on w
   NeuralTrainOptions nn;
   QueryOptions queries;
-  PlannerOptions planner;
   uint64_t seed = 1;
   std::string label_log;  // JSON lines, one per answer, flushed and synced as it arrives
-  // Train instances per task name (file stem); a task not listed uses its file's train split.
-  std::map<std::string, std::vector<std::string>> train_instances;
   // Answers already given (from a label log, by query id): such a query is not asked again;
   // its logged motions must equal the regenerated ones (else InputError: the setup changed).
   std::map<int, nlohmann::json> replay;
   // Called after each update with the current cost; its value is the batch's heldout_accuracy.
   std::function<double(const StyleCost&)> evaluate;
+  TrainFields fields;
 };
+
+// Loads task files (shipped names or paths) and resolves their instances (IK seeded by seed);
+// train_instances (by task name) picks instances, else each file's train split. Throws
+// InputError naming `field` for an unknown task or instance.
+std::vector<TrainingScene> LoadTrainingScenes(
+    const std::vector<std::string>& tasks,
+    const std::map<std::string, std::vector<std::string>>& train_instances,
+    const PlannerOptions& planner, uint64_t seed, const std::string& field = "--tasks");
 
 // Reads a label log written by TrainStyleCost: its complete lines by query id. A last line
 // cut short by a crash (no newline, or not JSON) was never committed: it is cut off the file.
@@ -67,7 +89,8 @@ struct TrainResult {
 
 // Throws InputError for bad options; RaterError (after the labels so far are in the log) when
 // the rater fails.
-TrainResult TrainStyleCost(const TrainOptions& o, Rater* rater,
+TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScene>& scenes,
+                           Rater* rater,
                            const std::function<void(const BatchLog&)>& progress = nullptr);
 
 // Refits a cost of the options' kind on some pairs (used by the loop and by tests).

@@ -14,10 +14,13 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
-#include "learn/human_study.h"
-#include "learn/label_server.h"
+#include "learn/people/human_study.h"
+#include "learn/people/label_server.h"
+#include "learn/people/rater_factory.h"
+#include "learn/runner/manifest.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
+#include "tools/report_script.h"
 
 namespace fs = std::filesystem;
 
@@ -336,10 +339,24 @@ int RunTrain(const TrainArgs& a) {
   if (!o.label_log.empty() && fs::exists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
   if (a.out.empty()) throw InputError("-o: give the output cost file (.json)");
-  std::unique_ptr<Rater> rater = MakeRater(a.rater, o.style, a.beta, a.lapse, o.seed, a.command);
+  RaterConfig rc;
+  const auto kind = RaterKindFromString(a.rater);
+  if (!kind || *kind == RaterKind::kHuman)
+    throw InputError("--rater: expected simulated or external, got '" + a.rater +
+                     "' (people label in an experiment run: stylecost label)");
+  rc.kind = *kind;
+  rc.beta = a.beta;
+  rc.lapse = a.lapse;
+  rc.command = a.command;
+  RaterSetup rs;
+  rs.style = o.style;
+  rs.seed = o.seed;
+  if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(o.style);
+  const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, o.seed);
+  std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
               o.kind.c_str(), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
-  const TrainResult r = TrainStyleCost(o, rater.get(), [&](const BatchLog& b) {
+  const TrainResult r = TrainStyleCost(o, scenes, rater.get(), [&](const BatchLog& b) {
     std::printf(
         "  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
         "fit %s\n",
@@ -347,9 +364,7 @@ int RunTrain(const TrainArgs& a) {
         b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
     std::fflush(stdout);
   });
-  const Task first = LoadTask(ResolveTaskPath(o.tasks.front()));
-  const auto model = MujocoModel::Load(first.scene_path);
-  SaveStyleCost(a.out, r.cost, model->world().robot.joint_names);
+  SaveStyleCost(a.out, r.cost, scenes.front().model->world().robot.joint_names);
   if (r.cost.featurized) {
     const auto labels = r.cost.featurized->WeightLabels();
     std::printf("w_%s:", o.style.c_str());
@@ -428,6 +443,8 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   // Costs to plan with.
   std::vector<std::pair<std::string, StyleCost>> costs;
   if (a.costs.empty()) {
+    const auto scenes =
+        LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
     for (const char* kind : {"featurized", "neural"}) {
       TrainOptions o;
       o.style = "sad";
@@ -436,7 +453,8 @@ int RunBenchLearn(const BenchLearnArgs& a) {
       o.seed = a.seed;
       SimulatedRater rater("sad", 5, 0.05, a.seed);
       std::fprintf(stderr, "training a %s sad cost (16 simulated labels)...\n", kind);
-      costs.push_back({std::string(kind) + " sad (16 labels)", TrainStyleCost(o, &rater).cost});
+      costs.push_back(
+          {std::string(kind) + " sad (16 labels)", TrainStyleCost(o, scenes, &rater).cost});
     }
   } else {
     for (const auto& f : a.costs) costs.push_back({f, LoadStyleCost(f, robot)});
@@ -634,6 +652,14 @@ int RunExperimentCommand(const RunArgs& a) {
     return 0;
   }
   const RunSummary s = RunExperiment(c, a.options);
+  if (c.plots || c.report) {  // plots and report.html: tools/report.py (matplotlib)
+    std::string out;
+    const auto files = RunReportScript(s.out_dir, c.plots, c.report, &out);
+    if (files)
+      AddToManifest(s.out_dir, *files);
+    else
+      std::fprintf(stderr, "warning: plots and report failed (tools/report.py): %s\n", out.c_str());
+  }
   std::printf(
       "experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "
       "%d plans, %d failed\n",
@@ -653,6 +679,7 @@ int RunStudyCommand(const StudyArgs& a) {
         "human/participants.csv only)\n",
         a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished);
     for (const auto& f : e.files) std::printf("  wrote %s/%s\n", a.run_dir.c_str(), f.c_str());
+    AddHumanStats(a.run_dir);
     std::string out;
     const auto files = RunReportScript(a.run_dir, true, true, &out);
     if (!files) {

@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "core/optimizer.h"
-#include "learn/experiment.h"
+#include "learn/people/label_server.h"
+#include "learn/runner/experiment.h"
 #include "learn/trainer.h"
 #include "sim/executor.h"
 #include "sim/video.h"
@@ -85,6 +86,8 @@ int RunBenchSim(const BenchSimArgs& a);
 
 struct TrainArgs {
   TrainOptions options;
+  std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
+  PlannerOptions planner;
   std::string out;
   std::string rater = "simulated";  // or "external"
   std::string command;              // external rater program
@@ -97,7 +100,8 @@ struct RunArgs {
   RunOptions options;
   bool check_only = false;
 };
-// `stylecost run`: 0 when every plan succeeded, 1 when some failed (the run is complete).
+// `stylecost run`: the run, then tools/report.py's plots and report. 0 when every plan
+// succeeded, 1 when some failed (the run is complete).
 int RunExperimentCommand(const RunArgs& a);
 
 struct StudyArgs {

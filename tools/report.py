@@ -1,28 +1,27 @@
 #!/usr/bin/python3
-"""Plots, statistics and the HTML report of a `stylecost run` output directory.
+"""Plots and the HTML report of a `stylecost run` output directory.
 
 Usage: report.py RUN_DIR [--no-plots] [--no-report]
 
-Reads metrics.json, plot_data.json, study1_ratings.csv, study1_choices.csv, study2_ranks.csv
-and manifest.json; writes stats.json, plots/*.png and report.html (each to a temporary name,
-then renamed). Its last line on stdout is JSON: {"files": [paths relative to RUN_DIR]}.
-Needs Debian's python3-matplotlib and python3-scipy.
+Reads metrics.json (the study summaries), stats.json (the tests, and the people's results
+under "human"; computed by learn/runner/study_stats.cc), plot_data.json, manifest.json and,
+when people took the studies, human/study1_free.csv and human/participants.csv. It computes no
+statistic. Writes plots/*.png and report.html (each to a temporary name, then renamed). Its
+last line on stdout is JSON: {"files": [paths relative to RUN_DIR]}. Needs Debian's
+python3-matplotlib.
 """
 import argparse
-import collections
 import csv
 import html
 import json
 import os
 import sys
-import warnings
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from scipy import stats  # noqa: E402
 
 COLORS = {"featurized": "tab:orange", "neural": "tab:blue", "ssd": "black"}
 LABELS = {"featurized": "featurized (F)", "neural": "neural (NN)", "ssd": "SSD"}
@@ -54,94 +53,6 @@ def save_fig(run, fig, rel):
 def read_csv(run, rel):
     with open(os.path.join(run, rel), newline="") as f:
         return list(csv.DictReader(f))
-
-
-def holm(pvalues):
-    """Holm-Bonferroni adjusted p-values, in the input order."""
-    order = sorted(range(len(pvalues)), key=lambda i: pvalues[i])
-    adj = [0.0] * len(pvalues)
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(pvalues) - rank) * pvalues[i]))
-        adj[i] = running
-    return adj
-
-
-def paired_test(diffs):
-    """One-sided Wilcoxon signed-rank test that the per-participant differences are > 0."""
-    d = np.asarray(diffs, dtype=float)
-    out = {"n": int(d.size), "mean_difference": float(d.mean()) if d.size else None}
-    if d.size == 0 or np.all(d == 0):
-        out.update({"statistic": None, "p": 1.0})
-        return out
-    with warnings.catch_warnings():  # zero differences: scipy falls back to the normal approximation
-        warnings.simplefilter("ignore", UserWarning)
-        r = stats.wilcoxon(d, alternative="greater", zero_method="wilcox")
-    out.update({"statistic": float(r.statistic), "p": float(r.pvalue)})
-    return out
-
-
-def compute_stats(metrics, ratings, choices, ranks):
-    styles = metrics["standardization"]["styles"]
-    learned = sorted({m["cost"] for m in metrics["motions"] if m["cost"] != "ssd"},
-                     key=lambda c: ["featurized", "neural"].index(c) if c in ("featurized", "neural") else 9)
-    tests = []
-    # Study 1: each participant's mean style rating of the learned cost's motions minus SSD's.
-    per = collections.defaultdict(list)
-    for r in ratings:
-        if r["rated_style"] == r["group_style"]:
-            per[(r["participant"], r["group_style"], r["cost"])].append(int(r["rating"]))
-    participants1 = sorted({r["participant"] for r in ratings}, key=int)
-
-    def learned_vs_ssd(values, participants, study, measure):
-        """Per style and learned cost: each participant's mean value minus SSD's, tested > 0."""
-        for s in styles:
-            for c in learned:
-                diffs = [np.mean(values[(p, s, c)]) - np.mean(values[(p, s, "ssd")])
-                         for p in participants if values[(p, s, c)] and values[(p, s, "ssd")]]
-                t = paired_test(diffs)
-                t.update({"study": study, "measure": measure, "style": s, "cost": c,
-                          "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant"})
-                tests.append(t)
-
-    learned_vs_ssd(per, participants1, 1, "style rating")
-    # Study 1 forced choice: is the learned cost chosen more often than 1/3 (chance)?
-    groups = collections.Counter(ch["style"] for ch in choices)
-    chosen = collections.Counter((ch["style"], ch["chosen_cost"]) for ch in choices)
-    n_options = len(learned) + 1
-    for s in styles:
-        for c in learned:
-            k, n = chosen[(s, c)], groups[s]
-            p = float(stats.binomtest(k, n, 1.0 / n_options, alternative="greater").pvalue) if n else 1.0
-            tests.append({"study": 1, "measure": "forced choice", "style": s, "cost": c, "n": n,
-                          "chosen": k, "fraction": k / n if n else None, "p": p,
-                          "test": "binomial, one-sided (chosen more often than 1/%d)" % n_options})
-    # Study 2: the ranking score of the learned cost's motion of the asked style minus SSD's.
-    sc = collections.defaultdict(list)
-    for r in ranks:
-        if r["motion_cost"] == "ssd":
-            sc[(r["participant"], r["ranked_style"], "ssd")].append(int(r["score"]))
-        elif r["motion_style"] == r["ranked_style"]:
-            sc[(r["participant"], r["ranked_style"], r["motion_cost"])].append(int(r["score"]))
-    participants2 = sorted({r["participant"] for r in ranks}, key=int)
-    learned_vs_ssd(sc, participants2, 2, "ranking score")
-    # Pooled over styles: each participant's mean difference across the styles.
-    for c in learned:
-        diffs = []
-        for p in participants1:
-            d = [np.mean(per[(p, s, c)]) - np.mean(per[(p, s, "ssd")]) for s in styles
-                 if per[(p, s, c)] and per[(p, s, "ssd")]]
-            if d:
-                diffs.append(np.mean(d))
-        t = paired_test(diffs)
-        t.update({"study": 1, "measure": "style rating", "style": "all", "cost": c,
-                  "test": "Wilcoxon signed-rank, one-sided (learned > SSD), per participant, mean over styles"})
-        tests.append(t)
-    for t, p in zip(tests, holm([t["p"] for t in tests])):
-        t["p_holm"] = p
-        t["significant_0.05"] = p < 0.05
-    return {"alpha": 0.05, "correction": "Holm over all %d tests" % len(tests), "tests": tests,
-            "study1_participants": len(participants1), "study2_participants": len(participants2)}
 
 
 def first_instance(motions, task):
@@ -180,32 +91,6 @@ def study_plots(run, summ, styles, learned, prefix, who):
         ax.grid(axis="y", alpha=0.3)
         save_fig(run, fig, prefix + rel)
         out.append((title + " with %s; error bars: standard error." % who, prefix + rel))
-    return out
-
-
-def summarize(ratings, choices, ranks, styles, costs):
-    """The study means of raw rows, in metrics.json's layout (as the runner computes them)."""
-    def mean_se(v):
-        v = np.asarray(v, dtype=float)
-        if v.size == 0:
-            return 0.0, 0.0
-        return float(v.mean()), float(v.std(ddof=1) / np.sqrt(v.size)) if v.size > 1 else 0.0
-    out = {"study1": {"style_rating": [], "forced_choice": []}, "study2": {"ranking_score": []}}
-    for s in styles:
-        groups = sum(1 for ch in choices if ch["style"] == s)
-        for c in costs:
-            v = [int(r["rating"]) for r in ratings
-                 if r["group_style"] == s and r["cost"] == c and r["rated_style"] == s]
-            m, se = mean_se(v)
-            out["study1"]["style_rating"].append({"style": s, "cost": c, "mean": m, "se": se, "n": len(v)})
-            k = sum(1 for ch in choices if ch["style"] == s and ch["chosen_cost"] == c)
-            out["study1"]["forced_choice"].append({"style": s, "cost": c, "fraction": k / groups if groups else 0.0,
-                                                   "chosen": k, "n": groups})
-            sc = [int(r["score"]) for r in ranks if r["ranked_style"] == s and (
-                (c == "ssd" and r["motion_cost"] == "ssd") or
-                (c != "ssd" and r["set_cost"] == c and r["motion_cost"] == c and r["motion_style"] == s))]
-            m2, se2 = mean_se(sc)
-            out["study2"]["ranking_score"].append({"style": s, "cost": c, "mean": m2, "se": se2, "n": len(sc)})
     return out
 
 
@@ -436,30 +321,22 @@ def main():
         metrics = json.load(open(os.path.join(run, "metrics.json")))
         data = json.load(open(os.path.join(run, "plot_data.json")))
         manifest = json.load(open(os.path.join(run, "manifest.json")))
-        ratings = read_csv(run, "study1_ratings.csv")
-        choices = read_csv(run, "study1_choices.csv")
-        ranks = read_csv(run, "study2_ranks.csv")
+        st = json.load(open(os.path.join(run, "stats.json")))
     except (OSError, ValueError) as e:
         print("report.py: %s: %s" % (run, e), file=sys.stderr)
         return 2
     styles = metrics["standardization"]["styles"]
     learned = list(dict.fromkeys(m["cost"] for m in metrics["motions"] if m["cost"] != "ssd"))
-    st = compute_stats(metrics, ratings, choices, ranks)
-    # People's answers (stylecost study RUN_DIR --export): the same analysis and plots.
+    # People's answers (stylecost study RUN_DIR --export): the same plots and tables.
     human = None
-    if os.path.exists(os.path.join(run, "human", "study1_ratings.csv")):
+    if "human" in st:
         try:
-            h = {k: read_csv(run, "human/%s.csv" % k) for k in
-                 ("study1_ratings", "study1_choices", "study2_ranks", "study1_free", "participants")}
+            h = {k: read_csv(run, "human/%s.csv" % k) for k in ("study1_free", "participants")}
         except (OSError, ValueError) as e:
             print("report.py: %s/human: %s" % (run, e), file=sys.stderr)
             return 2
-        human = {"stats": compute_stats(metrics, h["study1_ratings"], h["study1_choices"], h["study2_ranks"]),
-                 "summary": summarize(h["study1_ratings"], h["study1_choices"], h["study2_ranks"], styles,
-                                      learned + ["ssd"]),
+        human = {"stats": st["human"], "summary": st["human"]["summary"],
                  "free": h["study1_free"], "participants": h["participants"]}
-        st["human"] = human["stats"]
-    atomic_write(run, "stats.json", json.dumps(st, indent=1) + "\n")
     figures = [] if a.no_plots else plots(run, metrics, data, styles, learned)
     if human and not a.no_plots:
         human["figures"] = study_plots(run, human["summary"], styles, learned, "plots/human_", "people")

@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
   t->add_option("--labels", tr.options.labels, "Label budget")->check(CLI::Range(1, 100000));
   t->add_option("--batch", tr.options.batch, "Queries per batch")->check(CLI::Range(1, 1000));
   t->add_option("--lambda", tr.options.lambda, "Weight of SSD")->check(CLI::NonNegativeNumber);
-  t->add_option("--tasks", tr.options.tasks, "Tasks whose train instances are used")
+  t->add_option("--tasks", tr.tasks, "Tasks whose train instances are used")
       ->delimiter(',');
   t->add_option("--T", tr.options.T, "Waypoints")->check(CLI::Range(3, 1000));
   t->add_option("--seed", tr.options.seed, "Random seed");

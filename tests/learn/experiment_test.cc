@@ -1,6 +1,6 @@
 // The experiment runner: configuration errors, the end-to-end regression, determinism and
 // resuming an interrupted run.
-#include "learn/experiment.h"
+#include "learn/runner/experiment.h"
 
 #include <sys/wait.h>
 
@@ -15,6 +15,7 @@
 #include "core/file_util.h"
 #include "learn/trainer.h"
 #include "tests/test_util.h"
+#include "tools/commands.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -69,7 +70,7 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(c.batch == 4);
   REQUIRE(c.styles.size() == 1);
   CHECK(c.styles[0].features == std::vector<std::string>{"radius", "height", "orientation"});
-  CHECK(c.styles[0].rater.kind == "simulated");
+  CHECK(c.styles[0].rater.kind == RaterKind::kSimulated);
   CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
   CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
   CHECK(c.out == "out/runs/small");
@@ -86,7 +87,7 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(paper.tasks.size() == 3);
   const ExperimentConfig human =
       LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/human_labels.yaml");
-  CHECK(human.styles[0].rater.kind == "human");
+  CHECK(human.styles[0].rater.kind == RaterKind::kHuman);
   CHECK(human.styles[0].rater.timeout_s == 0);  // a person: no timeout unless given
 }
 
@@ -147,11 +148,11 @@ TEST_CASE(
   const fs::path d = test::TempDir("stylecost_experiment_quickstart");
   ExperimentConfig c =
       LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/quickstart.yaml");
-  RunOptions o;
-  o.out = (d / "run").string();
-  o.quiet = true;
-  const RunSummary s = RunExperiment(c, o);
-  CHECK(s.plans_failed == 0);
+  RunArgs a;  // `stylecost run`: the run, then the plots and report of tools/report.py
+  a.file = c.file;
+  a.options.out = (d / "run").string();
+  a.options.quiet = true;
+  CHECK(RunExperimentCommand(a) == 0);
   const nlohmann::json m = ReadJsonFile((d / "run/metrics.json").string(), "metrics");
   // Style rating (held-out instances): each learned cost above SSD for every style.
   std::map<std::pair<std::string, std::string>, double> rating;
@@ -162,7 +163,7 @@ TEST_CASE(
       INFO(st.name << " " << cost);
       CHECK(rating.at({st.name, cost}) > rating.at({st.name, "ssd"}));
     }
-  // The pooled significance test (tools/report.py, scipy) for each learned cost.
+  // The pooled significance test (learn/runner/study_stats) for each learned cost.
   const nlohmann::json stats = ReadJsonFile((d / "run/stats.json").string(), "stats");
   int pooled = 0;
   for (const auto& t : stats["tests"])

@@ -274,12 +274,12 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
   o.style = "sad";
   o.labels = 8;
   o.batch = 4;
-  o.tasks = {"handover"};
   o.label_log = (dir / "labels.jsonl").string();
+  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.seed);
   // Answers five queries, then crashes inside the second batch.
   ExternalRater rater(
       R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)");
-  CHECK_THROWS_AS(TrainStyleCost(o, &rater), RaterError);
+  CHECK_THROWS_AS(TrainStyleCost(o, scenes, &rater), RaterError);
   std::ifstream in(o.label_log);
   int lines = 0;
   std::string l;
@@ -300,11 +300,11 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
     o.style = "happy";
     o.kind = kind;
     o.labels = 8;
-    o.tasks = {"handover"};
     o.nn.steps = 100;
+    const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.seed);
     SimulatedRater rater("happy", 5, 0.05, 1);
     int batches = 0;
-    const TrainResult r = TrainStyleCost(o, &rater, [&](const BatchLog&) { ++batches; });
+    const TrainResult r = TrainStyleCost(o, scenes, &rater, [&](const BatchLog&) { ++batches; });
     CHECK(batches == 2);
     CHECK(r.pairs.size() == 8);
     const std::string path = (dir / (std::string(kind) + ".json")).string();
@@ -316,7 +316,7 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
     if (back.featurized) CHECK(back.featurized->weights().norm() == Approx(1));
     // Deterministic from the seed: the same run again gives the same labels and cost.
     SimulatedRater rater2("happy", 5, 0.05, 1);
-    const TrainResult again = TrainStyleCost(o, &rater2);
+    const TrainResult again = TrainStyleCost(o, scenes, &rater2);
     REQUIRE(again.pairs.size() == r.pairs.size());
     for (size_t i = 0; i < r.pairs.size(); ++i) {
       CHECK(again.pairs[i].choice == r.pairs[i].choice);

@@ -10,8 +10,8 @@
 #include <set>
 
 #include "core/error.h"
-#include "learn/human_study.h"
-#include "learn/label_db.h"
+#include "learn/people/human_study.h"
+#include "learn/people/label_db.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;

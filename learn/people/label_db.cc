@@ -1,4 +1,4 @@
-#include "learn/label_db.h"
+#include "learn/people/label_db.h"
 
 #include <sqlite3.h>
 

@@ -1,4 +1,4 @@
-#include "learn/label_server.h"
+#include "learn/people/label_server.h"
 
 #include <chrono>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "learn/label_db.h"
+#include "learn/people/label_db.h"
 #include "learn/preferences.h"
 
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen's headers included after it.

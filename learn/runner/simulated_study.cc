@@ -1,4 +1,4 @@
-#include "learn/study.h"
+#include "learn/runner/simulated_study.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "learn/human_study.h"
+#include "learn/people/human_study.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/fnv.h"
-#include "learn/label_db.h"
+#include "learn/people/label_db.h"
 
 namespace stylecost {
 namespace fs = std::filesystem;

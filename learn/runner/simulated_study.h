@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "learn/experiment.h"
+#include "learn/runner/experiment_config.h"
 
 namespace stylecost {
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "learn/label_db.h"
+#include "learn/people/label_db.h"
 #include "learn/raters.h"
 #include "sim/render.h"
 
@@ -34,7 +34,7 @@ class HumanRater final : public Rater {
   void AnswerBatch(const std::vector<RaterQuery>& qs,
                    const std::function<void(size_t, Choice)>& on_answer) override;
   std::string Describe() const override { return "human (labeling page)"; }
-  void Done();  // tells the page this job asks no more
+  void Finish() override;  // tells the page this job asks no more
 
  private:
   std::string Render(const RaterQuery& q, const TrackedMotion& m, const Eigen::MatrixXd* waypoints);

@@ -1,4 +1,4 @@
-#include "learn/human_rater.h"
+#include "learn/people/human_rater.h"
 
 #include <chrono>
 #include <cmath>
@@ -47,7 +47,7 @@ HumanRater::HumanRater(HumanRaterOptions o) : o_(std::move(o)) {
 }
 HumanRater::~HumanRater() = default;
 
-void HumanRater::Done() { db_->SetJobStatus(o_.job, "done"); }
+void HumanRater::Finish() { db_->SetJobStatus(o_.job, "done"); }
 
 Choice HumanRater::Answer(const RaterQuery& q) {
   Choice out = Choice::kTie;

@@ -20,7 +20,7 @@
 #include <memory>
 #include <string>
 
-#include "learn/human_study.h"
+#include "learn/people/human_study.h"
 
 namespace stylecost {
 

@@ -1,4 +1,6 @@
 // Reading and validating experiment files.
+#include "learn/runner/experiment_config.h"
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -6,7 +8,6 @@
 
 #include "core/error.h"
 #include "core/style_features.h"
-#include "learn/experiment.h"
 #include "learn/style_cost.h"
 #include "tasks/task.h"
 #include "tasks/yaml_util.h"
@@ -78,9 +79,10 @@ void ReadRater(const YamlReader& r, const YAML::Node& n, const std::string& key,
                TraitWeights* traits, bool* has_traits) {
   r.ExpectMap(n, key, {"kind", "beta", "lapse", "tie_band", "command", "timeout_s", "traits"});
   if (r.Has(n, "kind")) {
-    rc->kind = OneOf(r, n["kind"], key + ".kind", {"simulated", "external", "human"});
+    rc->kind = *RaterKindFromString(
+        OneOf(r, n["kind"], key + ".kind", {"simulated", "external", "human"}));
     // A person on the labeling page: no timeout unless one is given.
-    if (rc->kind == "human" && !r.Has(n, "timeout_s")) rc->timeout_s = 0;
+    if (rc->kind == RaterKind::kHuman && !r.Has(n, "timeout_s")) rc->timeout_s = 0;
   }
   if (r.Has(n, "beta")) rc->beta = NonNegative(r, n["beta"], key + ".beta");
   if (r.Has(n, "lapse")) rc->lapse = Probability(r, n["lapse"], key + ".lapse");
@@ -221,7 +223,7 @@ ExperimentConfig LoadExperiment(const std::string& path) {
                    "pause_fraction, speed_peaks, jerk) for a new style");
       sc.traits = BuiltinTraitWeights(sc.name);
     }
-    if (sc.rater.kind == "external" && sc.rater.command.empty())
+    if (sc.rater.kind == RaterKind::kExternal && sc.rater.command.empty())
       r.Fail(s, k + ".rater.command", "an external rater needs a command");
     c.styles.push_back(sc);
   }
@@ -423,12 +425,12 @@ nlohmann::json ToJson(const ExperimentConfig& c) {
     nlohmann::json traits;
     for (size_t i = 0; i < TraitWeights::Names().size(); ++i)
       traits[TraitWeights::Names()[i]] = s.traits[i];
-    nlohmann::json rater = {{"kind", s.rater.kind}};
-    if (s.rater.kind == "simulated") {
+    nlohmann::json rater = {{"kind", ToString(s.rater.kind)}};
+    if (s.rater.kind == RaterKind::kSimulated) {
       rater["beta"] = s.rater.beta;
       rater["lapse"] = s.rater.lapse;
       rater["tie_band"] = s.rater.tie_band;
-    } else if (s.rater.kind == "external") {
+    } else if (s.rater.kind == RaterKind::kExternal) {
       rater["command"] = s.rater.command;
       rater["timeout_s"] = s.rater.timeout_s;
     } else {
@@ -472,6 +474,15 @@ nlohmann::json ToJson(const ExperimentConfig& c) {
                  {"report", c.report}};
   j["jobs"] = c.jobs;
   return j;
+}
+
+std::string Fingerprint(const ExperimentConfig& c) {
+  nlohmann::json j = ToJson(c);
+  j.erase("file");
+  j.erase("jobs");
+  j["output"].erase("dir");
+  j.erase("video");
+  return j.dump();
 }
 
 }  // namespace stylecost

@@ -1,0 +1,112 @@
+#include "learn/runner/manifest.h"
+
+#include <fcntl.h>
+#include <mujoco/mujoco.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <ctime>
+#include <set>
+
+#include "core/file_util.h"
+
+namespace stylecost {
+namespace {
+
+// Runs a program (no shell: argv as given) and returns its stdout without the trailing
+// newline; empty when it cannot run.
+std::string Output(const std::vector<std::string>& argv) {
+  int fds[2];
+  if (pipe(fds) != 0) return "";
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return "";
+  }
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    const int devnull = open("/dev/null", O_WRONLY);
+    if (devnull >= 0) dup2(devnull, 2);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[256];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0) out.append(buf, n);
+  close(fds[0]);
+  int st;
+  waitpid(pid, &st, 0);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+std::string Iso8601Now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestState& s) {
+  nlohmann::json m;
+  m["format"] = "stylecost.run";
+  m["version"] = 1;
+  m["status"] = s.status;
+  m["stylecost_version"] = STYLECOST_VERSION;
+  const std::string src = STYLECOST_SOURCE_DIR;
+  m["git_commit"] = Output({"git", "-C", src, "rev-parse", "HEAD"});
+  m["git_dirty"] =
+      !Output({"git", "-C", src, "status", "--porcelain", "--untracked-files=no"}).empty();
+  m["config"] = ToJson(c);
+  m["config"]["output"]["dir"] = run.dir();
+  m["fingerprint"] = Fingerprint(c);
+  m["seed"] = c.seed;
+  m["started"] = s.started;
+  if (s.status != "running") m["finished"] = Iso8601Now();
+  m["libraries"] = {
+      {"mujoco", mj_version()},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
+  static const std::string debian =
+      Output({"dpkg-query", "-W", "-f=${Package}=${Version} ", "libmujoco-dev",
+              "coinor-libipopt-dev", "libfcl-dev", "libyaml-cpp-dev", "libeigen3-dev",
+              "libavcodec-dev", "libosmesa6-dev", "python3-matplotlib", "python3-scipy"});
+  m["debian_packages"] = debian;
+  m["host"] = Output({"uname", "-srm"});
+  m["files"] = std::vector<std::string>(run.files().begin(), run.files().end());
+  m["timing"] = s.timing;
+  m["summary"] = {{"labels_asked", s.summary.labels_asked},
+                  {"labels_replayed", s.summary.labels_replayed},
+                  {"plans", s.summary.plans},
+                  {"plans_failed", s.summary.plans_failed},
+                  {"warnings", s.summary.warnings}};
+  WriteFileAtomic(run.Path("manifest.json"), m.dump(1) + "\n");
+}
+
+void AddToManifest(const std::string& dir, const std::vector<std::string>& files) {
+  const std::string path = dir + "/manifest.json";
+  nlohmann::json m = ReadJsonFile(path, "the run's manifest");
+  std::set<std::string> all;
+  for (const auto& f : m.value("files", nlohmann::json::array())) all.insert(f.get<std::string>());
+  for (const auto& f : files) all.insert(f);
+  m["files"] = std::vector<std::string>(all.begin(), all.end());
+  WriteFileAtomic(path, m.dump(1) + "\n");
+}
+
+}  // namespace stylecost

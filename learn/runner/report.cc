@@ -1,0 +1,253 @@
+#include "learn/runner/report.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "learn/runner/study_stats.h"
+
+namespace stylecost {
+namespace {
+
+using nlohmann::json;
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::vector<std::string> StyleNames(const ExperimentConfig& c) {
+  std::vector<std::string> s;
+  for (const auto& st : c.styles) s.push_back(st.name);
+  return s;
+}
+
+// metrics["learning"] and learning_curve.csv.
+json LearningMetrics(const ExperimentConfig& c, const RunResults& r, std::string* csv) {
+  const std::vector<std::string> styles = StyleNames(c);
+  json out = json::array();
+  *csv = "style,cost,labels,heldout_accuracy,training_accuracy\n";
+  for (const auto& [key, res] : r.learned->results) {
+    json entry = {{"style", res["style"]}, {"cost", res["cost"]}, {"labels", res["labels"]}};
+    json curve = json::array();
+    for (const auto& b : res["batches"]) {
+      curve.push_back({{"labels", b["labels"]},
+                       {"heldout_accuracy", b["heldout_accuracy"]},
+                       {"training_accuracy", b["training_accuracy"]}});
+      *csv += res["style"].get<std::string>() + "," + res["cost"].get<std::string>() + "," +
+              std::to_string(b["labels"].get<int>()) + "," +
+              (b["heldout_accuracy"].is_null() ? "" : Num(b["heldout_accuracy"].get<double>())) +
+              "," + Num(b["training_accuracy"].get<double>()) + "\n";
+    }
+    entry["heldout_accuracy"] = curve.empty() ? json(nullptr) : curve.back()["heldout_accuracy"];
+    const size_t st =
+        std::find(styles.begin(), styles.end(), res["style"].get<std::string>()) - styles.begin();
+    entry["heldout_pairs"] = r.pool->pairs[st].size();
+    entry["curve"] = curve;
+    out.push_back(entry);
+  }
+  return out;
+}
+
+json FeaturizedWeights(const RunResults& r) {
+  json w = json::object();
+  for (const auto& [key, sc] : r.learned->costs)
+    if (sc.featurized) {
+      const auto labels = sc.featurized->WeightLabels();
+      for (size_t i = 0; i < labels.size(); ++i)
+        w[sc.style][labels[i]] = sc.featurized->weights()[i];
+    }
+  return w;
+}
+
+std::vector<double> TraitValues(const MotionTraits& t) {
+  return {t.lift, t.pointing_up, t.peak_speed, t.pause_fraction, static_cast<double>(t.speed_peaks),
+          t.jerk};
+}
+
+// metrics["motions"] and motions.csv.
+json MotionMetrics(const ExperimentConfig& c, const RunResults& r, std::string* pc) {
+  const std::vector<std::string> styles = StyleNames(c);
+  *pc =
+      "task,instance,style,cost,status,planned_ok,iterations,min_clearance_m,"
+      "tracking_ok,max_joint_error_rad";
+  for (const auto& n : TraitWeights::Names()) *pc += "," + n;
+  for (const auto& s : styles) *pc += ",score_" + s;
+  *pc += "\n";
+  json out = json::array();
+  const auto& motions = r.evaluation->motions;
+  for (size_t i = 0; i < motions.size(); ++i) {
+    const Motion& m = motions[i];
+    const std::vector<double> tv = TraitValues(m.traits);
+    json traits = json::object(), scores = json::object();
+    for (size_t k = 0; k < TraitWeights::Names().size(); ++k)
+      traits[TraitWeights::Names()[k]] = tv[k];
+    for (size_t k = 0; k < styles.size(); ++k) scores[styles[k]] = (*r.stimuli)[i].score[k];
+    out.push_back({{"task", m.task},
+                   {"instance", m.instance},
+                   {"style", m.style.empty() ? json(nullptr) : json(m.style)},
+                   {"cost", m.cost},
+                   {"status", ToString(m.result.status)},
+                   {"planned_ok", m.planned_ok},
+                   {"iterations", m.result.iterations},
+                   {"min_clearance_m", m.result.check.min_clearance},
+                   {"tracking_ok", m.tracked.report.ok()},
+                   {"max_joint_error_rad", m.tracked.report.max_joint_error},
+                   {"traits", traits},
+                   {"scores", scores},
+                   {"trajectory", m.traj_file},
+                   {"tracked", m.tracked_file},
+                   {"video", m.video_file}});
+    *pc += m.task + "," + m.instance + "," + m.style + "," + m.cost + "," +
+           ToString(m.result.status) + "," + (m.planned_ok ? "1" : "0") + "," +
+           std::to_string(m.result.iterations) + "," + Num(m.result.check.min_clearance) + "," +
+           (m.tracked.report.ok() ? "1" : "0") + "," + Num(m.tracked.report.max_joint_error);
+    for (double v : tv) *pc += "," + Num(v);
+    for (const auto& s : styles) *pc += "," + Num(scores[s].get<double>());
+    *pc += "\n";
+  }
+  return out;
+}
+
+void WriteStudyRows(const StudyResult& s, RunDir* run) {
+  std::string r1 =
+      "participant,beta,task,instance,group_style,cost,motion_style,rated_style,rating\n";
+  for (const RatingRow& r : s.ratings)
+    r1 += std::to_string(r.participant) + "," + Num(s.study1_participants[r.participant - 1].beta) +
+          "," + r.task + "," + r.instance + "," + r.group_style + "," + r.cost + "," +
+          r.motion_style + "," + r.rated_style + "," + std::to_string(r.rating) + "\n";
+  run->Write("study1_ratings.csv", r1);
+  std::string c1 = "participant,task,instance,style,chosen_cost\n";
+  for (const ChoiceRow& r : s.choices)
+    c1 += std::to_string(r.participant) + "," + r.task + "," + r.instance + "," + r.style + "," +
+          r.chosen_cost + "\n";
+  run->Write("study1_choices.csv", c1);
+  std::string r2 =
+      "participant,task,instance,set_cost,ranked_style,motion_cost,motion_style,position,score\n";
+  for (const RankRow& r : s.ranks)
+    r2 += std::to_string(r.participant) + "," + r.task + "," + r.instance + "," + r.set_cost + "," +
+          r.ranked_style + "," + r.motion_cost + "," + r.motion_style + "," +
+          std::to_string(r.position) + "," + std::to_string(r.score) + "\n";
+  run->Write("study2_ranks.csv", r2);
+}
+
+json Participants(const StudyResult& s) {
+  json part = json::array();
+  for (const auto& p : s.study1_participants)
+    part.push_back(
+        {{"study", 1}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+  for (const auto& p : s.study2_participants)
+    part.push_back(
+        {{"study", 2}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+  return part;
+}
+
+void WriteWeights(const ExperimentConfig& c, const RunResults& r, RunDir* run) {
+  std::vector<std::string> cols;
+  for (const StyleConfig& s : c.styles) {
+    auto it = r.learned->costs.find(s.name + "_featurized");
+    if (it == r.learned->costs.end()) continue;
+    for (const auto& l : it->second.featurized->WeightLabels())
+      if (std::find(cols.begin(), cols.end(), l) == cols.end()) cols.push_back(l);
+  }
+  if (cols.empty()) return;
+  std::string csv = "style", md = "| style |";
+  for (const auto& l : cols) {
+    csv += "," + l;
+    md += " " + l + " |";
+  }
+  csv += ",bt_scale\n";
+  md += " bt_scale |\n|---|";
+  for (size_t i = 0; i <= cols.size(); ++i) md += "---|";
+  md += "\n";
+  for (const StyleConfig& s : c.styles) {
+    auto it = r.learned->costs.find(s.name + "_featurized");
+    if (it == r.learned->costs.end()) continue;
+    const auto labels = it->second.featurized->WeightLabels();
+    const Eigen::VectorXd& w = it->second.featurized->weights();
+    csv += s.name;
+    md += "| w_" + s.name + " |";
+    for (const auto& l : cols) {
+      const auto p = std::find(labels.begin(), labels.end(), l);
+      const std::string v = p == labels.end() ? "" : Num(w[p - labels.begin()]);
+      csv += "," + v;
+      md += " " + v + " |";
+    }
+    const double bt = it->second.training.value("bt_scale", 0.0);
+    csv += "," + Num(bt) + "\n";
+    md += " " + Num(bt) + " |\n";
+  }
+  run->Write("weights.csv", csv);
+  run->Write("weights.md", md);
+}
+
+// Series for the plots: end-effector position and speed at 50 Hz over the motion.
+void WritePlotData(const RunScenes& scenes, const RunResults& r, RunDir* run) {
+  json j = json::array();
+  for (const Motion& m : r.evaluation->motions) {
+    json t = json::array(), x = json::array(), y = json::array(), z = json::array(),
+         v = json::array();
+    const int n = m.tracked.num_steps();
+    const int stride = std::max(1, static_cast<int>(std::lround(0.02 / m.tracked.report.dt)));
+    for (int k = 0; k < n; k += stride) {
+      if (m.tracked.time[k] > m.traj.duration + 1e-9) break;
+      const EeState& e = m.tracked.ee[k];
+      t.push_back(m.tracked.time[k]);
+      x.push_back(e.position.x());
+      y.push_back(e.position.y());
+      z.push_back(e.position.z());
+      v.push_back(e.velocity.norm());
+    }
+    j.push_back({{"task", m.task},
+                 {"instance", m.instance},
+                 {"style", m.style.empty() ? json(nullptr) : json(m.style)},
+                 {"cost", m.cost},
+                 {"planned_ok", m.planned_ok},
+                 {"t_s", t},
+                 {"x_m", x},
+                 {"y_m", y},
+                 {"z_m", z},
+                 {"speed_m_s", v},
+                 {"video", m.video_file.empty() ? json(nullptr) : json(m.video_file)}});
+  }
+  const Eigen::Vector3d& b = scenes.robot->base_position;
+  run->Write("plot_data.json",
+             json({{"base_position_m", {b.x(), b.y(), b.z()}}, {"motions", j}}).dump() + "\n");
+}
+
+}  // namespace
+
+void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const RunResults& r,
+                   RunDir* run) {
+  const std::vector<std::string> styles = StyleNames(c);
+  json metrics;
+  metrics["experiment"] = c.name;
+  metrics["seed"] = c.seed;
+  std::string csv;
+  metrics["learning"] = LearningMetrics(c, r, &csv);
+  run->Write("learning_curve.csv", csv);
+  metrics["featurized_weights"] = FeaturizedWeights(r);
+  metrics["motions"] = MotionMetrics(c, r, &csv);
+  run->Write("motions.csv", csv);
+  WriteStudyRows(*r.study, run);
+  const StudyRows rows{r.study->ratings, r.study->choices, r.study->ranks};
+  metrics.update(StudySummaries(rows, styles, c.costs), true);
+  metrics["study1"]["participants"] = r.study->study1_participants.size();
+  metrics["study2"]["participants"] = r.study->study2_participants.size();
+  metrics["study1"]["design"] =
+      "task between subjects (participant p sees task p mod #tasks); groups {featurized, neural, "
+      "ssd} per style and held-out instance";
+  metrics["study2"]["design"] =
+      "all within; per task instance and learned cost type, rank the motions of every style plus "
+      "SSD for each style; score = n + 1 - position";
+  metrics["participants"] = Participants(*r.study);
+  metrics["standardization"] = {{"styles", styles}, {"mean", r.study->mean}, {"sd", r.study->sd}};
+  metrics["plans"] = {{"total", r.summary->plans}, {"failed", r.summary->plans_failed}};
+  metrics["warnings"] = r.summary->warnings;
+  run->Write("metrics.json", metrics.dump(1) + "\n");
+  run->Write("stats.json", StudyTests(rows, styles, c.LearnedCosts()).dump(1) + "\n");
+  WriteWeights(c, r, run);
+  WritePlotData(scenes, r, run);
+}
+
+}  // namespace stylecost

@@ -1,0 +1,21 @@
+// Runs tools/report.py (Debian's python3, matplotlib) on a run directory: plots/*.png and
+// report.html from the run's data files (it computes no statistic: stats.json and metrics.json
+// hold them). Arguments go as an argv vector, no shell.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace stylecost {
+
+// Returns the files it wrote (relative), or nullopt when it failed (*output holds what it
+// printed).
+std::optional<std::vector<std::string>> RunReportScript(const std::string& run_dir, bool plots,
+                                                        bool report, std::string* output);
+
+// Adds the human study's statistics (from RUN/human/*.csv) to RUN/stats.json as "human":
+// the tests and the summaries, computed by learn/runner/study_stats.
+void AddHumanStats(const std::string& run_dir);
+
+}  // namespace stylecost
