@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/collision.h"
+#include "core/config_rule.h"
 #include "core/interpolation.h"
 
 namespace stylecost {
@@ -31,6 +32,16 @@ struct PathConstraintOptions {
   bool path_joint_limits = true;       // add the linear joint-limit rows
   double limit_inset = 0.003;          // rad; those rows keep this far inside, for the spline
                                        // between their samples
+  template <class V>
+  void Visit(V& v) {
+    v("margin", margin, Rule::NonNegative());
+    v("cap_distance", cap_distance, Rule::Positive());
+    v("samples_per_segment", samples_per_segment, Rule::AtLeast(2));
+    v("group_by_shape", group_by_shape);
+    v("softmin_temperature", softmin_temperature, Rule::Positive());
+    v("path_joint_limits", path_joint_limits);
+    v("limit_inset", limit_inset, Rule::NonNegative());
+  }
 };
 
 class PathConstraints {

@@ -80,6 +80,34 @@ struct PlannerOptions {
   int max_selection_rounds = 4;
   // Returns "" or what is wrong ("path.margin: must be >= 0").
   std::string Validate() const;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Map("path", path);
+    v("max_iterations", max_iterations, Rule::AtLeast(1));
+    v("iterations_per_waypoint", iterations_per_waypoint, Rule::AtLeast(1));
+    v("restarts", restarts, Rule::AtLeast(0));
+    v("guess_bend", guess_bend, Rule::NonNegative());
+    v("guess_check_spacing", guess_check_spacing, Rule::Positive());
+    v("guess_screen_factor", guess_screen_factor, Rule::AtLeast(1));
+    v("guess_approach", guess_approach, Rule::NonNegative());
+    v("restart_size", restart_size, Rule::NonNegative());
+    v("restart_seed", restart_seed);
+    v("tolerance", tolerance, Rule::Positive());
+    v("acceptable_tolerance", acceptable_tolerance, Rule::Positive());
+    v("max_cpu_time_s", max_cpu_time_s, Rule::Positive());
+    v("mu_init", mu_init, Rule::Positive());
+    v("restart_mu_init", restart_mu_init, Rule::Positive());
+    v("print_level", print_level, Rule::AtLeast(0));
+    v.OneOf("linear_solver", linear_solver, {"condensed", "mumps"});
+    v("constraint_hessian", constraint_hessian);
+    v("dense_check_spacing", dense_check_spacing, Rule::Positive());
+    v("check_skipping", check_skipping);
+    v("max_refinements", max_refinements, Rule::AtLeast(0));
+    v("select_distance", select_distance, Rule::NonNegative());
+    v("select_limit_distance", select_limit_distance, Rule::NonNegative());
+    v("max_selection_rounds", max_selection_rounds, Rule::AtLeast(0));
+  }
 };
 
 enum class SolveStatus {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config_rule.h"
 #include "core/neural_cost.h"
 #include "core/style_features.h"
 
@@ -52,7 +53,19 @@ struct NeuralTrainOptions {
   double l2 = 1e-4;            // weight decay on the parameters
   int rotations = 2;           // augmented copies of each pair, rotated about the base (Sec. II-E)
   double max_rotation = M_PI;  // copies rotate by a uniform angle in [-max, max] (rad)
-  uint64_t seed = 1;
+  uint64_t seed = 1;           // not a file field: the runner derives it per job
+  template <class V>
+  void Visit(V& v) {
+    v("hidden", hidden, Rule::AtLeast(1));
+    v("outputs", outputs, Rule::AtLeast(1));
+    v("dropout", dropout, Rule::UnitOpen());
+    v("steps", steps, Rule::AtLeast(1));
+    v("batch", batch, Rule::AtLeast(1));
+    v("learning_rate", learning_rate, Rule::Positive());
+    v("l2", l2, Rule::NonNegative());
+    v("rotations", rotations, Rule::AtLeast(0));
+    v("max_rotation", max_rotation, Rule::NonNegative());
+  }
 };
 
 // Neural cost: trains a fresh network (seeded) on the pairs with Adam, with dropout and the

@@ -22,6 +22,12 @@ struct QueryOptions {
   double norm = 0.6;        // rad, size of each perturbation
   double clearance = 0.01;  // m, required along the whole path of a variation
   int max_draws = 40;       // draws per variation before giving up
+  template <class V>
+  void Visit(V& v) {
+    v("norm", norm, Rule::Positive());
+    v("clearance", clearance, Rule::NonNegative());
+    v("max_draws", max_draws, Rule::AtLeast(1));
+  }
 };
 
 // `count` variations of x0, each within the joint limits and at least `clearance` from every

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config_rule.h"
 #include "learn/preferences.h"
 #include "sim/executor.h"
 
@@ -142,6 +143,9 @@ class ExternalRater final : public Rater {
 enum class RaterKind { kSimulated, kExternal, kHuman };
 const char* ToString(RaterKind k);  // "simulated", "external", "human"
 std::optional<RaterKind> RaterKindFromString(const std::string& s);
+inline std::vector<RaterKind> EnumValues(RaterKind) {
+  return {RaterKind::kSimulated, RaterKind::kExternal, RaterKind::kHuman};
+}
 
 struct RaterConfig {
   RaterKind kind = RaterKind::kSimulated;
@@ -150,6 +154,15 @@ struct RaterConfig {
   double tie_band = 0;    // simulated: |score difference| below this is a tie
   std::string command;    // external: run through /bin/sh
   double timeout_s = 30;  // external: per answer; human: per batch (0: none)
+  template <class V>
+  void Visit(V& v) {
+    v("kind", kind);
+    v("beta", beta, Rule::NonNegative());
+    v("lapse", lapse, Rule::Probability());
+    v("tie_band", tie_band, Rule::NonNegative());
+    v("command", command);
+    v("timeout_s", timeout_s, Rule::NonNegative());
+  }
 };
 
 }  // namespace stylecost

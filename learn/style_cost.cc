@@ -5,6 +5,14 @@
 
 namespace stylecost {
 
+const char* ToString(CostKind k) { return k == CostKind::kFeaturized ? "featurized" : "neural"; }
+
+std::optional<CostKind> CostKindFromString(const std::string& s) {
+  for (CostKind k : {CostKind::kFeaturized, CostKind::kNeural})
+    if (s == ToString(k)) return k;
+  return std::nullopt;
+}
+
 std::shared_ptr<const Cost> StyleCost::cost() const {
   if (featurized) return featurized;
   if (neural) return neural;
@@ -44,9 +52,9 @@ nlohmann::json Vec(const Eigen::VectorXd& v) {
 
 void SaveStyleCost(const std::string& path, const StyleCost& c,
                    const std::vector<std::string>& joint_names) {
-  nlohmann::json j = {
-      {"format", "stylecost.cost"}, {"version", 1},          {"kind", c.kind}, {"style", c.style},
-      {"joint_names", joint_names}, {"training", c.training}};
+  nlohmann::json j = {{"format", "stylecost.cost"}, {"version", 1},
+                      {"kind", ToString(c.kind)},   {"style", c.style},
+                      {"joint_names", joint_names}, {"training", c.training}};
   if (c.featurized) {
     j["T"] = c.featurized->T();
     j["features"] = c.featurized->feature_names();
@@ -91,7 +99,7 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
   if (get("version") != 1) fail("version", "expected 1");
   StyleCost c;
   if (!get("kind").is_string()) fail("kind", "expected \"featurized\" or \"neural\"");
-  c.kind = j["kind"].get<std::string>();
+  const std::string kind = j["kind"].get<std::string>();
   if (!get("style").is_string()) fail("style", "expected a string");
   c.style = j["style"].get<std::string>();
   const auto& names = get("joint_names");
@@ -100,7 +108,10 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
                             nlohmann::json(robot->joint_names).dump());
   if (j.contains("training")) c.training = j["training"];
   try {
-    if (c.kind == "featurized") {
+    const auto k = CostKindFromString(kind);
+    if (!k) fail("kind", "expected \"featurized\" or \"neural\", got \"" + kind + "\"");
+    c.kind = *k;
+    if (c.kind == CostKind::kFeaturized) {
       const auto& T = get("T");
       if (!T.is_number_integer() || T.get<int>() < 3) fail("T", "expected an integer >= 3");
       const auto& f = get("features");
@@ -112,7 +123,7 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
       }
       c.featurized =
           std::make_shared<FeaturizedCost>(robot, feats, numbers("weights"), T.get<int>());
-    } else if (c.kind == "neural") {
+    } else {
       const auto& l = get("layers");
       if (!l.is_array()) fail("layers", "expected an array of layer sizes");
       std::vector<int> sizes;
@@ -130,8 +141,6 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
       if (!os.is_number()) fail("output_scale", "expected a positive number");
       c.neural = std::make_shared<NeuralCost>(robot, mlp, numbers("input_mean"),
                                               numbers("input_scale"), os.get<double>());
-    } else {
-      fail("kind", "expected \"featurized\" or \"neural\", got \"" + c.kind + "\"");
     }
   } catch (const InputError& e) {
     const std::string msg = e.what();

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,17 @@
 
 namespace stylecost {
 
+// The learned cost types.
+enum class CostKind { kFeaturized, kNeural };
+const char* ToString(CostKind k);  // "featurized", "neural"
+std::optional<CostKind> CostKindFromString(const std::string& s);
+inline std::vector<CostKind> EnumValues(CostKind) {
+  return {CostKind::kFeaturized, CostKind::kNeural};
+}
+
 struct StyleCost {
   std::string style;  // "happy", "sad", "hesitant" or a user's style name
-  std::string kind;   // "featurized" or "neural"
+  CostKind kind = CostKind::kFeaturized;
   std::shared_ptr<const FeaturizedCost> featurized;
   std::shared_ptr<const NeuralCost> neural;
   nlohmann::json training = nlohmann::json::object();  // labels, seed, fit figures

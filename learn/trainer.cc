@@ -150,7 +150,7 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
   StyleCost c;
   c.style = o.style;
   c.kind = o.kind;
-  if (o.kind == "featurized") {
+  if (o.kind == CostKind::kFeaturized) {
     const std::vector<std::string> feats =
         o.features.empty() ? DefaultFeatures(o.style) : o.features;
     const int n = FeatureDimension(feats, o.T);
@@ -169,11 +169,8 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
     c.featurized = std::make_shared<FeaturizedCost>(robot, feats,
                                                     norm > 0 ? Eigen::VectorXd(w / norm) : w, o.T);
     c.training["bt_scale"] = norm;
-  } else if (o.kind == "neural") {
-    c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
   } else {
-    throw InputError(o.fields.kind + ": unknown cost kind '" + o.kind +
-                     "' (expected featurized or neural)");
+    c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
   }
   return c;
 }
@@ -185,10 +182,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
   if (o.labels < 1) throw InputError(f.labels + ": expected a positive label budget");
   if (o.batch < 1) throw InputError(f.batch + ": expected at least one query per batch");
   if (o.T < 3) throw InputError(f.T + ": expected at least 3 waypoints");
-  if (o.kind != "featurized" && o.kind != "neural")
-    throw InputError(f.kind + ": unknown cost kind '" + o.kind +
-                     "' (expected featurized or neural)");
-  if (o.kind == "featurized") {
+  if (o.kind == CostKind::kFeaturized) {
     for (size_t i = 0; i < o.features.size(); ++i) {
       try {
         MakeFeature(o.features[i]);

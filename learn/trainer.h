@@ -31,13 +31,13 @@ struct TrainingScene {
 
 // Where a bad option came from, for the error message: a CLI flag or an experiment-file field.
 struct TrainFields {
-  std::string labels = "--labels", batch = "--batch", T = "--T", kind = "--cost",
-              features = "--features", tasks = "--tasks";
+  std::string labels = "--labels", batch = "--batch", T = "--T", features = "--features",
+              tasks = "--tasks";
 };
 
 struct TrainOptions {
   std::string style = "sad";
-  std::string kind = "featurized";    // or "neural"
+  CostKind kind = CostKind::kFeaturized;
   std::vector<std::string> features;  // featurized; empty: DefaultFeatures(style)
   int labels = 16;                    // budget (paper: 16 happy, 16 sad, 15 hesitant)
   int batch = 4;                      // queries per batch; weights update after each batch

@@ -335,6 +335,10 @@ int RunBenchSim(const BenchSimArgs& a) {
 
 int RunTrain(const TrainArgs& a) {
   TrainOptions o = a.options;
+  const auto cost_kind = CostKindFromString(a.cost == "nn" ? "neural" : a.cost);
+  if (!cost_kind)
+    throw InputError("--cost: expected featurized or neural (nn), got '" + a.cost + "'");
+  o.kind = *cost_kind;
   if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
   if (!o.label_log.empty() && fs::exists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
@@ -355,7 +359,7 @@ int RunTrain(const TrainArgs& a) {
   const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, o.seed);
   std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
-              o.kind.c_str(), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
+              ToString(o.kind), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
   const TrainResult r = TrainStyleCost(o, scenes, rater.get(), [&](const BatchLog& b) {
     std::printf(
         "  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
@@ -445,16 +449,16 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   if (a.costs.empty()) {
     const auto scenes =
         LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
-    for (const char* kind : {"featurized", "neural"}) {
+    for (const CostKind kind : EnumValues(CostKind{})) {
       TrainOptions o;
       o.style = "sad";
       o.kind = kind;
       o.labels = 16;
       o.seed = a.seed;
       SimulatedRater rater("sad", 5, 0.05, a.seed);
-      std::fprintf(stderr, "training a %s sad cost (16 simulated labels)...\n", kind);
-      costs.push_back(
-          {std::string(kind) + " sad (16 labels)", TrainStyleCost(o, scenes, &rater).cost});
+      std::fprintf(stderr, "training a %s sad cost (16 simulated labels)...\n", ToString(kind));
+      costs.push_back({std::string(ToString(kind)) + " sad (16 labels)",
+                       TrainStyleCost(o, scenes, &rater).cost});
     }
   } else {
     for (const auto& f : a.costs) costs.push_back({f, LoadStyleCost(f, robot)});
@@ -651,10 +655,15 @@ int RunExperimentCommand(const RunArgs& a) {
                 c.costs.size(), c.tasks.size());
     return 0;
   }
-  const RunSummary s = RunExperiment(c, a.options);
-  if (c.plots || c.report) {  // plots and report.html: tools/report.py (matplotlib)
+  RunOptions ro = a.options;
+  if (!a.video.empty()) {
+    ro.video = VideoModeFromString(a.video);
+    if (!ro.video) throw InputError("--video: expected off, fast or study, got '" + a.video + "'");
+  }
+  const RunSummary s = RunExperiment(c, ro);
+  if (c.output.plots || c.output.report) {  // plots and report.html: tools/report.py (matplotlib)
     std::string out;
-    const auto files = RunReportScript(s.out_dir, c.plots, c.report, &out);
+    const auto files = RunReportScript(s.out_dir, c.output.plots, c.output.report, &out);
     if (files)
       AddToManifest(s.out_dir, *files);
     else

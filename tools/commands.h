@@ -86,6 +86,7 @@ int RunBenchSim(const BenchSimArgs& a);
 
 struct TrainArgs {
   TrainOptions options;
+  std::string cost = "featurized";  // --cost: featurized, or neural (nn)
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
   PlannerOptions planner;
   std::string out;
@@ -98,6 +99,7 @@ int RunTrain(const TrainArgs& a);
 struct RunArgs {
   std::string file;
   RunOptions options;
+  std::string video;  // --video: off, fast or study (empty: the file's)
   bool check_only = false;
 };
 // `stylecost run`: the run, then tools/report.py's plots and report. 0 when every plan

@@ -257,7 +257,7 @@ def report(run, manifest, metrics, st, figures, data, human=None):
         cfg["seed"], html.escape(manifest.get("git_commit", "?")[:12]),
         " (uncommitted changes)" if manifest.get("git_dirty") else "",
         html.escape(manifest.get("stylecost_version", "?")), html.escape(manifest.get("started", "?"))))
-    tasks = ", ".join("%s (train: %s; held out: %s)" % (t["task"], ", ".join(t["train"]), ", ".join(t["held_out"])) for t in cfg["tasks"])
+    tasks = ", ".join("%s (train: %s; held out: %s)" % (os.path.splitext(os.path.basename(t["task"]))[0], ", ".join(t["train"]), ", ".join(t["held_out"])) for t in cfg["tasks"])
     parts.append("<h2>What was compared</h2><p>Styles %s, each learned as %s costs from pairwise "
                  "preferences (label budgets %s, batches of %d), against the SSD baseline, with "
                  "lambda = %g, T = %d waypoints over %g s. Tasks: %s. Every learned cost and SSD "

@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
       "train", "Learn a style cost from pairwise preferences of a (simulated or external) rater");
   t->add_option("--style", tr.options.style, "Style (happy, sad, hesitant, or your own)")
       ->required();
-  t->add_option("--cost", tr.options.kind, "featurized or nn")
+  t->add_option("--cost", tr.cost, "featurized or nn")
       ->check(CLI::IsMember({"featurized", "nn", "neural"}));
   t->add_option("--features", tr.options.features,
                 "Featurized: features (radius, height, orientation, velocity)")
@@ -153,8 +153,7 @@ int main(int argc, char** argv) {
   t->add_option("--labels", tr.options.labels, "Label budget")->check(CLI::Range(1, 100000));
   t->add_option("--batch", tr.options.batch, "Queries per batch")->check(CLI::Range(1, 1000));
   t->add_option("--lambda", tr.options.lambda, "Weight of SSD")->check(CLI::NonNegativeNumber);
-  t->add_option("--tasks", tr.tasks, "Tasks whose train instances are used")
-      ->delimiter(',');
+  t->add_option("--tasks", tr.tasks, "Tasks whose train instances are used")->delimiter(',');
   t->add_option("--T", tr.options.T, "Waypoints")->check(CLI::Range(3, 1000));
   t->add_option("--seed", tr.options.seed, "Random seed");
   t->add_option("--rotations", tr.options.nn.rotations, "Neural: augmented copies per pair")
@@ -172,7 +171,7 @@ int main(int argc, char** argv) {
   ru->add_option("-o,--out", run.options.out, "Output directory (default: the file's output.dir)");
   ru->add_option("-j,--jobs", run.options.jobs, "Parallel learning jobs (0: one per core)")
       ->check(CLI::Range(0, 256));
-  ru->add_option("--video", run.options.video, "Override the file's video: off, fast, study")
+  ru->add_option("--video", run.video, "Override the file's video: off, fast, study")
       ->check(CLI::IsMember({"off", "fast", "study"}));
   ru->add_flag("--fresh", run.options.fresh,
                "Replace an earlier run in the output directory instead of resuming it");
@@ -194,7 +193,7 @@ int main(int argc, char** argv) {
                  "Output directory (default: the file's output.dir)");
   la->add_option("-j,--jobs", label.options.jobs, "Parallel learning jobs (0: one per core)")
       ->check(CLI::Range(0, 256));
-  la->add_option("--video", label.options.video, "Held-out videos: off, fast, study")
+  la->add_option("--video", label.video, "Held-out videos: off, fast, study")
       ->check(CLI::IsMember({"off", "fast", "study"}));
   la->add_flag("--fresh", label.options.fresh, "Replace an earlier run instead of resuming it");
   la->add_flag("-q,--quiet", label.options.quiet, "No progress lines");
@@ -239,10 +238,7 @@ int main(int argc, char** argv) {
     if (*ru) return RunExperimentCommand(run);
     if (*la) return RunExperimentCommand(label);
     if (*sa) return RunStudyCommand(study);
-    if (*t) {
-      if (tr.options.kind == "nn") tr.options.kind = "neural";
-      return RunTrain(tr);
-    }
+    if (*t) return RunTrain(tr);
     if (*g) {
       const Task task = LoadTask(ResolveTaskPath(gen_task));
       const auto model = MujocoModel::Load(task.scene_path);

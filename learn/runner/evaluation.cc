@@ -42,11 +42,11 @@ Motion PlanLearned(const ExperimentConfig& c, const RunScene& s, const Instance&
 }
 
 // Writes a motion's trajectory, tracked states and video (as the configuration asks).
-void WriteMotion(const ExperimentConfig& c, const std::string& video, const RunScene& s,
+void WriteMotion(const ExperimentConfig& c, VideoMode video, const RunScene& s,
                  const RobotModel& robot, std::unique_ptr<Renderer>* renderer, Motion* m,
                  RunDir* run, double* render_s) {
   const std::string base = m->task + "/" + m->instance + "/" + m->Key();
-  if (c.write_trajectories) {
+  if (c.output.trajectories) {
     TrajectoryFile f;
     f.joint_names = robot.joint_names;
     f.trajectory = m->traj;
@@ -65,16 +65,17 @@ void WriteMotion(const ExperimentConfig& c, const std::string& video, const RunS
     WriteTrajectoryFile(run->Path(m->traj_file), f);
     run->Wrote(m->traj_file);
   }
-  if (c.write_tracked) {
+  if (c.output.tracked) {
     m->tracked_file = "tracked/" + base + ".json";
     run->MakeDir("tracked/" + m->task + "/" + m->instance);
     WriteTrackedFile(run->Path(m->tracked_file), m->tracked,
                      {{"task", m->task}, {"instance", m->instance}, {"cost", m->Key()}});
     run->Wrote(m->tracked_file);
   }
-  if (video != "off") {
+  if (video != VideoMode::kOff) {
     const auto tr = std::chrono::steady_clock::now();
-    const RenderPreset preset = video == "study" ? RenderPreset::kStudy : RenderPreset::kFast;
+    const RenderPreset preset =
+        video == VideoMode::kStudy ? RenderPreset::kStudy : RenderPreset::kFast;
     if (!*renderer) *renderer = std::make_unique<Renderer>(*s.model, 640, 480, 1, preset, "front");
     m->video_file = "videos/" + base + ".mp4";
     run->MakeDir("videos/" + m->task + "/" + m->instance);
@@ -88,10 +89,9 @@ void WriteMotion(const ExperimentConfig& c, const std::string& video, const RunS
 
 }  // namespace
 
-Evaluation EvaluateHeldOut(const ExperimentConfig& c, const std::string& video,
-                           const RunScenes& scenes, const HeldOutPool& pool,
-                           const std::map<std::string, StyleCost>& costs, RunDir* run,
-                           const Progress& progress) {
+Evaluation EvaluateHeldOut(const ExperimentConfig& c, VideoMode video, const RunScenes& scenes,
+                           const HeldOutPool& pool, const std::map<std::string, StyleCost>& costs,
+                           RunDir* run, const Progress& progress) {
   const auto t = std::chrono::steady_clock::now();
   Evaluation ev;
   size_t k_ssd = 0;

@@ -21,10 +21,9 @@ struct Evaluation {
   nlohmann::json timing = nlohmann::json::object();  // plans_ms, evaluation_s, render_s
 };
 
-// video: off | fast | study (the run's, after the command line's override).
-Evaluation EvaluateHeldOut(const ExperimentConfig& c, const std::string& video,
-                           const RunScenes& scenes, const HeldOutPool& pool,
-                           const std::map<std::string, StyleCost>& costs, RunDir* run,
-                           const Progress& progress);
+// video: the run's mode, after the command line's override.
+Evaluation EvaluateHeldOut(const ExperimentConfig& c, VideoMode video, const RunScenes& scenes,
+                           const HeldOutPool& pool, const std::map<std::string, StyleCost>& costs,
+                           RunDir* run, const Progress& progress);
 
 }  // namespace stylecost

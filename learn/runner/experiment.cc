@@ -25,14 +25,16 @@ StudyResult SimulateStudies(const ExperimentConfig& c, const RunScenes& scenes,
     for (size_t k = 0; k < styles.size(); ++k) st.score.push_back(StyleScoreOf(c, k, m.traits));
     stimuli->push_back(st);
   }
-  return RunStudies(styles, c.LearnedCosts(), tasks, *stimuli, c.study1_participants,
-                    c.study2_participants, c.participants, Fnv1a(c.seed, "studies"));
+  return RunStudies(styles, c.LearnedCosts(), tasks, *stimuli, c.evaluation.study1_participants,
+                    c.evaluation.study2_participants, c.evaluation.participants,
+                    Fnv1a(c.seed, "studies"));
 }
 
 RunSummary Run(const ExperimentConfig& c, const RunOptions& o) {
   const Progress progress(o.quiet);
   bool resumed = false;
-  RunDir run = RunDir::Open(o.out.empty() ? c.out : o.out, Fingerprint(c), o.fresh, &resumed);
+  RunDir run =
+      RunDir::Open(o.out.empty() ? c.output.dir : o.out, Fingerprint(c), o.fresh, &resumed);
   if (resumed) progress("resuming the run in %s", run.dir().c_str());
   ManifestState ms{"running", Iso8601Now()};
   WriteManifest(run, c, ms);
@@ -49,8 +51,8 @@ RunSummary Run(const ExperimentConfig& c, const RunOptions& o) {
   if (!learned.label_url.empty()) ms.timing["label_url"] = learned.label_url;
   ms.summary.labels_asked = learned.labels_asked;
   ms.summary.labels_replayed = learned.labels_replayed;
-  const Evaluation ev = EvaluateHeldOut(c, o.video.empty() ? c.video : o.video, scenes, pool,
-                                        learned.costs, &run, progress);
+  const Evaluation ev =
+      EvaluateHeldOut(c, o.video.value_or(c.video), scenes, pool, learned.costs, &run, progress);
   ms.timing.update(ev.timing);
   ms.summary.plans = ev.plans;
   ms.summary.plans_failed = ev.plans_failed;

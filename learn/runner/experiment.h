@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,9 @@
 namespace stylecost {
 
 struct RunOptions {
-  std::string out;     // overrides the file's output directory
-  int jobs = -1;       // overrides the file's jobs (-1: keep)
-  std::string video;   // overrides the file's video mode
+  std::string out;                 // overrides the file's output directory
+  int jobs = -1;                   // overrides the file's jobs (-1: keep)
+  std::optional<VideoMode> video;  // overrides the file's video mode
   bool fresh = false;  // delete an earlier run in the output directory instead of resuming it
   bool quiet = false;  // no progress lines
   // People in the loop: every style's rater becomes the labeling page (stylecost label).

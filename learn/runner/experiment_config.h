@@ -1,5 +1,6 @@
 // Experiment files (experiments/*.yaml): the configuration structs and their loader, the bottom
-// of the runner. The file format is in experiments/README.md.
+// of the runner. Each struct lists its fields once, in Visit (core/config_rule.h), for reading
+// (learn/runner/config_io.h), checking and writing. The file format is in experiments/README.md.
 #pragma once
 
 #include <cstdint>
@@ -11,8 +12,16 @@
 #include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/raters.h"
+#include "learn/style_cost.h"
 
 namespace stylecost {
+
+enum class VideoMode { kOff, kFast, kStudy };  // stimulus videos of the evaluated motions
+const char* ToString(VideoMode m);             // "off", "fast", "study"
+std::optional<VideoMode> VideoModeFromString(const std::string& s);
+inline std::vector<VideoMode> EnumValues(VideoMode) {
+  return {VideoMode::kOff, VideoMode::kFast, VideoMode::kStudy};
+}
 
 struct StyleConfig {
   std::string name;
@@ -36,6 +45,42 @@ struct ParticipantConfig {
   double beta_min = 1, beta_max = 8;  // rationality, log-uniform, per standard deviation of score
   double lapse = 0.05;                // probability of a random answer
   double bias_sd = 0.5;               // per-participant offset on the 7-point scale
+  template <class V>
+  void Visit(V& v);  // beta: [min, max]
+};
+
+struct EvaluationConfig {
+  int heldout_pairs = 40;  // per style: labelled pairs on held-out instances
+  int study1_participants = 60, study2_participants = 30;
+  ParticipantConfig participants;
+  template <class V>
+  void Visit(V& v) {
+    v("heldout_pairs", heldout_pairs, Rule::AtLeast(0));
+    v("study1_participants", study1_participants, Rule::AtLeast(1));
+    v("study2_participants", study2_participants, Rule::AtLeast(1));
+    v.Map("participants", participants);
+  }
+};
+
+struct OutputConfig {
+  std::string dir;  // default out/runs/NAME
+  bool trajectories = true, tracked = true, plots = true, report = true;
+  template <class V>
+  void Visit(V& v) {
+    v("dir", dir);
+    v("trajectories", trajectories);
+    v("tracked", tracked);
+    v("plots", plots);
+    v("report", report);
+  }
+};
+
+struct FeaturizedConfig {
+  double l2 = 1e-4;  // L2 on the weights
+  template <class V>
+  void Visit(V& v) {
+    v("l2", l2, Rule::NonNegative());
+  }
 };
 
 struct ExperimentConfig {
@@ -44,7 +89,7 @@ struct ExperimentConfig {
   std::string robot = "jaco7";
   std::vector<TaskConfig> tasks;
   std::vector<StyleConfig> styles;
-  std::vector<std::string> costs{"featurized", "neural", "ssd"};
+  std::vector<std::string> costs{"featurized", "neural", "ssd"};  // as listed; ssd required
   int batch = 4;
   double lambda = 1;
   int T = 10;
@@ -52,16 +97,14 @@ struct ExperimentConfig {
   PlannerOptions planner;
   QueryOptions queries;
   NeuralTrainOptions neural;
-  double featurized_l2 = 1e-4;
-  std::string video = "off";  // off | fast | study
-  int heldout_pairs = 40;     // per style: labelled pairs on held-out instances
-  int study1_participants = 60, study2_participants = 30;
-  ParticipantConfig participants;
-  std::string out;  // output directory; default out/runs/NAME
-  bool write_trajectories = true, write_tracked = true, plots = true, report = true;
+  FeaturizedConfig featurized;
+  RaterConfig rater;  // every style's, unless its own rater overrides keys
+  VideoMode video = VideoMode::kOff;
+  EvaluationConfig evaluation;
+  OutputConfig output;
   int jobs = 0;  // parallel learning jobs; 0: one per core
 
-  std::vector<std::string> LearnedCosts() const;  // costs without "ssd"
+  std::vector<std::string> LearnedCosts() const;  // costs without "ssd", as listed
 };
 
 // Parses and validates everything before any work: unknown keys, wrong types, impossible
@@ -69,10 +112,11 @@ struct ExperimentConfig {
 // instances and features. Throws InputError "file:line: key: what was expected".
 ExperimentConfig LoadExperiment(const std::string& path);
 
-// The resolved configuration (every default filled in), as the manifest records it.
+// The resolved configuration (every default filled in, task files as paths), as the manifest
+// records it: itself a valid experiment file (JSON is YAML) with the same fingerprint.
 nlohmann::json ToJson(const ExperimentConfig& c);
 
-// The configuration that decides the results (ToJson without file, jobs, video and output
+// The configuration that decides the results (ToJson without jobs, video and output
 // directory): what a resumed run must share with the first.
 std::string Fingerprint(const ExperimentConfig& c);
 

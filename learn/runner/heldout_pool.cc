@@ -15,7 +15,8 @@ HeldOutPool BuildHeldOutPool(const ExperimentConfig& c, const RunScenes& scenes)
   HeldOutPool out;
   int n_inst = 0;
   for (const RunScene& s : scenes.scenes) n_inst += s.held_out.size();
-  const int per = c.heldout_pairs > 0 ? (c.heldout_pairs + n_inst - 1) / n_inst : 0;
+  const int per =
+      c.evaluation.heldout_pairs > 0 ? (c.evaluation.heldout_pairs + n_inst - 1) / n_inst : 0;
   // Each pool motion's traits and states once; pairs index them.
   std::vector<MotionTraits> traits;
   std::vector<WaypointStates> states;

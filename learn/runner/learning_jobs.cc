@@ -32,21 +32,21 @@ TrainOptions JobTrainOptions(const ExperimentConfig& c, size_t st, const Job& j,
   const std::string field = "styles[" + std::to_string(st) + "]";
   TrainOptions t;
   t.style = s.name;
-  t.kind = j.cost;
+  t.kind = *CostKindFromString(j.cost);
   t.features = s.features;
   t.labels = s.labels;
   t.batch = c.batch;
   t.lambda = c.lambda;
   t.T = c.T;
   t.duration = c.duration;
-  t.l2 = c.featurized_l2;
+  t.l2 = c.featurized.l2;
   t.nn = c.neural;
   t.nn.seed = Fnv1a(c.seed, "nn/" + j.key);
   t.queries = c.queries;
   t.seed = Fnv1a(c.seed, "queries/" + j.key);
   t.label_log = run.Path("labels/" + j.key + ".jsonl");
   t.replay = ReadLabelLog(t.label_log);
-  t.fields = {field + ".labels", "batch", "T", "costs", field + ".features", "tasks"};
+  t.fields = {field + ".labels", "batch", "T", field + ".features", "tasks"};
   return t;
 }
 

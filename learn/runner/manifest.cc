@@ -70,6 +70,7 @@ void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestS
   m["git_commit"] = Output({"git", "-C", src, "rev-parse", "HEAD"});
   m["git_dirty"] =
       !Output({"git", "-C", src, "status", "--porcelain", "--untracked-files=no"}).empty();
+  m["experiment_file"] = c.file;
   m["config"] = ToJson(c);
   m["config"]["output"]["dir"] = run.dir();
   m["fingerprint"] = Fingerprint(c);

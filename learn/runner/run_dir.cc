@@ -51,10 +51,9 @@ RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool
                          "another --out");
       const nlohmann::json m = ReadJsonFile(manifest, "the run's manifest");
       if (m.value("fingerprint", "") != fingerprint)
-        throw InputError(
-            dir + ": holds a run of a different configuration (" +
-            m.value("config", nlohmann::json::object()).value("file", std::string("?")) +
-            "); give --fresh to replace it or another --out");
+        throw InputError(dir + ": holds a run of a different configuration (" +
+                         m.value("experiment_file", std::string("?")) +
+                         "); give --fresh to replace it or another --out");
       *resumed = true;
     }
   }

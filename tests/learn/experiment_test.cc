@@ -73,7 +73,7 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(c.styles[0].rater.kind == RaterKind::kSimulated);
   CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
   CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
-  CHECK(c.out == "out/runs/small");
+  CHECK(c.output.dir == "out/runs/small");
   for (const char* f : {"quickstart", "paper", "custom_style", "human_labels"}) {
     INFO(f);
     const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
@@ -140,6 +140,55 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n  - name: sad")),
              Catch::Contains("styles[1].name: style 'sad' is listed twice"));
   CHECK_THAT(ConfigError("name: [1, 2\n"), Catch::Contains("bad.yaml:"));
+}
+
+TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checked with file:line") {
+  const fs::path d = test::TempDir("stylecost_experiment_planner");
+  const ExperimentConfig c = LoadExperiment(test::WriteText(
+      d, "p.yaml",
+      Replace(kSmall, "seed: 3",
+              "seed: 18446744073709551615\nplanner:\n  max_iterations: 50\n  linear_solver: mumps\n"
+              "  check_skipping: false\n  restart_seed: 9\n"
+              "  path: {margin: 0.03, samples_per_segment: 4, group_by_shape: true}")));
+  CHECK(c.seed == UINT64_MAX);
+  CHECK(c.planner.max_iterations == 50);
+  CHECK(c.planner.linear_solver == "mumps");
+  CHECK_FALSE(c.planner.check_skipping);
+  CHECK(c.planner.restart_seed == 9);
+  CHECK(c.planner.path.margin == 0.03);
+  CHECK(c.planner.path.samples_per_segment == 4);
+  CHECK(c.planner.path.group_by_shape);
+  CHECK(c.planner.tolerance == PlannerOptions().tolerance);  // untouched: the default
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: -1")),
+             Catch::Contains("bad.yaml:2: seed: expected an integer in [0, 2^64 - 1], got '-1'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
+                                 "seed: 3\nplanner:\n  path:\n    samples_per_segment: 1")),
+             Catch::Contains("bad.yaml:5: planner.path.samples_per_segment: expected an integer "
+                             ">= 2, got 1"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner:\n  path: {margin: 0.5}")),
+             Catch::Contains("bad.yaml:4: planner.path.cap_distance: must exceed path.margin"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner:\n  wobble: 1")),
+             Catch::Contains("bad.yaml:4: planner.wobble: unknown key (expected one of: path, "
+                             "max_iterations"));
+  CHECK_THAT(
+      ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner: {linear_solver: ma27}")),
+      Catch::Contains("planner.linear_solver: expected one of condensed, mumps, got 'ma27'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nneural: {dropout: 1}")),
+             Catch::Contains("bad.yaml:3: neural.dropout: expected a number in [0, 1), got 1"));
+}
+
+TEST_CASE("experiment files: the resolved configuration is itself an experiment file") {
+  // ToJson lists every key once through the same Visit that reads them: reading it back gives
+  // the same configuration (JSON is YAML).
+  for (const char* f : {"quickstart", "paper", "custom_style", "human_labels"}) {
+    INFO(f);
+    const ExperimentConfig c =
+        LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml");
+    const fs::path d = test::TempDir("stylecost_experiment_roundtrip");
+    const ExperimentConfig back = LoadExperiment(test::WriteText(d, "r.yaml", ToJson(c).dump(1)));
+    CHECK(ToJson(back) == ToJson(c));
+    CHECK(Fingerprint(back) == Fingerprint(c));
+  }
 }
 
 TEST_CASE(

@@ -143,20 +143,20 @@ TEST_CASE("The optimizer with each style cost returns collision-free trajectorie
   const auto robot = Robot();
   std::vector<StyleCost> costs;
   StyleCost sad;
-  sad.kind = "featurized";
+  sad.kind = CostKind::kFeaturized;
   sad.featurized = std::make_shared<FeaturizedCost>(
       robot, std::vector<std::string>{"radius", "height", "orientation"},
       Eigen::Vector3d(0.97, 0.42, -0.50), 10);
   costs.push_back(sad);
   StyleCost hes;
-  hes.kind = "featurized";
+  hes.kind = CostKind::kFeaturized;
   Eigen::VectorXd wh(12);
   wh << 0.5, 0.4, -0.3, -0.2, -0.2, -0.2, -0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
   hes.featurized = std::make_shared<FeaturizedCost>(
       robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh, 10);
   costs.push_back(hes);
   StyleCost nn;
-  nn.kind = "neural";
+  nn.kind = CostKind::kNeural;
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(21), scale = Eigen::VectorXd::Ones(21);
   nn.neural = std::make_shared<NeuralCost>(robot, Mlp({21, 42, 21, 21}, 3), mean, scale);
   costs.push_back(nn);
@@ -295,7 +295,7 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
 TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones are rejected") {
   const fs::path dir = test::TempDir("stylecost_train_test");
   const auto robot = Robot();
-  for (const char* kind : {"featurized", "neural"}) {
+  for (const CostKind kind : {CostKind::kFeaturized, CostKind::kNeural}) {
     TrainOptions o;
     o.style = "happy";
     o.kind = kind;
@@ -307,7 +307,7 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
     const TrainResult r = TrainStyleCost(o, scenes, &rater, [&](const BatchLog&) { ++batches; });
     CHECK(batches == 2);
     CHECK(r.pairs.size() == 8);
-    const std::string path = (dir / (std::string(kind) + ".json")).string();
+    const std::string path = (dir / (std::string(ToString(kind)) + ".json")).string();
     SaveStyleCost(path, r.cost, robot->joint_names);
     const StyleCost back = LoadStyleCost(path, robot);
     CHECK(back.kind == kind);

@@ -95,7 +95,7 @@ TEST_CASE("Run directory: new, resumed by fingerprint, refused for another confi
   CHECK_THROWS_WITH(RunDir::Open((d / "run").string(), "fp1", true, &resumed),
                     Catch::Contains("refusing to delete it with --fresh"));
   WriteFileAtomic(r.Path("manifest.json"),
-                  R"({"fingerprint": "fp1", "config": {"file": "x.yaml"}})");
+                  R"({"fingerprint": "fp1", "experiment_file": "x.yaml"})");
   RunDir again = RunDir::Open((d / "run").string(), "fp1", false, &resumed);
   CHECK(resumed);
   CHECK_THROWS_WITH(RunDir::Open((d / "run").string(), "fp2", false, &resumed),

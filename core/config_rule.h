@@ -1,0 +1,63 @@
+// What a configuration field accepts. Option structs list their fields once, in a member
+//   template <class V> void Visit(V& v) { v("key", field, Rule::Positive()); ... }
+// (as Drake's Serialize does), and visitors read them from YAML with file:line errors, validate
+// them by their rules and write them to JSON (learn/runner/config_io.h). No dependency here.
+#pragma once
+
+#include <string>
+
+namespace stylecost {
+
+struct Rule {
+  enum Kind { kAny, kPositive, kNonNegative, kProbability, kAtLeast, kUnitOpen } kind = kAny;
+  double lo = 0;  // kAtLeast
+  static Rule Any() { return {}; }
+  static Rule Positive() { return {kPositive}; }
+  static Rule NonNegative() { return {kNonNegative}; }
+  static Rule Probability() { return {kProbability}; }  // [0, 1]
+  static Rule UnitOpen() { return {kUnitOpen}; }        // [0, 1)
+  static Rule AtLeast(double lo) { return {kAtLeast, lo}; }
+
+  bool Accepts(double v) const {
+    switch (kind) {
+      case kAny:
+        return true;
+      case kPositive:
+        return v > 0;
+      case kNonNegative:
+        return v >= 0;
+      case kProbability:
+        return v >= 0 && v <= 1;
+      case kAtLeast:
+        return v >= lo;
+      case kUnitOpen:
+        return v >= 0 && v < 1;
+    }
+    return false;
+  }
+  // "a positive number", "an integer >= 3", ...
+  std::string Describe(bool integer) const {
+    const std::string n = integer ? "an integer" : "a number";
+    switch (kind) {
+      case kAny:
+        return n;
+      case kPositive:
+        return integer ? "a positive integer" : "a positive number";
+      case kNonNegative:
+        return n + " >= 0";
+      case kProbability:
+        return n + " in [0, 1]";
+      case kAtLeast: {
+        std::string s = std::to_string(lo);
+        s.erase(s.find_last_not_of('0') + 1);
+        if (!s.empty() && s.back() == '.') s.pop_back();
+        return n + " >= " + s;
+      }
+      case kUnitOpen:
+        return n + " in [0, 1)";
+    }
+    return n;
+  }
+};
+
+}  // namespace stylecost
