@@ -120,70 +120,88 @@ Eigen::VectorXd FitLinear(const std::vector<Eigen::VectorXd>& phi_a,
   return w;
 }
 
-NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
-                     const NeuralTrainOptions& o, FitReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (pairs.empty()) throw std::invalid_argument("FitNeural: no pairs");
-  if (o.dropout < 0 || o.dropout >= 1 || o.steps < 0 || o.batch < 1 || o.rotations < 0)
-    throw InputError("neural training: dropout in [0, 1), steps >= 0, batch >= 1, rotations >= 0");
-  std::mt19937_64 rng(o.seed);
-  const int D = robot->dof();
-  const int nin = NeuralInputSize(D);
-  // Training set: each pair and its rotated copies; inputs as matrices (nin x T).
-  struct Item {
-    Eigen::MatrixXd a, b;
-    double y;
-  };
-  std::vector<Item> items;
+namespace {
+
+// A training pair as network inputs (nin x T each) and its label (P(A preferred)).
+struct NeuralItem {
+  Eigen::MatrixXd a, b;
+  double y;
+};
+
+// Each pair and its rotated copies about the base (Sec. II-E).
+std::vector<NeuralItem> AugmentedItems(const std::vector<LabeledPair>& pairs,
+                                       const NeuralTrainOptions& o, std::mt19937_64* rng) {
+  std::vector<NeuralItem> items;
   std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
   for (const LabeledPair& p : pairs) {
     items.push_back({NeuralInputs(p.a), NeuralInputs(p.b), LabelOf(p.choice)});
     for (int r = 0; r < o.rotations; ++r) {
-      const double th = angle(rng);
+      const double th = angle(*rng);
       items.push_back({NeuralInputs(RotateAboutBase(p.a, th)),
                        NeuralInputs(RotateAboutBase(p.b, th)), LabelOf(p.choice)});
     }
   }
-  // Input normalization: mean and standard deviation of every input over the training set.
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(nin), sq = Eigen::VectorXd::Zero(nin);
+  return items;
+}
+
+// Input normalization: mean and standard deviation of every input over the training set; the
+// items are normalized in place.
+void Normalize(std::vector<NeuralItem>* items, Eigen::VectorXd* mean, Eigen::VectorXd* scale) {
+  const int nin = static_cast<int>(items->front().a.rows());
+  *mean = Eigen::VectorXd::Zero(nin);
+  Eigen::VectorXd sq = Eigen::VectorXd::Zero(nin);
   double cols = 0;
-  for (const Item& it : items)
+  for (const NeuralItem& it : *items)
     for (const Eigen::MatrixXd* m : {&it.a, &it.b}) {
-      mean += m->rowwise().sum();
+      *mean += m->rowwise().sum();
       sq += m->array().square().matrix().rowwise().sum();
       cols += m->cols();
     }
-  mean /= cols;
-  Eigen::VectorXd scale = (sq / cols - mean.cwiseProduct(mean)).cwiseMax(0).cwiseSqrt();
-  scale = scale.cwiseMax(1e-2);  // constant inputs (a joint never moved) keep scale 0.01
-  for (Item& it : items)
+  *mean /= cols;
+  *scale = (sq / cols - mean->cwiseProduct(*mean)).cwiseMax(0).cwiseSqrt();
+  *scale = scale->cwiseMax(1e-2);  // constant inputs (a joint never moved) keep scale 0.01
+  for (NeuralItem& it : *items)
     for (Eigen::MatrixXd* m : {&it.a, &it.b}) {
-      m->colwise() -= mean;
-      m->array().colwise() /= scale.array();
+      m->colwise() -= *mean;
+      m->array().colwise() /= scale->array();
     }
-  std::vector<int> sizes{nin};
-  for (int h : o.hidden) sizes.push_back(h);
-  sizes.push_back(o.outputs);
-  Mlp net(sizes, o.seed);
-  Eigen::VectorXd theta = net.params();
+}
+
+// One minibatch's Bradley-Terry cross-entropy of C = sum_t ||y_t||^2 and its gradient in Y.
+double BatchLoss(const Eigen::MatrixXd& Y, const std::vector<NeuralItem>& items,
+                 const std::vector<int>& batch, int T, Eigen::MatrixXd* dY) {
+  const int B = static_cast<int>(batch.size());
+  dY->resize(Y.rows(), Y.cols());
+  double L = 0;
+  for (int i = 0; i < B; ++i) {
+    const double ca = Y.middleCols(2 * i * T, T).squaredNorm();
+    const double cb = Y.middleCols((2 * i + 1) * T, T).squaredNorm();
+    const double u = cb - ca, y = items[batch[i]].y;
+    L += CrossEntropy(u, y) / B;
+    const double dLdu = (Sigmoid(u) - y) / B;
+    dY->middleCols(2 * i * T, T) = -dLdu * 2 * Y.middleCols(2 * i * T, T);
+    dY->middleCols((2 * i + 1) * T, T) = dLdu * 2 * Y.middleCols((2 * i + 1) * T, T);
+  }
+  return L;
+}
+
+// Adam with dropout on shuffled minibatches; returns the last step's loss.
+double TrainAdam(const std::vector<NeuralItem>& items, const NeuralTrainOptions& o, int T,
+                 std::mt19937_64* rng, Mlp* net) {
+  Eigen::VectorXd theta = net->params();
   Eigen::VectorXd m1 = Eigen::VectorXd::Zero(theta.size()), m2 = m1, grad(theta.size());
   const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
-  const int T = static_cast<int>(items[0].a.cols());
-  for (const Item& it : items)
-    if (it.a.cols() != T || it.b.cols() != T)
-      throw InputError("neural training: every motion must have the same number of waypoints");
   const int B = std::min<int>(o.batch, static_cast<int>(items.size()));
   std::vector<int> order(items.size());
   std::iota(order.begin(), order.end(), 0);
   size_t cursor = order.size();
-  Eigen::MatrixXd Z(nin, 2 * B * T);
+  Eigen::MatrixXd Z(items[0].a.rows(), 2 * B * T), dY;
   double last_loss = 0;
   for (int step = 0; step < o.steps; ++step) {
-    // Next minibatch (reshuffled each pass).
-    std::vector<int> batch;
+    std::vector<int> batch;  // the next minibatch (reshuffled each pass)
     for (int i = 0; i < B; ++i) {
       if (cursor >= order.size()) {
-        std::shuffle(order.begin(), order.end(), rng);
+        std::shuffle(order.begin(), order.end(), *rng);
         cursor = 0;
       }
       batch.push_back(order[cursor++]);
@@ -193,47 +211,62 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
       Z.middleCols((2 * i + 1) * T, T) = items[batch[i]].b;
     }
     Mlp::Cache cache;
-    const Eigen::MatrixXd Y = net.Forward(Z, &cache, o.dropout, &rng);
-    Eigen::MatrixXd dY(Y.rows(), Y.cols());
-    double L = 0;
-    for (int i = 0; i < B; ++i) {
-      const double ca = Y.middleCols(2 * i * T, T).squaredNorm();
-      const double cb = Y.middleCols((2 * i + 1) * T, T).squaredNorm();
-      const double u = cb - ca, y = items[batch[i]].y;
-      L += CrossEntropy(u, y) / B;
-      const double dLdu = (Sigmoid(u) - y) / B;
-      dY.middleCols(2 * i * T, T) = -dLdu * 2 * Y.middleCols(2 * i * T, T);
-      dY.middleCols((2 * i + 1) * T, T) = dLdu * 2 * Y.middleCols((2 * i + 1) * T, T);
-    }
+    const Eigen::MatrixXd Y = net->Forward(Z, &cache, o.dropout, rng);
+    const double L = BatchLoss(Y, items, batch, T, &dY);
     grad.setZero();
-    net.Backward(cache, dY, &grad);
+    net->Backward(cache, dY, &grad);
     grad += o.l2 * theta;
     last_loss = L + 0.5 * o.l2 * theta.squaredNorm();
     m1 = b1 * m1 + (1 - b1) * grad;
     m2 = b2 * m2 + (1 - b2) * grad.cwiseProduct(grad);
     const double c1 = 1 - std::pow(b1, step + 1), c2 = 1 - std::pow(b2, step + 1);
     theta.array() -= o.learning_rate * (m1.array() / c1) / ((m2.array() / c2).sqrt() + eps);
-    net.set_params(theta);
+    net->set_params(theta);
   }
-  // Output scale: 1 / the spread of C over the training motions, so that the cost's differences
-  // between motions are O(1) (as for the unit-norm featurized weights) and lambda keeps its
-  // meaning. Preferences (the ordering) are unchanged by it.
-  double spread = 0;
-  {
-    const NeuralCost raw(robot, net, mean, scale);
-    std::vector<double> c;
-    for (const LabeledPair& p : pairs) {
-      c.push_back(raw.Value(p.a));
-      c.push_back(raw.Value(p.b));
-    }
-    double m = 0, m2 = 0;
-    for (double v : c) {
-      m += v / c.size();
-      m2 += v * v / c.size();
-    }
-    spread = std::sqrt(std::max(0.0, m2 - m * m));
+  return last_loss;
+}
+
+// 1 / the spread of C over the training motions, so that the cost's differences between motions
+// are O(1) (as for the unit-norm featurized weights) and lambda keeps its meaning. Preferences
+// (the ordering) are unchanged by it.
+double OutputScale(const NeuralCost& raw, const std::vector<LabeledPair>& pairs) {
+  std::vector<double> c;
+  for (const LabeledPair& p : pairs) {
+    c.push_back(raw.Value(p.a));
+    c.push_back(raw.Value(p.b));
   }
-  NeuralCost cost(robot, net, mean, scale, spread > 1e-12 ? 1 / spread : 1.0);
+  double m = 0, m2 = 0;
+  for (double v : c) {
+    m += v / c.size();
+    m2 += v * v / c.size();
+  }
+  const double spread = std::sqrt(std::max(0.0, m2 - m * m));
+  return spread > 1e-12 ? 1 / spread : 1.0;
+}
+
+}  // namespace
+
+NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
+                     const NeuralTrainOptions& o, FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (pairs.empty()) throw std::invalid_argument("FitNeural: no pairs");
+  if (o.dropout < 0 || o.dropout >= 1 || o.steps < 0 || o.batch < 1 || o.rotations < 0)
+    throw InputError("neural training: dropout in [0, 1), steps >= 0, batch >= 1, rotations >= 0");
+  std::mt19937_64 rng(o.seed);
+  const int nin = NeuralInputSize(robot->dof());
+  std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
+  Eigen::VectorXd mean, scale;
+  Normalize(&items, &mean, &scale);
+  std::vector<int> sizes{nin};
+  for (int h : o.hidden) sizes.push_back(h);
+  sizes.push_back(o.outputs);
+  Mlp net(sizes, o.seed);
+  const int T = static_cast<int>(items[0].a.cols());
+  for (const NeuralItem& it : items)
+    if (it.a.cols() != T || it.b.cols() != T)
+      throw InputError("neural training: every motion must have the same number of waypoints");
+  const double last_loss = TrainAdam(items, o, T, &rng, &net);
+  NeuralCost cost(robot, net, mean, scale, OutputScale(NeuralCost(robot, net, mean, scale), pairs));
   if (report) {
     report->iterations = o.steps;
     report->loss = last_loss;

@@ -175,31 +175,132 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
   return c;
 }
 
-TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScene>& scenes,
-                           Rater* rater, const std::function<void(const BatchLog&)>& progress) {
-  const auto t_start = std::chrono::steady_clock::now();
+namespace {
+
+void CheckOptions(const TrainOptions& o) {
   const TrainFields& f = o.fields;
   if (o.labels < 1) throw InputError(f.labels + ": expected a positive label budget");
   if (o.batch < 1) throw InputError(f.batch + ": expected at least one query per batch");
   if (o.T < 3) throw InputError(f.T + ": expected at least 3 waypoints");
-  if (o.kind == CostKind::kFeaturized) {
-    for (size_t i = 0; i < o.features.size(); ++i) {
-      try {
-        MakeFeature(o.features[i]);
-      } catch (const InputError& e) {
-        throw InputError(f.features + "[" + std::to_string(i) + "]: " + e.what());
-      }
+  if (o.kind != CostKind::kFeaturized) return;
+  for (size_t i = 0; i < o.features.size(); ++i) {
+    try {
+      MakeFeature(o.features[i]);
+    } catch (const InputError& e) {
+      throw InputError(f.features + "[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  struct Item {
-    int scene;
-    const Instance* inst;
-  };
+}
+
+// A training instance of a scene; batches take them in turn.
+struct Item {
+  const TrainingScene* scene;
+  const Instance* inst;
+};
+
+// The motions of one batch: x0, its variations, all executed.
+struct BatchMotions {
+  Trajectory x0;
+  std::vector<Eigen::MatrixXd> vars;   // D x T, rad
+  std::vector<TrackedMotion> tracked;  // 0: x0, k: vars[k - 1]
+  const Eigen::MatrixXd& Waypoints(int k) const { return k == 0 ? x0.waypoints : vars[k - 1]; }
+};
+
+// x0, the optimum under the current cost (SSD alone if that fails), and `want` variations of it,
+// executed in MuJoCo.
+BatchMotions MakeBatchMotions(const TrainOptions& o, const Item& it, const StyleCost* current,
+                              int want, std::mt19937_64* rng, BatchLog* bl) {
+  const TrainingScene& sc = *it.scene;
+  const Instance& inst = *it.inst;
+  const std::string name = sc.task + "/" + inst.name;
+  BatchMotions m;
+  auto t0 = std::chrono::steady_clock::now();
+  SolveResult r = sc.planner->Plan(PlanningCost(current, o.lambda), inst.start, inst.goal, o.T,
+                                   o.duration, name, &m.x0);
+  bl->plan_status = ToString(r.status);
+  if (!r.ok()) {
+    r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), inst.start, inst.goal, o.T, o.duration,
+                         name, &m.x0);
+    bl->plan_status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
+    if (!r.ok()) throw InputError(name + ": cannot plan: " + r.message);
+  }
+  bl->plan_ms = Ms(t0);
+  m.vars = Variations(m.x0.waypoints, want, sc.planner.get(), o.queries, rng);
+  if (m.vars.empty())
+    throw InputError(name + ": no collision-free variation found; lower the perturbation norm");
+  t0 = std::chrono::steady_clock::now();
+  m.tracked.push_back(Execute(*sc.model, m.x0));
+  for (const auto& v : m.vars) m.tracked.push_back(Execute(*sc.model, Trajectory{v, o.duration}));
+  bl->execute_ms = Ms(t0);
+  return m;
+}
+
+// A logged answer to query q, checked against the query this setup asks now.
+Choice Replayed(const TrainOptions& o, const RaterQuery& q, const nlohmann::json& e) {
+  const std::string where = o.label_log + ": query " + std::to_string(q.id);
+  if (e.value("style", "") != o.style || e.value("task", "") != q.task ||
+      e.value("instance", "") != q.instance ||
+      MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), *q.waypoints_a) > 1e-9 ||
+      MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), *q.waypoints_b) > 1e-9)
+    throw InputError(where +
+                     ": the logged query differs from the one this setup asks (the "
+                     "configuration or the code changed); start a fresh run");
+  return ParseChoice(e.value("choice", ""), where);
+}
+
+// The batch's answers: from the label log where the query was answered before, else from the
+// rater (each answer logged as it becomes final).
+std::vector<Choice> Answers(const TrainOptions& o, const std::vector<RaterQuery>& qs, Rater* rater,
+                            LabelLog* log, BatchLog* bl) {
+  std::vector<std::optional<Choice>> choices(qs.size());
+  std::vector<size_t> ask;  // indices of the queries put to the rater
+  std::vector<RaterQuery> asked;
+  for (size_t k = 0; k < qs.size(); ++k) {
+    const auto logged = o.replay.find(qs[k].id);
+    if (logged == o.replay.end()) {
+      ask.push_back(k);
+      asked.push_back(qs[k]);
+      continue;
+    }
+    choices[k] = Replayed(o, qs[k], logged->second);
+    ++bl->replayed;
+  }
+  if (!asked.empty())
+    rater->AnswerBatch(asked, [&](size_t i, Choice c) {
+      const RaterQuery& q = qs[ask.at(i)];
+      if (choices[ask[i]]) throw std::logic_error("a rater answered a query twice");
+      choices[ask[i]] = c;
+      ++bl->asked;
+      log->Append({{"query", q.id},
+                   {"batch", q.batch},
+                   {"style", o.style},
+                   {"task", q.task},
+                   {"instance", q.instance},
+                   {"rater", rater->Describe()},
+                   {"choice", ToString(c)},
+                   {"duration_s", o.duration},
+                   {"a_waypoints_rad", Waypoints(*q.waypoints_a)},
+                   {"b_waypoints_rad", Waypoints(*q.waypoints_b)}});
+    });
+  std::vector<Choice> out;
+  for (const auto& c : choices) {
+    if (!c) throw RaterError(rater->Describe() + ": gave no answer to a query");
+    out.push_back(*c);
+  }
+  return out;
+}
+
+}  // namespace
+
+TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScene>& scenes,
+                           Rater* rater, const std::function<void(const BatchLog&)>& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  CheckOptions(o);
   std::vector<Item> items;
   std::vector<std::string> sources;
-  for (size_t k = 0; k < scenes.size(); ++k) {
-    for (const Instance& i : scenes[k].train) items.push_back({static_cast<int>(k), &i});
-    sources.push_back(scenes[k].source);
+  for (const TrainingScene& s : scenes) {
+    for (const Instance& i : s.train) items.push_back({&s, &i});
+    sources.push_back(s.source);
   }
   if (items.empty())
     throw InputError(o.fields.tasks + ": no train instances in " + std::to_string(scenes.size()) +
@@ -217,102 +318,30 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
     BatchLog bl;
     bl.batch = b + 1;
     const Item& it = items[b % items.size()];
-    const TrainingScene& sc = scenes[it.scene];
-    const Instance& inst = *it.inst;
-    bl.task = sc.task;
-    bl.instance = inst.name;
-    // x0: the optimum under the current cost (SSD alone if that fails).
-    auto t0 = std::chrono::steady_clock::now();
-    Trajectory x0;
-    SolveResult r = sc.planner->Plan(PlanningCost(current.get(), o.lambda), inst.start, inst.goal,
-                                     o.T, o.duration, sc.task + "/" + inst.name, &x0);
-    bl.plan_status = ToString(r.status);
-    if (!r.ok()) {
-      r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), inst.start, inst.goal, o.T, o.duration,
-                           sc.task + "/" + inst.name, &x0);
-      bl.plan_status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
-      if (!r.ok()) throw InputError(sc.task + "/" + inst.name + ": cannot plan: " + r.message);
-    }
-    bl.plan_ms = Ms(t0);
+    bl.task = it.scene->task;
+    bl.instance = it.inst->name;
     const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
-    const std::vector<Eigen::MatrixXd> vars =
-        Variations(x0.waypoints, want, sc.planner.get(), o.queries, &rng);
-    if (vars.empty())
-      throw InputError(sc.task + "/" + inst.name +
-                       ": no collision-free variation found; lower the perturbation norm");
-    // Execute x0 and the variations.
-    t0 = std::chrono::steady_clock::now();
-    std::vector<TrackedMotion> motions;
-    motions.push_back(Execute(*sc.model, x0));
-    for (const auto& v : vars) motions.push_back(Execute(*sc.model, Trajectory{v, o.duration}));
-    bl.execute_ms = Ms(t0);
-    t0 = std::chrono::steady_clock::now();
-    const auto pairs = QueryPairs(static_cast<int>(vars.size()));
-    const size_t nq = pairs.size();
-    std::vector<RaterQuery> qs(nq);
-    std::vector<int> ia(nq), ib(nq);
-    std::vector<std::optional<Choice>> choices(nq);
-    std::vector<size_t> ask;  // indices of the queries put to the rater
-    for (size_t k = 0; k < nq; ++k) {
-      ia[k] = pairs[k].first;  // motions index (0 is x0)
-      ib[k] = pairs[k].second;
+    const BatchMotions m = MakeBatchMotions(o, it, current.get(), want, &rng, &bl);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto pairs = QueryPairs(static_cast<int>(m.vars.size()));
+    std::vector<RaterQuery> qs(pairs.size());
+    for (size_t k = 0; k < pairs.size(); ++k) {
       RaterQuery& q = qs[k];
       q.id = ++query_id;
       q.style = o.style;
-      q.a = &motions[ia[k]];
-      q.b = &motions[ib[k]];
-      q.task = sc.task;
-      q.instance = inst.name;
+      q.a = &m.tracked[pairs[k].first];
+      q.b = &m.tracked[pairs[k].second];
+      q.task = bl.task;
+      q.instance = bl.instance;
       q.batch = bl.batch;
-      q.model = sc.model.get();
-      q.waypoints_a = ia[k] == 0 ? &x0.waypoints : &vars[ia[k] - 1];
-      q.waypoints_b = &vars[ib[k] - 1];
-      const auto logged = o.replay.find(q.id);
-      if (logged == o.replay.end()) {
-        ask.push_back(k);
-        continue;
-      }
-      const nlohmann::json& e = logged->second;
-      const std::string where = o.label_log + ": query " + std::to_string(q.id);
-      if (e.value("style", "") != o.style || e.value("task", "") != sc.task ||
-          e.value("instance", "") != inst.name ||
-          MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), *q.waypoints_a) > 1e-9 ||
-          MaxDiff(e.value("b_waypoints_rad", nlohmann::json()), *q.waypoints_b) > 1e-9)
-        throw InputError(where +
-                         ": the logged query differs from the one this setup asks (the "
-                         "configuration or the code changed); start a fresh run");
-      choices[k] = ParseChoice(e.value("choice", ""), where);
-      ++bl.replayed;
+      q.model = it.scene->model.get();
+      q.waypoints_a = &m.Waypoints(pairs[k].first);
+      q.waypoints_b = &m.Waypoints(pairs[k].second);
     }
-    if (!ask.empty()) {
-      std::vector<RaterQuery> batch;
-      for (size_t k : ask) batch.push_back(qs[k]);
-      // Each answer goes to the log as it becomes final.
-      rater->AnswerBatch(batch, [&](size_t i, Choice c) {
-        const size_t k = ask.at(i);
-        if (choices[k]) throw std::logic_error("a rater answered a query twice");
-        choices[k] = c;
-        ++bl.asked;
-        log.Append({{"query", qs[k].id},
-                    {"batch", bl.batch},
-                    {"style", o.style},
-                    {"task", sc.task},
-                    {"instance", inst.name},
-                    {"rater", rater->Describe()},
-                    {"choice", ToString(c)},
-                    {"duration_s", o.duration},
-                    {"a_waypoints_rad", Waypoints(*qs[k].waypoints_a)},
-                    {"b_waypoints_rad", Waypoints(*qs[k].waypoints_b)}});
-      });
-    }
-    for (size_t k = 0; k < nq; ++k) {
-      if (!choices[k]) throw RaterError(rater->Describe() + ": gave no answer to a query");
-      LabeledPair p;
-      p.a = TrackedStates(motions[ia[k]], robot->base_position);
-      p.b = TrackedStates(motions[ib[k]], robot->base_position);
-      p.choice = *choices[k];
-      out.pairs.push_back(p);
-    }
+    const std::vector<Choice> choices = Answers(o, qs, rater, &log, &bl);
+    for (size_t k = 0; k < pairs.size(); ++k)
+      out.pairs.push_back({TrackedStates(*qs[k].a, robot->base_position),
+                           TrackedStates(*qs[k].b, robot->base_position), choices[k]});
     bl.rate_ms = Ms(t0);
     bl.labels = static_cast<int>(out.pairs.size());
     current = std::make_unique<StyleCost>(FitStyleCost(o, robot, out.pairs, &bl.fit));

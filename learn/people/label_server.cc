@@ -93,6 +93,10 @@ struct WebServer::Impl {
   std::string label_html, study_html;
 
   void Routes();
+  void Guards();       // token, errors, logging
+  void PageRoutes();   // the pages and the run's videos
+  void LabelRoutes();  // /api/label/*
+  void StudyRoutes();  // /api/study/*
   json LabelState(const std::string& labeler);
   json StudyState(const LabelDb::Participant& p);
 };
@@ -176,6 +180,13 @@ json WebServer::Impl::StudyState(const LabelDb::Participant& p) {
 }
 
 void WebServer::Impl::Routes() {
+  Guards();
+  PageRoutes();
+  if (o.label) LabelRoutes();
+  if (o.study) StudyRoutes();
+}
+
+void WebServer::Impl::Guards() {
   svr.set_payload_max_length(1 << 20);
   svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!need_token) return httplib::Server::HandlerResponse::Unhandled;
@@ -202,6 +213,9 @@ void WebServer::Impl::Routes() {
     svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
       std::fprintf(stderr, "%s %s %d\n", req.method.c_str(), req.path.c_str(), res.status);
     });
+}
+
+void WebServer::Impl::PageRoutes() {
   svr.Get("/", [this](const httplib::Request&, httplib::Response& res) {
     res.status = 302;
     std::string to = o.study && !o.label ? "/study" : "/label";
@@ -232,7 +246,10 @@ void WebServer::Impl::Routes() {
                                          ? "video/webm"
                                          : "video/mp4");
   });
-  if (o.label) {
+}
+
+void WebServer::Impl::LabelRoutes() {
+  {
     svr.Get("/api/label/next", [this](const httplib::Request& req, httplib::Response& res) {
       const std::string who = req.get_param_value("labeler");
       if (!GoodName(who))
@@ -293,7 +310,10 @@ void WebServer::Impl::Routes() {
       }
     });
   }
-  if (o.study) {
+}
+
+void WebServer::Impl::StudyRoutes() {
+  {
     svr.Post("/api/study/start", [this](const httplib::Request& req, httplib::Response& res) {
       json b;
       if (!ParseBody(req, res, &b)) return;

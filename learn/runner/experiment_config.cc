@@ -255,6 +255,52 @@ void ReadCosts(const YamlReader& r, const YAML::Node& n, const std::string& key,
     r.Fail(n, key, "expected at least one learned cost (featurized, neural)");
 }
 
+std::vector<StyleConfig> ReadStyles(const YamlReader& r, const YAML::Node& n,
+                                    const std::string& key, const RaterConfig& rater) {
+  if (!n.IsSequence() || n.size() == 0) r.Fail(n, key, "expected a non-empty list of styles");
+  std::vector<StyleConfig> out;
+  std::set<std::string> names;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    out.push_back(ReadStyle(r, n[i], k, rater));
+    if (!names.insert(out.back().name).second)
+      r.Fail(n[i]["name"], k + ".name", "style '" + out.back().name + "' is listed twice");
+  }
+  return out;
+}
+
+json StylesJson(const std::vector<StyleConfig>& styles) {
+  json j = json::array();
+  for (const auto& s : styles) {
+    json rater = WriteJson(s.rater);
+    rater["traits"] = TraitsJson(s.traits);
+    j.push_back(
+        {{"name", s.name}, {"labels", s.labels}, {"features", s.features}, {"rater", rater}});
+  }
+  return j;
+}
+
+std::vector<TaskConfig> ReadTasks(const YamlReader& r, const YAML::Node& n, const std::string& key,
+                                  const std::string& robot, const YAML::Node& robot_node) {
+  if (!n.IsSequence() || n.size() == 0) r.Fail(n, key, "expected a non-empty list of tasks");
+  std::vector<TaskConfig> out;
+  std::set<std::string> names;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    out.push_back(ReadTask(r, n[i], k, robot, robot_node));
+    if (!names.insert(out.back().name).second)
+      r.Fail(n[i], k, "task '" + out.back().name + "' is listed twice");
+  }
+  return out;
+}
+
+json TasksJson(const std::vector<TaskConfig>& tasks) {
+  json j = json::array();
+  for (const auto& t : tasks)
+    j.push_back({{"task", t.task}, {"train", t.train}, {"held_out", t.held_out}});
+  return j;
+}
+
 // Every key of an experiment file, once. Order matters for reading: the robot and the
 // experiment's rater before the tasks and styles that use them.
 template <class V>
@@ -300,45 +346,16 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
   v.Custom(
       "styles",
       [&](const YamlReader& r, const YAML::Node& n, const std::string& key) {
-        if (!n.IsSequence() || n.size() == 0) r.Fail(n, key, "expected a non-empty list of styles");
-        std::set<std::string> names;
-        for (size_t i = 0; i < n.size(); ++i) {
-          const std::string k = key + "[" + std::to_string(i) + "]";
-          c.styles.push_back(ReadStyle(r, n[i], k, c.rater));
-          if (!names.insert(c.styles.back().name).second)
-            r.Fail(n[i]["name"], k + ".name",
-                   "style '" + c.styles.back().name + "' is listed twice");
-        }
+        c.styles = ReadStyles(r, n, key, c.rater);
       },
-      [&] {
-        json j = json::array();
-        for (const auto& s : c.styles) {
-          json rater = WriteJson(s.rater);
-          rater["traits"] = TraitsJson(s.traits);
-          j.push_back(
-              {{"name", s.name}, {"labels", s.labels}, {"features", s.features}, {"rater", rater}});
-        }
-        return j;
-      });
+      [&] { return StylesJson(c.styles); });
   v.Require("tasks");
   v.Custom(
       "tasks",
       [&](const YamlReader& r, const YAML::Node& n, const std::string& key) {
-        if (!n.IsSequence() || n.size() == 0) r.Fail(n, key, "expected a non-empty list of tasks");
-        std::set<std::string> names;
-        for (size_t i = 0; i < n.size(); ++i) {
-          const std::string k = key + "[" + std::to_string(i) + "]";
-          c.tasks.push_back(ReadTask(r, n[i], k, c.robot, robot_node));
-          if (!names.insert(c.tasks.back().name).second)
-            r.Fail(n[i], k, "task '" + c.tasks.back().name + "' is listed twice");
-        }
+        c.tasks = ReadTasks(r, n, key, c.robot, robot_node);
       },
-      [&] {
-        json j = json::array();
-        for (const auto& t : c.tasks)
-          j.push_back({{"task", t.task}, {"train", t.train}, {"held_out", t.held_out}});
-        return j;
-      });
+      [&] { return TasksJson(c.tasks); });
 }
 
 // PlannerOptions::Validate's cross-field checks, at the line of the field it names.
