@@ -5,30 +5,6 @@
 
 namespace stylecost {
 
-nlohmann::json ToJson(const SolveResult& r) {
-  nlohmann::json terms = nlohmann::json::object();
-  for (const auto& [n, v] : r.cost_terms) terms[n] = v;
-  return {{"status", ToString(r.status)},
-          {"solver_status", r.solver_status},
-          {"iterations", r.iterations},
-          {"wall_time_s", r.wall_time_s},
-          {"eval_time_s", r.eval_time_s},
-          {"check_time_s", r.check_time_s},
-          {"cost", r.cost},
-          {"cost_terms", terms},
-          {"max_constraint_violation", r.max_constraint_violation},
-          {"samples_per_segment", r.samples_per_segment},
-          {"pairs_used", r.pairs_used},
-          {"constraint_rows", r.constraint_rows},
-          {"jacobian_nonzeros", r.jacobian_nonzeros},
-          {"rounds", r.rounds},
-          {"restarts", r.restarts},
-          {"min_clearance_m", r.check.min_clearance},
-          {"closest_pair", r.check.closest_pair},
-          {"max_joint_limit_violation_rad", r.check.max_limit_violation},
-          {"message", r.message}};
-}
-
 void WriteTrajectoryFile(const std::string& path, const TrajectoryFile& f) {
   const Trajectory& t = f.trajectory;
   nlohmann::json wp = nlohmann::json::array();

@@ -1,13 +1,12 @@
 // Trajectory files (JSON): joint names, waypoint times (s), waypoints (radians, one array of D
 // values per waypoint), duration, and where the trajectory came from (task, instance, cost,
-// solve result). Format "stylecost.trajectory", version 1.
+// solve result: core/planning/optimizer.h ToJson). Format "stylecost.trajectory", version 1.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "core/optimizer.h"
 #include "core/trajectory.h"
 
 namespace stylecost {
@@ -18,7 +17,6 @@ struct TrajectoryFile {
   nlohmann::json provenance = nlohmann::json::object();  // task, instance, cost, seed, result
 };
 
-nlohmann::json ToJson(const SolveResult& r);
 // Writes atomically (temporary file, then rename).
 void WriteTrajectoryFile(const std::string& path, const TrajectoryFile& f);
 // Throws InputError naming the file and the field: missing keys, wrong types, ragged or

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/optimizer.h"
+#include "core/planning/optimizer.h"
 
 namespace stylecost {
 

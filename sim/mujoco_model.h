@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/collision.h"
+#include "core/world.h"
 
 struct mjModel_;
 

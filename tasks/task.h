@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "core/ik.h"
+#include "core/collision/ik.h"
 #include "sim/mujoco_model.h"
 
 namespace stylecost {

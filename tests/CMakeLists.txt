@@ -1,8 +1,20 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
+# core's tests: no MuJoCo, no task files (the shipped scenes' worlds come from tests/data/worlds).
+add_executable(stylecost_core_tests
+  core/cost_test.cc core/style_cost_test.cc core/kinematics_test.cc core/gradient_test.cc
+  core/kkt_solver_test.cc core/collision_test.cc core/planner_test.cc)
+target_link_libraries(stylecost_core_tests PRIVATE stylecost_planning PkgConfig::IPOPT
+  Catch2::Catch2WithMain)
+target_include_directories(stylecost_core_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(stylecost_core_tests PRIVATE
+  STYLECOST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(stylecost_core_tests EXTRA_ARGS -w NoTests)
+
 add_executable(stylecost_tests
-  core/cost_test.cc core/style_cost_test.cc core/kinematics_test.cc core/gradient_test.cc core/optimizer_test.cc core/kkt_solver_test.cc core/collision_test.cc
-  learn/learn_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc learn/runner_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc tasks/task_test.cc tools/cli_test.cc)
+  learn/learn_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc
+  learn/runner_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
+  tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 target_link_libraries(stylecost_tests PRIVATE stylecost_commands mujoco::mujoco Catch2::Catch2WithMain
   PkgConfig::TEST_SQLITE3)

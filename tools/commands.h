@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/optimizer.h"
+#include "core/planning/optimizer.h"
 #include "learn/people/label_server.h"
 #include "learn/runner/experiment.h"
 #include "learn/trainer.h"

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/trajectory_io.h"
+#include "core/world_io.h"
 #include "tasks/task.h"
 #include "tools/commands.h"
 
@@ -91,6 +92,9 @@ int main(int argc, char** argv) {
   auto* c =
       app.add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
   c->add_option("model", check_path, "MJCF file or scene name")->required();
+  std::string save_world;
+  c->add_option("--save-world", save_world,
+                "Write its collision world (stylecost.world JSON, for MuJoCo-free use) to FILE");
 
   SimulateArgs sim;
   auto* s = app.add_subcommand("simulate", "Execute a trajectory in MuJoCo with PD tracking");
@@ -254,6 +258,10 @@ int main(int argc, char** argv) {
         path = DefaultAssetsDir() + "/scenes/" + path + "/scene.xml";
       const auto model = MujocoModel::Load(path);
       const CollisionWorld& w = model->world();
+      if (!save_world.empty()) {
+        WriteWorldFile(save_world, w);
+        std::cout << "wrote " << save_world << "\n";
+      }
       std::cout << path << ": " << w.robot.dof() << " joints, " << w.robot.shapes.size()
                 << " arm shapes, " << w.obstacles.size() << " obstacles, " << w.pairs.size()
                 << " checked pairs\n";

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/optimizer.h"
+#include "core/planning/optimizer.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/raters.h"

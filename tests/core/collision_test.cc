@@ -1,10 +1,10 @@
 // Closed-form distances and the lower bounds that let far pairs skip FCL.
-#include "core/collision.h"
+#include "core/collision/collision.h"
 
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "tests/test_util.h"
+#include "tests/core/core_test_util.h"
 
 using namespace stylecost;
 
@@ -54,7 +54,7 @@ TEST_CASE("A pair capped by its lower bound is at least the cap apart, in every 
   int capped = 0, close = 0;
   double worst = -1;
   for (const char* scene : {"carry", "place", "handover"}) {
-    const auto model = MujocoModel::Load(test::ScenePath(scene));
+    const auto model = test::World(scene);
     const CollisionWorld& w = model->world();
     CollisionChecker checker(w);
     std::mt19937_64 rng(17);

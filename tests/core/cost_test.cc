@@ -2,8 +2,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "core/optimizer.h"
-#include "tests/test_util.h"
+#include "core/planning/optimizer.h"
+#include "tests/core/core_test_util.h"
 
 using namespace stylecost;
 
@@ -28,7 +28,7 @@ TEST_CASE("Weighted sum rejects duplicate names and reports terms") {
 }
 
 TEST_CASE("SSD alone with no obstacle in the way gives the equally spaced straight line") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = test::World("carry");
   CollisionWorld w = model->world();
   w.obstacles.clear();  // nothing in the way; self-collision pairs stay
   w.pairs = DefaultPairs(w.robot, 0);

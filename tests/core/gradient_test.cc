@@ -1,10 +1,10 @@
 // Every cost and every constraint goes through the one shared finite-difference checker.
 #include <catch2/catch.hpp>
 
-#include "core/constraints.h"
 #include "core/gradient_check.h"
+#include "core/planning/constraints.h"
 #include "core/trajectory.h"
-#include "tests/test_util.h"
+#include "tests/core/core_test_util.h"
 
 using namespace stylecost;
 
@@ -39,7 +39,7 @@ TEST_CASE("The checker catches a wrong gradient") {
 
 TEST_CASE("Pair distances: gradient matches finite differences on every pair of every scene") {
   for (const char* scene : {"carry", "place", "handover"}) {
-    const auto model = MujocoModel::Load(test::ScenePath(scene));
+    const auto model = test::World(scene);
     const CollisionWorld& w = model->world();
     CollisionChecker checker(w);
     std::mt19937_64 rng(11);
@@ -75,7 +75,7 @@ TEST_CASE("Pair distances: gradient matches finite differences on every pair of 
 }
 
 TEST_CASE("Path constraints: Jacobian matches finite differences") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = test::World("carry");
   const CollisionWorld& w = model->world();
   CollisionChecker checker(w);
   std::mt19937_64 rng(5);
@@ -114,7 +114,7 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
 }
 
 TEST_CASE("Point Hessian contraction matches finite differences of the point Jacobian") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = test::World("carry");
   const RobotModel& r = model->world().robot;
   std::mt19937_64 rng(8);
   KinematicsData kin;
@@ -146,7 +146,7 @@ TEST_CASE("Point Hessian contraction matches finite differences of the point Jac
 TEST_CASE("Constraint Hessian matches finite differences where nearest points do not slide") {
   // Arm against the table only, with the hand above it: capsule ends against a flat face, where
   // the kinematic and soft-min terms are the whole curvature.
-  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  const auto model = test::World("handover");
   CollisionWorld w = model->world();
   std::vector<Shape> table;
   for (const Shape& s : w.obstacles)

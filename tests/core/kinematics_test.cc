@@ -2,26 +2,12 @@
 
 #include "core/gradient_check.h"
 #include "core/interpolation.h"
-#include "tests/test_util.h"
+#include "tests/core/core_test_util.h"
 
 using namespace stylecost;
 
-TEST_CASE("Core forward kinematics agrees with MuJoCo's") {
-  const auto model = MujocoModel::Load(test::ScenePath("place"));
-  const RobotModel& r = model->world().robot;
-  KinematicsData kin;
-  std::mt19937_64 rng(2);
-  for (int i = 0; i < 50; ++i) {
-    const Eigen::VectorXd q = test::RandomConfiguration(r, &rng);
-    kin.Compute(r, q);
-    const Eigen::Isometry3d a = kin.EePose(r), b = MujocoEePose(*model, q);
-    CHECK((a.translation() - b.translation()).norm() < 1e-10);
-    CHECK((a.linear() - b.linear()).norm() < 1e-10);
-  }
-}
-
 TEST_CASE("Arm dimensions: straight up, the hand centre is 1.26 m above the base") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = test::World("carry");
   const RobotModel& r = model->world().robot;
   KinematicsData kin;
   kin.Compute(r, Eigen::VectorXd::Zero(7));
@@ -31,7 +17,7 @@ TEST_CASE("Arm dimensions: straight up, the hand centre is 1.26 m above the base
 }
 
 TEST_CASE("Point Jacobian of the end effector matches finite differences") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = test::World("carry");
   const RobotModel& r = model->world().robot;
   std::mt19937_64 rng(4);
   KinematicsData kin;

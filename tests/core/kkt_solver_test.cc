@@ -1,6 +1,6 @@
 // The condensed KKT solver against the full augmented system, assembled densely here.
 #if STYLECOST_CONDENSED_KKT
-#include "core/kkt_solver.h"
+#include "core/planning/kkt_solver.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -8,8 +8,8 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "core/third_party/ipopt/IpGenTMatrix.hpp"
-#include "core/third_party/ipopt/IpSymTMatrix.hpp"
+#include "core/planning/third_party/ipopt/IpGenTMatrix.hpp"
+#include "core/planning/third_party/ipopt/IpSymTMatrix.hpp"
 
 using namespace stylecost;
 using Ipopt::SmartPtr;

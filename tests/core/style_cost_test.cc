@@ -6,14 +6,14 @@
 #include "core/gradient_check.h"
 #include "core/neural_cost.h"
 #include "core/style_features.h"
-#include "tests/test_util.h"
+#include "tests/core/core_test_util.h"
 
 using namespace stylecost;
 
 namespace {
 
 std::shared_ptr<const RobotModel> Robot() {
-  static const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  static const auto model = test::World("carry");
   return std::make_shared<RobotModel>(model->world().robot);
 }
 

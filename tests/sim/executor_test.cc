@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "core/optimizer.h"
+#include "core/planning/optimizer.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;

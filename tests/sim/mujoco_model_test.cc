@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/world_io.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -51,4 +52,36 @@ TEST_CASE("Model errors name the file and what is wrong, and write no log file")
   CHECK_THROWS_WITH(MujocoModel::Load(data + "/box_arm.xml"),
                     Catch::Contains("geom boxy: collision shapes on the arm must be capsules"));
   CHECK_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
+}
+
+TEST_CASE("Core forward kinematics agrees with MuJoCo's") {
+  const auto model = MujocoModel::Load(test::ScenePath("place"));
+  const RobotModel& r = model->world().robot;
+  KinematicsData kin;
+  std::mt19937_64 rng(2);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd q = test::RandomConfiguration(r, &rng);
+    kin.Compute(r, q);
+    const Eigen::Isometry3d a = kin.EePose(r), b = MujocoEePose(*model, q);
+    CHECK((a.translation() - b.translation()).norm() < 1e-10);
+    CHECK((a.linear() - b.linear()).norm() < 1e-10);
+  }
+}
+
+TEST_CASE("The world files of core's tests equal the worlds sim builds from the shipped scenes") {
+  // tests/data/worlds/*.json: regenerate with `stylecost check SCENE --save-world FILE`.
+  for (const char* scene : {"carry", "place", "handover"}) {
+    INFO(scene);
+    const auto model = MujocoModel::Load(test::ScenePath(scene));
+    const CollisionWorld file =
+        ReadWorldFile(std::string(STYLECOST_TEST_DATA) + "/worlds/" + scene + ".json");
+    CHECK(ToJson(file) == ToJson(model->world()));
+    // Exact round trip: the file's doubles are the model's.
+    CHECK(WorldFromJson(ToJson(model->world()), scene).robot.bodies[2].pose_in_parent.matrix() ==
+          model->world().robot.bodies[2].pose_in_parent.matrix());
+  }
+  nlohmann::json bad = ToJson(MujocoModel::Load(test::ScenePath("carry"))->world());
+  bad["robot"]["shapes"][1]["type"] = "torus";
+  CHECK_THROWS_WITH(WorldFromJson(bad, "w.json"),
+                    Catch::Contains("w.json.robot.shapes[1].type: expected sphere, capsule"));
 }

@@ -8,13 +8,14 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "core/collision.h"
-#include "core/constraints.h"
+#include "core/collision/collision.h"
 #include "core/cost.h"
+#include "core/planning/constraints.h"
 #include "core/trajectory.h"
 
 namespace stylecost {
@@ -151,6 +152,10 @@ struct SolveResult {
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }
 };
+nlohmann::json ToJson(const SolveResult& r);  // a trajectory file's "result"
+
+class TrajectoryNlp;  // core/planning/trajectory_nlp.h
+struct RowSelection;
 
 // Not thread-safe: make one Planner per thread (they may share a CollisionWorld).
 class Planner {
@@ -182,12 +187,21 @@ class Planner {
   // check of the returned guess (for row selection).
   Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                                Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint);
+  // One attempt from one initial guess with Ipopt's initial barrier parameter mu.
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
-                       Trajectory* out, const Eigen::MatrixXd* initial);
+                       Trajectory* out, const Eigen::MatrixXd* initial, double mu);
+  // Why start, goal, T or duration cannot be planned ("" when they can).
+  std::string CheckEndpoints(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
+                             double duration, const std::string& what);
+  // Rows for the pairs and joints near the path x (D x T); the guess's own path check when
+  // given (null: checked here).
+  RowSelection SelectRows(const Eigen::MatrixXd& x, const Eigen::VectorXd* guess_pp,
+                          const Eigen::VectorXd* guess_pj);
+  // Ipopt on nlp with this planner's options; returns Ipopt's ApplicationReturnStatus.
+  int RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error);
   const CollisionWorld& world_;
   PlannerOptions options_;
-  double mu_ = 0;  // barrier parameter of the current attempt
   CollisionChecker checker_;
   struct IpoptState;  // one IpoptApplication for every solve (option registration is not free)
   std::unique_ptr<IpoptState> ipopt_;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "core/collision.h"
+#include "core/collision/collision.h"
 #include "core/config_rule.h"
 #include "core/interpolation.h"
 

@@ -1,4 +1,4 @@
-#include "core/ik.h"
+#include "core/collision/ik.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>

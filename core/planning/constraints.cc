@@ -1,4 +1,4 @@
-#include "core/constraints.h"
+#include "core/planning/constraints.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "core/collision.h"
+#include "core/collision/collision.h"
 
 namespace stylecost {
 

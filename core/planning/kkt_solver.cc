@@ -1,4 +1,4 @@
-#include "core/kkt_solver.h"
+#include "core/planning/kkt_solver.h"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <map>
 #include <utility>
 
-#include "core/third_party/ipopt/IpTripletHelper.hpp"
+#include "core/planning/third_party/ipopt/IpTripletHelper.hpp"
 
 // LAPACK (Fortran ABI: trailing hidden lengths of the character arguments).
 extern "C" {

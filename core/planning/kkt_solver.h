@@ -7,7 +7,7 @@
 // factorization reports wrong inertia and Ipopt regularizes. Replaces MUMPS on the ~n + 2m
 // sparse system, whose per-call set-up dominated small planning problems.
 //
-// Needs Ipopt's internal headers, which Debian does not ship: core/third_party/ipopt holds
+// Needs Ipopt's internal headers, which Debian does not ship: core/planning/third_party/ipopt holds
 // those of the installed version (3.11.9), and CMake enables this only for that version.
 #pragma once
 
@@ -15,7 +15,7 @@
 #include <Eigen/LU>
 #include <vector>
 
-#include "core/third_party/ipopt/IpAugSystemSolver.hpp"
+#include "core/planning/third_party/ipopt/IpAugSystemSolver.hpp"
 
 namespace stylecost {
 

@@ -1,0 +1,13 @@
+# core/planning: trajectory optimization with Ipopt: path constraints, the NLP, the planner
+# (initial guesses, row selection, restarts) and the condensed KKT solver.
+add_library(stylecost_planning constraints.cc optimizer.cc path_check.cc planner_options.cc)
+target_link_libraries(stylecost_planning PUBLIC stylecost_collision PRIVATE PkgConfig::IPOPT)
+# The condensed KKT solver builds on Ipopt's internal headers (third_party/ipopt, taken from
+# Debian's source of Ipopt 3.11.9): only for that version; otherwise Ipopt uses MUMPS.
+if(IPOPT_VERSION VERSION_EQUAL 3.11.9)
+  target_sources(stylecost_planning PRIVATE kkt_solver.cc)
+  target_compile_definitions(stylecost_planning PUBLIC STYLECOST_CONDENSED_KKT=1)
+  target_link_libraries(stylecost_planning PRIVATE PkgConfig::LAPACK)
+else()
+  message(WARNING "Ipopt ${IPOPT_VERSION} is not 3.11.9: planning uses MUMPS (slower)")
+endif()

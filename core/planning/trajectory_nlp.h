@@ -1,0 +1,208 @@
+// The trajectory optimization problem as Ipopt sees it (internal to core/planning): variables
+// are the interior waypoints (waypoint-major), the objective is the weighted cost, rows are the
+// path constraints; exact gradients, and a Hessian of the cost (plus, optionally, the collision
+// rows' curvature).
+#pragma once
+
+#include <IpTNLP.hpp>
+#include <chrono>
+
+#include "core/collision/collision.h"
+#include "core/cost.h"
+#include "core/planning/constraints.h"
+
+namespace stylecost {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class TrajectoryNlp : public Ipopt::TNLP {
+ public:
+  TrajectoryNlp(const WeightedSumCost& cost, const PathConstraints& cons, CollisionChecker* checker,
+                const RobotModel& robot, const Eigen::MatrixXd& x0, bool constraint_hessian)
+      : cost_(cost),
+        cons_(cons),
+        checker_(checker),
+        robot_(robot),
+        x_(x0),
+        best_(x0),
+        D_(static_cast<int>(x0.rows())),
+        T_(static_cast<int>(x0.cols())),
+        H_(D_, T_),
+        use_constraint_hessian_(constraint_hessian) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = D_ * (T_ - 2);
+    m = cons_.num_rows();
+    nnz_jac = cons_.num_nonzeros();
+    nnz_h = NumHessianNonzeros();
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) {
+        xl[i * D_ + j] = std::isfinite(robot_.lower[j]) ? robot_.lower[j] : -2e19;
+        xu[i * D_ + j] = std::isfinite(robot_.upper[j]) ? robot_.upper[j] : 2e19;
+      }
+    for (int r = 0; r < m; ++r) {
+      gl[r] = std::isfinite(cons_.lower()[r]) ? cons_.lower()[r] : -2e19;
+      gu[r] = std::isfinite(cons_.upper()[r]) ? cons_.upper()[r] : 2e19;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (init_z || init_lambda) return false;
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) x[i * D_ + j] = x_(j, i + 1);
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* z, bool new_x, Number& f) override {
+    Timer timer(&eval_s_);
+    Load(z);
+    f = cost_.Eval(x_, nullptr);
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Index n, const Number* z, bool new_x, Number* grad) override {
+    Timer timer(&eval_s_);
+    Load(z);
+    cost_.Eval(x_, &grad_);
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) grad[i * D_ + j] = grad_(j, i + 1);
+    return grad_.allFinite();
+  }
+
+  bool eval_g(Index n, const Number* z, bool new_x, Index m, Number* g) override {
+    Timer timer(&eval_s_);
+    Load(z);
+    UpdateConstraints();
+    std::copy(g_.data(), g_.data() + m, g);
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* z, bool new_x, Index m, Index nele, Index* iRow,
+                  Index* jCol, Number* values) override {
+    if (!values) {
+      std::copy(cons_.jac_rows().begin(), cons_.jac_rows().end(), iRow);
+      std::copy(cons_.jac_cols().begin(), cons_.jac_cols().end(), jCol);
+      return true;
+    }
+    Timer timer(&eval_s_);
+    Load(z);
+    UpdateConstraints();
+    std::copy(jac_.data(), jac_.data() + nele, values);
+    return true;
+  }
+
+  // Lower triangle of the interior-waypoint blocks (i + o, i), o = 0..3: the cost couples
+  // neighbours, a collision row couples the window x[s-1..s+2].
+  static constexpr int kBand = 3;
+  int NumHessianNonzeros() const {
+    const int I = T_ - 2;
+    int nnz = I * D_ * (D_ + 1) / 2;
+    for (int o = 1; o <= kBand; ++o) nnz += std::max(0, I - o) * D_ * D_;
+    return nnz;
+  }
+
+  bool eval_h(Index n, const Number* z, bool new_x, Number obj_factor, Index m,
+              const Number* lambda, bool new_lambda, Index nele, Index* iRow, Index* jCol,
+              Number* values) override {
+    const int I = T_ - 2;
+    int k = 0;
+    if (!values) {
+      for (int i = 0; i < I; ++i) {
+        for (int r = 0; r < D_; ++r)
+          for (int c = 0; c <= r; ++c) {
+            iRow[k] = i * D_ + r;
+            jCol[k++] = i * D_ + c;
+          }
+        for (int o = 1; o <= kBand && i + o < I; ++o)
+          for (int r = 0; r < D_; ++r)
+            for (int c = 0; c < D_; ++c) {
+              iRow[k] = (i + o) * D_ + r;
+              jCol[k++] = i * D_ + c;
+            }
+      }
+      return true;
+    }
+    Timer timer(&eval_s_);
+    Load(z);
+    H_.SetZero();
+    cost_.AddHessian(x_, obj_factor, &H_);
+    Hd_.setZero(n, n);
+    for (int i = 0; i < I; ++i) {
+      Hd_.block(i * D_, i * D_, D_, D_) = H_.diag[i + 1];
+      if (i + 1 < I) Hd_.block((i + 1) * D_, i * D_, D_, D_) = H_.lower[i + 1];
+    }
+    if (use_constraint_hessian_) {
+      lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+      cons_.AddHessian(x_, checker_, lambda_, Hd_);
+    }
+    for (int i = 0; i < I; ++i) {
+      for (int r = 0; r < D_; ++r)
+        for (int c = 0; c <= r; ++c) values[k++] = Hd_(i * D_ + r, i * D_ + c);
+      for (int o = 1; o <= kBand && i + o < I; ++o)
+        for (int r = 0; r < D_; ++r)
+          for (int c = 0; c < D_; ++c) values[k++] = Hd_((i + o) * D_ + r, i * D_ + c);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* z, const Number*,
+                         const Number*, Index m, const Number* g, const Number*, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    Load(z);
+    best_ = x_;
+  }
+
+  const Eigen::MatrixXd& solution() const { return best_; }
+  double eval_seconds() const { return eval_s_; }
+
+ private:
+  void Load(const Number* z) {
+    bool same = have_g_;
+    for (int i = 0; i < T_ - 2; ++i)
+      for (int j = 0; j < D_; ++j) {
+        const double v = z[i * D_ + j];
+        if (x_(j, i + 1) != v) {
+          x_(j, i + 1) = v;
+          same = false;
+        }
+      }
+    if (!same) have_g_ = false;
+  }
+  void UpdateConstraints() {
+    if (have_g_) return;
+    cons_.Eval(x_, checker_, &g_, &jac_);
+    have_g_ = true;
+  }
+
+  const WeightedSumCost& cost_;
+  const PathConstraints& cons_;
+  CollisionChecker* checker_;
+  const RobotModel& robot_;
+  Eigen::MatrixXd x_, best_, grad_;
+  int D_, T_;
+  BlockTridiagonal H_;
+  Eigen::MatrixXd Hd_;
+  Eigen::VectorXd g_, jac_, lambda_;
+  bool use_constraint_hessian_ = true;
+  double eval_s_ = 0;  // time spent in our callbacks (cost, constraints, Hessian)
+  struct Timer {
+    explicit Timer(double* acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+    ~Timer() {
+      *acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    }
+    double* acc_;
+    std::chrono::steady_clock::time_point t0_;
+  };
+  bool have_g_ = false;
+};
+
+}  // namespace stylecost

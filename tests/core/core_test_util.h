@@ -1,0 +1,61 @@
+// Helpers for core's tests, which run without MuJoCo: the shipped scenes' collision worlds from
+// their world files (tests/data/worlds/, kept equal to what sim/ builds by a sim test), random
+// configurations, temporary files.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "core/world_io.h"
+
+namespace stylecost::test {
+
+// A shipped scene's world ("carry", "place", "handover"), read once.
+class SceneWorld {
+ public:
+  explicit SceneWorld(const std::string& name)
+      : world_(ReadWorldFile(std::string(STYLECOST_TEST_DATA) + "/worlds/" + name + ".json")) {}
+  const CollisionWorld& world() const { return world_; }
+
+ private:
+  CollisionWorld world_;
+};
+inline std::shared_ptr<const SceneWorld> World(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<const SceneWorld>> cache;
+  auto& w = cache[name];
+  if (!w) w = std::make_shared<SceneWorld>(name);
+  return w;
+}
+
+// Uniform in the joint limits, continuous joints within [-pi, pi].
+inline Eigen::VectorXd RandomConfiguration(const RobotModel& r, std::mt19937_64* rng) {
+  Eigen::VectorXd q(r.dof());
+  for (int j = 0; j < r.dof(); ++j) {
+    const double lo = std::max(r.lower[j], -M_PI), hi = std::min(r.upper[j], M_PI);
+    q[j] = std::uniform_real_distribution<double>(lo, hi)(*rng);
+  }
+  return q;
+}
+
+// A fresh, empty directory under the system's temporary directory.
+inline std::filesystem::path TempDir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Writes text to dir/name; returns the path.
+inline std::string WriteText(const std::filesystem::path& dir, const std::string& name,
+                             const std::string& text) {
+  const std::string p = (dir / name).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace stylecost::test
