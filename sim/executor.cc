@@ -13,13 +13,11 @@
 #include "core/file_util.h"
 #include "core/interpolation.h"
 #include "core/kinematics.h"
+#include "sim/mj_data.h"
+#include "sim/tracking.h"
 
 namespace stylecost {
 namespace {
-
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
 
 const char* WarningName(int i) {
   switch (i) {
@@ -122,164 +120,47 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj, const Tr
                      model.path() + " has " + std::to_string(D));
   if (!(o.frequency_hz > 0) || !(o.damping_ratio > 0) || !(o.hold_s >= 0))
     throw InputError("tracking options: frequency_hz and damping_ratio must be > 0, hold_s >= 0");
-  // Motor of each joint (gear g: joint torque = g * ctrl).
-  std::vector<int> motor(D, -1);
-  for (int a = 0; a < m->nu; ++a)
-    if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] < D)
-      motor[m->actuator_trnid[2 * a]] = a;
-  Eigen::VectorXd lo(D), hi(D), gear(D);
-  for (int j = 0; j < D; ++j) {
-    const int a = motor[j];
-    if (a < 0)
-      throw InputError(model.path() + ": joint " + robot.joint_names[j] +
-                       " has no motor (expected one <motor joint=...> per joint)");
-    gear[j] = m->actuator_gear[6 * a];
-    const bool lim = m->actuator_ctrllimited[a];
-    const double c0 = lim ? m->actuator_ctrlrange[2 * a] : -INFINITY;
-    const double c1 = lim ? m->actuator_ctrlrange[2 * a + 1] : INFINITY;
-    lo[j] = std::min(gear[j] * c0, gear[j] * c1);
-    hi[j] = std::max(gear[j] * c0, gear[j] * c1);
-  }
-  const int ee_site = mj_name2id(m, mjOBJ_SITE, "ee");
-
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  MjDataPtr data(mj_makeData(m));
   mjData* d = data.get();
   const Eigen::MatrixXd& x = traj.waypoints;
   for (int j = 0; j < D; ++j) d->qpos[j] = x(j, 0);
   mj_forward(m, d);
-  // Gains from the joint-space inertia at the start (diagonal, includes armature).
-  Eigen::MatrixXd M(D, D);
-  mj_fullM(m, M.data(), d->qM);  // symmetric: row/column order does not matter
-  const double w = 2 * M_PI * o.frequency_hz;
-  const Eigen::VectorXd I = M.diagonal();
-  const Eigen::VectorXd kp = w * w * I, kd = 2 * o.damping_ratio * w * I;
-
+  PdController pd(m, d, robot, model.path(), o);
   const double dt = m->opt.timestep;
-  const double total = traj.duration + o.hold_s;
-  const int N = static_cast<int>(std::floor(total / dt + 1e-9)) + 1;
+  const int N = static_cast<int>(std::floor((traj.duration + o.hold_s) / dt + 1e-9)) + 1;
   TrackedMotion out;
-  out.joint_names = robot.joint_names;
   out.model = model.path();
   out.duration = traj.duration;
-  out.time.resize(N);
-  out.q.resize(D, N);
-  out.qd.resize(D, N);
-  out.q_ref.resize(D, N);
-  out.qd_ref.resize(D, N);
-  out.tau.resize(D, N);
-  out.ee.resize(N);
   TrackingReport& r = out.report;
   r.dt = dt;
-  r.saturated_joint_steps.assign(D, 0);
-  std::map<std::pair<int, int>, ContactEvent> contacts;
-  KinematicsData kin;
-  Eigen::VectorXd qddref_full(m->nv), Mqdd(m->nv);
-  double sum_e2 = 0, sum_ee2 = 0;
-  double vel6[6];
+  MotionRecorder recorder(m, robot, N, &out);
+  ContactLog contacts(o.contact_depth);
   for (int j = 0; j < m->nv; ++j) d->qvel[j] = 0;
   TakeMujocoWarnings();
-
   PathState ref;
-  Eigen::VectorXd tau(D), err(D);
+  Eigen::VectorXd tau(D);
   const auto t_loop = std::chrono::steady_clock::now();
   for (int k = 0; k < N; ++k) {
     const double t = k * dt;
     d->time = t;
     mj_step1(m, d);  // kinematics, inertia, collision, velocities, passive and bias forces at t
     PathAtTime(x, traj.duration, t, &ref);
-    Eigen::Map<const Eigen::VectorXd> q(d->qpos, D), qd(d->qvel, D);
-    tau = kp.cwiseProduct(ref.q - q) + kd.cwiseProduct(ref.qd - qd);
-    for (int j = 0; j < D; ++j) tau[j] += d->qfrc_bias[j] - d->qfrc_passive[j];
-    if (o.feedforward) {
-      qddref_full.setZero();
-      qddref_full.head(D) = ref.qdd;
-      mj_mulM(m, d, Mqdd.data(), qddref_full.data());
-      tau += Mqdd.head(D);
-    }
-    bool sat = false;
-    for (int j = 0; j < D; ++j) {
-      const double c = std::clamp(tau[j], lo[j], hi[j]);
-      if (c != tau[j]) {
-        sat = true;
-        r.saturated_joint_steps[j]++;
-      }
-      tau[j] = c;
-      d->ctrl[motor[j]] = c / gear[j];
-    }
-    r.saturated_steps += sat;
-    // Record the state at t.
-    out.time[k] = t;
-    out.q.col(k) = q;
-    out.qd.col(k) = qd;
-    out.q_ref.col(k) = ref.q;
-    out.qd_ref.col(k) = ref.qd;
-    out.tau.col(k) = tau;
-    EeState& e = out.ee[k];
-    e.time = t;
-    e.position = Eigen::Vector3d(d->site_xpos + 3 * ee_site);
-    const Eigen::Matrix3d R =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * ee_site);
-    e.orientation = Eigen::Quaterniond(R).normalized();
-    e.direction = R.col(2);
-    mj_objectVelocity(m, d, mjOBJ_SITE, ee_site, vel6, 0);  // [angular; linear], world axes
-    e.angular_velocity = Eigen::Vector3d(vel6[0], vel6[1], vel6[2]);
-    e.velocity = Eigen::Vector3d(vel6[3], vel6[4], vel6[5]);
-    // Tracking error.
-    err = (ref.q - q).cwiseAbs();
-    sum_e2 += err.squaredNorm();
-    int jmax;
-    const double emax = err.maxCoeff(&jmax);
-    if (emax > r.max_joint_error) {
-      r.max_joint_error = emax;
-      r.max_error_joint = robot.joint_names[jmax];
-    }
-    if (k == N - 1) r.final_joint_error = emax;
-    kin.Compute(robot, ref.q);
-    const double ee_err = (kin.EePose(robot).translation() - e.position).norm();
-    sum_ee2 += ee_err * ee_err;
-    r.max_ee_error = std::max(r.max_ee_error, ee_err);
-    // Contacts.
-    for (int c = 0; c < d->ncon; ++c) {
-      const mjContact& con = d->contact[c];
-      if (con.dist >= -o.contact_depth) continue;
-      const auto key = std::minmax(con.geom1, con.geom2);
-      auto [it, fresh] = contacts.try_emplace(key);
-      ContactEvent& ev = it->second;
-      if (fresh) {
-        auto name = [&](mjtObj type, int id) {
-          const char* n = mj_id2name(m, type, id);
-          return std::string(
-              n ? n : (type == mjOBJ_BODY && id == 0 ? "world" : "#" + std::to_string(id)));
-        };
-        ev.geom1 = name(mjOBJ_GEOM, key.first);
-        ev.geom2 = name(mjOBJ_GEOM, key.second);
-        ev.body1 = name(mjOBJ_BODY, m->geom_bodyid[key.first]);
-        ev.body2 = name(mjOBJ_BODY, m->geom_bodyid[key.second]);
-        ev.first_time = t;
-        ev.min_distance = con.dist;
-      }
-      if (ev.last_time != t || fresh) ev.steps++;
-      ev.last_time = t;
-      ev.min_distance = std::min(ev.min_distance, static_cast<double>(con.dist));
-    }
+    pd.Apply(m, d, ref, &tau, &r);
+    recorder.Record(k, t, m, d, ref, tau);
+    contacts.Add(m, d, t);
     if (k + 1 < N) mj_step2(m, d);  // integrate to t + dt
   }
   const auto t_end = std::chrono::steady_clock::now();
   r.steps = N;
   r.simulated_s = (N - 1) * dt;
   r.step_time_us = 1e6 * std::chrono::duration<double>(t_end - t_loop).count() / N;
-  r.rms_joint_error = std::sqrt(sum_e2 / (static_cast<double>(N) * D));
-  r.rms_ee_error = std::sqrt(sum_ee2 / N);
-  for (auto& [key, ev] : contacts) r.contacts.push_back(ev);
-  std::sort(r.contacts.begin(), r.contacts.end(), [](const ContactEvent& a, const ContactEvent& b) {
-    return a.first_time < b.first_time;
-  });
+  recorder.Finish(N);
+  r.contacts = contacts.Events();
   for (int i = 0; i < mjNWARNING; ++i)
     if (d->warning[i].number > 0)
       r.warnings.push_back(std::string(WarningName(i)) + " (" +
                            std::to_string(d->warning[i].number) + " times)");
   for (const auto& s : TakeMujocoWarnings()) r.warnings.push_back(s);
-
   // Samples at the waypoint times.
   const int T = traj.num_waypoints();
   out.waypoint_time.resize(T);
@@ -298,7 +179,7 @@ TrackedMotion Execute(const MujocoModel& model, const Trajectory& traj, const Tr
 
 double MeasureMjStepUs(const MujocoModel& model, const TrackedMotion& motion) {
   const mjModel* m = model.model();
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  MjDataPtr data(mj_makeData(m));
   mjData* d = data.get();
   const int D = static_cast<int>(motion.q.rows());
   if (D > m->nq || motion.num_steps() < 2) throw std::invalid_argument("MeasureMjStepUs: motion");

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/interpolation.h"
+#include "sim/mj_data.h"
 
 namespace stylecost {
 namespace {
@@ -103,10 +104,6 @@ int ContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
   return 0;
 }
 
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-
 }  // namespace
 
 void InstallMujocoHandlers() {
@@ -150,7 +147,7 @@ void MujocoModel::Build() {
   const mjModel* m = m_;
   name_ = m->names;  // the model name comes first in the names buffer
   auto bad = [&](const std::string& what) { throw InputError(path_ + ": " + what); };
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  MjDataPtr d(mj_makeData(m));
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = 0;
   mj_kinematics(m, d.get());
 
@@ -294,7 +291,7 @@ void MujocoModel::Build() {
 
 std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::VectorXd& q) {
   const mjModel* m = model.model();
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  MjDataPtr d(mj_makeData(m));
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
   mj_fwdPosition(m, d.get());
   std::vector<std::string> out;
@@ -312,7 +309,7 @@ std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::V
 MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::MatrixXd& x,
                                     int per_segment) {
   const mjModel* m = model.model();
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  MjDataPtr d(mj_makeData(m));
   MujocoPathCheck out;
   const int T = static_cast<int>(x.cols());
   for (int i = 0; i <= (T - 1) * per_segment; ++i) {
@@ -340,7 +337,7 @@ MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::Matri
 
 Eigen::Isometry3d MujocoEePose(const MujocoModel& model, const Eigen::VectorXd& q) {
   const mjModel* m = model.model();
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m));
+  MjDataPtr d(mj_makeData(m));
   for (int j = 0; j < m->nq; ++j) d->qpos[j] = q[j];
   mj_kinematics(m, d.get());
   const int ee = mj_name2id(m, mjOBJ_SITE, "ee");

@@ -1,0 +1,35 @@
+#include "tools/command_util.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+#include "learn/style_cost.h"
+#include "learn/trainer.h"
+
+namespace stylecost {
+
+WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda) {
+  if (name == "ssd") return PlanningCost(nullptr, 1.0);
+  if (std::filesystem::path(name).extension() == ".json") {
+    const StyleCost style = LoadStyleCost(name, std::make_shared<RobotModel>(robot));
+    return PlanningCost(&style, lambda);
+  }
+  throw InputError("--cost: unknown cost '" + name + "' (expected ssd or a .json cost file)");
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+}  // namespace stylecost

@@ -1,0 +1,16 @@
+// Helpers shared by the subcommands (tools/commands.cc, tools/bench_commands.cc).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/planning/optimizer.h"
+
+namespace stylecost {
+
+// "ssd", or a learned cost file: C_style + lambda C_ssd. Throws InputError naming --cost.
+WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda = 1.0);
+double Median(std::vector<double> v);              // NAN when empty
+double Quantile(std::vector<double> v, double q);  // nearest rank; NAN when empty
+
+}  // namespace stylecost
