@@ -1,9 +1,6 @@
 #include "learn/runner/manifest.h"
 
-#include <fcntl.h>
 #include <mujoco/mujoco.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Core>
 #include <cstdio>
@@ -11,45 +8,13 @@
 #include <set>
 
 #include "core/file_util.h"
+#include "core/process.h"
 
 namespace stylecost {
 namespace {
 
-// Runs a program (no shell: argv as given) and returns its stdout without the trailing
-// newline; empty when it cannot run.
-std::string Output(const std::vector<std::string>& argv) {
-  int fds[2];
-  if (pipe(fds) != 0) return "";
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return "";
-  }
-  if (pid == 0) {
-    dup2(fds[1], 1);
-    const int devnull = open("/dev/null", O_WRONLY);
-    if (devnull >= 0) dup2(devnull, 2);
-    close(fds[0]);
-    close(fds[1]);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  std::string out;
-  char buf[256];
-  ssize_t n;
-  while ((n = read(fds[0], buf, sizeof buf)) > 0) out.append(buf, n);
-  close(fds[0]);
-  int st;
-  waitpid(pid, &st, 0);
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
+// A program's stdout (no shell), empty when it cannot run.
+std::string Output(const std::vector<std::string>& argv) { return RunProgram(argv, false).output; }
 
 }  // namespace
 

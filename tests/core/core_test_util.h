@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "core/cost.h"
 #include "core/world_io.h"
 
 namespace stylecost::test {
@@ -30,6 +31,13 @@ inline std::shared_ptr<const SceneWorld> World(const std::string& name) {
   auto& w = cache[name];
   if (!w) w = std::make_shared<SceneWorld>(name);
   return w;
+}
+
+// SSD alone, as the planner's cost.
+inline WeightedSumCost Ssd() {
+  WeightedSumCost c;
+  c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
+  return c;
 }
 
 // Uniform in the joint limits, continuous joints within [-pi, pi].

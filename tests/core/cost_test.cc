@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/planning/optimizer.h"
+#include "core/process.h"
 #include "tests/core/core_test_util.h"
 
 using namespace stylecost;
@@ -50,4 +51,15 @@ TEST_CASE("SSD alone with no obstacle in the way gives the equally spaced straig
     CHECK(err < 1e-6);
     CHECK(r.cost == Approx((b - a).squaredNorm() / (T - 1)).epsilon(1e-9));
   }
+}
+
+TEST_CASE("RunProgram: output, exit code, stderr merged or dropped, a missing program") {
+  const ProgramRun a = RunProgram({"sh", "-c", "echo out; echo err >&2; exit 3"}, false);
+  CHECK(a.started);
+  CHECK(a.exit_code == 3);
+  CHECK(a.output == "out");
+  CHECK(RunProgram({"sh", "-c", "echo out; echo err >&2"}, true).output == "out\nerr");
+  const ProgramRun b = RunProgram({"/nonexistent/program"}, true);
+  CHECK_FALSE(b.started);
+  CHECK(b.exit_code == 127);
 }

@@ -6,13 +6,7 @@
 
 using namespace stylecost;
 
-namespace {
-WeightedSumCost Ssd() {
-  WeightedSumCost c;
-  c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
-  return c;
-}
-}  // namespace
+using test::Ssd;
 
 TEST_CASE("A start in collision or outside the limits is reported before solving") {
   const auto model = test::World("carry");

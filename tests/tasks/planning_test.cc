@@ -6,13 +6,7 @@
 
 using namespace stylecost;
 
-namespace {
-WeightedSumCost Ssd() {
-  WeightedSumCost c;
-  c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0);
-  return c;
-}
-}  // namespace
+using test::Ssd;
 
 TEST_CASE("Every task instance plans collision-free (MuJoCo's own check) and within limits") {
   for (const char* name : {"carry", "place", "handover"}) {
