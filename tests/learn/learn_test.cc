@@ -347,3 +347,22 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
   CHECK_THROWS_WITH(LoadStyleCost(write("p.json", j), robot),
                     Catch::Contains("p.json: params: expected 2289 parameters"));
 }
+
+TEST_CASE("Training errors name the field or the flag the caller used") {
+  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, 1);
+  SimulatedRater rater("sad", 5, 0.05, 1);
+  TrainOptions o;
+  o.labels = 0;
+  CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
+                    Catch::StartsWith("--labels: expected a positive label budget"));
+  o.fields.labels = "styles[1].labels";
+  CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
+                    Catch::StartsWith("styles[1].labels: expected a positive label budget"));
+  o.labels = 4;
+  o.features = {"height", "wiggle"};
+  o.fields.features = "styles[1].features";
+  CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
+                    Catch::StartsWith("styles[1].features[1]: "));
+  CHECK_THROWS_WITH(LoadTrainingScenes({"carry", "juggle"}, {}, PlannerOptions{}, 1),
+                    Catch::StartsWith("--tasks[1]: "));
+}
