@@ -36,7 +36,9 @@ RunSummary Run(const ExperimentConfig& c, const RunOptions& o) {
   RunDir run =
       RunDir::Open(o.out.empty() ? c.output.dir : o.out, Fingerprint(c), o.fresh, &resumed);
   if (resumed) progress("resuming the run in %s", run.dir().c_str());
-  ManifestState ms{"running", Iso8601Now()};
+  ManifestState ms;
+  ms.status = "running";
+  ms.started = Iso8601Now();
   WriteManifest(run, c, ms);
   progress("experiment %s: %zu styles x %zu learned costs, %zu tasks, output %s", c.name.c_str(),
            c.styles.size(), c.LearnedCosts().size(), c.tasks.size(), run.dir().c_str());
