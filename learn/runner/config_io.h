@@ -62,7 +62,6 @@ class YamlIn {
   // Unknown keys: "file:line: prefix.key: unknown key (expected one of: ...)".
   void Finish() const;
   bool Has(const char* key) const { return node_[key].IsDefined(); }
-  const YAML::Node& node() const { return node_; }
   std::string Key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
   [[noreturn]] void Fail(const char* key, const std::string& message) const;
 
