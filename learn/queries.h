@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/planning/optimizer.h"
+#include "learn/query_selection.h"
 
 namespace stylecost {
 
@@ -22,8 +23,18 @@ struct QueryOptions {
   double norm = 0.6;        // rad, size of each perturbation
   double clearance = 0.01;  // m, required along the whole path of a variation
   int max_draws = 40;       // draws per variation before giving up
+  // random: the paper's pairs of x0 and its variations. information_gain / disagreement: a pool
+  // of `candidates` executed motions per batch (x0 and variations on `instances` training
+  // instances), every pair within an instance a candidate, the batch picked by joint information
+  // over the learner's members (learn/query_selection.h).
+  QueryStrategy strategy = QueryStrategy::kRandom;
+  int candidates = 24;  // motions in a batch's pool
+  int instances = 2;    // training instances a pool spans (the batch's and the next ones)
   template <class V>
   void Visit(V& v) {
+    v("strategy", strategy);
+    v("candidates", candidates, Rule::AtLeast(2));
+    v("instances", instances, Rule::AtLeast(1));
     v("norm", norm, Rule::Positive());
     v("clearance", clearance, Rule::NonNegative());
     v("max_draws", max_draws, Rule::AtLeast(1));

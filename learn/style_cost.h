@@ -28,6 +28,11 @@ struct StyleCost {
   CostKind kind = CostKind::kFeaturized;
   std::shared_ptr<const FeaturizedCost> featurized;
   std::shared_ptr<const NeuralCost> neural;
+  // Featurized: posterior samples of the weights (k x S, unnormalized; not in the file).
+  Eigen::MatrixXd weight_samples;
+  // Neural: the ensemble the cost was chosen from (its first member is `neural`; not in the file
+  // beyond the first).
+  std::vector<std::shared_ptr<const NeuralCost>> members;
   nlohmann::json training = nlohmann::json::object();  // labels, seed, fit figures
 
   std::shared_ptr<const Cost> cost() const;

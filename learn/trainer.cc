@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "learn/fnv.h"
 #include "tasks/task.h"
 
 namespace stylecost {
@@ -146,7 +147,7 @@ WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
 }
 
 StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> robot,
-                       const std::vector<LabeledPair>& pairs, FitReport* report) {
+                       const std::vector<LabeledPair>& pairs, FitReport* report, uint64_t seed) {
   StyleCost c;
   c.style = o.style;
   c.kind = o.kind;
@@ -155,24 +156,78 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
         o.features.empty() ? DefaultFeatures(o.style) : o.features;
     const int n = FeatureDimension(feats, o.T);
     FeaturizedCost probe(robot, feats, Eigen::VectorXd::Zero(n), o.T);
-    std::vector<Eigen::VectorXd> pa, pb;
+    std::vector<Eigen::VectorXd> pa, pb, dphi;
     std::vector<Choice> ch;
     for (const LabeledPair& p : pairs) {
       pa.push_back(probe.Features(p.a));
       pb.push_back(probe.Features(p.b));
+      dphi.push_back(pb.back() - pa.back());
       ch.push_back(p.choice);
     }
-    const Eigen::VectorXd w = FitLinear(pa, pb, ch, o.l2, report);
-    // The cost is w / ||w|| (unit norm, like the paper's w_happy and w_sad) so that lambda sets
-    // the trade-off with SSD; ||w|| is the preference model's temperature, kept in the file.
-    const double norm = w.norm();
-    c.featurized = std::make_shared<FeaturizedCost>(robot, feats,
-                                                    norm > 0 ? Eigen::VectorXd(w / norm) : w, o.T);
+    const double prior = o.posterior.prior_scale;
+    const Eigen::VectorXd map = FitLinear(
+        pa, pb, ch, 1 / (static_cast<double>(pairs.size()) * prior * prior), report);
+    const LinearPosterior post = SampleLinearPosterior(dphi, ch, n, o.posterior, seed);
+    // The cost is a unit vector (like the paper's w_happy and w_sad) so that lambda sets the
+    // trade-off with SSD: the posterior's mean direction, or the MAP's. ||MAP|| is the
+    // preference model's temperature, kept in the file.
+    const double norm = map.norm();
+    const Eigen::VectorXd w =
+        o.map_estimate ? (norm > 0 ? Eigen::VectorXd(map / norm) : map) : post.MeanDirection();
+    c.featurized = std::make_shared<FeaturizedCost>(robot, feats, w, o.T);
+    c.weight_samples = post.samples;
+    const auto vec = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
     c.training["bt_scale"] = norm;
+    c.training["posterior"] = {
+        {"estimate", o.map_estimate ? "map" : "mean"},
+        {"prior_scale", prior},
+        {"samples", post.samples.cols()},
+        {"acceptance", post.acceptance},
+        {"map", vec(map)},
+        {"mean_direction", vec(post.MeanDirection())},
+        {"direction_sd", vec(post.DirectionSpread())},
+        {"weight_labels", c.featurized->WeightLabels()}};
   } else {
-    c.neural = std::make_shared<NeuralCost>(FitNeural(robot, pairs, o.nn, report));
+    const int members = std::max(1, o.ensemble);
+    std::mt19937_64 boot(seed);
+    FitReport first;
+    for (int m = 0; m < members; ++m) {
+      NeuralTrainOptions nn = o.nn;
+      nn.seed = o.nn.seed + 7919ULL * m;
+      std::vector<LabeledPair> sample = pairs;
+      if (m > 0) {  // members after the first learn from bootstrap resamples of the pairs
+        std::uniform_int_distribution<size_t> pick(0, pairs.size() - 1);
+        for (auto& p : sample) p = pairs[pick(boot)];
+      }
+      FitReport r;
+      c.members.push_back(std::make_shared<NeuralCost>(FitNeural(robot, sample, nn, &r)));
+      if (m == 0) first = r;
+    }
+    c.neural = c.members.front();
+    if (report) *report = first;
+    if (members > 1) c.training["ensemble"] = members;
   }
   return c;
+}
+
+Eigen::MatrixXd MemberCosts(const StyleCost& c, const std::vector<WaypointStates>& motions) {
+  const int n = static_cast<int>(motions.size());
+  if (c.featurized) {
+    Eigen::MatrixXd phi(c.featurized->num_weights(), n);
+    for (int i = 0; i < n; ++i) phi.col(i) = c.featurized->Features(motions[i]);
+    if (c.weight_samples.size() == 0)  // no posterior: the cost itself is the one member
+      return phi.transpose() * c.featurized->weights();
+    return phi.transpose() * c.weight_samples;
+  }
+  std::vector<std::shared_ptr<const NeuralCost>> members = c.members;
+  if (members.empty() && c.neural) members.push_back(c.neural);
+  Eigen::MatrixXd out(n, members.size());
+  for (size_t m = 0; m < members.size(); ++m)
+    for (int i = 0; i < n; ++i)
+      out(i, m) = members[m]->Value(motions[i]) / members[m]->output_scale();
+  return out;
 }
 
 namespace {
@@ -182,6 +237,15 @@ void CheckOptions(const TrainOptions& o) {
   if (o.labels < 1) throw InputError(f.labels + ": expected a positive label budget");
   if (o.batch < 1) throw InputError(f.batch + ": expected at least one query per batch");
   if (o.T < 3) throw InputError(f.T + ": expected at least 3 waypoints");
+  if (o.queries.strategy != QueryStrategy::kRandom) {
+    if (o.batch > 10)
+      throw InputError(f.batch + ": " + ToString(o.queries.strategy) +
+                       " chooses at most 10 queries per batch, got " + std::to_string(o.batch));
+    if (o.queries.candidates < 2 * o.queries.instances)
+      throw InputError(f.candidates + ": expected at least 2 motions per instance (" +
+                       std::to_string(o.queries.instances) + " instances), got " +
+                       std::to_string(o.queries.candidates));
+  }
   if (o.kind != CostKind::kFeaturized) return;
   for (size_t i = 0; i < o.features.size(); ++i) {
     try {
@@ -198,46 +262,123 @@ struct Item {
   const Instance* inst;
 };
 
-// The motions of one batch: x0, its variations, all executed.
-struct BatchMotions {
-  Trajectory x0;
-  std::vector<Eigen::MatrixXd> vars;   // D x T, rad
-  std::vector<TrackedMotion> tracked;  // 0: x0, k: vars[k - 1]
-  const Eigen::MatrixXd& Waypoints(int k) const { return k == 0 ? x0.waypoints : vars[k - 1]; }
+// One executed motion of a batch's pool.
+struct PoolMotion {
+  const Item* item;
+  Eigen::MatrixXd waypoints;  // D x T, rad
+  TrackedMotion tracked;
 };
 
-// x0, the optimum under the current cost (SSD alone if that fails), and `want` variations of it,
-// executed in MuJoCo.
-BatchMotions MakeBatchMotions(const TrainOptions& o, const Item& it, const StyleCost* current,
-                              int want, std::mt19937_64* rng, BatchLog* bl) {
+// Plans x0 on the item under the current cost (SSD alone if that fails), draws `want`
+// variations of it and executes them all; appends x0 and then the variations to `pool`.
+void AddInstanceMotions(const TrainOptions& o, const Item& it, const StyleCost* current, int want,
+                        std::mt19937_64* rng, BatchLog* bl, std::vector<PoolMotion>* pool) {
   const TrainingScene& sc = *it.scene;
   const Instance& inst = *it.inst;
   const std::string name = sc.task + "/" + inst.name;
-  BatchMotions m;
+  Trajectory x0;
   auto t0 = std::chrono::steady_clock::now();
   SolveResult r = sc.planner->Plan(PlanningCost(current, o.lambda), inst.start, inst.goal, o.T,
-                                   o.duration, name, &m.x0);
-  bl->plan_status = ToString(r.status);
+                                   o.duration, name, &x0);
+  std::string status = ToString(r.status);
   if (!r.ok()) {
     r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), inst.start, inst.goal, o.T, o.duration,
-                         name, &m.x0);
-    bl->plan_status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
+                         name, &x0);
+    status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
     if (!r.ok()) throw InputError(name + ": cannot plan: " + r.message);
   }
-  bl->plan_ms = Ms(t0);
-  m.vars = Variations(m.x0.waypoints, want, sc.planner.get(), o.queries, rng);
-  if (m.vars.empty())
+  bl->plan_status += (bl->plan_status.empty() ? "" : ", ") + status;
+  bl->plan_ms += Ms(t0);
+  const std::vector<Eigen::MatrixXd> vars =
+      Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng);
+  if (vars.empty())
     throw InputError(name + ": no collision-free variation found; lower the perturbation norm");
   t0 = std::chrono::steady_clock::now();
-  m.tracked.push_back(Execute(*sc.model, m.x0));
-  for (const auto& v : m.vars) m.tracked.push_back(Execute(*sc.model, Trajectory{v, o.duration}));
-  bl->execute_ms = Ms(t0);
-  return m;
+  pool->push_back({&it, x0.waypoints, Execute(*sc.model, x0)});
+  for (const auto& v : vars) pool->push_back({&it, v, Execute(*sc.model, Trajectory{v, o.duration})});
+  bl->execute_ms += Ms(t0);
+}
+
+// The batch's queries: pairs of pool motions.
+struct BatchPlan {
+  std::vector<PoolMotion> pool;
+  std::vector<std::pair<int, int>> pairs;
+};
+
+// The paper's batch: x0 of the batch's instance and its variations, paired by QueryPairs.
+BatchPlan RandomBatch(const TrainOptions& o, const Item& it, const StyleCost* current, int want,
+                      std::mt19937_64* rng, BatchLog* bl) {
+  BatchPlan p;
+  AddInstanceMotions(o, it, current, want, rng, bl, &p.pool);
+  p.pairs = QueryPairs(static_cast<int>(p.pool.size()) - 1);
+  return p;
+}
+
+// An active batch: a pool over `instances` items (from the batch's own), every within-instance
+// pair a candidate, `want` of them chosen by joint information over the current cost's members
+// (before the first labels: prior samples for the featurized cost; the paper's pairs of the
+// first instance for the neural cost, which has no members yet).
+BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int b,
+                      const StyleCost* current, const std::shared_ptr<const RobotModel>& robot,
+                      int want, std::mt19937_64* rng, BatchLog* bl) {
+  BatchPlan p;
+  const int ni = std::min<int>(o.queries.instances, static_cast<int>(items.size()));
+  const int per = o.queries.candidates / ni;
+  std::vector<std::pair<int, int>> ranges;  // each instance's [begin, end) in the pool
+  for (int k = 0; k < ni; ++k) {
+    const int begin = static_cast<int>(p.pool.size());
+    AddInstanceMotions(o, items[(b + k) % items.size()], current, per - 1, rng, bl, &p.pool);
+    ranges.push_back({begin, static_cast<int>(p.pool.size())});
+  }
+  bl->candidates = static_cast<int>(p.pool.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  StyleCost prior;
+  const StyleCost* members = current;
+  if (!current && o.kind == CostKind::kFeaturized) {
+    const std::vector<std::string> feats =
+        o.features.empty() ? DefaultFeatures(o.style) : o.features;
+    const int k = FeatureDimension(feats, o.T);
+    prior.featurized = std::make_shared<FeaturizedCost>(robot, feats, Eigen::VectorXd::Zero(k), o.T);
+    prior.weight_samples =
+        SampleLinearPosterior({}, {}, k, o.posterior, Fnv1a(o.seed, "prior")).samples;
+    members = &prior;
+  }
+  if (!members) {  // neural, no labels yet
+    for (const auto& [a, bb] : QueryPairs(ranges[0].second - ranges[0].first - 1))
+      if (static_cast<int>(p.pairs.size()) < want) p.pairs.push_back({a, bb});
+    bl->select_ms = Ms(t0);
+    return p;
+  }
+  std::vector<WaypointStates> states;
+  for (const PoolMotion& m : p.pool) states.push_back(TrackedStates(m.tracked, robot->base_position));
+  const Eigen::MatrixXd C = MemberCosts(*members, states);
+  std::vector<std::pair<int, int>> cand;
+  for (const auto& [begin, end] : ranges)
+    for (int i = begin; i < end; ++i)
+      for (int j = i + 1; j < end; ++j) cand.push_back({i, j});
+  Eigen::MatrixXd P(cand.size(), C.cols());
+  for (size_t r = 0; r < cand.size(); ++r)
+    for (int s = 0; s < C.cols(); ++s) {
+      const double u = C(cand[r].second, s) - C(cand[r].first, s);
+      P(r, s) = u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+    }
+  std::vector<double> gains;
+  for (int r : GreedyInformationBatch(P, want, &gains)) p.pairs.push_back(cand[r]);
+  double info = 0;
+  for (double g : gains) info += g;
+  bl->information = info;
+  bl->select_ms = Ms(t0);
+  return p;
 }
 
 // A logged answer to query q, checked against the query this setup asks now.
 Choice Replayed(const TrainOptions& o, const RaterQuery& q, const nlohmann::json& e) {
   const std::string where = o.label_log + ": query " + std::to_string(q.id);
+  const std::string strategy = e.value("strategy", "random");
+  if (strategy != ToString(o.queries.strategy))
+    throw InputError(where + ": the log's queries were chosen by '" + strategy +
+                     "', this setup chooses by '" + ToString(o.queries.strategy) +
+                     "'; start a fresh run (strategies are not mixed)");
   if (e.value("style", "") != o.style || e.value("task", "") != q.task ||
       e.value("instance", "") != q.instance ||
       MaxDiff(e.value("a_waypoints_rad", nlohmann::json()), *q.waypoints_a) > 1e-9 ||
@@ -271,16 +412,19 @@ std::vector<Choice> Answers(const TrainOptions& o, const std::vector<RaterQuery>
       if (choices[ask[i]]) throw std::logic_error("a rater answered a query twice");
       choices[ask[i]] = c;
       ++bl->asked;
-      log->Append({{"query", q.id},
-                   {"batch", q.batch},
-                   {"style", o.style},
-                   {"task", q.task},
-                   {"instance", q.instance},
-                   {"rater", rater->Describe()},
-                   {"choice", ToString(c)},
-                   {"duration_s", o.duration},
-                   {"a_waypoints_rad", Waypoints(*q.waypoints_a)},
-                   {"b_waypoints_rad", Waypoints(*q.waypoints_b)}});
+      nlohmann::json line = {{"query", q.id},
+                             {"batch", q.batch},
+                             {"style", o.style},
+                             {"task", q.task},
+                             {"instance", q.instance},
+                             {"rater", rater->Describe()},
+                             {"choice", ToString(c)},
+                             {"duration_s", o.duration},
+                             {"a_waypoints_rad", Waypoints(*q.waypoints_a)},
+                             {"b_waypoints_rad", Waypoints(*q.waypoints_b)}};
+      if (o.queries.strategy != QueryStrategy::kRandom)
+        line["strategy"] = ToString(o.queries.strategy);
+      log->Append(line);
     });
   std::vector<Choice> out;
   for (const auto& c : choices) {
@@ -321,30 +465,34 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
     bl.task = it.scene->task;
     bl.instance = it.inst->name;
     const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
-    const BatchMotions m = MakeBatchMotions(o, it, current.get(), want, &rng, &bl);
+    const BatchPlan m = o.queries.strategy == QueryStrategy::kRandom
+                            ? RandomBatch(o, it, current.get(), want, &rng, &bl)
+                            : ActiveBatch(o, items, b, current.get(), robot, want, &rng, &bl);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto pairs = QueryPairs(static_cast<int>(m.vars.size()));
-    std::vector<RaterQuery> qs(pairs.size());
-    for (size_t k = 0; k < pairs.size(); ++k) {
+    std::vector<RaterQuery> qs(m.pairs.size());
+    for (size_t k = 0; k < m.pairs.size(); ++k) {
+      const PoolMotion& a = m.pool[m.pairs[k].first];
+      const PoolMotion& bm = m.pool[m.pairs[k].second];
       RaterQuery& q = qs[k];
       q.id = ++query_id;
       q.style = o.style;
-      q.a = &m.tracked[pairs[k].first];
-      q.b = &m.tracked[pairs[k].second];
-      q.task = bl.task;
-      q.instance = bl.instance;
+      q.a = &a.tracked;
+      q.b = &bm.tracked;
+      q.task = a.item->scene->task;
+      q.instance = a.item->inst->name;
       q.batch = bl.batch;
-      q.model = it.scene->model.get();
-      q.waypoints_a = &m.Waypoints(pairs[k].first);
-      q.waypoints_b = &m.Waypoints(pairs[k].second);
+      q.model = a.item->scene->model.get();
+      q.waypoints_a = &a.waypoints;
+      q.waypoints_b = &bm.waypoints;
     }
     const std::vector<Choice> choices = Answers(o, qs, rater, &log, &bl);
-    for (size_t k = 0; k < pairs.size(); ++k)
+    for (size_t k = 0; k < qs.size(); ++k)
       out.pairs.push_back({TrackedStates(*qs[k].a, robot->base_position),
                            TrackedStates(*qs[k].b, robot->base_position), choices[k]});
     bl.rate_ms = Ms(t0);
     bl.labels = static_cast<int>(out.pairs.size());
-    current = std::make_unique<StyleCost>(FitStyleCost(o, robot, out.pairs, &bl.fit));
+    current = std::make_unique<StyleCost>(FitStyleCost(
+        o, robot, out.pairs, &bl.fit, Fnv1a(o.seed, "posterior/" + std::to_string(b))));
     if (o.evaluate) bl.heldout_accuracy = o.evaluate(*current);
     out.batches.push_back(bl);
     if (progress) progress(bl);
@@ -357,6 +505,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
       {"batch", o.batch},
       {"lambda", o.lambda},
       {"seed", o.seed},
+      {"queries", ToString(o.queries.strategy)},
       {"rater", rater->Describe()},
       {"tasks", sources},
       {"training_accuracy",

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/planning/optimizer.h"
+#include "learn/posterior.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/raters.h"
@@ -32,7 +33,7 @@ struct TrainingScene {
 // Where a bad option came from, for the error message: a CLI flag or an experiment-file field.
 struct TrainFields {
   std::string labels = "--labels", batch = "--batch", T = "--T", features = "--features",
-              tasks = "--tasks";
+              tasks = "--tasks", candidates = "--candidates";
 };
 
 struct TrainOptions {
@@ -44,8 +45,10 @@ struct TrainOptions {
   double lambda = 1.0;                // C_style + lambda C_ssd
   int T = 10;
   double duration = 3.0;  // s
-  double l2 = 1e-4;       // featurized: L2 on w
+  PosteriorOptions posterior;  // featurized: the prior and the sampler
+  bool map_estimate = false;   // featurized: plan with the MAP (else the posterior mean direction)
   NeuralTrainOptions nn;
+  int ensemble = 1;  // neural: networks trained per update (different seeds, bootstrap resamples)
   QueryOptions queries;
   uint64_t seed = 1;
   std::string label_log;  // JSON lines, one per answer, flushed and synced as it arrives
@@ -72,9 +75,12 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path);
 
 struct BatchLog {
   int batch = 0, labels = 0;
-  std::string task, instance;
+  std::string task, instance;  // the (first) instance of the batch's queries
   std::string plan_status;
   double plan_ms = 0, execute_ms = 0, rate_ms = 0;
+  int candidates = 0;          // executed motions in the pool (active strategies)
+  double select_ms = 0;        // choosing the batch from the pool (members' predictions, greedy)
+  double information = std::nan("");  // joint information of the chosen queries, nats
   int asked = 0, replayed = 0;  // queries put to the rater, answers taken from the log
   double heldout_accuracy = std::nan("");
   FitReport fit;
@@ -93,9 +99,16 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
                            Rater* rater,
                            const std::function<void(const BatchLog&)>& progress = nullptr);
 
-// Refits a cost of the options' kind on some pairs (used by the loop and by tests).
+// Refits a cost of the options' kind on some pairs (used by the loop and by tests); `seed`
+// drives the posterior sampler (featurized) or the networks (neural, with o.nn.seed).
 StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> robot,
-                       const std::vector<LabeledPair>& pairs, FitReport* report);
+                       const std::vector<LabeledPair>& pairs, FitReport* report,
+                       uint64_t seed = 1);
+
+// The Bradley-Terry cost of each motion under each member of a learned cost (posterior samples
+// of the weights, or the ensemble's networks before their output scaling): motions x members,
+// so that P(A preferred | member s) = sigma(C(B, s) - C(A, s)).
+Eigen::MatrixXd MemberCosts(const StyleCost& c, const std::vector<WaypointStates>& motions);
 
 // C_style + lambda C_ssd as the planner's cost.
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda);

@@ -188,6 +188,11 @@ int RunTrain(const TrainArgs& a) {
   if (!cost_kind)
     throw InputError("--cost: expected featurized or neural (nn), got '" + a.cost + "'");
   o.kind = *cost_kind;
+  const auto strategy = QueryStrategyFromString(a.queries);
+  if (!strategy)
+    throw InputError("--queries: expected random, information_gain or disagreement, got '" +
+                     a.queries + "'");
+  o.queries.strategy = *strategy;
   if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
   if (!o.label_log.empty() && fs::exists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");

@@ -87,6 +87,7 @@ int RunBenchSim(const BenchSimArgs& a);
 struct TrainArgs {
   TrainOptions options;
   std::string cost = "featurized";  // --cost: featurized, or neural (nn)
+  std::string queries = "random";   // --queries: a QueryStrategy
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
   PlannerOptions planner;
   std::string out;
@@ -124,5 +125,31 @@ struct BenchLearnArgs {
 // Benchmarks fitting (linear on 16 labels, neural on 1000 pairs) and planning with style costs
 // against SSD alone.
 int RunBenchLearn(const BenchLearnArgs& a);
+
+struct BenchQueriesArgs {
+  // happy_sad: the 3 features [radius, height, orientation]; hesitant: with velocity (12 at T 10).
+  std::vector<std::string> settings{"happy_sad", "hesitant"};
+  std::vector<std::string> strategies{"random", "information_gain"};
+  int seeds = 20;                       // true weight vectors per setting
+  std::vector<int> budgets{4, 8, 16, 32, 64};
+  double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
+  double lapse = 0.05;
+  int candidates = 24, instances = 2;   // active pool
+  double prior_scale = 10;
+  // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
+  int neural_seeds = 0;
+  std::vector<int> neural_budgets{8, 16, 32, 64};
+  std::vector<std::string> neural_strategies{"random"};
+  int ensemble = 1;
+  int heldout_pairs = 60;
+  int jobs = 0;  // processes at once; 0: one per core
+  uint64_t seed = 1;
+  std::string out = "out/bench-queries";  // per-run files, bench_queries.json, plots
+  bool plots = true;
+};
+// Label efficiency of the query strategies on the real pipeline (planned, executed in MuJoCo,
+// scored on the tracked states): alignment of the learned featurized weights to known true
+// weights, and the neural cost's held-out accuracy against the built-in raters.
+int RunBenchQueries(const BenchQueriesArgs& a);
 
 }  // namespace stylecost

@@ -164,6 +164,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100));
   t->add_option("--steps", tr.options.nn.steps, "Neural: Adam steps per update")
       ->check(CLI::Range(0, 1000000));
+  t->add_option("--queries", tr.queries, "Query strategy: random, information_gain, disagreement")
+      ->check(CLI::IsMember({"random", "information_gain", "disagreement"}));
+  t->add_option("--candidates", tr.options.queries.candidates,
+                "Active strategies: executed motions in each batch's pool")
+      ->check(CLI::Range(2, 10000));
+  t->add_option("--ensemble", tr.options.ensemble, "Neural: networks per update")
+      ->check(CLI::Range(1, 100));
   t->add_option("--label-log", tr.options.label_log, "Label log (default: OUT.labels.jsonl)");
   t->add_option("-o,--out", tr.out, "Output cost file (.json)")->required();
 
@@ -226,6 +233,44 @@ int main(int argc, char** argv) {
   bls->add_option("--seed", bl.seed, "Random seed");
   bls->add_option("--json", bl.json, "Write the figures to this JSON file");
 
+  BenchQueriesArgs bq;
+  auto* bqs = app.add_subcommand(
+      "bench-queries",
+      "Benchmark label efficiency: query strategies against known true weights, and the neural "
+      "cost's held-out accuracy");
+  bqs->add_option("--settings", bq.settings, "happy_sad (3 features), hesitant (12)")
+      ->delimiter(',');
+  bqs->add_option("--strategies", bq.strategies, "random, information_gain, disagreement")
+      ->delimiter(',');
+  bqs->add_option("--seeds", bq.seeds, "True weight vectors per setting")
+      ->check(CLI::Range(0, 100000));
+  bqs->add_option("--budgets", bq.budgets, "Label counts reported")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
+  bqs->add_option("--beta-scale", bq.beta_scale,
+                  "Rater beta = this / median true cost difference of the paper's pairs")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--lapse", bq.lapse, "Rater lapse rate")->check(CLI::Range(0.0, 1.0));
+  bqs->add_option("--candidates", bq.candidates, "Active pool: motions per batch")
+      ->check(CLI::Range(2, 10000));
+  bqs->add_option("--instances", bq.instances, "Active pool: instances per batch")
+      ->check(CLI::Range(1, 100));
+  bqs->add_option("--prior-scale", bq.prior_scale, "Featurized prior sd per weight")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--neural-seeds", bq.neural_seeds, "Neural runs per style (0: none)")
+      ->check(CLI::Range(0, 100000));
+  bqs->add_option("--neural-budgets", bq.neural_budgets, "Neural label counts reported")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
+  bqs->add_option("--neural-strategies", bq.neural_strategies, "Neural query strategies")
+      ->delimiter(',');
+  bqs->add_option("--ensemble", bq.ensemble, "Neural: networks per update")
+      ->check(CLI::Range(1, 100));
+  bqs->add_option("-j,--jobs", bq.jobs, "Processes at once (0: one per core)")
+      ->check(CLI::Range(0, 1000));
+  bqs->add_option("--seed", bq.seed, "Random seed");
+  bqs->add_option("-o,--out", bq.out, "Output directory (runs/, bench_queries.json)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -239,6 +284,7 @@ int main(int argc, char** argv) {
     if (*r) return RunRender(ren);
     if (*bs) return RunBenchSim(bsim);
     if (*bls) return RunBenchLearn(bl);
+    if (*bqs) return RunBenchQueries(bq);
     if (*ru) return RunExperimentCommand(run);
     if (*la) return RunExperimentCommand(label);
     if (*sa) return RunStudyCommand(study);

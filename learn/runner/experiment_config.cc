@@ -325,6 +325,7 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
   v.Map("planner", c.planner);
   v.Map("queries", c.queries);
   v.Map("neural", c.neural);
+  v("ensemble", c.ensemble, Rule::AtLeast(1));
   v.Map("featurized", c.featurized);
   v.Map("evaluation", c.evaluation);
   v.Map("output", c.output);

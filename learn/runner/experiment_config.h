@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/planning/optimizer.h"
+#include "learn/posterior.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/raters.h"
@@ -75,11 +76,14 @@ struct OutputConfig {
   }
 };
 
+// The featurized learner: a posterior over the weights (learn/posterior.h).
 struct FeaturizedConfig {
-  double l2 = 1e-4;  // L2 on the weights
+  PosteriorOptions posterior;
+  std::string estimate = "mean";  // the cost that plans: "mean" (direction) or "map"
   template <class V>
   void Visit(V& v) {
-    v("l2", l2, Rule::NonNegative());
+    posterior.Visit(v);
+    v.OneOf("estimate", estimate, {"mean", "map"});
   }
 };
 
@@ -97,6 +101,7 @@ struct ExperimentConfig {
   PlannerOptions planner;
   QueryOptions queries;
   NeuralTrainOptions neural;
+  int ensemble = 1;  // neural: networks per update (disagreement queries need at least 2)
   FeaturizedConfig featurized;
   RaterConfig rater;  // every style's, unless its own rater overrides keys
   VideoMode video = VideoMode::kOff;

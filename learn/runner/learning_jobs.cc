@@ -39,14 +39,17 @@ TrainOptions JobTrainOptions(const ExperimentConfig& c, size_t st, const Job& j,
   t.lambda = c.lambda;
   t.T = c.T;
   t.duration = c.duration;
-  t.l2 = c.featurized.l2;
+  t.posterior = c.featurized.posterior;
+  t.map_estimate = c.featurized.estimate == "map";
   t.nn = c.neural;
+  t.ensemble = c.ensemble;
   t.nn.seed = Fnv1a(c.seed, "nn/" + j.key);
   t.queries = c.queries;
   t.seed = Fnv1a(c.seed, "queries/" + j.key);
   t.label_log = run.Path("labels/" + j.key + ".jsonl");
   t.replay = ReadLabelLog(t.label_log);
-  t.fields = {field + ".labels", "batch", "T", field + ".features", "tasks"};
+  t.fields = {field + ".labels", "batch", "T", field + ".features", "tasks",
+              "queries.candidates"};
   return t;
 }
 
@@ -59,7 +62,9 @@ json BatchRow(const BatchLog& b) {
           {"heldout_accuracy",
            std::isnan(b.heldout_accuracy) ? json(nullptr) : json(b.heldout_accuracy)},
           {"training_accuracy", b.fit.accuracy},
-          {"training_loss", b.fit.loss}};
+          {"training_loss", b.fit.loss},
+          {"candidates", b.candidates},
+          {"information_nats", std::isnan(b.information) ? json(nullptr) : json(b.information)}};
 }
 
 // One job, in its own process: trains and writes the job's files.

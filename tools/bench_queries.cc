@@ -1,0 +1,381 @@
+// bench-queries: label efficiency of the query strategies, on the real pipeline.
+//
+// Featurized settings: a ground-truth LinearRater with true weights uniform on the unit sphere
+// (one draw per seed) answers the learning loop's queries; after each batch the learned weights
+// are compared with the truth (cosine of the planning weights, of the MAP, and the mean cosine of
+// the posterior samples). Neural: the built-in simulated raters answer, and the learned cost
+// orders held-out pairs (planned and executed on the held-out instances) against the rater's
+// noise-free score. Every run is its own process (RunJobPool) writing runs/NAME.json.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/fnv.h"
+#include "learn/linear_rater.h"
+#include "learn/runner/job_pool.h"
+#include "learn/trainer.h"
+#include "tasks/task.h"
+#include "tools/command_util.h"
+#include "tools/commands.h"
+#include "tools/report_script.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace stylecost {
+namespace {
+
+const std::vector<std::string> kTasks{"carry", "place", "handover"};
+
+std::vector<std::string> SettingFeatures(const std::string& s) {
+  if (s == "happy_sad") return {"radius", "height", "orientation"};
+  if (s == "hesitant") return {"radius", "height", "orientation", "velocity"};
+  throw InputError("--settings: expected happy_sad or hesitant, got '" + s + "'");
+}
+
+std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& scenes,
+                                            const std::vector<Instance>& (*which)(
+                                                const TrainingScene&),
+                                            int vars, uint64_t seed,
+                                            std::vector<std::pair<int, int>>* pairs,
+                                            std::vector<TrackedMotion>* tracked) {
+  std::mt19937_64 rng(seed);
+  std::vector<WaypointStates> states;
+  for (const TrainingScene& sc : scenes) {
+    const Eigen::Vector3d base = sc.model->world().robot.base_position;
+    for (const Instance& inst : which(sc)) {
+      Trajectory x0;
+      const SolveResult r = sc.planner->Plan(PlanningCost(nullptr, 1), inst.start, inst.goal, 10,
+                                             3.0, inst.name, &x0);
+      if (!r.ok()) continue;
+      const int first = static_cast<int>(states.size());
+      std::vector<Eigen::MatrixXd> m{x0.waypoints};
+      for (auto& v : Variations(x0.waypoints, vars, sc.planner.get(), QueryOptions{}, &rng))
+        m.push_back(v);
+      for (const auto& w : m) {
+        TrackedMotion t = Execute(*sc.model, Trajectory{w, 3.0});
+        states.push_back(TrackedStates(t, base));
+        if (tracked) tracked->push_back(std::move(t));
+      }
+      for (const auto& [i, j] : QueryPairs(static_cast<int>(m.size()) - 1))
+        pairs->push_back({first + i, first + j});
+    }
+  }
+  return states;
+}
+
+const std::vector<Instance>& TrainSplit(const TrainingScene& s) { return s.train; }
+
+struct Calibration {
+  double median_difference = 0;  // median |w . dphi| over unit w and the paper's pairs
+  double beta = 0;
+};
+
+// The rater's beta for a setting: beta_scale / the median true cost difference of the paper's
+// queries on the train instances, over 500 random unit weight vectors.
+Calibration Calibrate(const std::vector<TrainingScene>& scenes, const std::vector<std::string>& f,
+                      double beta_scale, uint64_t seed) {
+  std::vector<std::pair<int, int>> pairs;
+  const auto states = PaperPoolStates(scenes, TrainSplit, 4, seed, &pairs, nullptr);
+  const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
+  const int k = FeatureDimension(f, 10);
+  FeaturizedCost probe(robot, f, Eigen::VectorXd::Zero(k), 10);
+  std::mt19937_64 rng(seed);
+  std::vector<double> d;
+  for (int r = 0; r < 500; ++r) {
+    const Eigen::VectorXd w = UniformUnitVector(k, &rng);
+    for (const auto& [i, j] : pairs)
+      d.push_back(std::abs(w.dot(probe.Features(states[j]) - probe.Features(states[i]))));
+  }
+  Calibration c;
+  c.median_difference = Median(d);
+  c.beta = beta_scale / c.median_difference;
+  return c;
+}
+
+struct Run {
+  std::string name, setting, strategy;  // setting: happy_sad, hesitant, or neural/STYLE
+  int seed = 0;
+};
+
+json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
+  const std::vector<std::string> f = SettingFeatures(run.setting);
+  const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
+  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+  const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
+  const int k = FeatureDimension(f, 10);
+  std::mt19937_64 rng(s);
+  const Eigen::VectorXd truth = UniformUnitVector(k, &rng);
+  LinearRater rater(std::make_shared<FeaturizedCost>(robot, f, truth, 10), robot->base_position,
+                    beta, a.lapse, s ^ 0x5eedULL);
+  TrainOptions o;
+  o.style = "bench";
+  o.features = f;
+  o.labels = *std::max_element(a.budgets.begin(), a.budgets.end());
+  o.seed = s;
+  o.queries.strategy = *QueryStrategyFromString(run.strategy);
+  o.queries.candidates = a.candidates;
+  o.queries.instances = a.instances;
+  o.posterior.prior_scale = a.prior_scale;
+  json last;
+  o.evaluate = [&](const StyleCost& c) {
+    const auto& p = c.training["posterior"];
+    const Eigen::VectorXd map =
+        Eigen::Map<const Eigen::VectorXd>(p["map"].get<std::vector<double>>().data(), k);
+    double mean_cos = 0;
+    for (int i = 0; i < c.weight_samples.cols(); ++i)
+      mean_cos += Cosine(c.weight_samples.col(i), truth) / c.weight_samples.cols();
+    last = {{"alignment", Cosine(c.featurized->weights(), truth)},
+            {"alignment_map", Cosine(map, truth)},
+            {"mean_cosine", mean_cos}};
+    return std::nan("");
+  };
+  json curve = json::array();
+  const auto t0 = std::chrono::steady_clock::now();
+  TrainStyleCost(o, scenes, &rater, [&](const BatchLog& b) {
+    json row = last;
+    row["labels"] = b.labels;
+    row["select_ms"] = b.select_ms;
+    row["plan_ms"] = b.plan_ms;
+    row["execute_ms"] = b.execute_ms;
+    row["candidates"] = b.candidates;
+    curve.push_back(row);
+  });
+  return {{"name", run.name},
+          {"setting", run.setting},
+          {"strategy", run.strategy},
+          {"seed", run.seed},
+          {"features", f},
+          {"truth", std::vector<double>(truth.data(), truth.data() + k)},
+          {"beta", beta},
+          {"lapse", a.lapse},
+          {"answered", rater.answered()},
+          {"agreed_noise_free", rater.agreed()},
+          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+          {"curve", curve}};
+}
+
+const std::vector<Instance>& HeldOutSplit(const TrainingScene& s) { return s.train; }
+
+json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
+  const std::string style = run.setting.substr(run.setting.find('/') + 1);
+  const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
+  // Held-out instances: the task files' held_out split, as the experiment runner uses them.
+  std::vector<TrainingScene> held;
+  for (const std::string& t : kTasks) {
+    auto sc = LoadTrainingScenes({t}, {}, PlannerOptions{}, a.seed);
+    const Task task = LoadTask(ResolveTaskPath(t));
+    sc[0].train.clear();
+    for (const Instance& i : ResolveInstances(task, sc[0].model->world(), a.seed))
+      if (i.split == "held_out") sc[0].train.push_back(i);
+    held.push_back(std::move(sc[0]));
+  }
+  std::vector<std::pair<int, int>> hp;
+  std::vector<TrackedMotion> tracked;
+  const int per = std::max(1, a.heldout_pairs / 12);
+  const auto hs = PaperPoolStates(held, HeldOutSplit, per, a.seed ^ 0x4e1dULL, &hp, &tracked);
+  std::vector<double> score;
+  for (const TrackedMotion& m : tracked) score.push_back(StyleScore(style, Traits(m)));
+  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+  SimulatedRater rater(style, 5, 0.05, s ^ 0x5eedULL);
+  TrainOptions o;
+  o.style = style;
+  o.kind = CostKind::kNeural;
+  o.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
+  o.seed = s;
+  o.nn.seed = s ^ 0x9e37ULL;
+  o.ensemble = a.ensemble;
+  o.queries.strategy = *QueryStrategyFromString(run.strategy);
+  o.queries.candidates = a.candidates;
+  o.queries.instances = a.instances;
+  double acc = 0;
+  o.evaluate = [&](const StyleCost& c) {
+    int right = 0, n = 0;
+    for (const auto& [i, j] : hp) {
+      if (score[i] == score[j]) continue;
+      ++n;
+      right += (c.Score(hs[i]) < c.Score(hs[j])) == (score[i] < score[j]);
+    }
+    acc = n ? right / static_cast<double>(n) : 0;
+    return acc;
+  };
+  json curve = json::array();
+  const auto t0 = std::chrono::steady_clock::now();
+  TrainStyleCost(o, scenes, &rater, [&](const BatchLog& b) {
+    curve.push_back({{"labels", b.labels},
+                     {"heldout_accuracy", acc},
+                     {"training_accuracy", b.fit.accuracy},
+                     {"fit_s", b.fit.seconds},
+                     {"select_ms", b.select_ms}});
+  });
+  return {{"name", run.name},         {"setting", run.setting},
+          {"strategy", run.strategy}, {"seed", run.seed},
+          {"heldout_pairs", hp.size()},
+          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+          {"curve", curve}};
+}
+
+struct Spread {
+  double median, p10, p90;
+};
+Spread SpreadOf(const std::vector<double>& v) {
+  return {Median(v), Quantile(v, 0.1), Quantile(v, 0.9)};
+}
+json ToJson(const Spread& s) { return {{"median", s.median}, {"p10", s.p10}, {"p90", s.p90}}; }
+
+// Value of `key` in the curve row at `labels` (the last row with at most that many labels).
+double At(const json& curve, int labels, const char* key) {
+  double v = std::nan("");
+  for (const auto& r : curve)
+    if (r["labels"].get<int>() <= labels) v = r[key].get<double>();
+  return v;
+}
+
+}  // namespace
+
+int RunBenchQueries(const BenchQueriesArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  for (const std::string& s : a.strategies)
+    if (!QueryStrategyFromString(s))
+      throw InputError("--strategies: expected random, information_gain or disagreement, got '" +
+                       s + "'");
+  for (const std::string& s : a.neural_strategies)
+    if (!QueryStrategyFromString(s))
+      throw InputError("--neural-strategies: expected random, information_gain or disagreement, "
+                       "got '" + s + "'");
+  fs::create_directories(a.out + "/runs");
+  json report = {{"benchmark", "queries"},
+                 {"seed", a.seed},
+                 {"seeds", a.seeds},
+                 {"budgets", a.budgets},
+                 {"lapse", a.lapse},
+                 {"beta_scale", a.beta_scale},
+                 {"candidates", a.candidates},
+                 {"instances", a.instances},
+                 {"prior_scale", a.prior_scale},
+                 {"settings", json::object()}};
+  std::map<std::string, double> beta;
+  {
+    const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+    for (const std::string& s : a.settings) {
+      const Calibration c = Calibrate(scenes, SettingFeatures(s), a.beta_scale, a.seed);
+      beta[s] = c.beta;
+      report["settings"][s] = {{"features", SettingFeatures(s)},
+                               {"weights", FeatureDimension(SettingFeatures(s), 10)},
+                               {"median_true_difference", c.median_difference},
+                               {"beta", c.beta}};
+      std::printf("%s: %d weights, median |true cost difference| of the paper's pairs %.4g, "
+                  "rater beta %.4g\n",
+                  s.c_str(), FeatureDimension(SettingFeatures(s), 10), c.median_difference,
+                  c.beta);
+    }
+  }
+  std::vector<Run> runs;
+  for (const std::string& s : a.settings)
+    for (const std::string& q : a.strategies)
+      for (int i = 0; i < a.seeds; ++i)
+        runs.push_back({s + "-" + q + "-" + std::to_string(i), s, q, i});
+  for (const char* style : {"happy", "sad", "hesitant"})
+    for (const std::string& q : a.neural_strategies)
+      for (int i = 0; i < a.neural_seeds; ++i)
+        runs.push_back({std::string("neural-") + style + "-" + q + "-" + std::to_string(i),
+                        std::string("neural/") + style, q, i});
+  std::vector<PoolJob> jobs;
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < runs.size(); ++i)
+    if (!fs::exists(a.out + "/runs/" + runs[i].name + ".json")) {
+      jobs.push_back({runs[i].name, runs[i].name});
+      todo.push_back(i);
+    }
+  std::printf("%zu runs (%zu done before), %d at once\n", runs.size(), runs.size() - todo.size(),
+              a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))));
+  JobPoolOptions po;
+  po.parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  po.error_file = [&](const std::string& key) { return a.out + "/runs/" + key + ".error"; };
+  int started = 0;
+  po.on_start = [&](const PoolJob& j, pid_t) {
+    ++started;
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::printf("  [%d/%zu, %.0f s] %s\n", started, jobs.size(), s, j.label.c_str());
+    std::fflush(stdout);
+  };
+  RunJobPool(
+      jobs,
+      [&](size_t i) {
+        const Run& r = runs[todo[i]];
+        const json j = r.setting.rfind("neural/", 0) == 0 ? NeuralRun(a, r)
+                                                         : FeaturizedRun(a, r, beta[r.setting]);
+        WriteFileAtomic(a.out + "/runs/" + r.name + ".json", j.dump(1) + "\n");
+      },
+      po);
+  // Aggregate.
+  std::map<std::pair<std::string, std::string>, std::vector<json>> by;
+  for (const Run& r : runs)
+    by[{r.setting, r.strategy}].push_back(ReadJsonFile(a.out + "/runs/" + r.name + ".json"));
+  json results = json::array();
+  std::printf("\n%-18s %-17s %6s %22s %22s %22s %9s\n", "setting", "strategy", "labels",
+              "alignment med [p10,p90]", "map med [p10,p90]", "mean_cos med [p10,p90]",
+              "select_ms");
+  for (const auto& [key, rs] : by) {
+    const bool neural = key.first.rfind("neural/", 0) == 0;
+    json row = {{"setting", key.first}, {"strategy", key.second}, {"runs", rs.size()},
+                {"budgets", json::array()}};
+    std::vector<double> sel, secs;
+    double answered = 0, agreed = 0;
+    for (const json& r : rs) {
+      for (const auto& c : r["curve"]) sel.push_back(c["select_ms"].get<double>());
+      secs.push_back(r["seconds"].get<double>());
+      answered += r.value("answered", 0);
+      agreed += r.value("agreed_noise_free", 0);
+    }
+    row["select_ms_median"] = Median(sel);
+    row["run_seconds_median"] = Median(secs);
+    if (!neural) row["noise_free_agreement"] = answered > 0 ? agreed / answered : 0;
+    for (int labels : neural ? a.neural_budgets : a.budgets) {
+      json b = {{"labels", labels}};
+      if (neural) {
+        std::vector<double> acc;
+        for (const json& r : rs) acc.push_back(At(r["curve"], labels, "heldout_accuracy"));
+        const Spread s = SpreadOf(acc);
+        b["heldout_accuracy"] = ToJson(s);
+        std::printf("%-18s %-17s %6d  accuracy %.3f [%.3f, %.3f]\n", key.first.c_str(),
+                    key.second.c_str(), labels, s.median, s.p10, s.p90);
+      } else {
+        std::string line;
+        for (const char* m : {"alignment", "alignment_map", "mean_cosine"}) {
+          std::vector<double> v;
+          for (const json& r : rs) v.push_back(At(r["curve"], labels, m));
+          const Spread s = SpreadOf(v);
+          b[m] = ToJson(s);
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "  %.3f [%.3f, %.3f]  ", s.median, s.p10, s.p90);
+          line += buf;
+        }
+        std::printf("%-18s %-17s %6d %s %9.1f\n", key.first.c_str(), key.second.c_str(), labels,
+                    line.c_str(), Median(sel));
+      }
+      row["budgets"].push_back(b);
+    }
+    if (!neural)
+      std::printf("%-18s %-17s noise-free agreement of the answers %.3f\n", key.first.c_str(),
+                  key.second.c_str(), row["noise_free_agreement"].get<double>());
+    results.push_back(row);
+  }
+  report["results"] = results;
+  report["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::string path = a.out + "/bench_queries.json";
+  WriteFileAtomic(path, report.dump(2) + "\n");
+  std::printf("\nwrote %s (%.0f s)\n", path.c_str(), report["seconds"].get<double>());
+  return 0;
+}
+
+}  // namespace stylecost
