@@ -16,7 +16,7 @@
 namespace stylecost {
 
 struct PosteriorOptions {
-  double prior_scale = 10;  // sd of the prior on each weight, per unit of its feature
+  double prior_scale = 100;  // sd of the prior on each weight, per unit of its feature
   int samples = 200;        // kept samples
   int burn_in = 300;        // steps before the first kept sample (the step size adapts here)
   int thin = 4;             // steps between kept samples

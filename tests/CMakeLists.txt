@@ -12,7 +12,7 @@ target_compile_definitions(stylecost_core_tests PRIVATE
 catch_discover_tests(stylecost_core_tests EXTRA_ARGS -w NoTests)
 
 add_executable(stylecost_tests
-  learn/learn_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc
+  learn/learn_test.cc learn/active_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc
   learn/runner_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)

@@ -135,7 +135,7 @@ struct BenchQueriesArgs {
   double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
   double lapse = 0.05;
   int candidates = 24, instances = 2;   // active pool
-  double prior_scale = 10;
+  double prior_scale = 100;
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};
