@@ -3,6 +3,10 @@
 # on carry, place and handover with held-out start/goal pairs; the SSD baseline; Study 1 with 60
 # participants (20 per task, task between subjects) and Study 2 with 30 (all within).
 # Simulated raters and participants stand in for the paper's people.
+# The learners use stylecost's defaults (featurized: information-gain queries and a posterior;
+# neural: a flat start and weight decay 1e-2; see learn/README.md). The paper's exact procedure:
+#   queries: {strategy: random}
+#   neural: {hidden: [42, 21], outputs: 21, dropout: 0.1, rotations: 2, l2: 1e-4, output_init: 1, output_bias: 0}
 name: paper
 seed: 1
 tasks:

@@ -46,11 +46,15 @@ double LinearPosterior::MeanCosine(const Eigen::VectorXd& truth) const {
   return samples.cols() ? c / samples.cols() : 0;
 }
 
+double PriorSigma(const PosteriorOptions& o, int k) {
+  return o.prior_norm / std::sqrt(static_cast<double>(std::max(1, k)));
+}
+
 double LogPosterior(const Eigen::VectorXd& w, const Eigen::MatrixXd& D, const Eigen::VectorXd& y,
-                    double prior_scale) {
+                    double sigma) {
   // log sigma(u) y + log sigma(-u) (1 - y) = y u - softplus(u)
   const Eigen::VectorXd u = D.transpose() * w;
-  double lp = -0.5 * w.squaredNorm() / (prior_scale * prior_scale);
+  double lp = -0.5 * w.squaredNorm() / (sigma * sigma);
   for (int i = 0; i < u.size(); ++i) lp += y[i] * u[i] - Softplus(u[i]);
   return lp;
 }
@@ -61,17 +65,18 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
   const auto t0 = std::chrono::steady_clock::now();
   if (dphi.size() != choices.size())
     throw std::invalid_argument("SampleLinearPosterior: one feature difference per choice");
-  if (!(o.prior_scale > 0) || o.samples < 1 || o.burn_in < 0 || o.thin < 1)
+  if (!(o.prior_norm > 0) || o.samples < 1 || o.burn_in < 0 || o.thin < 1)
     throw std::invalid_argument("SampleLinearPosterior: bad options");
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> u01(0, 1);
   LinearPosterior out;
   out.samples.resize(k, o.samples);
+  const double sigma = PriorSigma(o, k);
   const int n = static_cast<int>(dphi.size());
   if (n == 0) {  // the prior itself
     for (int s = 0; s < o.samples; ++s)
-      for (int j = 0; j < k; ++j) out.samples(j, s) = o.prior_scale * g(rng);
+      for (int j = 0; j < k; ++j) out.samples(j, s) = sigma * g(rng);
     out.map = Eigen::VectorXd::Zero(k);
     out.acceptance = 1;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -88,10 +93,10 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
     pb.push_back(dphi[i]);
   }
   // MAP: FitLinear minimizes mean CE + l2/2 ||w||^2, i.e. the log posterior / n when
-  // n l2 = 1 / prior_scale^2.
-  out.map = FitLinear(pa, pb, choices, 1 / (n * o.prior_scale * o.prior_scale), nullptr);
-  // Laplace: H = sum_i p_i (1 - p_i) d_i d_i^T + I / prior_scale^2; proposals ~ N(0, c^2 H^-1).
-  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(k, k) / (o.prior_scale * o.prior_scale);
+  // n l2 = 1 / sigma^2.
+  out.map = FitLinear(pa, pb, choices, 1 / (n * sigma * sigma), nullptr);
+  // Laplace: H = sum_i p_i (1 - p_i) d_i d_i^T + I / sigma^2; proposals ~ N(0, c^2 H^-1).
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(k, k) / (sigma * sigma);
   const Eigen::VectorXd um = D.transpose() * out.map;
   for (int i = 0; i < n; ++i) {
     const double p = 1 / (1 + std::exp(-um[i]));
@@ -102,13 +107,13 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
   const Eigen::MatrixXd Lt = llt.matrixU();  // L^T
   double c = 2.38 / std::sqrt(static_cast<double>(k));
   Eigen::VectorXd w = out.map, z(k);
-  double lp = LogPosterior(w, D, y, o.prior_scale);
+  double lp = LogPosterior(w, D, y, sigma);
   int accepted = 0, tried = 0, window_acc = 0, window = 0;
   const int total = o.burn_in + o.samples * o.thin;
   for (int step = 0, kept = 0; step < total; ++step) {
     for (int j = 0; j < k; ++j) z[j] = g(rng);
     const Eigen::VectorXd prop = w + c * Lt.triangularView<Eigen::Upper>().solve(z);
-    const double lq = LogPosterior(prop, D, y, o.prior_scale);
+    const double lq = LogPosterior(prop, D, y, sigma);
     const bool accept = std::log(u01(rng)) < lq - lp;
     if (accept) {
       w = prop;

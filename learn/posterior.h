@@ -1,5 +1,7 @@
 // The featurized learner as a posterior (Bayesian Bradley-Terry): weights w of C = w^T phi with a
-// Gaussian prior N(0, prior_scale^2 I) and the likelihood of the labels,
+// Gaussian prior N(0, sigma^2 I), sigma = prior_norm / sqrt(k) (so that the expected ||w||, the
+// preference model's inverse temperature, does not grow with the number of weights k), and the
+// likelihood of the labels,
 //   P(A preferred | w) = sigma(w . (phi_B - phi_A)),  ties a soft label of 0.5,
 // sampled by Metropolis-Hastings with a Gaussian random walk shaped by the Laplace approximation
 // at the MAP (its Hessian), the step size adapted during burn-in. Seeded: the same labels and
@@ -16,13 +18,13 @@
 namespace stylecost {
 
 struct PosteriorOptions {
-  double prior_scale = 100;  // sd of the prior on each weight, per unit of its feature
+  double prior_norm = 150;  // prior rms ||w|| (per unit of the features: m, rad)
   int samples = 200;        // kept samples
   int burn_in = 300;        // steps before the first kept sample (the step size adapts here)
   int thin = 4;             // steps between kept samples
   template <class V>
   void Visit(V& v) {
-    v("prior_scale", prior_scale, Rule::Positive());
+    v("prior_norm", prior_norm, Rule::Positive());
     v("samples", samples, Rule::AtLeast(2));
     v("burn_in", burn_in, Rule::AtLeast(0));
     v("thin", thin, Rule::AtLeast(1));
@@ -49,7 +51,9 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
 
 // Log posterior density (up to a constant) of w; exposed for tests.
 double LogPosterior(const Eigen::VectorXd& w, const Eigen::MatrixXd& D, const Eigen::VectorXd& y,
-                    double prior_scale);
+                    double sigma);
+// The prior's sd per weight: prior_norm / sqrt(k).
+double PriorSigma(const PosteriorOptions& o, int k);
 
 // Cosine of the angle between a and b (0 when either is zero).
 double Cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b);

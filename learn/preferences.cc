@@ -261,6 +261,8 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
   for (int h : o.hidden) sizes.push_back(h);
   sizes.push_back(o.outputs);
   Mlp net(sizes, o.seed);
+  net.W().back() *= o.output_init;
+  net.b().back().setConstant(o.output_bias);
   const int T = static_cast<int>(items[0].a.cols());
   for (const NeuralItem& it : items)
     if (it.a.cols() != T || it.b.cols() != T)

@@ -50,9 +50,16 @@ struct NeuralTrainOptions {
   int steps = 400;       // Adam steps
   int batch = 32;        // pairs per step (all when fewer)
   double learning_rate = 3e-3;
-  double l2 = 1e-4;            // weight decay on the parameters
+  double l2 = 1e-2;            // weight decay on the parameters (the paper's setup: 1e-4)
   int rotations = 2;           // augmented copies of each pair, rotated about the base (Sec. II-E)
   double max_rotation = M_PI;  // copies rotate by a uniform angle in [-max, max] (rad)
+  // The output layer's initial weights are Glorot's times this (1: the paper's network), its
+  // biases output_bias: small weights start the cost nearly flat, so that few labels do not
+  // leave the random structure of a fresh network in it.
+  // Defaults from `stylecost bench-queries` (learn/README.md); the paper's network is
+  // output_init 1, output_bias 0, l2 1e-4.
+  double output_init = 0.05;
+  double output_bias = 0.2;
   uint64_t seed = 1;           // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
@@ -65,6 +72,8 @@ struct NeuralTrainOptions {
     v("l2", l2, Rule::NonNegative());
     v("rotations", rotations, Rule::AtLeast(0));
     v("max_rotation", max_rotation, Rule::NonNegative());
+    v("output_init", output_init, Rule::NonNegative());
+    v("output_bias", output_bias);
   }
 };
 

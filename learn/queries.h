@@ -27,12 +27,17 @@ struct QueryOptions {
   // of `candidates` executed motions per batch (x0 and variations on `instances` training
   // instances), every pair within an instance a candidate, the batch picked by joint information
   // over the learner's members (learn/query_selection.h).
-  QueryStrategy strategy = QueryStrategy::kRandom;
-  int candidates = 24;  // motions in a batch's pool
-  int instances = 2;    // training instances a pool spans (the batch's and the next ones)
+  // `strategy` is the featurized cost's (information_gain: the benchmark's better one, see
+  // learn/README.md), `neural_strategy` the neural cost's (active ones need an ensemble >= 2).
+  // The learning loop (TrainOptions) reads `strategy` for whichever cost it trains.
+  QueryStrategy strategy = QueryStrategy::kInformationGain;
+  QueryStrategy neural_strategy = QueryStrategy::kRandom;
+  int candidates = 48;  // motions in a batch's pool
+  int instances = 4;    // training instances a pool spans (the batch's and the next ones)
   template <class V>
   void Visit(V& v) {
     v("strategy", strategy);
+    v("neural_strategy", neural_strategy);
     v("candidates", candidates, Rule::AtLeast(2));
     v("instances", instances, Rule::AtLeast(1));
     v("norm", norm, Rule::Positive());

@@ -164,7 +164,7 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
       dphi.push_back(pb.back() - pa.back());
       ch.push_back(p.choice);
     }
-    const double prior = o.posterior.prior_scale;
+    const double prior = PriorSigma(o.posterior, n);
     const Eigen::VectorXd map = FitLinear(
         pa, pb, ch, 1 / (static_cast<double>(pairs.size()) * prior * prior), report);
     const LinearPosterior post = SampleLinearPosterior(dphi, ch, n, o.posterior, seed);
@@ -182,7 +182,7 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
     c.training["bt_scale"] = norm;
     c.training["posterior"] = {
         {"estimate", o.map_estimate ? "map" : "mean"},
-        {"prior_scale", prior},
+        {"prior_norm", o.posterior.prior_norm},
         {"samples", post.samples.cols()},
         {"acceptance", post.acceptance},
         {"map", vec(map)},
@@ -230,6 +230,10 @@ Eigen::MatrixXd MemberCosts(const StyleCost& c, const std::vector<WaypointStates
   return out;
 }
 
+QueryStrategy Strategy(const TrainOptions& o) {
+  return o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy;
+}
+
 namespace {
 
 void CheckOptions(const TrainOptions& o) {
@@ -237,16 +241,22 @@ void CheckOptions(const TrainOptions& o) {
   if (o.labels < 1) throw InputError(f.labels + ": expected a positive label budget");
   if (o.batch < 1) throw InputError(f.batch + ": expected at least one query per batch");
   if (o.T < 3) throw InputError(f.T + ": expected at least 3 waypoints");
-  if (o.queries.strategy != QueryStrategy::kRandom) {
+  if (Strategy(o) != QueryStrategy::kRandom) {
     if (o.batch > 10)
-      throw InputError(f.batch + ": " + ToString(o.queries.strategy) +
+      throw InputError(f.batch + ": " + ToString(Strategy(o)) +
                        " chooses at most 10 queries per batch, got " + std::to_string(o.batch));
     if (o.queries.candidates < 2 * o.queries.instances)
       throw InputError(f.candidates + ": expected at least 2 motions per instance (" +
                        std::to_string(o.queries.instances) + " instances), got " +
                        std::to_string(o.queries.candidates));
   }
-  if (o.kind != CostKind::kFeaturized) return;
+  if (o.kind != CostKind::kFeaturized) {
+    if (Strategy(o) != QueryStrategy::kRandom && o.ensemble < 2)
+      throw InputError(f.ensemble + ": " + ToString(Strategy(o)) +
+                       " queries for the neural cost need an ensemble of at least 2 networks, "
+                       "got " + std::to_string(o.ensemble));
+    return;
+  }
   for (size_t i = 0; i < o.features.size(); ++i) {
     try {
       MakeFeature(o.features[i]);
@@ -318,9 +328,40 @@ BatchPlan RandomBatch(const TrainOptions& o, const Item& it, const StyleCost* cu
 // pair a candidate, `want` of them chosen by joint information over the current cost's members
 // (before the first labels: prior samples for the featurized cost; the paper's pairs of the
 // first instance for the neural cost, which has no members yet).
+// Featurized `disagreement`: a committee of MAP fits on bootstrap resamples of the labels (at
+// least 8 members), in the place of the posterior samples.
+StyleCost BootstrapCommittee(const TrainOptions& o, const StyleCost& current,
+                             const std::vector<LabeledPair>& pairs, uint64_t seed) {
+  StyleCost c = current;
+  const FeaturizedCost& f = *current.featurized;
+  const int members = std::max(8, o.ensemble);
+  std::vector<Eigen::VectorXd> pa, pb;
+  for (const LabeledPair& p : pairs) {
+    pa.push_back(f.Features(p.a));
+    pb.push_back(f.Features(p.b));
+  }
+  const double sigma = PriorSigma(o.posterior, f.num_weights());
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, pairs.size() - 1);
+  c.weight_samples.resize(f.num_weights(), members);
+  for (int m = 0; m < members; ++m) {
+    std::vector<Eigen::VectorXd> a, b;
+    std::vector<Choice> ch;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const size_t k = pick(rng);
+      a.push_back(pa[k]);
+      b.push_back(pb[k]);
+      ch.push_back(pairs[k].choice);
+    }
+    c.weight_samples.col(m) = FitLinear(a, b, ch, 1 / (pairs.size() * sigma * sigma), nullptr);
+  }
+  return c;
+}
+
 BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int b,
-                      const StyleCost* current, const std::shared_ptr<const RobotModel>& robot,
-                      int want, std::mt19937_64* rng, BatchLog* bl) {
+                      const StyleCost* current, const std::vector<LabeledPair>& labelled,
+                      const std::shared_ptr<const RobotModel>& robot, int want,
+                      std::mt19937_64* rng, BatchLog* bl) {
   BatchPlan p;
   const int ni = std::min<int>(o.queries.instances, static_cast<int>(items.size()));
   const int per = o.queries.candidates / ni;
@@ -332,8 +373,12 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
   }
   bl->candidates = static_cast<int>(p.pool.size());
   const auto t0 = std::chrono::steady_clock::now();
-  StyleCost prior;
+  StyleCost prior, committee;
   const StyleCost* members = current;
+  if (current && current->featurized && Strategy(o) == QueryStrategy::kDisagreement) {
+    committee = BootstrapCommittee(o, *current, labelled, Fnv1a(o.seed, "committee/" + std::to_string(b)));
+    members = &committee;
+  }
   if (!current && o.kind == CostKind::kFeaturized) {
     const std::vector<std::string> feats =
         o.features.empty() ? DefaultFeatures(o.style) : o.features;
@@ -375,9 +420,9 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
 Choice Replayed(const TrainOptions& o, const RaterQuery& q, const nlohmann::json& e) {
   const std::string where = o.label_log + ": query " + std::to_string(q.id);
   const std::string strategy = e.value("strategy", "random");
-  if (strategy != ToString(o.queries.strategy))
+  if (strategy != ToString(Strategy(o)))
     throw InputError(where + ": the log's queries were chosen by '" + strategy +
-                     "', this setup chooses by '" + ToString(o.queries.strategy) +
+                     "', this setup chooses by '" + ToString(Strategy(o)) +
                      "'; start a fresh run (strategies are not mixed)");
   if (e.value("style", "") != o.style || e.value("task", "") != q.task ||
       e.value("instance", "") != q.instance ||
@@ -422,8 +467,8 @@ std::vector<Choice> Answers(const TrainOptions& o, const std::vector<RaterQuery>
                              {"duration_s", o.duration},
                              {"a_waypoints_rad", Waypoints(*q.waypoints_a)},
                              {"b_waypoints_rad", Waypoints(*q.waypoints_b)}};
-      if (o.queries.strategy != QueryStrategy::kRandom)
-        line["strategy"] = ToString(o.queries.strategy);
+      if (Strategy(o) != QueryStrategy::kRandom)
+        line["strategy"] = ToString(Strategy(o));
       log->Append(line);
     });
   std::vector<Choice> out;
@@ -465,9 +510,9 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
     bl.task = it.scene->task;
     bl.instance = it.inst->name;
     const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
-    const BatchPlan m = o.queries.strategy == QueryStrategy::kRandom
+    const BatchPlan m = Strategy(o) == QueryStrategy::kRandom
                             ? RandomBatch(o, it, current.get(), want, &rng, &bl)
-                            : ActiveBatch(o, items, b, current.get(), robot, want, &rng, &bl);
+                            : ActiveBatch(o, items, b, current.get(), out.pairs, robot, want, &rng, &bl);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<RaterQuery> qs(m.pairs.size());
     for (size_t k = 0; k < m.pairs.size(); ++k) {
@@ -505,7 +550,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
       {"batch", o.batch},
       {"lambda", o.lambda},
       {"seed", o.seed},
-      {"queries", ToString(o.queries.strategy)},
+      {"queries", ToString(Strategy(o))},
       {"rater", rater->Describe()},
       {"tasks", sources},
       {"training_accuracy",

@@ -33,7 +33,7 @@ struct TrainingScene {
 // Where a bad option came from, for the error message: a CLI flag or an experiment-file field.
 struct TrainFields {
   std::string labels = "--labels", batch = "--batch", T = "--T", features = "--features",
-              tasks = "--tasks", candidates = "--candidates";
+              tasks = "--tasks", candidates = "--candidates", ensemble = "--ensemble";
 };
 
 struct TrainOptions {
@@ -109,6 +109,10 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
 // of the weights, or the ensemble's networks before their output scaling): motions x members,
 // so that P(A preferred | member s) = sigma(C(B, s) - C(A, s)).
 Eigen::MatrixXd MemberCosts(const StyleCost& c, const std::vector<WaypointStates>& motions);
+
+// The query strategy of the cost the options train: queries.strategy (featurized) or
+// queries.neural_strategy (neural).
+QueryStrategy Strategy(const TrainOptions& o);
 
 // C_style + lambda C_ssd as the planner's cost.
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda);

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -123,7 +124,8 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   o.queries.strategy = *QueryStrategyFromString(run.strategy);
   o.queries.candidates = a.candidates;
   o.queries.instances = a.instances;
-  o.posterior.prior_scale = a.prior_scale;
+  o.queries.norm = a.norm;
+  o.posterior.prior_norm = a.prior_norm;
   json last;
   o.evaluate = [&](const StyleCost& c) {
     const auto& p = c.training["posterior"];
@@ -179,7 +181,9 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   }
   std::vector<std::pair<int, int>> hp;
   std::vector<TrackedMotion> tracked;
-  const int per = std::max(1, a.heldout_pairs / 12);
+  size_t instances = 0;
+  for (const TrainingScene& sc : held) instances += sc.train.size();
+  const int per = std::max<int>(1, std::ceil(a.heldout_pairs / std::max<double>(1, instances)));
   const auto hs = PaperPoolStates(held, HeldOutSplit, per, a.seed ^ 0x4e1dULL, &hp, &tracked);
   std::vector<double> score;
   for (const TrackedMotion& m : tracked) score.push_back(StyleScore(style, Traits(m)));
@@ -190,9 +194,10 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   o.kind = CostKind::kNeural;
   o.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   o.seed = s;
+  o.nn = a.nn;
   o.nn.seed = s ^ 0x9e37ULL;
   o.ensemble = a.ensemble;
-  o.queries.strategy = *QueryStrategyFromString(run.strategy);
+  o.queries.neural_strategy = *QueryStrategyFromString(run.strategy);
   o.queries.candidates = a.candidates;
   o.queries.instances = a.instances;
   double acc = 0;
@@ -259,10 +264,17 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"beta_scale", a.beta_scale},
                  {"candidates", a.candidates},
                  {"instances", a.instances},
-                 {"prior_scale", a.prior_scale},
+                 {"norm_rad", a.norm},
+                 {"prior_norm", a.prior_norm},
+                 {"neural", {{"hidden", a.nn.hidden}, {"outputs", a.nn.outputs},
+                             {"dropout", a.nn.dropout}, {"steps", a.nn.steps},
+                             {"l2", a.nn.l2}, {"rotations", a.nn.rotations},
+                             {"learning_rate", a.nn.learning_rate}, {"ensemble", a.ensemble},
+                             {"output_init", a.nn.output_init},
+                             {"output_bias", a.nn.output_bias}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
-  {
+  if (a.seeds > 0) {
     const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
     for (const std::string& s : a.settings) {
       const Calibration c = Calibrate(scenes, SettingFeatures(s), a.beta_scale, a.seed);
@@ -375,6 +387,15 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
   const std::string path = a.out + "/bench_queries.json";
   WriteFileAtomic(path, report.dump(2) + "\n");
   std::printf("\nwrote %s (%.0f s)\n", path.c_str(), report["seconds"].get<double>());
+  if (a.plots) {
+    std::string out;
+    const auto files = RunBenchQueriesPlots(a.out, &out);
+    if (!files) {
+      std::fprintf(stderr, "warning: the plots failed (tools/report.py):\n%s\n", out.c_str());
+    } else {
+      for (const auto& f : *files) std::printf("wrote %s/%s\n", a.out.c_str(), f.c_str());
+    }
+  }
   return 0;
 }
 

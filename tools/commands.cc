@@ -188,11 +188,13 @@ int RunTrain(const TrainArgs& a) {
   if (!cost_kind)
     throw InputError("--cost: expected featurized or neural (nn), got '" + a.cost + "'");
   o.kind = *cost_kind;
-  const auto strategy = QueryStrategyFromString(a.queries);
+  const std::string q =
+      !a.queries.empty() ? a.queries : (o.kind == CostKind::kNeural ? "random" : "information_gain");
+  const auto strategy = QueryStrategyFromString(q);
   if (!strategy)
-    throw InputError("--queries: expected random, information_gain or disagreement, got '" +
-                     a.queries + "'");
-  o.queries.strategy = *strategy;
+    throw InputError("--queries: expected random, information_gain or disagreement, got '" + q +
+                     "'");
+  (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *strategy;
   if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
   if (!o.label_log.empty() && fs::exists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");

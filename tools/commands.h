@@ -87,7 +87,7 @@ int RunBenchSim(const BenchSimArgs& a);
 struct TrainArgs {
   TrainOptions options;
   std::string cost = "featurized";  // --cost: featurized, or neural (nn)
-  std::string queries = "random";   // --queries: a QueryStrategy
+  std::string queries;  // --queries: a QueryStrategy; default featurized information_gain, neural random
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
   PlannerOptions planner;
   std::string out;
@@ -131,16 +131,18 @@ struct BenchQueriesArgs {
   std::vector<std::string> settings{"happy_sad", "hesitant"};
   std::vector<std::string> strategies{"random", "information_gain"};
   int seeds = 20;                       // true weight vectors per setting
-  std::vector<int> budgets{4, 8, 16, 32, 64};
+  std::vector<int> budgets{4, 8, 16, 32, 40, 64};
   double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
   double lapse = 0.05;
-  int candidates = 24, instances = 2;   // active pool
-  double prior_scale = 100;
+  int candidates = 48, instances = 4;   // active pool
+  double norm = 0.6;                    // perturbation norm of the variations, rad
+  double prior_norm = 150;
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};
   std::vector<std::string> neural_strategies{"random"};
   int ensemble = 1;
+  NeuralTrainOptions nn;  // the networks' training (seed: per run)
   int heldout_pairs = 60;
   int jobs = 0;  // processes at once; 0: one per core
   uint64_t seed = 1;

@@ -2,6 +2,7 @@
 """Plots and the HTML report of a `stylecost run` output directory.
 
 Usage: report.py RUN_DIR [--no-plots] [--no-report]
+       report.py --bench-queries DIR   (plots of `stylecost bench-queries`: DIR/plots/*.png)
 
 Reads metrics.json (the study summaries), stats.json (the tests, and the people's results
 under "human"; computed by learn/runner/study_stats.cc), plot_data.json, manifest.json and,
@@ -310,12 +311,66 @@ def report(run, manifest, metrics, st, figures, data, human=None):
     atomic_write(run, "report.html", text)
 
 
+STRATEGY_COLORS = {"random": "tab:gray", "information_gain": "tab:green",
+                   "disagreement": "tab:purple"}
+
+
+def bench_queries_plots(d):
+    """Median and 10-90th percentile bands over seeds, per strategy, against labels."""
+    b = json.load(open(os.path.join(d, "bench_queries.json")))
+    rows = b["results"]
+    feat = [r for r in rows if not r["setting"].startswith("neural/")]
+    neural = [r for r in rows if r["setting"].startswith("neural/")]
+    for name, group, key, ylabel in (
+            ("plots/alignment.png", feat, "alignment", "alignment (cosine to the true weights)"),
+            ("plots/neural_accuracy.png", neural, "heldout_accuracy", "held-out accuracy")):
+        settings = list(dict.fromkeys(r["setting"] for r in group))
+        if not settings:
+            continue
+        fig, axes = plt.subplots(1, len(settings), figsize=(4.2 * len(settings), 3.4),
+                                 squeeze=False, sharey=True)
+        for ax, s in zip(axes[0], settings):
+            for r in (r for r in group if r["setting"] == s):
+                x = [p["labels"] for p in r["budgets"]]
+                med = [p[key]["median"] for p in r["budgets"]]
+                lo = [p[key]["p10"] for p in r["budgets"]]
+                hi = [p[key]["p90"] for p in r["budgets"]]
+                c = STRATEGY_COLORS.get(r["strategy"], None)
+                ax.plot(x, med, "o-", color=c, label="%s (%d seeds)" % (r["strategy"], r["runs"]))
+                ax.fill_between(x, lo, hi, color=c, alpha=0.2)
+            title = s
+            if s in b.get("settings", {}):
+                title += " (%d weights, beta %.0f)" % (b["settings"][s]["weights"],
+                                                       b["settings"][s]["beta"])
+            ax.set_title(title, fontsize=9)
+            ax.set_xscale("log", base=2)
+            ticks = sorted({p["labels"] for r in group for p in r["budgets"]})
+            ax.set_xticks(ticks)
+            ax.set_xticklabels([str(t) for t in ticks])
+            ax.set_xlabel("labels")
+            ax.grid(alpha=0.3)
+        axes[0][0].set_ylabel(ylabel)
+        axes[0][-1].legend(fontsize=8, loc="lower right")
+        save_fig(d, fig, name)
+    print(json.dumps({"files": WRITTEN}))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run")
+    ap.add_argument("run", nargs="?")
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--no-report", action="store_true")
+    ap.add_argument("--bench-queries", metavar="DIR")
     a = ap.parse_args()
+    if a.bench_queries:
+        try:
+            return bench_queries_plots(a.bench_queries)
+        except (OSError, ValueError, KeyError) as e:
+            print("report.py: %s: %s" % (a.bench_queries, e), file=sys.stderr)
+            return 2
+    if not a.run:
+        ap.error("give RUN_DIR or --bench-queries DIR")
     run = a.run
     try:
         metrics = json.load(open(os.path.join(run, "metrics.json")))

@@ -9,15 +9,17 @@
 
 namespace stylecost {
 
-std::optional<std::vector<std::string>> RunReportScript(const std::string& run_dir, bool plots,
-                                                        bool report, std::string* output) {
+namespace {
+
+// Runs tools/report.py with `args`; the files it wrote (its last stdout line), or nullopt.
+std::optional<std::vector<std::string>> ReportPy(const std::vector<std::string>& args,
+                                                 std::string* output) {
   const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/report.py";
   // Debian's interpreter, where python3-matplotlib is installed.
   const std::string python =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::vector<std::string> argv{python, script, run_dir};
-  if (!plots) argv.push_back("--no-plots");
-  if (!report) argv.push_back("--no-report");
+  std::vector<std::string> argv{python, script};
+  argv.insert(argv.end(), args.begin(), args.end());
   const ProgramRun run = RunProgram(argv, true);
   const std::string& out = run.output;
   if (output) *output = out;
@@ -29,6 +31,21 @@ std::optional<std::vector<std::string>> RunReportScript(const std::string& run_d
   std::vector<std::string> files;
   for (const auto& f : j["files"]) files.push_back(f.get<std::string>());
   return files;
+}
+
+}  // namespace
+
+std::optional<std::vector<std::string>> RunReportScript(const std::string& run_dir, bool plots,
+                                                        bool report, std::string* output) {
+  std::vector<std::string> args{run_dir};
+  if (!plots) args.push_back("--no-plots");
+  if (!report) args.push_back("--no-report");
+  return ReportPy(args, output);
+}
+
+std::optional<std::vector<std::string>> RunBenchQueriesPlots(const std::string& dir,
+                                                             std::string* output) {
+  return ReportPy({"--bench-queries", dir}, output);
 }
 
 void AddHumanStats(const std::string& run_dir) {

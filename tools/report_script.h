@@ -14,6 +14,11 @@ namespace stylecost {
 std::optional<std::vector<std::string>> RunReportScript(const std::string& run_dir, bool plots,
                                                         bool report, std::string* output);
 
+// Plots of a `stylecost bench-queries` directory (DIR/plots/*.png); nullopt when the script
+// failed (its output in *output).
+std::optional<std::vector<std::string>> RunBenchQueriesPlots(const std::string& dir,
+                                                             std::string* output);
+
 // Adds the human study's statistics (from RUN/human/*.csv) to RUN/stats.json as "human":
 // the tests and the summaries, computed by learn/runner/study_stats.
 void AddHumanStats(const std::string& run_dir);

@@ -255,7 +255,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2, 10000));
   bqs->add_option("--instances", bq.instances, "Active pool: instances per batch")
       ->check(CLI::Range(1, 100));
-  bqs->add_option("--prior-scale", bq.prior_scale, "Featurized prior sd per weight")
+  bqs->add_option("--norm", bq.norm, "Perturbation norm of the variations (rad)")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--prior-norm", bq.prior_norm, "Featurized prior: rms norm of the weights")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--neural-seeds", bq.neural_seeds, "Neural runs per style (0: none)")
       ->check(CLI::Range(0, 100000));
@@ -266,9 +268,27 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   bqs->add_option("--ensemble", bq.ensemble, "Neural: networks per update")
       ->check(CLI::Range(1, 100));
+  bqs->add_option("--hidden", bq.nn.hidden, "Neural: hidden layer sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 10000));
+  bqs->add_option("--outputs", bq.nn.outputs, "Neural: outputs")->check(CLI::Range(1, 10000));
+  bqs->add_option("--nn-steps", bq.nn.steps, "Neural: Adam steps per update")
+      ->check(CLI::Range(0, 1000000));
+  bqs->add_option("--nn-l2", bq.nn.l2, "Neural: weight decay")->check(CLI::NonNegativeNumber);
+  bqs->add_option("--dropout", bq.nn.dropout, "Neural: dropout")->check(CLI::Range(0.0, 0.95));
+  bqs->add_option("--rotations", bq.nn.rotations, "Neural: rotated copies per pair")
+      ->check(CLI::Range(0, 100));
+  bqs->add_option("--output-init", bq.nn.output_init, "Neural: output layer init scale")
+      ->check(CLI::NonNegativeNumber);
+  bqs->add_option("--output-bias", bq.nn.output_bias, "Neural: output layer init bias");
+  bqs->add_option("--nn-lr", bq.nn.learning_rate, "Neural: Adam learning rate")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--heldout-pairs", bq.heldout_pairs, "Neural: held-out pairs")
+      ->check(CLI::Range(12, 100000));
   bqs->add_option("-j,--jobs", bq.jobs, "Processes at once (0: one per core)")
       ->check(CLI::Range(0, 1000));
   bqs->add_option("--seed", bq.seed, "Random seed");
+  bqs->add_flag("!--no-plots", bq.plots, "No plots (tools/report.py)");
   bqs->add_option("-o,--out", bq.out, "Output directory (runs/, bench_queries.json)");
 
   try {

@@ -395,6 +395,22 @@ ExperimentConfig LoadExperiment(const std::string& path) {
   if (!std::regex_match(c.name, std::regex("[A-Za-z0-9_.-]+")))
     in.Fail("name", "expected letters, digits, '_', '-' or '.' (it names the output directory)");
   ValidatePlanner(r, r.root(), c.planner);
+  const auto learned = c.LearnedCosts();
+  const auto uses = [&](const char* kind) {
+    return std::find(learned.begin(), learned.end(), kind) != learned.end();
+  };
+  const bool active_f = uses("featurized") && c.queries.strategy != QueryStrategy::kRandom;
+  const bool active_n = uses("neural") && c.queries.neural_strategy != QueryStrategy::kRandom;
+  if (active_n && c.ensemble < 2)
+    in.Fail("ensemble", std::string("queries.neural_strategy ") +
+                            ToString(c.queries.neural_strategy) +
+                            " needs an ensemble of at least 2 networks for the neural cost");
+  if ((active_f || active_n) && c.queries.candidates < 2 * c.queries.instances)
+    in.Fail("queries", "candidates: expected at least 2 motions per pool instance (" +
+                           std::to_string(c.queries.instances) + " instances), got " +
+                           std::to_string(c.queries.candidates));
+  if ((active_f || active_n) && c.batch > 10)
+    in.Fail("batch", "active query strategies choose at most 10 queries per batch");
   if (c.output.dir.empty()) c.output.dir = "out/runs/" + c.name;
   return c;
 }

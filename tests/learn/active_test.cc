@@ -38,7 +38,7 @@ TEST_CASE("The posterior sampler recovers known weights from many labels, reprod
   std::vector<Choice> ch;
   Draw(truth, 3000, &rng, &d, &ch);
   PosteriorOptions o;
-  o.prior_scale = 100;
+  o.prior_norm = 200;  // sd 100 per weight
   const LinearPosterior p = SampleLinearPosterior(d, ch, 4, o, 11);
   CHECK(Cosine(p.MeanDirection(), truth) > 0.995);
   CHECK(p.MeanCosine(truth) > 0.99);
@@ -147,7 +147,6 @@ TEST_CASE("Information-gain training against a linear rater learns its weights a
   o.style = "bench";
   o.features = f;
   o.labels = 24;
-  o.posterior.prior_scale = 100;
   o.queries.strategy = QueryStrategy::kInformationGain;
   o.queries.candidates = 12;
   o.label_log = (dir / "labels.jsonl").string();
@@ -167,7 +166,7 @@ TEST_CASE("Information-gain training against a linear rater learns its weights a
   CHECK(second.answered() == 0);
   CHECK(r2.cost.featurized->weights() == r.cost.featurized->weights());
   // A changed strategy is refused, naming it.
-  again.queries.strategy = QueryStrategy::kRandom;
+  again.queries.strategy = QueryStrategy::kRandom;  // the featurized cost's strategy
   try {
     TrainStyleCost(again, scenes, &second);
     FAIL("a changed strategy replayed");

@@ -74,7 +74,7 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
   CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
   CHECK(c.output.dir == "out/runs/small");
-  for (const char* f : {"quickstart", "paper", "custom_style", "human_labels"}) {
+  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
     INFO(f);
     const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
     CHECK_NOTHROW(LoadExperiment(path));
@@ -140,6 +140,28 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n  - name: sad")),
              Catch::Contains("styles[1].name: style 'sad' is listed twice"));
   CHECK_THAT(ConfigError("name: [1, 2\n"), Catch::Contains("bad.yaml:"));
+  // Query strategies and the learners' options.
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {strategy: magic}")),
+             Catch::Contains("bad.yaml:3: queries.strategy: expected one of random, "
+                             "information_gain, disagreement, got 'magic'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {candidates: 0}")),
+             Catch::Contains("bad.yaml:3: queries.candidates: expected an integer >= 2, got 0"));
+  CHECK_THAT(
+      ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {neural_strategy: disagreement}")),
+      Catch::Contains("ensemble: queries.neural_strategy disagreement needs an ensemble of at "
+                      "least 2 networks"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
+                                 "seed: 3\nensemble: 3\nqueries: {neural_strategy: disagreement}")),
+             Catch::Equals("(no error)"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {strategy: disagreement}")),
+             Catch::Equals("(no error)"));  // the featurized committee needs no ensemble
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
+                                 "seed: 3\nqueries: {strategy: information_gain, candidates: 5}")),
+             Catch::Contains("queries: candidates: expected at least 2 motions per pool instance"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {estimate: median}")),
+             Catch::Contains("featurized.estimate: expected one of mean, map, got 'median'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {prior_norm: 0}")),
+             Catch::Contains("featurized.prior_norm: expected a positive number"));
 }
 
 TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checked with file:line") {
@@ -180,7 +202,7 @@ TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checke
 TEST_CASE("experiment files: the resolved configuration is itself an experiment file") {
   // ToJson lists every key once through the same Visit that reads them: reading it back gives
   // the same configuration (JSON is YAML).
-  for (const char* f : {"quickstart", "paper", "custom_style", "human_labels"}) {
+  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
     INFO(f);
     const ExperimentConfig c =
         LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml");
