@@ -51,11 +51,19 @@ double PriorSigma(const PosteriorOptions& o, int k) {
 }
 
 double LogPosterior(const Eigen::VectorXd& w, const Eigen::MatrixXd& D, const Eigen::VectorXd& y,
-                    double sigma) {
-  // log sigma(u) y + log sigma(-u) (1 - y) = y u - softplus(u)
+                    double sigma, double lapse) {
   const Eigen::VectorXd u = D.transpose() * w;
   double lp = -0.5 * w.squaredNorm() / (sigma * sigma);
-  for (int i = 0; i < u.size(); ++i) lp += y[i] * u[i] - Softplus(u[i]);
+  for (int i = 0; i < u.size(); ++i) {
+    if (lapse <= 0) {  // log sigma(u) y + log sigma(-u) (1 - y) = y u - softplus(u)
+      lp += y[i] * u[i] - Softplus(u[i]);
+      continue;
+    }
+    // log P(A) = log(lapse / 2 + (1 - lapse) sigma(u)), stable for large |u|.
+    const double la = std::log(lapse / 2 + (1 - lapse) * std::exp(-Softplus(-u[i])));
+    const double lb = std::log(lapse / 2 + (1 - lapse) * std::exp(-Softplus(u[i])));
+    lp += y[i] * la + (1 - y[i]) * lb;
+  }
   return lp;
 }
 
@@ -65,7 +73,8 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
   const auto t0 = std::chrono::steady_clock::now();
   if (dphi.size() != choices.size())
     throw std::invalid_argument("SampleLinearPosterior: one feature difference per choice");
-  if (!(o.prior_norm > 0) || o.samples < 1 || o.burn_in < 0 || o.thin < 1)
+  if (!(o.prior_norm > 0) || o.samples < 1 || o.burn_in < 0 || o.thin < 1 ||
+      !(o.lapse >= 0 && o.lapse < 1))
     throw std::invalid_argument("SampleLinearPosterior: bad options");
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0, 1);
@@ -107,13 +116,13 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
   const Eigen::MatrixXd Lt = llt.matrixU();  // L^T
   double c = 2.38 / std::sqrt(static_cast<double>(k));
   Eigen::VectorXd w = out.map, z(k);
-  double lp = LogPosterior(w, D, y, sigma);
+  double lp = LogPosterior(w, D, y, sigma, o.lapse);
   int accepted = 0, tried = 0, window_acc = 0, window = 0;
   const int total = o.burn_in + o.samples * o.thin;
   for (int step = 0, kept = 0; step < total; ++step) {
     for (int j = 0; j < k; ++j) z[j] = g(rng);
     const Eigen::VectorXd prop = w + c * Lt.triangularView<Eigen::Upper>().solve(z);
-    const double lq = LogPosterior(prop, D, y, sigma);
+    const double lq = LogPosterior(prop, D, y, sigma, o.lapse);
     const bool accept = std::log(u01(rng)) < lq - lp;
     if (accept) {
       w = prop;

@@ -2,7 +2,9 @@
 // Gaussian prior N(0, sigma^2 I), sigma = prior_norm / sqrt(k) (so that the expected ||w||, the
 // preference model's inverse temperature, does not grow with the number of weights k), and the
 // likelihood of the labels,
-//   P(A preferred | w) = sigma(w . (phi_B - phi_A)),  ties a soft label of 0.5,
+//   P(A preferred | w) = lapse / 2 + (1 - lapse) sigma(w . (phi_B - phi_A)),  ties a soft label
+// of 0.5 (the lapse: a labeler sometimes answers at random; the MAP, the sampler's start,
+// leaves it out),
 // sampled by Metropolis-Hastings with a Gaussian random walk shaped by the Laplace approximation
 // at the MAP (its Hessian), the step size adapted during burn-in. Seeded: the same labels and
 // seed give the same samples.
@@ -22,12 +24,14 @@ struct PosteriorOptions {
   int samples = 200;        // kept samples
   int burn_in = 300;        // steps before the first kept sample (the step size adapts here)
   int thin = 4;             // steps between kept samples
+  double lapse = 0.05;      // probability of a random answer in the likelihood
   template <class V>
   void Visit(V& v) {
     v("prior_norm", prior_norm, Rule::Positive());
     v("samples", samples, Rule::AtLeast(2));
     v("burn_in", burn_in, Rule::AtLeast(0));
     v("thin", thin, Rule::AtLeast(1));
+    v("lapse", lapse, Rule::UnitOpen());
   }
 };
 
@@ -51,7 +55,7 @@ LinearPosterior SampleLinearPosterior(const std::vector<Eigen::VectorXd>& dphi,
 
 // Log posterior density (up to a constant) of w; exposed for tests.
 double LogPosterior(const Eigen::VectorXd& w, const Eigen::MatrixXd& D, const Eigen::VectorXd& y,
-                    double sigma);
+                    double sigma, double lapse = 0);
 // The prior's sd per weight: prior_norm / sqrt(k).
 double PriorSigma(const PosteriorOptions& o, int k);
 

@@ -183,6 +183,7 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
     c.training["posterior"] = {
         {"estimate", o.map_estimate ? "map" : "mean"},
         {"prior_norm", o.posterior.prior_norm},
+        {"lapse", o.posterior.lapse},
         {"samples", post.samples.cols()},
         {"acceptance", post.acceptance},
         {"map", vec(map)},
@@ -402,10 +403,13 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
     for (int i = begin; i < end; ++i)
       for (int j = i + 1; j < end; ++j) cand.push_back({i, j});
   Eigen::MatrixXd P(cand.size(), C.cols());
+  // The featurized likelihood's lapse: what an answer tells about the members.
+  const double lapse = o.kind == CostKind::kFeaturized ? o.posterior.lapse : 0;
   for (size_t r = 0; r < cand.size(); ++r)
     for (int s = 0; s < C.cols(); ++s) {
       const double u = C(cand[r].second, s) - C(cand[r].first, s);
-      P(r, s) = u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+      const double p = u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+      P(r, s) = lapse / 2 + (1 - lapse) * p;
     }
   std::vector<double> gains;
   for (int r : GreedyInformationBatch(P, want, &gains)) p.pairs.push_back(cand[r]);

@@ -126,6 +126,7 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   o.queries.instances = a.instances;
   o.queries.norm = a.norm;
   o.posterior.prior_norm = a.prior_norm;
+  o.posterior.lapse = a.model_lapse;
   json last;
   o.evaluate = [&](const StyleCost& c) {
     const auto& p = c.training["posterior"];
@@ -218,7 +219,9 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
                      {"heldout_accuracy", acc},
                      {"training_accuracy", b.fit.accuracy},
                      {"fit_s", b.fit.seconds},
-                     {"select_ms", b.select_ms}});
+                     {"select_ms", b.select_ms},
+                     {"plan_ms", b.plan_ms},
+                     {"execute_ms", b.execute_ms}});
   });
   return {{"name", run.name},         {"setting", run.setting},
           {"strategy", run.strategy}, {"seed", run.seed},
@@ -266,6 +269,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"instances", a.instances},
                  {"norm_rad", a.norm},
                  {"prior_norm", a.prior_norm},
+                 {"model_lapse", a.model_lapse},
                  {"neural", {{"hidden", a.nn.hidden}, {"outputs", a.nn.outputs},
                              {"dropout", a.nn.dropout}, {"steps", a.nn.steps},
                              {"l2", a.nn.l2}, {"rotations", a.nn.rotations},
@@ -340,15 +344,20 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     const bool neural = key.first.rfind("neural/", 0) == 0;
     json row = {{"setting", key.first}, {"strategy", key.second}, {"runs", rs.size()},
                 {"budgets", json::array()}};
-    std::vector<double> sel, secs;
+    std::vector<double> sel, secs, batch_ms;
     double answered = 0, agreed = 0;
     for (const json& r : rs) {
-      for (const auto& c : r["curve"]) sel.push_back(c["select_ms"].get<double>());
+      for (const auto& c : r["curve"]) {
+        sel.push_back(c["select_ms"].get<double>());
+        batch_ms.push_back(c["select_ms"].get<double>() + c["plan_ms"].get<double>() +
+                           c["execute_ms"].get<double>());
+      }
       secs.push_back(r["seconds"].get<double>());
       answered += r.value("answered", 0);
       agreed += r.value("agreed_noise_free", 0);
     }
     row["select_ms_median"] = Median(sel);
+    row["pool_ms_median"] = Median(batch_ms);  // plan + execute + select, per batch
     row["run_seconds_median"] = Median(secs);
     if (!neural) row["noise_free_agreement"] = answered > 0 ? agreed / answered : 0;
     for (int labels : neural ? a.neural_budgets : a.budgets) {
@@ -377,8 +386,10 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       row["budgets"].push_back(b);
     }
     if (!neural)
-      std::printf("%-18s %-17s noise-free agreement of the answers %.3f\n", key.first.c_str(),
-                  key.second.c_str(), row["noise_free_agreement"].get<double>());
+      std::printf("%-18s %-17s noise-free agreement of the answers %.3f; per batch: select %.1f ms, "
+                  "plan + execute + select %.0f ms (medians)\n",
+                  key.first.c_str(), key.second.c_str(),
+                  row["noise_free_agreement"].get<double>(), Median(sel), Median(batch_ms));
     results.push_back(row);
   }
   report["results"] = results;

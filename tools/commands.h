@@ -137,6 +137,7 @@ struct BenchQueriesArgs {
   int candidates = 48, instances = 4;   // active pool
   double norm = 0.6;                    // perturbation norm of the variations, rad
   double prior_norm = 150;
+  double model_lapse = 0.05;  // featurized likelihood's lapse
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};

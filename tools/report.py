@@ -287,6 +287,10 @@ def report(run, manifest, metrics, st, figures, data, human=None):
         feats = list(dict.fromkeys(f for s in w for f in w[s]))
         parts.append("<h2>Learned featurized weights</h2><p>Unit norm, as the paper's w_happy, w_sad (lower cost = more of the style).</p>")
         parts.append(table(["cost"] + feats, [["w_" + s] + [w[s].get(f) for f in feats] for s in w]))
+        sd = metrics.get("featurized_posterior_sd", {})
+        if sd:
+            parts.append("<p>Posterior spread: the standard deviation of each unit-norm weight over the posterior samples (how sure the learner is, per feature).</p>")
+            parts.append(table(["cost"] + feats, [["sd w_" + s] + [sd[s].get(f) for f in feats] for s in sd]))
     # Learning.
     lr = [[e["style"], e["cost"], e["labels"], e["heldout_pairs"], e["heldout_accuracy"]] for e in metrics["learning"]]
     parts.append("<h2>Learning</h2>" + table(["style", "cost", "labels", "held-out pairs", "held-out accuracy"], lr))

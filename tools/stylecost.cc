@@ -257,6 +257,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   bqs->add_option("--norm", bq.norm, "Perturbation norm of the variations (rad)")
       ->check(CLI::PositiveNumber);
+  bqs->add_option("--model-lapse", bq.model_lapse, "Featurized likelihood's lapse")
+      ->check(CLI::Range(0.0, 0.99));
   bqs->add_option("--prior-norm", bq.prior_norm, "Featurized prior: rms norm of the weights")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--neural-seeds", bq.neural_seeds, "Neural runs per style (0: none)")

@@ -60,6 +60,19 @@ json FeaturizedWeights(const RunResults& r) {
   return w;
 }
 
+// The featurized posterior's spread: sd of each unit-norm weight over the samples.
+json FeaturizedSpread(const RunResults& r) {
+  json w = json::object();
+  for (const auto& [key, sc] : r.learned->costs)
+    if (sc.featurized && sc.training.contains("posterior")) {
+      const auto& p = sc.training["posterior"];
+      const auto labels = p["weight_labels"].get<std::vector<std::string>>();
+      const auto sd = p["direction_sd"].get<std::vector<double>>();
+      for (size_t i = 0; i < labels.size() && i < sd.size(); ++i) w[sc.style][labels[i]] = sd[i];
+    }
+  return w;
+}
+
 std::vector<double> TraitValues(const MotionTraits& t) {
   return {t.lift, t.pointing_up, t.peak_speed, t.pause_fraction, static_cast<double>(t.speed_peaks),
           t.jerk};
@@ -176,6 +189,15 @@ void WriteWeights(const ExperimentConfig& c, const RunResults& r, RunDir* run) {
     const double bt = it->second.training.value("bt_scale", 0.0);
     csv += "," + Num(bt) + "\n";
     md += " " + Num(bt) + " |\n";
+    if (it->second.training.contains("posterior")) {  // how sure the learner is, per weight
+      const auto sd = it->second.training["posterior"]["direction_sd"].get<std::vector<double>>();
+      md += "| posterior sd |";
+      for (const auto& l : cols) {
+        const auto p = std::find(labels.begin(), labels.end(), l);
+        md += " " + (p == labels.end() ? std::string() : Num(sd.at(p - labels.begin()))) + " |";
+      }
+      md += " |\n";
+    }
   }
   run->Write("weights.csv", csv);
   run->Write("weights.md", md);
@@ -227,6 +249,7 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   metrics["learning"] = LearningMetrics(c, r, &csv);
   run->Write("learning_curve.csv", csv);
   metrics["featurized_weights"] = FeaturizedWeights(r);
+  metrics["featurized_posterior_sd"] = FeaturizedSpread(r);
   metrics["motions"] = MotionMetrics(c, r, &csv);
   run->Write("motions.csv", csv);
   WriteStudyRows(*r.study, run);

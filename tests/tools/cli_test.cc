@@ -254,3 +254,50 @@ TEST_CASE("stylecost train learns a cost file that plan uses, bad training reque
   CHECK(r.code == 2);
   CHECK_THAT(r.out, Catch::Contains("missing.json: file not found"));
 }
+
+TEST_CASE("stylecost train --queries, and bench-queries writes its figures") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_queries_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Run r = Sh("train --style sad --cost nn --queries disagreement --labels 4 --tasks handover -o " +
+             (dir / "a.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("--ensemble: disagreement queries for the neural cost need an "
+                                    "ensemble of at least 2 networks, got 1"));
+  r = Sh("train --style sad --queries magic -o " + (dir / "b.json").string());
+  CHECK(r.code != 0);
+  CHECK_THAT(r.out, Catch::Contains("--queries"));
+  r = Sh("train --style sad --queries random --labels 4 --tasks handover -o " +
+         (dir / "c.json").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK(nlohmann::json::parse(ReadFile((dir / "c.json").string()))["training"]["queries"] ==
+        "random");
+
+  const std::string out = (dir / "bench").string();
+  r = Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
+         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " + out);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/bench_queries.json"));
+  REQUIRE(j["results"].size() == 2);
+  CHECK(j["settings"]["happy_sad"]["beta"].get<double>() > 0);
+  for (const auto& row : j["results"]) {
+    CHECK(row["runs"] == 2);
+    REQUIRE(row["budgets"].size() == 2);
+    for (const auto& b : row["budgets"]) {
+      const double m = b["alignment"]["median"];
+      CHECK(m >= -1);
+      CHECK(m <= 1);
+      CHECK(b["alignment"]["p10"].get<double>() <= b["alignment"]["p90"].get<double>());
+    }
+    CHECK(row["noise_free_agreement"].get<double>() > 0.5);
+  }
+  CHECK(fs::exists(out + "/runs/happy_sad-information_gain-1.json"));
+  // A second call finds every run done and only aggregates.
+  r = Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
+         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " + out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("4 runs (4 done before)"));
+  fs::remove_all(dir);
+}
