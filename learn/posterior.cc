@@ -36,7 +36,8 @@ Eigen::VectorXd LinearPosterior::MeanDirection() const {
 Eigen::VectorXd LinearPosterior::DirectionSpread() const {
   const Eigen::MatrixXd u = UnitColumns(samples);
   const Eigen::VectorXd m = u.rowwise().mean();
-  return ((u.colwise() - m).array().square().rowwise().sum() / std::max<Eigen::Index>(1, u.cols() - 1))
+  return ((u.colwise() - m).array().square().rowwise().sum() /
+          std::max<Eigen::Index>(1, u.cols() - 1))
       .sqrt();
 }
 

@@ -24,7 +24,7 @@ struct PosteriorOptions {
   int samples = 200;        // kept samples
   int burn_in = 300;        // steps before the first kept sample (the step size adapts here)
   int thin = 4;             // steps between kept samples
-  double lapse = 0.05;      // probability of a random answer in the likelihood
+  double lapse = 0;         // probability of a random answer in the likelihood
   template <class V>
   void Visit(V& v) {
     v("prior_norm", prior_norm, Rule::Positive());

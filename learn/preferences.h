@@ -60,7 +60,7 @@ struct NeuralTrainOptions {
   // output_init 1, output_bias 0, l2 1e-4.
   double output_init = 0.05;
   double output_bias = 0.2;
-  uint64_t seed = 1;           // not a file field: the runner derives it per job
+  uint64_t seed = 1;  // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
     v("hidden", hidden, Rule::AtLeast(1));

@@ -165,8 +165,8 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
       ch.push_back(p.choice);
     }
     const double prior = PriorSigma(o.posterior, n);
-    const Eigen::VectorXd map = FitLinear(
-        pa, pb, ch, 1 / (static_cast<double>(pairs.size()) * prior * prior), report);
+    const Eigen::VectorXd map =
+        FitLinear(pa, pb, ch, 1 / (static_cast<double>(pairs.size()) * prior * prior), report);
     const LinearPosterior post = SampleLinearPosterior(dphi, ch, n, o.posterior, seed);
     // The cost is a unit vector (like the paper's w_happy and w_sad) so that lambda sets the
     // trade-off with SSD: the posterior's mean direction, or the MAP's. ||MAP|| is the
@@ -180,16 +180,15 @@ StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> 
       return std::vector<double>(v.data(), v.data() + v.size());
     };
     c.training["bt_scale"] = norm;
-    c.training["posterior"] = {
-        {"estimate", o.map_estimate ? "map" : "mean"},
-        {"prior_norm", o.posterior.prior_norm},
-        {"lapse", o.posterior.lapse},
-        {"samples", post.samples.cols()},
-        {"acceptance", post.acceptance},
-        {"map", vec(map)},
-        {"mean_direction", vec(post.MeanDirection())},
-        {"direction_sd", vec(post.DirectionSpread())},
-        {"weight_labels", c.featurized->WeightLabels()}};
+    c.training["posterior"] = {{"estimate", o.map_estimate ? "map" : "mean"},
+                               {"prior_norm", o.posterior.prior_norm},
+                               {"lapse", o.posterior.lapse},
+                               {"samples", post.samples.cols()},
+                               {"acceptance", post.acceptance},
+                               {"map", vec(map)},
+                               {"mean_direction", vec(post.MeanDirection())},
+                               {"direction_sd", vec(post.DirectionSpread())},
+                               {"weight_labels", c.featurized->WeightLabels()}};
   } else {
     const int members = std::max(1, o.ensemble);
     std::mt19937_64 boot(seed);
@@ -255,7 +254,8 @@ void CheckOptions(const TrainOptions& o) {
     if (Strategy(o) != QueryStrategy::kRandom && o.ensemble < 2)
       throw InputError(f.ensemble + ": " + ToString(Strategy(o)) +
                        " queries for the neural cost need an ensemble of at least 2 networks, "
-                       "got " + std::to_string(o.ensemble));
+                       "got " +
+                       std::to_string(o.ensemble));
     return;
   }
   for (size_t i = 0; i < o.features.size(); ++i) {
@@ -306,7 +306,8 @@ void AddInstanceMotions(const TrainOptions& o, const Item& it, const StyleCost* 
     throw InputError(name + ": no collision-free variation found; lower the perturbation norm");
   t0 = std::chrono::steady_clock::now();
   pool->push_back({&it, x0.waypoints, Execute(*sc.model, x0)});
-  for (const auto& v : vars) pool->push_back({&it, v, Execute(*sc.model, Trajectory{v, o.duration})});
+  for (const auto& v : vars)
+    pool->push_back({&it, v, Execute(*sc.model, Trajectory{v, o.duration})});
   bl->execute_ms += Ms(t0);
 }
 
@@ -377,14 +378,16 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
   StyleCost prior, committee;
   const StyleCost* members = current;
   if (current && current->featurized && Strategy(o) == QueryStrategy::kDisagreement) {
-    committee = BootstrapCommittee(o, *current, labelled, Fnv1a(o.seed, "committee/" + std::to_string(b)));
+    committee =
+        BootstrapCommittee(o, *current, labelled, Fnv1a(o.seed, "committee/" + std::to_string(b)));
     members = &committee;
   }
   if (!current && o.kind == CostKind::kFeaturized) {
     const std::vector<std::string> feats =
         o.features.empty() ? DefaultFeatures(o.style) : o.features;
     const int k = FeatureDimension(feats, o.T);
-    prior.featurized = std::make_shared<FeaturizedCost>(robot, feats, Eigen::VectorXd::Zero(k), o.T);
+    prior.featurized =
+        std::make_shared<FeaturizedCost>(robot, feats, Eigen::VectorXd::Zero(k), o.T);
     prior.weight_samples =
         SampleLinearPosterior({}, {}, k, o.posterior, Fnv1a(o.seed, "prior")).samples;
     members = &prior;
@@ -396,7 +399,8 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
     return p;
   }
   std::vector<WaypointStates> states;
-  for (const PoolMotion& m : p.pool) states.push_back(TrackedStates(m.tracked, robot->base_position));
+  for (const PoolMotion& m : p.pool)
+    states.push_back(TrackedStates(m.tracked, robot->base_position));
   const Eigen::MatrixXd C = MemberCosts(*members, states);
   std::vector<std::pair<int, int>> cand;
   for (const auto& [begin, end] : ranges)
@@ -471,8 +475,7 @@ std::vector<Choice> Answers(const TrainOptions& o, const std::vector<RaterQuery>
                              {"duration_s", o.duration},
                              {"a_waypoints_rad", Waypoints(*q.waypoints_a)},
                              {"b_waypoints_rad", Waypoints(*q.waypoints_b)}};
-      if (Strategy(o) != QueryStrategy::kRandom)
-        line["strategy"] = ToString(Strategy(o));
+      if (Strategy(o) != QueryStrategy::kRandom) line["strategy"] = ToString(Strategy(o));
       log->Append(line);
     });
   std::vector<Choice> out;
@@ -514,9 +517,10 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
     bl.task = it.scene->task;
     bl.instance = it.inst->name;
     const int want = std::min(o.batch, o.labels - static_cast<int>(out.pairs.size()));
-    const BatchPlan m = Strategy(o) == QueryStrategy::kRandom
-                            ? RandomBatch(o, it, current.get(), want, &rng, &bl)
-                            : ActiveBatch(o, items, b, current.get(), out.pairs, robot, want, &rng, &bl);
+    const BatchPlan m =
+        Strategy(o) == QueryStrategy::kRandom
+            ? RandomBatch(o, it, current.get(), want, &rng, &bl)
+            : ActiveBatch(o, items, b, current.get(), out.pairs, robot, want, &rng, &bl);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<RaterQuery> qs(m.pairs.size());
     for (size_t k = 0; k < m.pairs.size(); ++k) {

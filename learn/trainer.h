@@ -44,7 +44,7 @@ struct TrainOptions {
   int batch = 4;                      // queries per batch; weights update after each batch
   double lambda = 1.0;                // C_style + lambda C_ssd
   int T = 10;
-  double duration = 3.0;  // s
+  double duration = 3.0;       // s
   PosteriorOptions posterior;  // featurized: the prior and the sampler
   bool map_estimate = false;   // featurized: plan with the MAP (else the posterior mean direction)
   NeuralTrainOptions nn;
@@ -78,10 +78,10 @@ struct BatchLog {
   std::string task, instance;  // the (first) instance of the batch's queries
   std::string plan_status;
   double plan_ms = 0, execute_ms = 0, rate_ms = 0;
-  int candidates = 0;          // executed motions in the pool (active strategies)
-  double select_ms = 0;        // choosing the batch from the pool (members' predictions, greedy)
+  int candidates = 0;    // executed motions in the pool (active strategies)
+  double select_ms = 0;  // choosing the batch from the pool (members' predictions, greedy)
   double information = std::nan("");  // joint information of the chosen queries, nats
-  int asked = 0, replayed = 0;  // queries put to the rater, answers taken from the log
+  int asked = 0, replayed = 0;        // queries put to the rater, answers taken from the log
   double heldout_accuracy = std::nan("");
   FitReport fit;
 };
@@ -102,8 +102,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
 // Refits a cost of the options' kind on some pairs (used by the loop and by tests); `seed`
 // drives the posterior sampler (featurized) or the networks (neural, with o.nn.seed).
 StyleCost FitStyleCost(const TrainOptions& o, std::shared_ptr<const RobotModel> robot,
-                       const std::vector<LabeledPair>& pairs, FitReport* report,
-                       uint64_t seed = 1);
+                       const std::vector<LabeledPair>& pairs, FitReport* report, uint64_t seed = 1);
 
 // The Bradley-Terry cost of each motion under each member of a learned cost (posterior samples
 // of the weights, or the ensemble's networks before their output scaling): motions x members,

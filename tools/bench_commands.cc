@@ -271,6 +271,14 @@ int RunBenchLearn(const BenchLearnArgs& a) {
     }
     std::printf("  linear cost, 16 labels:      %8.3f ms\n", Median(ms));
     report["fit_linear_16_ms"] = Median(ms);
+    std::vector<Eigen::VectorXd> d;
+    for (int i = 0; i < 16; ++i) d.push_back(pb[i] - pa[i]);
+    std::vector<double> post_ms;
+    for (int k = 0; k < 50; ++k)
+      post_ms.push_back(1e3 * SampleLinearPosterior(d, ch, 3, PosteriorOptions{}, k).seconds);
+    std::printf("  posterior, 16 labels:        %8.3f ms (%d samples)\n", Median(post_ms),
+                PosteriorOptions{}.samples);
+    report["posterior_16_ms"] = Median(post_ms);
   }
   {
     std::vector<double> s;

@@ -41,12 +41,10 @@ std::vector<std::string> SettingFeatures(const std::string& s) {
   throw InputError("--settings: expected happy_sad or hesitant, got '" + s + "'");
 }
 
-std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& scenes,
-                                            const std::vector<Instance>& (*which)(
-                                                const TrainingScene&),
-                                            int vars, uint64_t seed,
-                                            std::vector<std::pair<int, int>>* pairs,
-                                            std::vector<TrackedMotion>* tracked) {
+std::vector<WaypointStates> PaperPoolStates(
+    const std::vector<TrainingScene>& scenes,
+    const std::vector<Instance>& (*which)(const TrainingScene&), int vars, uint64_t seed,
+    std::vector<std::pair<int, int>>* pairs, std::vector<TrackedMotion>* tracked) {
   std::mt19937_64 rng(seed);
   std::vector<WaypointStates> states;
   for (const TrainingScene& sc : scenes) {
@@ -223,8 +221,10 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
                      {"plan_ms", b.plan_ms},
                      {"execute_ms", b.execute_ms}});
   });
-  return {{"name", run.name},         {"setting", run.setting},
-          {"strategy", run.strategy}, {"seed", run.seed},
+  return {{"name", run.name},
+          {"setting", run.setting},
+          {"strategy", run.strategy},
+          {"seed", run.seed},
           {"heldout_pairs", hp.size()},
           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
           {"curve", curve}};
@@ -256,8 +256,10 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                        s + "'");
   for (const std::string& s : a.neural_strategies)
     if (!QueryStrategyFromString(s))
-      throw InputError("--neural-strategies: expected random, information_gain or disagreement, "
-                       "got '" + s + "'");
+      throw InputError(
+          "--neural-strategies: expected random, information_gain or disagreement, "
+          "got '" +
+          s + "'");
   fs::create_directories(a.out + "/runs");
   json report = {{"benchmark", "queries"},
                  {"seed", a.seed},
@@ -270,12 +272,17 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"norm_rad", a.norm},
                  {"prior_norm", a.prior_norm},
                  {"model_lapse", a.model_lapse},
-                 {"neural", {{"hidden", a.nn.hidden}, {"outputs", a.nn.outputs},
-                             {"dropout", a.nn.dropout}, {"steps", a.nn.steps},
-                             {"l2", a.nn.l2}, {"rotations", a.nn.rotations},
-                             {"learning_rate", a.nn.learning_rate}, {"ensemble", a.ensemble},
-                             {"output_init", a.nn.output_init},
-                             {"output_bias", a.nn.output_bias}}},
+                 {"neural",
+                  {{"hidden", a.nn.hidden},
+                   {"outputs", a.nn.outputs},
+                   {"dropout", a.nn.dropout},
+                   {"steps", a.nn.steps},
+                   {"l2", a.nn.l2},
+                   {"rotations", a.nn.rotations},
+                   {"learning_rate", a.nn.learning_rate},
+                   {"ensemble", a.ensemble},
+                   {"output_init", a.nn.output_init},
+                   {"output_bias", a.nn.output_bias}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {
@@ -287,10 +294,10 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                                {"weights", FeatureDimension(SettingFeatures(s), 10)},
                                {"median_true_difference", c.median_difference},
                                {"beta", c.beta}};
-      std::printf("%s: %d weights, median |true cost difference| of the paper's pairs %.4g, "
-                  "rater beta %.4g\n",
-                  s.c_str(), FeatureDimension(SettingFeatures(s), 10), c.median_difference,
-                  c.beta);
+      std::printf(
+          "%s: %d weights, median |true cost difference| of the paper's pairs %.4g, "
+          "rater beta %.4g\n",
+          s.c_str(), FeatureDimension(SettingFeatures(s), 10), c.median_difference, c.beta);
     }
   }
   std::vector<Run> runs;
@@ -328,7 +335,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       [&](size_t i) {
         const Run& r = runs[todo[i]];
         const json j = r.setting.rfind("neural/", 0) == 0 ? NeuralRun(a, r)
-                                                         : FeaturizedRun(a, r, beta[r.setting]);
+                                                          : FeaturizedRun(a, r, beta[r.setting]);
         WriteFileAtomic(a.out + "/runs/" + r.name + ".json", j.dump(1) + "\n");
       },
       po);
@@ -342,7 +349,9 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
               "select_ms");
   for (const auto& [key, rs] : by) {
     const bool neural = key.first.rfind("neural/", 0) == 0;
-    json row = {{"setting", key.first}, {"strategy", key.second}, {"runs", rs.size()},
+    json row = {{"setting", key.first},
+                {"strategy", key.second},
+                {"runs", rs.size()},
                 {"budgets", json::array()}};
     std::vector<double> sel, secs, batch_ms;
     double answered = 0, agreed = 0;
@@ -386,10 +395,11 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       row["budgets"].push_back(b);
     }
     if (!neural)
-      std::printf("%-18s %-17s noise-free agreement of the answers %.3f; per batch: select %.1f ms, "
-                  "plan + execute + select %.0f ms (medians)\n",
-                  key.first.c_str(), key.second.c_str(),
-                  row["noise_free_agreement"].get<double>(), Median(sel), Median(batch_ms));
+      std::printf(
+          "%-18s %-17s noise-free agreement of the answers %.3f; per batch: select %.1f ms, "
+          "plan + execute + select %.0f ms (medians)\n",
+          key.first.c_str(), key.second.c_str(), row["noise_free_agreement"].get<double>(),
+          Median(sel), Median(batch_ms));
     results.push_back(row);
   }
   report["results"] = results;

@@ -188,8 +188,9 @@ int RunTrain(const TrainArgs& a) {
   if (!cost_kind)
     throw InputError("--cost: expected featurized or neural (nn), got '" + a.cost + "'");
   o.kind = *cost_kind;
-  const std::string q =
-      !a.queries.empty() ? a.queries : (o.kind == CostKind::kNeural ? "random" : "information_gain");
+  const std::string q = !a.queries.empty()
+                            ? a.queries
+                            : (o.kind == CostKind::kNeural ? "random" : "information_gain");
   const auto strategy = QueryStrategyFromString(q);
   if (!strategy)
     throw InputError("--queries: expected random, information_gain or disagreement, got '" + q +

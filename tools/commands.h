@@ -87,7 +87,8 @@ int RunBenchSim(const BenchSimArgs& a);
 struct TrainArgs {
   TrainOptions options;
   std::string cost = "featurized";  // --cost: featurized, or neural (nn)
-  std::string queries;  // --queries: a QueryStrategy; default featurized information_gain, neural random
+  std::string
+      queries;  // --queries: a QueryStrategy; default featurized information_gain, neural random
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
   PlannerOptions planner;
   std::string out;
@@ -130,14 +131,14 @@ struct BenchQueriesArgs {
   // happy_sad: the 3 features [radius, height, orientation]; hesitant: with velocity (12 at T 10).
   std::vector<std::string> settings{"happy_sad", "hesitant"};
   std::vector<std::string> strategies{"random", "information_gain"};
-  int seeds = 20;                       // true weight vectors per setting
+  int seeds = 20;  // true weight vectors per setting
   std::vector<int> budgets{4, 8, 16, 32, 40, 64};
   double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
   double lapse = 0.05;
-  int candidates = 48, instances = 4;   // active pool
-  double norm = 0.6;                    // perturbation norm of the variations, rad
+  int candidates = 48, instances = 4;  // active pool
+  double norm = 0.6;                   // perturbation norm of the variations, rad
   double prior_norm = 150;
-  double model_lapse = 0.05;  // featurized likelihood's lapse
+  double model_lapse = 0;  // featurized likelihood's lapse
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};

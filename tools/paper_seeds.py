@@ -33,7 +33,7 @@ def with_seed(text, seed):
 def analyse(run):
     stats = json.load(open(os.path.join(run, "stats.json")))
     metrics = json.load(open(os.path.join(run, "metrics.json")))
-    out = {"study1": [], "accuracy": [], "weights": {}}
+    out = {"study1": [], "accuracy": [], "weights": {}, "plans": metrics.get("plans")}
     choice = {(r["style"], r["cost"]): r["fraction"] for r in metrics["study1"]["forced_choice"]}
     for t in stats["tests"]:
         if t["study"] != 1 or t["measure"] != "style rating":
@@ -91,9 +91,12 @@ def main():
             path = f.name
         s = time.time()
         try:
-            subprocess.run([a.bin, "run", path, "-q", "-o", run], check=True)
+            # Exit 1: some held-out plan failed (its SSD motion stands in); the run is complete.
+            code = subprocess.run([a.bin, "run", path, "-q", "-o", run]).returncode
         finally:
             os.unlink(path)
+        if code not in (0, 1):
+            sys.exit("seed %d: stylecost run exited %d" % (k, code))
         r = analyse(run)
         r["seed"], r["seconds"] = k, time.time() - s
         seeds.append(r)
@@ -136,7 +139,9 @@ def main():
         cells = ["%.2f" % [x for x in r["accuracy"] if x["style"] == s and x["cost"] == c][0][
             "heldout_accuracy"] for r in seeds]
         md.append("| %s | %s | %s |" % (s, c, " | ".join(cells)))
-    md += ["", "## The paper's weight patterns", "", "| check | " +
+    md += ["", "Held-out plans that failed (the SSD motion stood in): " + ", ".join(
+        "seed %d: %s" % (r["seed"], (r["plans"] or {}).get("failed", "?")) for r in seeds), "",
+           "## The paper's weight patterns", "", "| check | " +
            " | ".join("seed %d" % r["seed"] for r in seeds) + " | holds |",
            "| --- | " + " | ".join("---" for _ in seeds) + " | --- |"]
     for k, v in summary["checks"].items():

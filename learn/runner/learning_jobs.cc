@@ -48,7 +48,7 @@ TrainOptions JobTrainOptions(const ExperimentConfig& c, size_t st, const Job& j,
   t.seed = Fnv1a(c.seed, "queries/" + j.key);
   t.label_log = run.Path("labels/" + j.key + ".jsonl");
   t.replay = ReadLabelLog(t.label_log);
-  t.fields = {field + ".labels", "batch", "T", field + ".features", "tasks",
+  t.fields = {field + ".labels",    "batch",   "T", field + ".features", "tasks",
               "queries.candidates", "ensemble"};
   return t;
 }

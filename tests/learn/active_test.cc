@@ -52,6 +52,13 @@ TEST_CASE("The posterior sampler recovers known weights from many labels, reprod
   // The same labels and seed give the same samples; another seed other samples.
   CHECK(SampleLinearPosterior(d, ch, 4, o, 11).samples == p.samples);
   CHECK(SampleLinearPosterior(d, ch, 4, o, 12).samples != p.samples);
+  // The lapse bounds what one confidently wrong answer costs: log(lapse / 2).
+  Eigen::MatrixXd D1(1, 1);
+  D1(0, 0) = 1;
+  const Eigen::VectorXd wrong = Eigen::VectorXd::Constant(1, -1e4), y1 = Eigen::VectorXd::Ones(1);
+  CHECK(LogPosterior(wrong, D1, y1, 1e9, 0.1) == Approx(std::log(0.05)).epsilon(1e-6));
+  CHECK(LogPosterior(wrong, D1, y1, 1e9, 0) == Approx(-1e4).epsilon(1e-6));
+  CHECK(LogPosterior(-wrong, D1, y1, 1e9, 0.1) == Approx(std::log(0.95)).epsilon(1e-6));
   // No labels: prior draws with the prior's spread.
   const LinearPosterior prior = SampleLinearPosterior({}, {}, 4, o, 1);
   const double sd = std::sqrt(prior.samples.array().square().mean());
@@ -136,8 +143,8 @@ TEST_CASE("Information-gain training against a linear rater learns its weights a
   const std::vector<std::string> f{"radius", "height", "orientation"};
   const Eigen::Vector3d truth = Eigen::Vector3d(0.3, 0.9, -0.3).normalized();
   const auto make_rater = [&] {
-    return LinearRater(std::make_shared<FeaturizedCost>(robot, f, truth, 10),
-                       robot->base_position, 150, 0.0, 5);
+    return LinearRater(std::make_shared<FeaturizedCost>(robot, f, truth, 10), robot->base_position,
+                       150, 0.0, 5);
   };
   LinearRater rater = make_rater();
   const fs::path dir = fs::temp_directory_path() / "stylecost_active_test";

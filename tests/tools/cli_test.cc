@@ -275,8 +275,10 @@ TEST_CASE("stylecost train --queries, and bench-queries writes its figures") {
         "random");
 
   const std::string out = (dir / "bench").string();
-  r = Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
-         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " + out);
+  r =
+      Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
+         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " +
+         out);
   INFO(r.out);
   REQUIRE(r.code == 0);
   const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/bench_queries.json"));
@@ -295,8 +297,10 @@ TEST_CASE("stylecost train --queries, and bench-queries writes its figures") {
   }
   CHECK(fs::exists(out + "/runs/happy_sad-information_gain-1.json"));
   // A second call finds every run done and only aggregates.
-  r = Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
-         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " + out);
+  r =
+      Sh("bench-queries --settings happy_sad --strategies random,information_gain --seeds 2 "
+         "--budgets 4,8 --candidates 8 --instances 2 --no-plots -o " +
+         out);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("4 runs (4 done before)"));
   fs::remove_all(dir);
