@@ -163,28 +163,35 @@ class OrientationFeature final : public Feature {
 };
 
 // Joint-space step lengths ||x[i+1] - x[i]||, rad (T - 1 values).
+// ||d||, smoothed at 0: sqrt(||d||^2 + eps^2) - eps (rad). A positive weight can pull a step's
+// speed to zero (a pause), where the plain norm has a kink that Ipopt approaches only slowly
+// (hesitant costs hit the iteration limit there); the smoothed value differs by < eps.
+constexpr double kVelocitySmoothing = 1e-3;  // rad
+
 class VelocityFeature final : public Feature {
  public:
   std::string name() const override { return "velocity"; }
   int Size(int T) const override { return T - 1; }
   void Values(const WaypointStates& s, Eigen::Ref<Eigen::VectorXd> out) const override {
-    for (int i = 0; i + 1 < s.T(); ++i) out[i] = (s.q.col(i + 1) - s.q.col(i)).norm();
+    const double e = kVelocitySmoothing;
+    for (int i = 0; i + 1 < s.T(); ++i)
+      out[i] = std::sqrt((s.q.col(i + 1) - s.q.col(i)).squaredNorm() + e * e) - e;
   }
   void AddDerivatives(const FeatureGeometry& g, const Eigen::Ref<const Eigen::VectorXd>& w,
                       Eigen::MatrixXd* grad, BlockTridiagonal* H) const override {
     const WaypointStates& s = *g.states;
     const int D = s.D();
+    const double e = kVelocitySmoothing;
     for (int i = 0; i + 1 < s.T(); ++i) {
       const Eigen::VectorXd d = s.q.col(i + 1) - s.q.col(i);
-      const double v = d.norm();
-      if (v < 1e-12) continue;  // a repeated waypoint: zero subgradient
-      const Eigen::VectorXd u = d / v;
+      const double r = std::sqrt(d.squaredNorm() + e * e);
       if (grad) {
-        grad->col(i + 1) += w[i] * u;
-        grad->col(i) -= w[i] * u;
+        grad->col(i + 1) += w[i] * d / r;
+        grad->col(i) -= w[i] * d / r;
       }
       if (H) {
-        const Eigen::MatrixXd A = w[i] * (Eigen::MatrixXd::Identity(D, D) - u * u.transpose()) / v;
+        const Eigen::MatrixXd A =
+            w[i] * (Eigen::MatrixXd::Identity(D, D) / r - d * d.transpose() / (r * r * r));
         H->diag[i] += A;
         H->diag[i + 1] += A;
         H->lower[i] -= A;

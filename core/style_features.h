@@ -10,7 +10,9 @@
 // Features: radius (mean horizontal distance of the end effector from the base, m), height
 // (mean end-effector height above the base, m), orientation (mean angle between world +z and
 // the pointing direction, rad; smoothed within a few degrees of straight up and down), velocity (T
-// - 1 values: ||x[i+1] - x[i]||, rad). A new feature is one small class deriving from Feature,
+// - 1 values: ||x[i+1] - x[i]||, rad, smoothed within 0.001 rad of a standstill:
+// sqrt(||.||^2 + 0.001^2) - 0.001, so that a cost rewarding a pause has no kink at its optimum).
+// A new feature is one small class deriving from Feature,
 // registered in MakeFeature.
 #pragma once
 

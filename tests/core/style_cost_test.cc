@@ -88,7 +88,9 @@ TEST_CASE("Features measure what they say") {
   CHECK(phi[0] == Approx(r));
   CHECK(phi[1] == Approx(h));
   CHECK(phi[2] == Approx(o));
-  CHECK(phi[3] == Approx((robot->home).norm()));
+  const double n = robot->home.norm();  // velocity, smoothed by 1e-3 rad at a standstill
+  CHECK(phi[3] == Approx(std::sqrt(n * n + 1e-6) - 1e-3));
+  CHECK(std::abs(phi[3] - n) < 1e-3);
   CHECK(phi[4] == Approx(0).margin(1e-12));
   CHECK(s.position(2, 0) - robot->base_position.z() == Approx(1.26).margin(0.01));
   CHECK(std::acos(s.direction(2, 0)) == Approx(0).margin(1e-6));
