@@ -41,15 +41,16 @@ std::vector<std::string> SettingFeatures(const std::string& s) {
   throw InputError("--settings: expected happy_sad or hesitant, got '" + s + "'");
 }
 
-std::vector<WaypointStates> PaperPoolStates(
-    const std::vector<TrainingScene>& scenes,
-    const std::vector<Instance>& (*which)(const TrainingScene&), int vars, uint64_t seed,
-    std::vector<std::pair<int, int>>* pairs, std::vector<TrackedMotion>* tracked) {
+// The paper's queries on every listed instance of the scenes (`train`): x0 under SSD and `vars`
+// variations, executed; their states, and the pairs (QueryPairs) as indices into them.
+std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& scenes, int vars,
+                                            uint64_t seed, std::vector<std::pair<int, int>>* pairs,
+                                            std::vector<TrackedMotion>* tracked) {
   std::mt19937_64 rng(seed);
   std::vector<WaypointStates> states;
   for (const TrainingScene& sc : scenes) {
     const Eigen::Vector3d base = sc.model->world().robot.base_position;
-    for (const Instance& inst : which(sc)) {
+    for (const Instance& inst : sc.train) {
       Trajectory x0;
       const SolveResult r = sc.planner->Plan(PlanningCost(nullptr, 1), inst.start, inst.goal, 10,
                                              3.0, inst.name, &x0);
@@ -70,8 +71,6 @@ std::vector<WaypointStates> PaperPoolStates(
   return states;
 }
 
-const std::vector<Instance>& TrainSplit(const TrainingScene& s) { return s.train; }
-
 struct Calibration {
   double median_difference = 0;  // median |w . dphi| over unit w and the paper's pairs
   double beta = 0;
@@ -82,7 +81,7 @@ struct Calibration {
 Calibration Calibrate(const std::vector<TrainingScene>& scenes, const std::vector<std::string>& f,
                       double beta_scale, uint64_t seed) {
   std::vector<std::pair<int, int>> pairs;
-  const auto states = PaperPoolStates(scenes, TrainSplit, 4, seed, &pairs, nullptr);
+  const auto states = PaperPoolStates(scenes, 4, seed, &pairs, nullptr);
   const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
   const int k = FeatureDimension(f, 10);
   FeaturizedCost probe(robot, f, Eigen::VectorXd::Zero(k), 10);
@@ -163,12 +162,11 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
           {"curve", curve}};
 }
 
-const std::vector<Instance>& HeldOutSplit(const TrainingScene& s) { return s.train; }
-
 json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   const std::string style = run.setting.substr(run.setting.find('/') + 1);
   const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
-  // Held-out instances: the task files' held_out split, as the experiment runner uses them.
+  // Held-out instances (the task files' held_out split, as the runner uses them), put in the
+  // scenes' `train` lists for PaperPoolStates.
   std::vector<TrainingScene> held;
   for (const std::string& t : kTasks) {
     auto sc = LoadTrainingScenes({t}, {}, PlannerOptions{}, a.seed);
@@ -183,7 +181,7 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   size_t instances = 0;
   for (const TrainingScene& sc : held) instances += sc.train.size();
   const int per = std::max<int>(1, std::ceil(a.heldout_pairs / std::max<double>(1, instances)));
-  const auto hs = PaperPoolStates(held, HeldOutSplit, per, a.seed ^ 0x4e1dULL, &hp, &tracked);
+  const auto hs = PaperPoolStates(held, per, a.seed ^ 0x4e1dULL, &hp, &tracked);
   std::vector<double> score;
   for (const TrackedMotion& m : tracked) score.push_back(StyleScore(style, Traits(m)));
   const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
