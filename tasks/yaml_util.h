@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <initializer_list>
 #include <string>
+#include <utility>
 
 namespace stylecost {
 
@@ -13,6 +14,8 @@ class YamlReader {
  public:
   // Parses the file; throws InputError for a missing file or a YAML syntax error (with line).
   explicit YamlReader(const std::string& path);
+  // A document built in memory (a sweep's point): errors and relative paths name `path`.
+  YamlReader(std::string path, YAML::Node root) : path_(std::move(path)), root_(std::move(root)) {}
   const YAML::Node& root() const { return root_; }
   const std::string& path() const { return path_; }
 

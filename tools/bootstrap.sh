@@ -10,7 +10,8 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev
   )
 # The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver).
-if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
+# and runs a sweep under a real one-node Slurm (slurm-wlm, munge; tests/sweep/slurm_test.sh).
+if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium slurm-wlm munge); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -3,6 +3,7 @@
 
 Usage: report.py RUN_DIR [--no-plots] [--no-report]
        report.py --bench-queries DIR   (plots of `stylecost bench-queries`: DIR/plots/*.png)
+       report.py --sweep DIR           (a sweep's plots over seeds and sweep.html)
 
 Reads metrics.json (the study summaries), stats.json (the tests, and the people's results
 under "human"; computed by learn/runner/study_stats.cc), plot_data.json, manifest.json and,
@@ -360,13 +361,144 @@ def bench_queries_plots(d):
     return 0
 
 
+def sweep_series(keys, point):
+    """The series a point belongs to: its swept values other than seeds ("all" when none)."""
+    parts = ["%s=%s" % (k, json.dumps(point["overrides"][k]).strip('"'))
+             for k in keys if "seed" not in k.split(".")[-1] and k in point["overrides"]]
+    return ", ".join(parts) or "all"
+
+
+def band(values):
+    v = np.array(values, dtype=float)
+    return np.median(v), np.percentile(v, 10), np.percentile(v, 90)
+
+
+def sweep_plots(d):
+    """Learning curves and study outcomes over a sweep's points: median and 10-90% bands."""
+    m = json.load(open(os.path.join(d, "sweep.json")))
+    keys = m.get("keys", [])
+    done = []
+    for p in m["points"]:
+        if p.get("status") == "complete":
+            path = os.path.join(d, "runs", p["name"], "metrics.json")
+            done.append((p, json.load(open(path))))
+    series = list(dict.fromkeys(sweep_series(keys, p) for p, _ in done))
+    colors = {s: plt.cm.tab10(i % 10) for i, s in enumerate(series)}
+    plots = []
+    # Learning curves: held-out accuracy against labels, one panel per style and cost.
+    panels = list(dict.fromkeys((l["style"], l["cost"]) for _, mt in done for l in mt["learning"]))
+    if panels:
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False,
+                                 sharey=True)
+        for ax, (style, cost) in zip(axes[0], panels):
+            for s in series:
+                curves = {}
+                for p, mt in done:
+                    if sweep_series(keys, p) != s:
+                        continue
+                    for l in mt["learning"]:
+                        if (l["style"], l["cost"]) == (style, cost):
+                            for c in l["curve"]:
+                                curves.setdefault(c["labels"], []).append(c["heldout_accuracy"])
+                if not curves:
+                    continue
+                x = sorted(curves)
+                b = [band(curves[k]) for k in x]
+                n = max(len(curves[k]) for k in x)
+                ax.plot(x, [v[0] for v in b], "o-", color=colors[s], label="%s (%d)" % (s, n))
+                ax.fill_between(x, [v[1] for v in b], [v[2] for v in b], color=colors[s],
+                                alpha=0.2)
+            ax.axhline(0.5, color="grey", lw=0.8, ls=":")
+            ax.set_title("%s, %s" % (style, LABELS.get(cost, cost)), fontsize=9)
+            ax.set_xlabel("labels")
+            ax.grid(alpha=0.3)
+        axes[0][0].set_ylabel("held-out accuracy (median, 10-90%)")
+        axes[0][-1].legend(fontsize=7, loc="lower right")
+        save_fig(d, fig, "plots/sweep_learning.png")
+        plots.append(("plots/sweep_learning.png", "Held-out preference accuracy against labels: "
+                      "median over the points of each series (seeds), band 10th to 90th "
+                      "percentile."))
+    # Study 1: how often each cost's motion was chosen as the most stylish, per series.
+    rows = [(sweep_series(keys, p), f) for p, mt in done for f in mt["study1"]["forced_choice"]]
+    groups = list(dict.fromkeys((f["style"], f["cost"]) for _, f in rows))
+    if groups:
+        fig, ax = plt.subplots(figsize=(max(5, 1.1 * len(groups) * max(1, len(series))), 3.6))
+        width = 0.8 / max(1, len(series))
+        for j, s in enumerate(series):
+            for i, g in enumerate(groups):
+                v = [f["fraction"] for ss, f in rows if ss == s and (f["style"], f["cost"]) == g]
+                if not v:
+                    continue
+                x = i + (j - (len(series) - 1) / 2) * width
+                med, lo, hi = band(v)
+                ax.bar(x, med, width * 0.9, color=colors[s], alpha=0.6,
+                       label=s if i == 0 else None)
+                ax.vlines(x, lo, hi, color="black", lw=1)
+                ax.plot([x] * len(v), v, ".", color="black", ms=3)
+        ax.set_xticks(range(len(groups)))
+        ax.set_xticklabels(["%s\n%s" % g for g in groups], fontsize=8)
+        ax.set_ylabel("Study 1: chosen as most stylish")
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3, axis="y")
+        ax.legend(fontsize=7)
+        save_fig(d, fig, "plots/sweep_study1.png")
+        plots.append(("plots/sweep_study1.png", "Study 1 (simulated participants): the fraction "
+                      "choosing each cost's motion as the most stylish; bar = median over the "
+                      "points, line = 10th to 90th percentile, dots = points."))
+    # The table and the page.
+    table = []
+    csv_path = os.path.join(d, "sweep_metrics.csv")
+    if os.path.exists(csv_path):
+        table = list(csv.reader(open(csv_path)))
+    h = ["<!doctype html><html><head><meta charset='utf-8'><title>sweep %s</title>"
+         "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;"
+         "font-size:12px}td,th{border:1px solid #ccc;padding:2px 6px}</style></head><body>"
+         % html.escape(os.path.basename(os.path.abspath(d)))]
+    h.append("<h1>Sweep %s</h1>" % html.escape(m.get("sweep_file", "")))
+    counts = {}
+    for p in m["points"]:
+        counts[p.get("status", "?")] = counts.get(p.get("status", "?"), 0) + 1
+    h.append("<p>%d points (%s); swept: %s; base %s; stylecost %s</p>" % (
+        len(m["points"]), ", ".join("%d %s" % (v, k) for k, v in sorted(counts.items())),
+        html.escape(", ".join(keys)), html.escape(m.get("base", "")),
+        html.escape(m.get("git_commit", "")[:12])))
+    for f, caption in plots:
+        h.append("<figure><img src='%s' style='max-width:100%%'><figcaption>%s</figcaption>"
+                 "</figure>" % (f, html.escape(caption)))
+    failed = [p for p in m["points"] if p.get("status") == "failed"]
+    if failed:
+        h.append("<h2>Failed points</h2><ul>")
+        for p in failed:
+            h.append("<li>%d (%s): %s</li>" % (p["index"], html.escape(p["name"]),
+                                                html.escape(p.get("message", "?"))))
+        h.append("</ul>")
+    if table:
+        h.append("<h2>Every point (sweep_metrics.csv)</h2><table><tr>%s</tr>"
+                 % "".join("<th>%s</th>" % html.escape(c) for c in table[0]))
+        for r in table[1:]:
+            h.append("<tr>%s</tr>" % "".join("<td>%s</td>" % html.escape(c) for c in r))
+        h.append("</table>")
+    h.append("</body></html>\n")
+    atomic_write(d, "sweep.html", "\n".join(h))
+    WRITTEN.append("sweep.html")
+    print(json.dumps({"files": WRITTEN}))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", nargs="?")
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--no-report", action="store_true")
     ap.add_argument("--bench-queries", metavar="DIR")
+    ap.add_argument("--sweep", metavar="DIR")
     a = ap.parse_args()
+    if a.sweep:
+        try:
+            return sweep_plots(a.sweep)
+        except (OSError, ValueError, KeyError) as e:
+            print("report.py: %s: %s" % (a.sweep, e), file=sys.stderr)
+            return 2
     if a.bench_queries:
         try:
             return bench_queries_plots(a.bench_queries)
@@ -374,7 +506,7 @@ def main():
             print("report.py: %s: %s" % (a.bench_queries, e), file=sys.stderr)
             return 2
     if not a.run:
-        ap.error("give RUN_DIR or --bench-queries DIR")
+        ap.error("give RUN_DIR, --bench-queries DIR or --sweep DIR")
     run = a.run
     try:
         metrics = json.load(open(os.path.join(run, "metrics.json")))

@@ -48,6 +48,10 @@ std::optional<std::vector<std::string>> RunBenchQueriesPlots(const std::string& 
   return ReportPy({"--bench-queries", dir}, output);
 }
 
+std::optional<std::vector<std::string>> RunSweepPlots(const std::string& dir, std::string* output) {
+  return ReportPy({"--sweep", dir}, output);
+}
+
 void AddHumanStats(const std::string& run_dir) {
   const nlohmann::json metrics = ReadJsonFile(run_dir + "/metrics.json", "the run's metrics");
   const std::vector<std::string> styles = metrics.at("standardization").at("styles");

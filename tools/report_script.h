@@ -19,6 +19,10 @@ std::optional<std::vector<std::string>> RunReportScript(const std::string& run_d
 std::optional<std::vector<std::string>> RunBenchQueriesPlots(const std::string& dir,
                                                              std::string* output);
 
+// Plots and page of a sweep directory (DIR/plots/*.png, DIR/sweep.html) from DIR/sweep.json,
+// DIR/sweep_metrics.csv and the points' metrics.json; nullopt when the script failed.
+std::optional<std::vector<std::string>> RunSweepPlots(const std::string& dir, std::string* output);
+
 // Adds the human study's statistics (from RUN/human/*.csv) to RUN/stats.json as "human":
 // the tests and the summaries, computed by learn/runner/study_stats.
 void AddHumanStats(const std::string& run_dir);

@@ -7,6 +7,7 @@
 #include "core/world_io.h"
 #include "tasks/task.h"
 #include "tools/commands.h"
+#include "tools/sweep_commands.h"
 
 using namespace stylecost;
 
@@ -177,8 +178,11 @@ int main(int argc, char** argv) {
   RunArgs run;
   auto* ru = app.add_subcommand(
       "run", "Run an experiment file: learn, plan held-out instances, studies, plots, report");
-  ru->add_option("experiment", run.file, "Experiment YAML (experiments/quickstart.yaml)")
-      ->required();
+  ru->add_option("experiment", run.file, "Experiment YAML (experiments/quickstart.yaml)");
+  SweepPointArgs point;
+  ru->add_option("--sweep", point.dir, "Run one point of this sweep directory (with --index)");
+  ru->add_option("--index", point.index, "The sweep point to run (0-based; $SLURM_ARRAY_TASK_ID)")
+      ->check(CLI::NonNegativeNumber);
   ru->add_option("-o,--out", run.options.out, "Output directory (default: the file's output.dir)");
   ru->add_option("-j,--jobs", run.options.jobs, "Parallel learning jobs (0: one per core)")
       ->check(CLI::Range(0, 256));
@@ -192,6 +196,36 @@ int main(int argc, char** argv) {
   ru->add_option("--undo-window", run.options.undo_window_s,
                  "Seconds a complete batch of human labels waits for an undo")
       ->check(CLI::Range(0.0, 600.0));
+
+  SweepArgs sweep;
+  auto* sw = app.add_subcommand(
+      "sweep",
+      "Expand a sweep file (a base experiment and overrides by dotted path) into one experiment "
+      "per point in DIR, then run them locally or as a Slurm array");
+  sw->add_option("sweep_file", sweep.file, "Sweep YAML (experiments/sweeps/paper_seeds.yaml)")
+      ->required();
+  sw->add_option("-o,--out", sweep.out, "Sweep directory (points/, runs/, sweep.json)")->required();
+  sw->add_flag("--local", sweep.local, "Run the unfinished points here, then aggregate");
+  sw->add_option("-j,--parallel", sweep.parallel, "--local: points at once")
+      ->check(CLI::Range(1, 256));
+  sw->add_flag("--slurm", sweep.slurm,
+               "Write DIR/sweep.sbatch (an array, a point per task) and DIR/aggregate.sbatch");
+  sw->add_flag("--submit", sweep.submit, "--slurm: submit both with sbatch, print the job ids");
+  sw->add_option("--partition", sweep.partition, "--slurm: the partition");
+  sw->add_option("--time", sweep.time, "--slurm: time limit per point (Slurm format, 2:00:00)");
+  sw->add_option("--cpus-per-task", sweep.cpus_per_task, "--slurm: cores per point")
+      ->check(CLI::Range(1, 1024));
+  sw->add_option("--mem", sweep.mem, "--slurm: memory per point (Slurm format, 4G)");
+  sw->add_option("--max-parallel", sweep.max_parallel, "--slurm: array tasks at once (0: any)")
+      ->check(CLI::Range(0, 100000));
+  sw->add_option("--program", sweep.program,
+                 "The stylecost executable the points run (default: this one)");
+  sw->add_flag("-q,--quiet", sweep.quiet, "No progress lines");
+
+  std::string sweep_report_dir;
+  auto* swr = app.add_subcommand(
+      "sweep-report", "Aggregate a sweep: sweep_metrics.csv, plots over seeds, sweep.html");
+  swr->add_option("sweep_dir", sweep_report_dir, "A sweep directory")->required();
 
   RunArgs label;
   label.options.human_all = true;
@@ -307,7 +341,22 @@ int main(int argc, char** argv) {
     if (*bs) return RunBenchSim(bsim);
     if (*bls) return RunBenchLearn(bl);
     if (*bqs) return RunBenchQueries(bq);
-    if (*ru) return RunExperimentCommand(run);
+    if (*ru) {
+      if (!point.dir.empty()) {
+        if (!run.file.empty())
+          throw InputError("run: give an experiment file or --sweep, not both");
+        if (point.index < 0) throw InputError("run --sweep: --index is required");
+        point.jobs = run.options.jobs;
+        point.quiet = run.options.quiet;
+        return RunSweepPointCommand(point);
+      }
+      if (point.index >= 0) throw InputError("run: --index needs --sweep DIR");
+      if (run.file.empty())
+        throw InputError("run: the experiment file is required (or --sweep DIR --index I)");
+      return RunExperimentCommand(run);
+    }
+    if (*sw) return RunSweepCommand(sweep);
+    if (*swr) return RunSweepReportCommand(sweep_report_dir);
     if (*la) return RunExperimentCommand(label);
     if (*sa) return RunStudyCommand(study);
     if (*t) return RunTrain(tr);

@@ -386,9 +386,12 @@ std::vector<std::string> ExperimentConfig::LearnedCosts() const {
 }
 
 ExperimentConfig LoadExperiment(const std::string& path) {
-  const YamlReader r(path);
+  return LoadExperiment(YamlReader(path));
+}
+
+ExperimentConfig LoadExperiment(const YamlReader& r) {
   ExperimentConfig c;
-  c.file = path;
+  c.file = r.path();
   YamlIn in(r, r.root(), "");
   Visit(in, c, r.root()["robot"]);
   in.Finish();

@@ -14,6 +14,7 @@
 #include "learn/queries.h"
 #include "learn/raters.h"
 #include "learn/style_cost.h"
+#include "tasks/yaml_util.h"
 
 namespace stylecost {
 
@@ -116,6 +117,8 @@ struct ExperimentConfig {
 // values, a held-out instance also used for training, a style without a rater, unknown tasks,
 // instances and features. Throws InputError "file:line: key: what was expected".
 ExperimentConfig LoadExperiment(const std::string& path);
+// The same for a parsed document (relative task paths are relative to r.path()).
+ExperimentConfig LoadExperiment(const YamlReader& r);
 
 // The resolved configuration (every default filled in, task files as paths), as the manifest
 // records it: itself a valid experiment file (JSON is YAML) with the same fingerprint.

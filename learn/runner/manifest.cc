@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <cctype>
 #include <cstdio>
 #include <ctime>
 #include <set>
@@ -25,16 +26,23 @@ std::string Iso8601Now() {
   return buf;
 }
 
+nlohmann::json SourceVersion() {
+  const std::string src = STYLECOST_SOURCE_DIR;
+  std::string commit = Output({"git", "-C", src, "rev-parse", "HEAD"});
+  while (!commit.empty() && std::isspace(static_cast<unsigned char>(commit.back())))
+    commit.pop_back();
+  return {{"stylecost_version", STYLECOST_VERSION},
+          {"git_commit", commit},
+          {"git_dirty",
+           !Output({"git", "-C", src, "status", "--porcelain", "--untracked-files=no"}).empty()}};
+}
+
 void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestState& s) {
   nlohmann::json m;
   m["format"] = "stylecost.run";
   m["version"] = 1;
   m["status"] = s.status;
-  m["stylecost_version"] = STYLECOST_VERSION;
-  const std::string src = STYLECOST_SOURCE_DIR;
-  m["git_commit"] = Output({"git", "-C", src, "rev-parse", "HEAD"});
-  m["git_dirty"] =
-      !Output({"git", "-C", src, "status", "--porcelain", "--untracked-files=no"}).empty();
+  m.update(SourceVersion());
   m["experiment_file"] = c.file;
   m["config"] = ToJson(c);
   m["config"]["output"]["dir"] = run.dir();

@@ -24,6 +24,9 @@ void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestS
 // Adds files (relative) to the manifest of the run in dir (the report script's plots).
 void AddToManifest(const std::string& dir, const std::vector<std::string>& files);
 
-std::string Iso8601Now();  // "2026-12-16T06:19:16Z"
+std::string Iso8601Now();
+
+// {stylecost_version, git_commit, git_dirty} of the source tree this program was built from.
+nlohmann::json SourceVersion();  // "2026-12-16T06:19:16Z"
 
 }  // namespace stylecost

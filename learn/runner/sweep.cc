@@ -1,0 +1,554 @@
+#include "learn/runner/sweep.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/fnv.h"
+#include "learn/runner/manifest.h"
+#include "tasks/yaml_util.h"
+
+namespace stylecost {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// One override: a dotted path (as the experiment loader names keys), its value, its line.
+struct Override {
+  std::string path;
+  YAML::Node value;
+  std::string where;  // "sweep.yaml:12"
+  int line = 1;
+};
+
+std::string Where(const YamlReader& r, const YAML::Node& n) {
+  return r.path() + ":" + std::to_string(n.Mark().line >= 0 ? n.Mark().line + 1 : 1);
+}
+
+// "styles[0].labels" -> {("styles", {0}), ("labels", {})}; empty on a malformed path.
+struct Segment {
+  std::string key;
+  std::vector<size_t> indices;
+};
+std::vector<Segment> ParsePath(const std::string& path) {
+  static const std::regex seg("([A-Za-z_][A-Za-z0-9_]*)((\\[[0-9]+\\])*)");
+  std::vector<Segment> out;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    std::smatch m;
+    if (!std::regex_match(part, m, seg)) return {};
+    Segment s{m[1].str(), {}};
+    const std::string idx = m[2].str();
+    for (size_t i = 0; i < idx.size();) {
+      const size_t close = idx.find(']', i);
+      s.indices.push_back(std::stoul(idx.substr(i + 1, close - i - 1)));
+      i = close + 1;
+    }
+    out.push_back(s);
+  }
+  if (!path.empty() && path.back() == '.') return {};
+  return out;
+}
+
+// Sets path in the base document to the override's value. Missing mappings on the way are
+// created (the loader then says whether the key exists); lists must already hold the entry.
+void Apply(const Override& o, YAML::Node root) {
+  const std::string& key = o.path;
+  const std::vector<Segment> segs = ParsePath(o.path);
+  const auto fail = [&](const std::string& msg) {
+    throw InputError(o.where + ": " + key + ": " + msg);
+  };
+  if (segs.empty()) fail("expected a dotted key path such as styles[0].labels or queries.strategy");
+  YAML::Node cur = root;
+  std::string at;
+  for (size_t s = 0; s < segs.size(); ++s) {
+    const Segment& g = segs[s];
+    at += (at.empty() ? "" : ".") + g.key;
+    if (!cur.IsMap()) fail(at + " is not inside a mapping of the base experiment");
+    const bool last = s + 1 == segs.size();
+    if (last && g.indices.empty()) {
+      cur[g.key] = o.value;
+      return;
+    }
+    YAML::Node next = cur[g.key];
+    if (!next.IsDefined()) {
+      if (!g.indices.empty())
+        fail("the base experiment has no list " + at +
+             " to index (only entries it lists can "
+             "be overridden)");
+      cur[g.key] = YAML::Node(YAML::NodeType::Map);
+      next.reset(cur[g.key]);
+    }
+    for (size_t k = 0; k < g.indices.size(); ++k) {
+      const size_t i = g.indices[k];
+      if (!next.IsSequence() || i >= next.size())
+        fail(at + ": the base experiment's " + at + " has " +
+             (next.IsSequence() ? std::to_string(next.size()) + " entries" : "no list") +
+             ", no entry " + std::to_string(i));
+      at += "[" + std::to_string(i) + "]";
+      if (last && k + 1 == g.indices.size()) {
+        next[i] = o.value;
+        return;
+      }
+      YAML::Node item = next[i];
+      next.reset(item);
+    }
+    cur.reset(next);
+  }
+}
+
+std::string ScalarText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+json ToJsonValue(const YAML::Node& n) {
+  if (n.IsScalar()) {
+    const std::string s = n.Scalar();
+    if (n.Tag() != "!") {  // plain: a number or a bool when it reads as one
+      try {
+        size_t pos = 0;
+        const long long i = std::stoll(s, &pos);
+        if (pos == s.size()) return i;
+      } catch (...) {
+      }
+      try {
+        size_t pos = 0;
+        const double d = std::stod(s, &pos);
+        if (pos == s.size()) return d;
+      } catch (...) {
+      }
+      if (s == "true") return true;
+      if (s == "false") return false;
+    }
+    return s;
+  }
+  if (n.IsSequence()) {
+    json a = json::array();
+    for (const auto& x : n) a.push_back(ToJsonValue(x));
+    return a;
+  }
+  if (n.IsMap()) {
+    json o = json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = ToJsonValue(kv.second);
+    return o;
+  }
+  return nullptr;
+}
+
+// An error of the point's experiment, said at the sweep file's line of the override it is
+// about, or (a check across keys) at the point's first override with the base file's line.
+[[noreturn]] void Rethrow(const InputError& e, const std::string& base,
+                          const std::vector<Override>& ov, int index) {
+  std::string msg = e.what();
+  std::string rest = msg;
+  if (rest.rfind(base + ":", 0) == 0) {
+    rest = rest.substr(base.size() + 1);
+    const size_t colon = rest.find(": ");
+    if (colon != std::string::npos && rest.find_first_not_of("0123456789") == colon)
+      rest = rest.substr(colon + 2);
+    else
+      rest = msg;
+  }
+  for (const auto& o : ov) {
+    const std::string& p = o.path;
+    if (rest.rfind(p + ":", 0) == 0 || rest.rfind(p + ".", 0) == 0 || rest.rfind(p + "[", 0) == 0)
+      throw InputError(o.where + ": " + rest + " (point " + std::to_string(index) + ")");
+  }
+  const std::string where = ov.empty() ? std::string("?") : ov.front().where;
+  std::string what;
+  for (const auto& o : ov) what += (what.empty() ? "" : ", ") + o.path + "=" + ScalarText(o.value);
+  throw InputError(where + ": point " + std::to_string(index) + " (" + what + "): " + msg);
+}
+
+std::string Hex(uint64_t h) {
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+std::string PointName(const std::string& pattern, const std::string& base_name, int index,
+                      const std::vector<Override>& ov, const std::string& where) {
+  std::string out;
+  for (size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '{') {
+      out += pattern[i];
+      continue;
+    }
+    const size_t close = pattern.find('}', i);
+    if (close == std::string::npos)
+      throw InputError(where + ": name_pattern: unclosed '{' in '" + pattern + "'");
+    const std::string key = pattern.substr(i + 1, close - i - 1);
+    i = close;
+    if (key == "index") {
+      char b[16];
+      std::snprintf(b, sizeof b, "%04d", index);
+      out += b;
+      continue;
+    }
+    if (key == "name") {
+      out += base_name;
+      continue;
+    }
+    const auto it =
+        std::find_if(ov.begin(), ov.end(), [&](const Override& o) { return o.path == key; });
+    if (it == ov.end())
+      throw InputError(where + ": name_pattern: {" + key +
+                       "} is neither {index}, {name} nor a key this point overrides");
+    out += ScalarText(it->value);
+  }
+  for (char& ch : out)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-' && ch != '.')
+      ch = '_';
+  return out;
+}
+
+std::vector<Override> ReadOverrides(const YamlReader& r, const YAML::Node& map,
+                                    const std::string& key) {
+  if (!map.IsMap()) r.Fail(map, key, "expected a mapping of dotted key paths to values");
+  std::vector<Override> out;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) r.Fail(kv.first, key, "keys must be dotted key paths (text)");
+    const std::string path = kv.first.Scalar();
+    for (const auto& o : out)
+      if (o.path == path) r.Fail(kv.first, key + "." + path, "listed twice");
+    out.push_back({path, kv.second, Where(r, kv.first), kv.first.Mark().line + 1});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string SweepPointFile(int index) {
+  char b[32];
+  std::snprintf(b, sizeof b, "points/%04d.yaml", index);
+  return b;
+}
+
+std::string SweepFingerprint(const ExperimentConfig& c) { return Hex(Fnv1a(0, Fingerprint(c))); }
+
+std::string SweepRunDir(const json& point) { return "runs/" + point.at("name").get<std::string>(); }
+
+Sweep LoadSweep(const std::string& path) {
+  const YamlReader r(path);
+  const YAML::Node root = r.root();
+  r.ExpectMap(root, "sweep", {"base", "name_pattern", "grid", "list", "description"});
+  Sweep s;
+  s.file = path;
+  const std::string base = r.String(r.Required(root, "", "base"), "base");
+  fs::path bp(base);
+  if (bp.is_relative()) bp = fs::path(path).parent_path() / bp;
+  s.base = bp.lexically_normal().string();
+  if (!fs::exists(s.base)) r.Fail(root["base"], "base", "experiment file not found: " + s.base);
+  const std::string pattern =
+      root["name_pattern"] ? r.String(root["name_pattern"], "name_pattern") : "{name}-{index}";
+  const std::string pattern_where = root["name_pattern"] ? Where(r, root["name_pattern"]) : path;
+
+  // The grid: every combination, the first key varying slowest.
+  std::vector<std::pair<Override, std::vector<YAML::Node>>> grid;
+  if (root["grid"]) {
+    for (const Override& o : ReadOverrides(r, root["grid"], "grid")) {
+      if (!o.value.IsSequence() || o.value.size() == 0)
+        throw InputError(o.where + ": grid." + o.path + ": expected a non-empty list of values");
+      std::vector<YAML::Node> values(o.value.begin(), o.value.end());
+      grid.push_back({o, values});
+      s.keys.push_back(o.path);
+    }
+  }
+  std::vector<std::vector<Override>> list;
+  if (root["list"]) {
+    const YAML::Node l = root["list"];
+    if (!l.IsSequence() || l.size() == 0)
+      r.Fail(l, "list", "expected a non-empty list of mappings (dotted key path: value)");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const std::string k = "list[" + std::to_string(i) + "]";
+      list.push_back(ReadOverrides(r, l[i], k));
+      for (const auto& o : list.back()) {
+        for (const auto& g : grid)
+          if (g.first.path == o.path)
+            throw InputError(o.where + ": " + k + "." + o.path + ": also swept in grid");
+        if (std::find(s.keys.begin(), s.keys.end(), o.path) == s.keys.end())
+          s.keys.push_back(o.path);
+      }
+    }
+  }
+  if (grid.empty() && list.empty()) r.Fail(root, "sweep", "expected grid, list or both");
+  if (list.empty()) list.push_back({});
+
+  size_t combos = 1;
+  for (const auto& g : grid) combos *= g.second.size();
+  if (combos * list.size() > 100000) r.Fail(root, "sweep", "expands to more than 100000 points");
+  std::map<std::string, int> names;
+  for (const auto& entry : list) {
+    for (size_t c = 0; c < combos; ++c) {
+      std::vector<Override> ov = entry;
+      size_t rem = c;
+      std::vector<Override> g_ov(grid.size());
+      for (size_t g = grid.size(); g-- > 0;) {
+        const auto& values = grid[g].second;
+        Override o = grid[g].first;
+        o.value = values[rem % values.size()];
+        o.where = Where(r, o.value);
+        rem /= values.size();
+        g_ov[g] = o;
+      }
+      ov.insert(ov.begin(), g_ov.begin(), g_ov.end());
+      SweepPoint p;
+      p.index = static_cast<int>(s.points.size());
+      const YamlReader base_r(s.base);  // parsed afresh per point: its own nodes and lines
+      YAML::Node doc = base_r.root();
+      if (!doc.IsMap()) base_r.Fail(doc, "experiment", "expected a mapping");
+      for (const auto& o : ov) {
+        Apply(o, doc);
+        p.overrides[o.path] = ToJsonValue(o.value);
+      }
+      const std::string base_name =
+          doc["name"] && doc["name"].IsScalar() ? doc["name"].Scalar() : "";
+      p.name = PointName(pattern, base_name, p.index, ov, pattern_where);
+      if (names.count(p.name))
+        throw InputError(pattern_where + ": name_pattern: points " + std::to_string(names[p.name]) +
+                         " and " + std::to_string(p.index) + " are both named '" + p.name +
+                         "' (add {index} or a swept key)");
+      names[p.name] = p.index;
+      doc["name"] = p.name;
+      p.where = ov.empty() ? path : ov.front().where;
+      try {
+        p.config = LoadExperiment(YamlReader(s.base, doc));
+      } catch (const InputError& e) {
+        Rethrow(e, s.base, ov, p.index);
+      }
+      s.points.push_back(std::move(p));
+    }
+  }
+  return s;
+}
+
+void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
+  *created = false;
+  const std::string abs_dir = fs::absolute(dir).lexically_normal().string();
+  json points = json::array();
+  for (const auto& p : s.points) {
+    points.push_back({{"index", p.index},
+                      {"name", p.name},
+                      {"overrides", p.overrides},
+                      {"file", SweepPointFile(p.index)},
+                      {"run_dir", "runs/" + p.name},
+                      {"fingerprint", SweepFingerprint(p.config)},
+                      {"where", p.where},
+                      {"status", "pending"}});
+  }
+  const std::string manifest = dir + "/sweep.json";
+  if (fs::exists(manifest)) {
+    const json old = ReadJsonFile(manifest, "the sweep's manifest");
+    bool same = old.value("points", json::array()).size() == points.size();
+    for (size_t i = 0; same && i < points.size(); ++i) {
+      const json& o = old["points"][i];
+      same = o.value("name", "") == points[i]["name"] &&
+             o.value("fingerprint", "") == points[i]["fingerprint"];
+    }
+    if (!same)
+      throw InputError(dir + ": holds another sweep (" + old.value("sweep_file", std::string("?")) +
+                       ", " + std::to_string(old.value("points", json::array()).size()) +
+                       " points); give another -o or delete it");
+    return;  // the same sweep: nothing to do
+  }
+  if (fs::exists(dir) && !fs::is_empty(dir))
+    throw InputError(dir + ": not empty and holds no sweep (sweep.json); give another -o");
+  fs::create_directories(dir + "/points");
+  for (const auto& p : s.points) {
+    json c = ToJson(p.config);
+    c["output"]["dir"] = abs_dir + "/runs/" + p.name;
+    WriteFileAtomic(dir + "/" + SweepPointFile(p.index),
+                    "# stylecost sweep " + s.file + ", point " + std::to_string(p.index) +
+                        " (the resolved experiment; JSON is YAML)\n" + c.dump(1) + "\n");
+  }
+  json m = {{"format", "stylecost.sweep"},
+            {"version", 1},
+            {"sweep_file", fs::absolute(s.file).lexically_normal().string()},
+            {"base", fs::absolute(s.base).lexically_normal().string()},
+            {"keys", s.keys},
+            {"created", Iso8601Now()},
+            {"points", points}};
+  m.update(SourceVersion());
+  WriteFileAtomic(manifest, m.dump(1) + "\n");
+  *created = true;
+}
+
+namespace {
+
+std::string StatusFile(const std::string& dir, int index) {
+  char b[32];
+  std::snprintf(b, sizeof b, "/status/%04d.json", index);
+  return dir + b;
+}
+
+std::string HostName() {
+  char h[256] = {0};
+  if (gethostname(h, sizeof h - 1) != 0) return "?";
+  return h;
+}
+
+}  // namespace
+
+void WriteSweepPointStatus(const std::string& dir, int index, const std::string& status,
+                           json extra) {
+  fs::create_directories(dir + "/status");
+  extra["status"] = status;
+  extra["index"] = index;
+  extra["host"] = HostName();
+  extra["pid"] = static_cast<long>(getpid());
+  extra["time"] = Iso8601Now();
+  WriteFileAtomic(StatusFile(dir, index), extra.dump(1) + "\n");
+}
+
+bool SweepPointComplete(const std::string& dir, const json& point) {
+  const std::string sf = StatusFile(dir, point.at("index").get<int>());
+  const std::string rm = dir + "/" + SweepRunDir(point) + "/manifest.json";
+  if (!fs::exists(sf) || !fs::exists(rm)) return false;
+  try {
+    const json st = ReadJsonFile(sf);
+    const json m = ReadJsonFile(rm);
+    return st.value("status", "") == "complete" && m.value("status", "") == "complete" &&
+           Hex(Fnv1a(0, m.value("fingerprint", std::string()))) == point.value("fingerprint", "");
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+json ReadSweepManifest(const std::string& dir, bool write) {
+  const std::string path = dir + "/sweep.json";
+  if (!fs::exists(path))
+    throw InputError(
+        dir + ": holds no sweep (sweep.json); expand one with stylecost sweep FILE -o " + dir);
+  json m = ReadJsonFile(path, "the sweep's manifest");
+  if (m.value("format", "") != "stylecost.sweep" || !m.contains("points"))
+    throw InputError(path + ": not a stylecost sweep manifest");
+  const std::string host = HostName();
+  for (json& p : m["points"]) {
+    const int index = p.at("index").get<int>();
+    const std::string sf = StatusFile(dir, index);
+    json st = json::object();
+    if (fs::exists(sf)) {
+      try {
+        st = ReadJsonFile(sf);
+      } catch (const InputError&) {
+      }
+    }
+    std::string status = st.value("status", "pending");
+    if (status == "complete" && !SweepPointComplete(dir, p)) status = "pending";
+    if (status == "running" && st.value("host", "") == host) {
+      const long pid = st.value("pid", 0L);
+      if (pid <= 0 || (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH))
+        status = "interrupted";
+    }
+    p["status"] = status;
+    p.erase("message");
+    for (const char* k : {"message", "exit_code", "seconds", "slurm_job_id", "slurm_array_job_id",
+                          "slurm_array_task_id", "host"})
+      if (st.contains(k)) p[k] = st[k];
+  }
+  if (write) WriteFileAtomic(path, m.dump(1) + "\n");
+  return m;
+}
+
+namespace {
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string Text(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+    return b;
+  }
+  return v.dump();
+}
+
+// The key metrics of one run's metrics.json, as (column, value) in a stable order.
+std::vector<std::pair<std::string, json>> KeyMetrics(const json& m) {
+  std::vector<std::pair<std::string, json>> out;
+  out.push_back({"plans_total", m["plans"].value("total", 0)});
+  out.push_back({"plans_failed", m["plans"].value("failed", 0)});
+  for (const auto& l : m.value("learning", json::array())) {
+    const std::string k = l.value("style", "") + "." + l.value("cost", "");
+    out.push_back({k + ".labels", l.value("labels", 0)});
+    out.push_back({k + ".heldout_accuracy", l.value("heldout_accuracy", json())});
+  }
+  const json s1 = m.value("study1", json::object());
+  for (const auto& f : s1.value("forced_choice", json::array()))
+    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study1_chosen",
+                   f.value("fraction", json())});
+  for (const auto& f : s1.value("style_rating", json::array()))
+    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study1_rating",
+                   f.value("mean", json())});
+  const json s2 = m.value("study2", json::object());
+  for (const auto& f : s2.value("ranking_score", json::array()))
+    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study2_score",
+                   f.value("mean", json())});
+  return out;
+}
+
+}  // namespace
+
+int AggregateSweep(const std::string& dir) {
+  const json m = ReadSweepManifest(dir, true);
+  std::vector<std::string> keys = m.value("keys", std::vector<std::string>{});
+  std::vector<std::string> cols;
+  std::set<std::string> seen;
+  std::vector<std::map<std::string, json>> rows;
+  int complete = 0;
+  for (const auto& p : m["points"]) {
+    std::map<std::string, json> row;
+    if (p["status"] == "complete") {
+      const json metrics =
+          ReadJsonFile(dir + "/" + SweepRunDir(p) + "/metrics.json", "a sweep point's metrics");
+      for (auto& [k, v] : KeyMetrics(metrics)) {
+        if (seen.insert(k).second) cols.push_back(k);
+        row[k] = v;
+      }
+      ++complete;
+    }
+    rows.push_back(row);
+  }
+  std::string csv = "index,name,status";
+  for (const auto& k : keys) csv += "," + CsvField(k);
+  for (const auto& c : cols) csv += "," + CsvField(c);
+  csv += "\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const json& p = m["points"][i];
+    csv += std::to_string(p.value("index", 0)) + "," + CsvField(p.value("name", "")) + "," +
+           p.value("status", "");
+    for (const auto& k : keys)
+      csv += "," + (p["overrides"].contains(k) ? CsvField(Text(p["overrides"][k])) : "");
+    for (const auto& c : cols) {
+      const auto it = rows[i].find(c);
+      csv += "," + (it == rows[i].end() || it->second.is_null() ? "" : CsvField(Text(it->second)));
+    }
+    csv += "\n";
+  }
+  WriteFileAtomic(dir + "/sweep_metrics.csv", csv);
+  return complete;
+}
+
+}  // namespace stylecost
