@@ -13,7 +13,7 @@ catch_discover_tests(stylecost_core_tests EXTRA_ARGS -w NoTests)
 
 add_executable(stylecost_tests
   learn/learn_test.cc learn/active_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc
-  learn/runner_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
+  learn/runner_test.cc learn/sweep_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 target_link_libraries(stylecost_tests PRIVATE stylecost_commands mujoco::mujoco Catch2::Catch2WithMain
