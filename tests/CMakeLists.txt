@@ -37,3 +37,12 @@ foreach(t labeling study bad_requests)
 endforeach()
 set_tests_properties(web.labeling PROPERTIES FIXTURES_SETUP web_run)
 set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
+
+# Sweeps under a real one-node Slurm (tools/test.sh installs slurm-wlm and munge); skipped (77)
+# where it cannot run as root. Also: a sweep killed mid-point finishes on the next run.
+add_test(NAME sweep.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/slurm_test.sh
+  $<TARGET_FILE:stylecost> ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep)
+set_tests_properties(sweep.slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+add_test(NAME sweep.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/resume_test.sh
+  $<TARGET_FILE:stylecost> ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep)
+set_tests_properties(sweep.resume PROPERTIES TIMEOUT 600)

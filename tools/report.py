@@ -361,10 +361,12 @@ def bench_queries_plots(d):
     return 0
 
 
-def sweep_series(keys, point):
-    """The series a point belongs to: its swept values other than seeds ("all" when none)."""
+def sweep_series(keys, point, skip=()):
+    """The series a point belongs to: its swept values other than seeds and the keys in skip
+    ("all" when none)."""
     parts = ["%s=%s" % (k, json.dumps(point["overrides"][k]).strip('"'))
-             for k in keys if "seed" not in k.split(".")[-1] and k in point["overrides"]]
+             for k in keys if "seed" not in k.split(".")[-1] and k not in skip
+             and k in point["overrides"]]
     return ", ".join(parts) or "all"
 
 
@@ -377,24 +379,35 @@ def sweep_plots(d):
     """Learning curves and study outcomes over a sweep's points: median and 10-90% bands."""
     m = json.load(open(os.path.join(d, "sweep.json")))
     keys = m.get("keys", [])
+    # Keys with one value in the whole sweep name no series.
+    values = {}
+    for p in m["points"]:
+        for k, v in p["overrides"].items():
+            values.setdefault(k, set()).add(json.dumps(v, sort_keys=True))
+    keys = [k for k in keys if len(values.get(k, ())) > 1]
+    # Label budgets are the learning curves' x axis, not series of them.
+    budget = tuple(k for k in keys if k.split(".")[-1] == "labels")
     done = []
     for p in m["points"]:
         if p.get("status") == "complete":
             path = os.path.join(d, "runs", p["name"], "metrics.json")
             done.append((p, json.load(open(path))))
     series = list(dict.fromkeys(sweep_series(keys, p) for p, _ in done))
-    colors = {s: plt.cm.tab10(i % 10) for i, s in enumerate(series)}
+    colors = {}
+    for s in series + list(dict.fromkeys(sweep_series(keys, p, budget) for p, _ in done)):
+        colors.setdefault(s, plt.cm.tab10(len(colors) % 10))
     plots = []
     # Learning curves: held-out accuracy against labels, one panel per style and cost.
     panels = list(dict.fromkeys((l["style"], l["cost"]) for _, mt in done for l in mt["learning"]))
+    curve_series = list(dict.fromkeys(sweep_series(keys, p, budget) for p, _ in done))
     if panels:
         fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False,
                                  sharey=True)
         for ax, (style, cost) in zip(axes[0], panels):
-            for s in series:
+            for s in curve_series:
                 curves = {}
                 for p, mt in done:
-                    if sweep_series(keys, p) != s:
+                    if sweep_series(keys, p, budget) != s:
                         continue
                     for l in mt["learning"]:
                         if (l["style"], l["cost"]) == (style, cost):

@@ -256,6 +256,7 @@ int RunSweepCommand(const SweepArgs& a) {
       }()
           .c_str(),
       a.out.c_str(), created ? "" : " (already expanded: unchanged)");
+  std::fflush(stdout);  // before the points' processes write
   const json m = ReadSweepManifest(a.out, true);
   if (a.slurm) return RunSlurm(a, a.out, m);
   if (!a.local) {
