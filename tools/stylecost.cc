@@ -346,6 +346,10 @@ int main(int argc, char** argv) {
         if (!run.file.empty())
           throw InputError("run: give an experiment file or --sweep, not both");
         if (point.index < 0) throw InputError("run --sweep: --index is required");
+        if (run.options.fresh || run.check_only || !run.video.empty())
+          throw InputError(
+              "run --sweep: --fresh, --check and --video do not apply to a sweep point (its "
+              "configuration is DIR/points/NNNN.yaml; expand another sweep to change it)");
         point.jobs = run.options.jobs;
         point.quiet = run.options.quiet;
         return RunSweepPointCommand(point);

@@ -169,6 +169,7 @@ TEST_CASE("stylecost sweep --local runs every point, and a bad point fails alone
   CHECK(m["points"][1]["status"] == "failed");
   CHECK(m["points"][1]["exit_code"] == 4);
   CHECK(m["points"][2]["status"] == "complete");
+  CHECK(m["points"][3]["status"] == "complete");
   const std::string csv = ReadFile(dir + "/sweep_metrics.csv");
   CHECK(csv.find("1,tiny-0001,failed,2,external,exit 5") != std::string::npos);
   CHECK(csv.find("happy.featurized.heldout_accuracy") != std::string::npos);
@@ -185,7 +186,7 @@ TEST_CASE("stylecost sweep --local runs every point, and a bad point fails alone
         ReadFile(dir + "/runs/tiny-0002/metrics.json"));
   const Run skip = Sh("run --sweep " + dir2 + " --index 2");
   CHECK(skip.out.find("complete, skipped") != std::string::npos);
-  const Run bad = Sh("run --sweep " + dir2 + " --index 3");
+  const Run bad = Sh("run --sweep " + dir2 + " --index 4");
   CHECK(bad.code == 2);
-  CHECK(bad.out.find("--index: expected 0 to 2") != std::string::npos);
+  CHECK(bad.out.find("--index: expected 0 to 3") != std::string::npos);
 }
