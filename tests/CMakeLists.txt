@@ -46,3 +46,10 @@ set_tests_properties(sweep.slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 add_test(NAME sweep.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/resume_test.sh
   $<TARGET_FILE:stylecost> ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep)
 set_tests_properties(sweep.resume PROPERTIES TIMEOUT 600)
+
+# The Python module (tools/python): pytest from Debian's python3-pytest, on the module built in
+# build/python; the CLI for the round trips.
+add_test(NAME python.pytest
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tools/python/tests)
+set_tests_properties(python.pytest PROPERTIES TIMEOUT 900
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STYLECOST_BINARY=$<TARGET_FILE:stylecost>;PYTHONDONTWRITEBYTECODE=1")

@@ -7,3 +7,6 @@ target_link_libraries(stylecost_commands PUBLIC stylecost_runner PRIVATE styleco
 target_compile_definitions(stylecost_commands PRIVATE STYLECOST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(stylecost stylecost.cc)
 target_link_libraries(stylecost PRIVATE stylecost_commands CLI11::CLI11)
+
+# The Python module `stylecost` (tools/python/README.md).
+add_subdirectory(python)

@@ -8,10 +8,13 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev liblapack-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
   python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev
+  pybind11-dev python3-dev python3-numpy
   )
-# The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver).
-# and runs a sweep under a real one-node Slurm (slurm-wlm, munge; tests/sweep/slurm_test.sh).
-if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium slurm-wlm munge); fi
+# The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver),
+# runs a sweep under a real one-node Slurm (slurm-wlm, munge; tests/sweep/slurm_test.sh) and
+# tests the Python module with pytest.
+if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium slurm-wlm munge
+  python3-pytest); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
