@@ -401,9 +401,18 @@ def sweep_plots(d):
     panels = list(dict.fromkeys((l["style"], l["cost"]) for _, mt in done for l in mt["learning"]))
     curve_series = list(dict.fromkeys(sweep_series(keys, p, budget) for p, _ in done))
     if panels:
-        fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False,
-                                 sharey=True)
-        for ax, (style, cost) in zip(axes[0], panels):
+        # A row per style, a column per cost type.
+        p_styles = list(dict.fromkeys(st for st, _ in panels))
+        p_costs = list(dict.fromkeys(c for _, c in panels))
+        fig, axes = plt.subplots(len(p_styles), len(p_costs),
+                                 figsize=(4.2 * len(p_costs), 2.9 * len(p_styles)),
+                                 squeeze=False, sharey=True)
+        for r, st in enumerate(p_styles):
+            for c, co in enumerate(p_costs):
+                if (st, co) not in panels:
+                    axes[r][c].set_visible(False)
+        for style, cost in panels:
+            ax = axes[p_styles.index(style)][p_costs.index(cost)]
             for s in curve_series:
                 curves = {}
                 for p, mt in done:
@@ -421,12 +430,15 @@ def sweep_plots(d):
                 ax.plot(x, [v[0] for v in b], "o-", color=colors[s], label="%s (%d)" % (s, n))
                 ax.fill_between(x, [v[1] for v in b], [v[2] for v in b], color=colors[s],
                                 alpha=0.2)
+                ax.set_xticks(x)
             ax.axhline(0.5, color="grey", lw=0.8, ls=":")
             ax.set_title("%s, %s" % (style, LABELS.get(cost, cost)), fontsize=9)
             ax.set_xlabel("labels")
             ax.grid(alpha=0.3)
-        axes[0][0].set_ylabel("held-out accuracy (median, 10-90%)")
+        for row in axes:
+            row[0].set_ylabel("held-out accuracy")
         axes[0][-1].legend(fontsize=7, loc="lower right")
+        fig.tight_layout()
         save_fig(d, fig, "plots/sweep_learning.png")
         plots.append(("plots/sweep_learning.png", "Held-out preference accuracy against labels: "
                       "median over the points of each series (seeds), band 10th to 90th "
