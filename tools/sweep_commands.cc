@@ -95,7 +95,8 @@ int RunLocal(const SweepArgs& a, const std::string& dir, const json& m) {
   fs::create_directories(dir + "/logs");
   const Progress progress(a.quiet);
   progress(
-      "sweep %s: %d points, %d complete before, %d to run, %d at once (learning jobs per point: %d); "
+      "sweep %s: %d points, %d complete before, %d to run, %d at once (learning jobs per point: "
+      "%d); "
       "logs in %s/logs/",
       dir.c_str(), n, already, static_cast<int>(todo.size()), a.parallel, jobs, dir.c_str());
   std::map<pid_t, std::pair<int, std::chrono::steady_clock::time_point>> running;

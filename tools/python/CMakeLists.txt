@@ -11,6 +11,9 @@ set_target_properties(stylecost_python PROPERTIES OUTPUT_NAME stylecost
 target_include_directories(stylecost_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(stylecost_python PRIVATE stylecost_commands stylecost_sim)
 target_compile_definitions(stylecost_python PRIVATE STYLECOST_VERSION="${PROJECT_VERSION}")
-set(STYLECOST_PYTHON_SITE "${Python_SITEARCH}" CACHE PATH "Where cmake --install puts the module")
+# The interpreter's site-packages for local installs (Debian: /usr/local/lib/python3.11/dist-packages).
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_paths()['platlib'])"
+  OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(STYLECOST_PYTHON_SITE "${_site}" CACHE PATH "Where cmake --install puts the module")
 install(TARGETS stylecost_python LIBRARY DESTINATION ${STYLECOST_PYTHON_SITE})
 

@@ -62,9 +62,9 @@ Eigen::MatrixXd Matrix(const py::handle& obj, const char* what, int rows, int co
                           (a.ndim() == 1 ? ",)" : ")"));
   }
   // Row-major [r, c] is column-major [c, r]: transpose into D x T.
-  Eigen::MatrixXd m = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                     Eigen::RowMajor>>(a.data(), a.shape(0),
-                                                                       a.shape(1));
+  Eigen::MatrixXd m =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          a.data(), a.shape(0), a.shape(1));
   for (Eigen::Index i = 0; i < m.size(); ++i)
     if (!std::isfinite(m.data()[i]))
       throw py::value_error(std::string(what) + ": expected finite values, found " +
@@ -212,7 +212,8 @@ double CostValue(const PyCost& c, const py::handle& wp) {
 py::tuple CostValueAndGradient(const PyCost& c, const py::handle& wp) {
   const int D = c.robot ? c.robot->dof() : -1;
   const Eigen::MatrixXd x =
-      D >= 0 ? Waypoints(wp, D) : Eigen::MatrixXd(Matrix(wp, "waypoints", -1, -1, "(T, D)").transpose());
+      D >= 0 ? Waypoints(wp, D)
+             : Eigen::MatrixXd(Matrix(wp, "waypoints", -1, -1, "(T, D)").transpose());
   Eigen::MatrixXd g;
   const double v = c.cost->Eval(x, &g);
   return py::make_tuple(v, Transposed(g));
@@ -366,7 +367,8 @@ py::tuple Plan(const PyTask& t, const py::handle& instance, const py::object& co
   if (T <= 0) T = t.task.T;
   if (!(duration > 0)) duration = t.task.duration;
   if (T < 3) throw py::value_error("T: expected at least 3 waypoints, got " + std::to_string(T));
-  if (T > 1000) throw py::value_error("T: expected at most 1000 waypoints, got " + std::to_string(T));
+  if (T > 1000)
+    throw py::value_error("T: expected at most 1000 waypoints, got " + std::to_string(T));
   const WeightedSumCost c = PlanCost(cost, lambda);
   PlannerOptions po;
   if (max_iterations > 0) po.max_iterations = max_iterations;
@@ -382,9 +384,8 @@ py::tuple Plan(const PyTask& t, const py::handle& instance, const py::object& co
   {
     py::gil_scoped_release release;
     PyTask& task = const_cast<PyTask&>(t);
-    std::unique_ptr<Planner> planner = max_iterations > 0
-                                           ? std::make_unique<Planner>(t.model->world(), po)
-                                           : task.TakePlanner();
+    std::unique_ptr<Planner> planner =
+        max_iterations > 0 ? std::make_unique<Planner>(t.model->world(), po) : task.TakePlanner();
     r = planner->Plan(c, inst.start, inst.goal, T, duration, t.task.name + "/" + inst.name, &traj,
                       init ? &*init : nullptr);
     if (max_iterations <= 0) task.GivePlanner(std::move(planner));
@@ -436,8 +437,10 @@ void Register(py::module_& m) {
       .def_property_readonly("name", [](const PyTask& t) { return t.task.name; })
       .def_property_readonly("file", [](const PyTask& t) { return t.task.file; })
       .def_property_readonly("scene_path", [](const PyTask& t) { return t.task.scene_path; })
-      .def_property_readonly("T", [](const PyTask& t) { return t.task.T; }, "waypoints")
-      .def_property_readonly("duration", [](const PyTask& t) { return t.task.duration; }, "s")
+      .def_property_readonly(
+          "T", [](const PyTask& t) { return t.task.T; }, "waypoints")
+      .def_property_readonly(
+          "duration", [](const PyTask& t) { return t.task.duration; }, "s")
       .def_property_readonly("dof", &PyTask::dof, "D, the arm's joints")
       .def_property_readonly("joint_names",
                              [](const PyTask& t) { return t.model->world().robot.joint_names; })
@@ -479,29 +482,30 @@ void Register(py::module_& m) {
   // Costs.
   py::class_<PyCost>(m, "Cost",
                      "A cost on waypoints ndarray[T, D] (rad): ssd(), FeaturizedCost, load_cost.")
-      .def_property_readonly("kind", [](const PyCost& c) { return c.kind; },
-                             "\"ssd\", \"featurized\" or \"neural\"")
+      .def_property_readonly(
+          "kind", [](const PyCost& c) { return c.kind; }, "\"ssd\", \"featurized\" or \"neural\"")
       .def_property_readonly(
           "style", [](const PyCost& c) { return c.style ? c.style->style : std::string(); })
-      .def_property_readonly("T",
-                             [](const PyCost& c) -> py::object {
-                               if (c.style && c.style->featurized) return py::int_(c.style->featurized->T());
-                               return py::none();
-                             },
-                             "waypoints a featurized cost expects (None: any)")
       .def_property_readonly(
-          "features",
-          [](const PyCost& c) {
-            return c.style && c.style->featurized ? c.style->featurized->feature_names()
-                                                  : std::vector<std::string>{};
-          })
-      .def_property_readonly("weights",
-                             [](const PyCost& c) -> py::object {
-                               if (c.style && c.style->featurized)
-                                 return ToArray(c.style->featurized->weights());
-                               return py::none();
-                             },
-                             "featurized: ndarray[k]")
+          "T",
+          [](const PyCost& c) -> py::object {
+            if (c.style && c.style->featurized) return py::int_(c.style->featurized->T());
+            return py::none();
+          },
+          "waypoints a featurized cost expects (None: any)")
+      .def_property_readonly("features",
+                             [](const PyCost& c) {
+                               return c.style && c.style->featurized
+                                          ? c.style->featurized->feature_names()
+                                          : std::vector<std::string>{};
+                             })
+      .def_property_readonly(
+          "weights",
+          [](const PyCost& c) -> py::object {
+            if (c.style && c.style->featurized) return ToArray(c.style->featurized->weights());
+            return py::none();
+          },
+          "featurized: ndarray[k]")
       .def_property_readonly(
           "weight_labels",
           [](const PyCost& c) {
@@ -518,9 +522,7 @@ void Register(py::module_& m) {
            "(C(x), dC/dx as ndarray[T, D]).")
       .def(
           "gradient",
-          [](const PyCost& c, const py::handle& wp) {
-            return CostValueAndGradient(c, wp)[1];
-          },
+          [](const PyCost& c, const py::handle& wp) { return CostValueAndGradient(c, wp)[1]; },
           py::arg("waypoints"), "dC/dx as ndarray[T, D] (exact).")
       .def(
           "save",
@@ -529,7 +531,8 @@ void Register(py::module_& m) {
             SaveStyleCost(path, *c.style, c.robot->joint_names);
           },
           py::arg("path"), "Writes the cost file (format stylecost.cost).")
-      .def("__repr__", [](const PyCost& c) { return "<stylecost.Cost " + c.cost->Describe() + ">"; });
+      .def("__repr__",
+           [](const PyCost& c) { return "<stylecost.Cost " + c.cost->Describe() + ">"; });
 
   m.def(
       "ssd",
@@ -540,10 +543,22 @@ void Register(py::module_& m) {
         return c;
       },
       "C_ssd(x) = sum_t ||x[t+1] - x[t]||^2 (rad^2), the paper's Eq. 2.");
-  m.def("FeaturizedCost", &MakeFeaturized, py::arg("task"), py::arg("features"),
-        py::arg("weights"), py::arg("T") = 10,
+  m.def("FeaturizedCost", &MakeFeaturized, py::arg("task"), py::arg("features"), py::arg("weights"),
+        py::arg("T") = 10,
         "w^T phi(x) on the task's arm: features from \"radius\", \"height\", \"orientation\", "
         "\"velocity\" (T - 1 values); weights ndarray[k] with k = feature_dimension(features, T).");
+  struct NeuralTag {};
+  py::class_<NeuralTag>(m, "NeuralCost", "Neural cost files (the MLP of Section II-E).")
+      .def_static(
+          "load",
+          [](const std::string& path, const PyTask& task) {
+            PyCost c = LoadCost(path, task);
+            if (c.kind != "neural")
+              throw py::value_error(path + ": kind: expected a neural cost file, got " + c.kind +
+                                    " (load_cost reads either)");
+            return c;
+          },
+          py::arg("path"), py::arg("task"), "A neural cost file on the task's arm, as a Cost.");
   m.def("feature_dimension", &FeatureDimension, py::arg("features"), py::arg("T") = 10);
   m.def("load_cost", &LoadCost, py::arg("path"), py::arg("task"),
         "A learned cost file (featurized or neural) on the task's arm.");
@@ -567,8 +582,9 @@ void Register(py::module_& m) {
 
   // Execution and rendering.
   py::class_<PyTracked>(m, "Tracked", "A motion executed in MuJoCo (simulate).")
-      .def_property_readonly("data", [](const PyTracked& t) { return TrackedDict(t.motion); },
-                             "the arrays and the report (see simulate)")
+      .def_property_readonly(
+          "data", [](const PyTracked& t) { return TrackedDict(t.motion); },
+          "the arrays and the report (see simulate)")
       .def_property_readonly("ok", [](const PyTracked& t) { return t.motion.report.ok(); });
   m.def(
       "simulate",
@@ -609,8 +625,9 @@ void Register(py::module_& m) {
           py::gil_scoped_release release;
           std::vector<const TrackedMotion*> ptrs;
           for (const auto& mo : motions) ptrs.push_back(&mo);
-          const std::vector<std::string> labels =
-              motions.size() == 2 ? std::vector<std::string>{"A", "B"} : std::vector<std::string>{""};
+          const std::vector<std::string> labels = motions.size() == 2
+                                                      ? std::vector<std::string>{"A", "B"}
+                                                      : std::vector<std::string>{""};
           const int still =
               ext == ".png" ? static_cast<int>(motions[0].duration * clip.fps / 2) : -1;
           s = RenderClip(*t.model, ptrs, labels, path, clip, still);
@@ -711,8 +728,9 @@ void Register(py::module_& m) {
         if (!queries.empty()) {
           const auto s = QueryStrategyFromString(queries);
           if (!s)
-            throw py::value_error("queries: expected random, information_gain or disagreement, got '" +
-                                  queries + "'");
+            throw py::value_error(
+                "queries: expected random, information_gain or disagreement, got '" + queries +
+                "'");
           (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *s;
         }
         o.label_log = label_log;
@@ -743,7 +761,8 @@ void Register(py::module_& m) {
               "rater: expected \"simulated\", a SimulatedRater or a callable(query) -> "
               "\"A\" | \"B\" | \"tie\"");
         }
-        std::vector<TrainingScene> scenes = LoadTrainingScenes(tasks, {}, PlannerOptions(), seed, "tasks");
+        std::vector<TrainingScene> scenes =
+            LoadTrainingScenes(tasks, {}, PlannerOptions(), seed, "tasks");
         TrainResult res;
         try {
           py::gil_scoped_release release;
@@ -806,7 +825,8 @@ void Register(py::module_& m) {
         ro.quiet = quiet;
         if (!video.empty()) {
           ro.video = VideoModeFromString(video);
-          if (!ro.video) throw py::value_error("video: expected off, fast or study, got '" + video + "'");
+          if (!ro.video)
+            throw py::value_error("video: expected off, fast or study, got '" + video + "'");
         }
         RunSummary s;
         std::optional<std::vector<std::string>> files;
@@ -827,7 +847,8 @@ void Register(py::module_& m) {
         d["plans"] = s.plans;
         d["plans_failed"] = s.plans_failed;
         d["warnings"] = s.warnings;
-        d["report"] = files ? py::object(py::str(s.out_dir + "/report.html")) : py::object(py::none());
+        d["report"] =
+            files ? py::object(py::str(s.out_dir + "/report.html")) : py::object(py::none());
         return d;
       },
       py::arg("path"), py::arg("out_dir") = "", py::arg("jobs") = -1, py::arg("fresh") = false,

@@ -84,6 +84,8 @@ def test_cost_value_and_gradient(carry, tmp_path):
     # Gradients against central differences, for every cost kind.
     loaded = sc.load_cost(path, carry)
     assert loaded.kind == "featurized" and np.array_equal(loaded.weights, w)
+    with pytest.raises(ValueError, match="expected a neural cost file"):
+        sc.NeuralCost.load(path, carry)
     for c in (cost, sc.ssd()):
         v, g = c.value_and_gradient(x)
         assert g.shape == x.shape and v == c.value(x)
@@ -99,6 +101,9 @@ def test_neural_cost_gradient(carry, tmp_path):
     cli("train", "--style", "sad", "--cost", "nn", "--labels", "4", "--tasks", "carry", "-o", path)
     nn = sc.load_cost(path, carry)
     assert nn.kind == "neural" and nn.style == "sad"
+    assert sc.NeuralCost.load(path, carry).value(sc.plan(carry, 0)[0]) == nn.value(
+        sc.plan(carry, 0)[0])
+    assert nn.weights is None and nn.T is None
     x, _ = sc.plan(carry, 1)
     v, g = nn.value_and_gradient(x)
     fd = finite_difference(nn, x)
