@@ -9,14 +9,26 @@
 namespace stylecost {
 
 struct Rule {
-  enum Kind { kAny, kPositive, kNonNegative, kProbability, kAtLeast, kUnitOpen } kind = kAny;
-  double lo = 0;  // kAtLeast
+  enum Kind {
+    kAny,
+    kPositive,
+    kNonNegative,
+    kProbability,
+    kAtLeast,
+    kUnitOpen,
+    kRange,
+    kPositiveAtMost
+  } kind = kAny;
+  double lo = 0;  // kAtLeast, kRange
+  double hi = 0;  // kRange, kPositiveAtMost
   static Rule Any() { return {}; }
   static Rule Positive() { return {kPositive}; }
   static Rule NonNegative() { return {kNonNegative}; }
   static Rule Probability() { return {kProbability}; }  // [0, 1]
   static Rule UnitOpen() { return {kUnitOpen}; }        // [0, 1)
   static Rule AtLeast(double lo) { return {kAtLeast, lo}; }
+  static Rule Range(double lo, double hi) { return {kRange, lo, hi}; }        // [lo, hi]
+  static Rule PositiveAtMost(double hi) { return {kPositiveAtMost, 0, hi}; }  // (0, hi]
 
   bool Accepts(double v) const {
     switch (kind) {
@@ -32,6 +44,10 @@ struct Rule {
         return v >= lo;
       case kUnitOpen:
         return v >= 0 && v < 1;
+      case kRange:
+        return v >= lo && v <= hi;
+      case kPositiveAtMost:
+        return v > 0 && v <= hi;
     }
     return false;
   }
@@ -47,16 +63,23 @@ struct Rule {
         return n + " >= 0";
       case kProbability:
         return n + " in [0, 1]";
-      case kAtLeast: {
-        std::string s = std::to_string(lo);
-        s.erase(s.find_last_not_of('0') + 1);
-        if (!s.empty() && s.back() == '.') s.pop_back();
-        return n + " >= " + s;
-      }
+      case kAtLeast:
+        return n + " >= " + Number(lo);
       case kUnitOpen:
         return n + " in [0, 1)";
+      case kRange:
+        return n + " in [" + Number(lo) + ", " + Number(hi) + "]";
+      case kPositiveAtMost:
+        return (integer ? "a positive integer" : "a positive number") + std::string(" <= ") +
+               Number(hi);
     }
     return n;
+  }
+  static std::string Number(double v) {
+    std::string s = std::to_string(v);
+    s.erase(s.find_last_not_of('0') + 1);
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
   }
 };
 

@@ -43,13 +43,42 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+struct TooDeep {};
+}  // namespace
+
+std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string* error,
+                                           int max_depth) {
+  using nlohmann::json;
+  const json::parser_callback_t cb = [max_depth](int depth, json::parse_event_t ev, json&) {
+    if ((ev == json::parse_event_t::object_start || ev == json::parse_event_t::array_start) &&
+        depth >= max_depth)
+      throw TooDeep{};
+    return true;
+  };
+  try {
+    return json::parse(text, cb);
+  } catch (const TooDeep&) {
+    if (error) *error = "nested deeper than " + std::to_string(max_depth) + " levels";
+  } catch (const json::exception& e) {  // syntax errors, number overflow (1e999)
+    if (error) *error = e.what();
+  }
+  return std::nullopt;
+}
+
+nlohmann::json ParseJson(const std::string& text, const std::string& what) {
+  std::string error;
+  auto j = TryParseJson(text, &error);
+  if (!j) throw InputError(what + ": not valid JSON: " + error);
+  return std::move(*j);
+}
+
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint) {
   const std::string text = ReadFile(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what() + (hint.empty() ? "" : " " + hint));
-  }
+  std::string error;
+  auto j = TryParseJson(text, &error);
+  if (!j) throw InputError(path + ": not valid JSON: " + error + (hint.empty() ? "" : " " + hint));
+  return std::move(*j);
 }
 
 }  // namespace stylecost

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 namespace stylecost {
@@ -12,7 +13,18 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 // Throws InputError naming the path when it cannot be read.
 std::string ReadFile(const std::string& path);
 // Reads and parses a JSON file. Throws InputError naming the path (and `hint`, appended to the
-// parser's message) when it cannot be read or is not valid JSON.
+// parser's message) when it cannot be read or is not valid JSON (ParseJson's rules).
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint = "");
+
+// JSON input nests at most this deep (objects and arrays): deeper documents are refused at
+// parse time, before the recursive copies and comparisons of nlohmann::json can overflow the
+// stack (a document nested 100,000 deep did).
+constexpr int kMaxJsonDepth = 64;
+// Parses JSON text; nullopt with *error set ("syntax error at byte 12: ...", "number overflow
+// ...", "nested deeper than 64 levels") when it is not valid or too deep.
+std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string* error,
+                                           int max_depth = kMaxJsonDepth);
+// The same; throws InputError "what: not valid JSON: ..." instead.
+nlohmann::json ParseJson(const std::string& text, const std::string& what);
 
 }  // namespace stylecost

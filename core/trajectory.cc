@@ -18,9 +18,13 @@ void Trajectory::Validate(const std::string& what) const {
   if (num_waypoints() < 3)
     throw InputError(what + ": expected at least 3 waypoints, got " +
                      std::to_string(num_waypoints()));
+  if (num_waypoints() > kMaxWaypoints)
+    throw InputError(what + ": expected at most " + std::to_string(kMaxWaypoints) +
+                     " waypoints, got " + std::to_string(num_waypoints()));
   if (!waypoints.allFinite()) throw InputError(what + ": waypoints contain NaN or infinity");
-  if (!(duration > 0.0) || !std::isfinite(duration))
-    throw InputError(what + ": duration must be a positive number of seconds, got " +
+  if (!(duration > 0.0) || !(duration <= kMaxDuration))
+    throw InputError(what + ": duration_s: expected a positive number of seconds <= " +
+                     std::to_string(static_cast<int>(kMaxDuration)) + ", got " +
                      std::to_string(duration));
 }
 

@@ -7,6 +7,11 @@
 
 namespace stylecost {
 
+// Bounds on every trajectory, task file and experiment (documented in tasks/README.md): more
+// waypoints or a longer motion is refused as bad input rather than allocated.
+constexpr int kMaxWaypoints = 1000;
+constexpr double kMaxDuration = 600;  // s
+
 struct Trajectory {
   Eigen::MatrixXd waypoints;  // D x T, column t is waypoint x[t] (radians)
   double duration = 3.0;      // seconds from x[0] to x[T-1]
@@ -16,7 +21,8 @@ struct Trajectory {
   // Time of waypoint t (s): t * duration / (T - 1).
   double time(int t) const;
   std::vector<double> times() const;
-  // Throws InputError naming `what` when T < 3, a value is not finite or duration <= 0.
+  // Throws InputError naming `what` when T < 3 or T > kMaxWaypoints, a value is not finite,
+  // or duration is not in (0, kMaxDuration] s.
   void Validate(const std::string& what) const;
 };
 

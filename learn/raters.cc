@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/file_util.h"
 
 namespace stylecost {
 
@@ -194,8 +195,9 @@ nlohmann::json MotionJson(const TrackedMotion& m, const std::string& video) {
 
 }  // namespace
 
-std::string ExternalRater::QueryLine(const RaterQuery& q) {
+std::string ExternalRater::QueryLine(const RaterQuery& q, int protocol) {
   nlohmann::json j = {{"type", "query"},
+                      {"protocol", protocol},
                       {"id", q.id},
                       {"style", q.style},
                       {"question", StyleQuestion(q.style)},
@@ -206,10 +208,12 @@ std::string ExternalRater::QueryLine(const RaterQuery& q) {
   return j.dump() + "\n";
 }
 
-ExternalRater::ExternalRater(std::string command, double timeout_s)
-    : command_(std::move(command)), timeout_s_(timeout_s) {
+ExternalRater::ExternalRater(std::string command, double timeout_s, int protocol)
+    : command_(std::move(command)), timeout_s_(timeout_s), protocol_(protocol) {
   if (command_.empty()) throw InputError("external rater: no command given");
   if (!(timeout_s_ > 0)) throw InputError("external rater: timeout must be positive");
+  if (protocol_ != 1 && protocol_ != 2)
+    throw InputError("external rater: protocol: expected 1 or 2, got " + std::to_string(protocol_));
   signal(SIGPIPE, SIG_IGN);  // a crashed rater must become an error, not kill us
   Start();
 }
@@ -222,6 +226,7 @@ void ExternalRater::Start() {
   pid_ = fork();
   if (pid_ < 0) throw RaterError("external rater: fork failed");
   if (pid_ == 0) {
+    setpgid(0, 0);  // its own process group: Stop() ends the program and everything it started
     dup2(in[0], 0);
     dup2(out[1], 1);
     close(in[0]);
@@ -231,6 +236,7 @@ void ExternalRater::Start() {
     execl("/bin/sh", "sh", "-c", command_.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  setpgid(pid_, pid_);  // also here: no race with the child's own call
   close(in[0]);
   close(out[1]);
   to_child_ = in[1];
@@ -245,16 +251,15 @@ void ExternalRater::Stop() {
   if (from_child_ >= 0) close(from_child_);
   to_child_ = from_child_ = -1;
   if (pid_ > 0) {
-    // Give it a moment to exit on EOF, then kill it.
-    for (int i = 0; i < 20; ++i) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
-      usleep(5000);
+    // Give it a moment to exit on EOF, then kill its process group (the shell and whatever it
+    // started: a program that closed its output but kept running included).
+    bool exited = false;
+    for (int i = 0; i < 20 && !exited; ++i) {
+      exited = waitpid(pid_, nullptr, WNOHANG) == pid_;
+      if (!exited) usleep(5000);
     }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
+    kill(-pid_, SIGKILL);
+    if (!exited) waitpid(pid_, nullptr, 0);
     pid_ = -1;
   }
 }
@@ -262,7 +267,7 @@ void ExternalRater::Stop() {
 Choice ExternalRater::Answer(const RaterQuery& q) {
   const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
   if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
-  const std::string line = QueryLine(q);
+  const std::string line = QueryLine(q, protocol_);
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
   auto left_ms = [&] {
@@ -297,10 +302,9 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
     if (nl != std::string::npos) {
       const std::string ans = buffer_.substr(0, nl);
       buffer_.erase(0, nl + 1);
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(ans);
-      } catch (const nlohmann::json::parse_error&) {
+      const std::optional<nlohmann::json> parsed = TryParseJson(ans, nullptr);
+      const nlohmann::json j = parsed ? *parsed : nlohmann::json();
+      if (!parsed) {
         Stop();
         throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
                          "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
@@ -308,10 +312,25 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
       const std::string c = j.is_object() && j.contains("choice") && j["choice"].is_string()
                                 ? j["choice"].get<std::string>()
                                 : "";
-      if (const auto choice = ChoiceFromString(c)) return *choice;
-      Stop();
-      throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
-                       "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
+      const auto choice = ChoiceFromString(c);
+      if (!choice) {
+        Stop();
+        throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) + "' (expected {" +
+                         (protocol_ == 2 ? "\"id\": " + std::to_string(q.id) + ", " : "") +
+                         "\"choice\": \"A\" | \"B\" | \"tie\"})");
+      }
+      if (protocol_ == 2) {
+        const bool has_id = j.contains("id") && j["id"].is_number_integer();
+        if (!has_id || j["id"].get<long long>() != q.id) {
+          Stop();
+          throw RaterError(ctx + ": the answer '" + ans.substr(0, 200) + "' " +
+                           (has_id ? "is for query " + std::to_string(j["id"].get<long long>())
+                                   : std::string("carries no \"id\"")) +
+                           " (protocol 2: every answer echoes its query's id; give the rater "
+                           "protocol: 1 for answers without ids)");
+        }
+      }
+      return *choice;
     }
     if (left_ms() <= 0) {
       Stop();
@@ -324,12 +343,20 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
     char buf[65536];
     const ssize_t n = read(from_child_, buf, sizeof buf);
     if (n <= 0) {
+      // Its output is closed: wait for its exit status, but never past the deadline (a program
+      // that closed its output may keep running; Stop() then ends its process group).
       int status = 0;
-      std::string how = "closed its output";
-      if (pid_ > 0 && waitpid(pid_, &status, 0) == pid_) {
-        pid_ = -1;
-        how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                                : "was killed by signal " + std::to_string(WTERMSIG(status));
+      std::string how = "closed its output (and kept running)";
+      for (;;) {
+        if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
+          kill(-pid_, SIGKILL);  // anything it left behind
+          pid_ = -1;
+          how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                  : "was killed by signal " + std::to_string(WTERMSIG(status));
+          break;
+        }
+        if (left_ms() <= 0 || pid_ <= 0) break;
+        usleep(std::min(10000, 1000 * std::max(1, left_ms())));
       }
       Stop();
       throw RaterError(ctx + ": the rater " + how + " before answering");

@@ -119,20 +119,26 @@ class SimulatedRater final : public Rater {
 
 // Runs `command` through /bin/sh once and keeps it running; writes one query per line to its
 // stdin, reads one answer per line from its stdout within timeout_s.
+// Protocol 2 (the default): every query carries "protocol": 2 and its "id"; an answer must echo
+// the id ({"id": 3, "choice": "A"}), else the answer is refused (RaterError naming the query):
+// an extra or missing line can no longer shift answers onto other queries. Protocol 1 (answers
+// without ids, taken in order) only when asked for explicitly. The program runs in its own
+// process group, which is killed when the rater stops (timeout, bad answer, end of training).
 class ExternalRater final : public Rater {
  public:
-  ExternalRater(std::string command, double timeout_s = 30);
+  ExternalRater(std::string command, double timeout_s = 30, int protocol = 2);
   ~ExternalRater() override;
   Choice Answer(const RaterQuery& q) override;
   std::string Describe() const override { return "external: " + command_; }
   // The query line (one JSON object) sent for q.
-  static std::string QueryLine(const RaterQuery& q);
+  static std::string QueryLine(const RaterQuery& q, int protocol = 2);
 
  private:
   void Start();
   void Stop();
   std::string command_;
   double timeout_s_;
+  int protocol_;
   pid_t pid_ = -1;
   int to_child_ = -1, from_child_ = -1;
   std::string buffer_;
@@ -154,6 +160,7 @@ struct RaterConfig {
   double tie_band = 0;    // simulated: |score difference| below this is a tie
   std::string command;    // external: run through /bin/sh
   double timeout_s = 30;  // external: per answer; human: per batch (0: none)
+  int protocol = 2;       // external: 2 (answers echo the query id) or 1 (no ids, in order)
   template <class V>
   void Visit(V& v) {
     v("kind", kind);
@@ -162,6 +169,7 @@ struct RaterConfig {
     v("tie_band", tie_band, Rule::NonNegative());
     v("command", command);
     v("timeout_s", timeout_s, Rule::NonNegative());
+    v("protocol", protocol, Rule::Range(1, 2));
   }
 };
 

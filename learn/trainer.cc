@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "learn/fnv.h"
 #include "tasks/task.h"
 
@@ -85,9 +86,10 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
     const size_t nl = text.find('\n', pos);
     const bool last = nl == std::string::npos || nl + 1 == text.size();
     const std::string s = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    nlohmann::json j = nlohmann::json::parse(s, nullptr, false);
-    const bool ok = nl != std::string::npos && !j.is_discarded() && j.is_object() &&
-                    j.contains("query") && j["query"].is_number_integer() && j.contains("choice") &&
+    const std::optional<nlohmann::json> parsed = TryParseJson(s, nullptr);
+    const nlohmann::json j = parsed ? *parsed : nlohmann::json();
+    const bool ok = nl != std::string::npos && parsed && j.is_object() && j.contains("query") &&
+                    j["query"].is_number_integer() && j.contains("choice") &&
                     j["choice"].is_string();
     if (!ok) {
       if (last) break;  // a crash cut the final write short: that answer was never committed

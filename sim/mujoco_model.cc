@@ -143,6 +143,14 @@ MujocoModel::~MujocoModel() {
   if (m_) mj_deleteModel(m_);
 }
 
+std::string MjName(const mjModel* m, int type, int id) {
+  const char* n = mj_id2name(m, type, id);
+  if (n && *n) return n;
+  if (type == mjOBJ_BODY && id == 0) return "world";
+  const char* kind = mju_type2Str(type);
+  return std::string(kind ? kind : "object") + "#" + std::to_string(id);
+}
+
 void MujocoModel::Build() {
   const mjModel* m = m_;
   name_ = m->names;  // the model name comes first in the names buffer
@@ -156,11 +164,11 @@ void MujocoModel::Build() {
   std::vector<int> body_index(m->nbody, -1);
   for (int j = 0; j < m->njnt; ++j) {
     const char* jn = mj_id2name(m, mjOBJ_JOINT, j);
-    if (m->jnt_type[j] != mjJNT_HINGE)
-      bad(std::string("joint ") + (jn ? jn : "?") + ": only hinge joints are supported");
+    const std::string jname = jn && *jn ? jn : ("joint" + std::to_string(j));
+    if (m->jnt_type[j] != mjJNT_HINGE) bad("joint " + jname + ": only hinge joints are supported");
     if (m->jnt_qposadr[j] != j || m->qpos0[j] != 0.0)
-      bad(std::string("joint ") + (jn ? jn : "?") + ": expected qpos0 = 0 and one joint per body");
-    r.joint_names.push_back(jn ? jn : ("joint" + std::to_string(j)));
+      bad("joint " + jname + ": expected qpos0 = 0 and one joint per body");
+    r.joint_names.push_back(jname);
   }
   const int D = m->njnt;
   r.lower.resize(D);
@@ -172,10 +180,9 @@ void MujocoModel::Build() {
   for (int b = 1; b < m->nbody; ++b) {
     if (m->body_weldid[b] == 0) continue;  // static
     if (m->body_jntnum[b] > 1)
-      bad(std::string("body ") + mj_id2name(m, mjOBJ_BODY, b) +
-          ": more than one joint per body is not supported");
+      bad("body " + MjName(m, mjOBJ_BODY, b) + ": more than one joint per body is not supported");
     Body body;
-    body.name = mj_id2name(m, mjOBJ_BODY, b);
+    body.name = MjName(m, mjOBJ_BODY, b);
     const int p = m->body_parentid[b];
     body.pose_in_parent = Pose(m->body_pos + 3 * b, m->body_quat + 4 * b);
     if (m->body_weldid[p] != 0) {
@@ -223,10 +230,8 @@ void MujocoModel::Build() {
       const bool arm = m->body_weldid[b] != 0;
       if (arm != (pass == 0)) continue;
       Shape s;
-      const char* gn = mj_id2name(m, mjOBJ_GEOM, g);
-      s.name = gn ? gn : ("geom" + std::to_string(g));
-      const char* bn = mj_id2name(m, mjOBJ_BODY, b);
-      s.body_name = bn ? bn : (b == 0 ? "world" : "body" + std::to_string(b));
+      s.name = MjName(m, mjOBJ_GEOM, g);
+      s.body_name = MjName(m, mjOBJ_BODY, b);
       switch (m->geom_type[g]) {
         case mjGEOM_SPHERE:
           s.type = Shape::Type::kSphere;
@@ -299,8 +304,8 @@ std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::V
     const mjContact& con = d->contact[c];
     if (con.dist >= 0) continue;
     std::ostringstream os;
-    os << mj_id2name(m, mjOBJ_GEOM, con.geom1) << " / " << mj_id2name(m, mjOBJ_GEOM, con.geom2)
-       << " (" << con.dist << " m)";
+    os << MjName(m, mjOBJ_GEOM, con.geom1) << " / " << MjName(m, mjOBJ_GEOM, con.geom2) << " ("
+       << con.dist << " m)";
     out.push_back(os.str());
   }
   return out;
@@ -324,7 +329,7 @@ MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::Matri
       hit = true;
       if (out.first_contact.empty()) {
         std::ostringstream os;
-        os << mj_id2name(m, mjOBJ_GEOM, con.geom1) << " / " << mj_id2name(m, mjOBJ_GEOM, con.geom2)
+        os << MjName(m, mjOBJ_GEOM, con.geom1) << " / " << MjName(m, mjOBJ_GEOM, con.geom2)
            << " at phase " << tau;
         out.first_contact = os.str();
       }

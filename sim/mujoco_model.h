@@ -61,4 +61,9 @@ std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::V
 // End-effector pose from MuJoCo (for cross-checks against core's forward kinematics).
 Eigen::Isometry3d MujocoEePose(const MujocoModel& model, const Eigen::VectorXd& q);
 
+// The name of MuJoCo object `id` of type `type` (an mjtObj), or, for an unnamed object, a
+// generated one: "world" for body 0, else "<kind>#<id>" ("body#5", "geom#12"). MuJoCo accepts
+// unnamed bodies, geoms and cameras; mj_id2name returns NULL for them.
+std::string MjName(const mjModel_* m, int type, int id);
+
 }  // namespace stylecost

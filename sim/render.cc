@@ -78,7 +78,7 @@ Renderer::Renderer(const MujocoModel& model, int panel_width, int height, int pa
     if (id < 0) {
       std::string names;
       for (int c = 0; c < r.m->ncam; ++c)
-        names += (names.empty() ? "" : ", ") + std::string(mj_id2name(r.m, mjOBJ_CAMERA, c));
+        names += (names.empty() ? "" : ", ") + MjName(r.m, mjOBJ_CAMERA, c);
       throw InputError(model.path() + ": no camera named '" + camera + "' (it has: " + names + ")");
     }
     r.cam.type = mjCAMERA_FIXED;

@@ -128,11 +128,7 @@ void ContactLog::Add(const mjModel* m, const mjData* d, double t) {
     auto [it, fresh] = events_.try_emplace(key);
     ContactEvent& ev = it->second;
     if (fresh) {
-      auto name = [&](mjtObj type, int id) {
-        const char* n = mj_id2name(m, type, id);
-        return std::string(
-            n ? n : (type == mjOBJ_BODY && id == 0 ? "world" : "#" + std::to_string(id)));
-      };
+      auto name = [&](mjtObj type, int id) { return MjName(m, type, id); };
       ev.geom1 = name(mjOBJ_GEOM, key.first);
       ev.geom2 = name(mjOBJ_GEOM, key.second);
       ev.body1 = name(mjOBJ_BODY, m->geom_bodyid[key.first]);

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/trajectory.h"
 #include "tasks/yaml_util.h"
 
 namespace fs = std::filesystem;
@@ -85,12 +86,17 @@ Task LoadTask(const std::string& path, const std::string& assets_dir) {
                "); expected carry, place, handover or a path to an .xml file");
   if (y.Has(r, "T")) {
     task.T = y.Integer(r["T"], "T");
-    if (task.T < 3) y.Fail(r["T"], "T", "expected an integer >= 3, got " + std::to_string(task.T));
+    if (task.T < 3 || task.T > kMaxWaypoints)
+      y.Fail(r["T"], "T",
+             "expected an integer in [3, " + std::to_string(kMaxWaypoints) + "], got " +
+                 std::to_string(task.T));
   }
   if (y.Has(r, "duration")) {
     task.duration = y.Number(r["duration"], "duration");
-    if (!(task.duration > 0))
-      y.Fail(r["duration"], "duration", "expected a positive number of seconds");
+    if (!(task.duration > 0) || !(task.duration <= kMaxDuration))
+      y.Fail(r["duration"], "duration",
+             "expected a positive number of seconds <= " +
+                 std::to_string(static_cast<int>(kMaxDuration)));
   }
   if (y.Has(r, "instances")) {
     const YAML::Node inst = r["instances"];

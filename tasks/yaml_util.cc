@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "core/error.h"
 
@@ -17,6 +18,36 @@ YamlReader::YamlReader(const std::string& path) : path_(path) {
   } catch (const YAML::BadFile&) {
     throw InputError(path + ": cannot open file");
   }
+  CheckKeys(root_, "", 0);
+}
+
+YamlReader::YamlReader(std::string path, YAML::Node root)
+    : path_(std::move(path)), root_(std::move(root)) {
+  CheckKeys(root_, "", 0);
+}
+
+void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth) const {
+  if (depth > 64) Fail(n, at.empty() ? "document" : at, "nested deeper than 64 levels");
+  if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i)
+      CheckKeys(n[i], at + "[" + std::to_string(i) + "]", depth + 1);
+  } else if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        Fail(kv.first, at.empty() ? "key" : at,
+             std::string("a key must be text, got a ") +
+                 (kv.first.IsSequence() ? "list"
+                  : kv.first.IsMap()    ? "mapping"
+                                        : "null") +
+                 " (write the key itself, e.g. seed: 1)");
+      const std::string k = kv.first.Scalar();
+      const std::string full = at.empty() ? k : at + "." + k;
+      if (!seen.insert(k).second)
+        Fail(kv.first, full, "duplicate key (each key may appear once in a mapping)");
+      CheckKeys(kv.second, full, depth + 1);
+    }
+  }
 }
 
 void YamlReader::Fail(const YAML::Node& node, const std::string& key,
@@ -29,7 +60,7 @@ void YamlReader::ExpectMap(const YAML::Node& node, const std::string& key,
                            std::initializer_list<const char*> allowed) const {
   if (!node.IsMap()) Fail(node, key, "expected a mapping");
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
     bool ok = false;
     for (const char* a : allowed) ok |= k == a;
     if (!ok) {

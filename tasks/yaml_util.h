@@ -13,9 +13,12 @@ namespace stylecost {
 class YamlReader {
  public:
   // Parses the file; throws InputError for a missing file or a YAML syntax error (with line).
+  // Every document is checked whole first: map keys must be text (a key that is a list or a
+  // mapping is an error, not a yaml-cpp conversion failure), no key may repeat in a mapping
+  // (yaml-cpp would silently keep the first), and nesting stops at 64 levels.
   explicit YamlReader(const std::string& path);
   // A document built in memory (a sweep's point): errors and relative paths name `path`.
-  YamlReader(std::string path, YAML::Node root) : path_(std::move(path)), root_(std::move(root)) {}
+  YamlReader(std::string path, YAML::Node root);
   const YAML::Node& root() const { return root_; }
   const std::string& path() const { return path_; }
 
@@ -34,6 +37,7 @@ class YamlReader {
   Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key, int size = -1) const;
 
  private:
+  void CheckKeys(const YAML::Node& n, const std::string& at, int depth) const;
   std::string path_;
   YAML::Node root_;
 };

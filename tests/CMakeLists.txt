@@ -14,7 +14,7 @@ catch_discover_tests(stylecost_core_tests EXTRA_ARGS -w NoTests)
 add_executable(stylecost_tests
   learn/learn_test.cc learn/active_test.cc learn/experiment_test.cc learn/people_test.cc learn/study_stats_test.cc
   learn/runner_test.cc learn/sweep_test.cc sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
-  tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc)
+  tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 target_link_libraries(stylecost_tests PRIVATE stylecost_commands mujoco::mujoco Catch2::Catch2WithMain
   PkgConfig::TEST_SQLITE3)
@@ -48,8 +48,11 @@ add_test(NAME sweep.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/resume
 set_tests_properties(sweep.resume PROPERTIES TIMEOUT 600)
 
 # The Python module (tools/python): pytest from Debian's python3-pytest, on the module built in
-# build/python; the CLI for the round trips.
-add_test(NAME python.pytest
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tools/python/tests)
-set_tests_properties(python.pytest PROPERTIES TIMEOUT 900
-  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STYLECOST_BINARY=$<TARGET_FILE:stylecost>;PYTHONDONTWRITEBYTECODE=1")
+# build/python; the CLI for the round trips. The GIL test times two threads against one, so it
+# runs alone (RUN_SERIAL): another test on the second core would take the parallelism away.
+set(PYTEST /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tools/python/tests)
+set(PYTEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STYLECOST_BINARY=$<TARGET_FILE:stylecost>;PYTHONDONTWRITEBYTECODE=1")
+add_test(NAME python.pytest COMMAND ${PYTEST} -k "not releases_the_gil")
+add_test(NAME python.gil COMMAND ${PYTEST} -k "releases_the_gil")
+set_tests_properties(python.pytest python.gil PROPERTIES TIMEOUT 900 ENVIRONMENT "${PYTEST_ENV}")
+set_tests_properties(python.gil PROPERTIES RUN_SERIAL TRUE)

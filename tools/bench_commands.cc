@@ -43,6 +43,7 @@ int RunBench(const BenchArgs& a) {
     const double gen_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
     WeightedSumCost cost = MakeCost(a.cost, model->world().robot, a.lambda);
+    for (int T : a.T) MakeCost(a.cost, model->world().robot, a.lambda, T);  // T must fit the cost
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
       std::vector<double> times, iters, evals, checks, queries;  // ms; eval: costs, constraints

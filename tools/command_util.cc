@@ -10,10 +10,15 @@
 
 namespace stylecost {
 
-WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda) {
+WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, double lambda, int T) {
   if (name == "ssd") return PlanningCost(nullptr, 1.0);
   if (std::filesystem::path(name).extension() == ".json") {
     const StyleCost style = LoadStyleCost(name, std::make_shared<RobotModel>(robot));
+    if (T > 0 && style.featurized && style.featurized->T() != T)
+      throw InputError(name + ": T: the featurized cost was learned for T = " +
+                       std::to_string(style.featurized->T()) + " waypoints, but the plan has " +
+                       std::to_string(T) + " (give --T " + std::to_string(style.featurized->T()) +
+                       ", or learn the cost with --T " + std::to_string(T) + ")");
     return PlanningCost(&style, lambda);
   }
   throw InputError("--cost: unknown cost '" + name + "' (expected ssd or a .json cost file)");

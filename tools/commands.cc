@@ -51,7 +51,7 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
   const auto instances = ResolveInstances(task, world, seed);
   const int T = T_override > 0 ? T_override : task.T;
   const double duration = duration_override > 0 ? duration_override : task.duration;
-  WeightedSumCost cost = MakeCost(cost_name, world.robot, lambda);
+  WeightedSumCost cost = MakeCost(cost_name, world.robot, lambda, T);
   Planner planner(world, popt);
   bool found = only.empty();
   int failures = 0;
@@ -209,6 +209,7 @@ int RunTrain(const TrainArgs& a) {
   rc.beta = a.beta;
   rc.lapse = a.lapse;
   rc.command = a.command;
+  rc.protocol = a.protocol;
   RaterSetup rs;
   rs.style = o.style;
   rs.seed = o.seed;

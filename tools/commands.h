@@ -94,6 +94,7 @@ struct TrainArgs {
   std::string out;
   std::string rater = "simulated";  // or "external"
   std::string command;              // external rater program
+  int protocol = 2;                 // external rater protocol (learn/raters.h)
   double beta = 5, lapse = 0.05;    // simulated rater
 };
 int RunTrain(const TrainArgs& a);

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   p->add_option("--T", plan.T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));
   p->add_option("--duration", plan.duration, "Seconds (default: the task's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-3, 600.0));
   p->add_option("-o,--out", plan.out, "Output .json (one instance) or directory");
   p->add_option("--seed", plan.seed, "Seed for inverse kinematics restarts");
   p->add_flag("-q,--quiet", plan.quiet, "Print only the summary table");
@@ -153,6 +153,9 @@ int main(int argc, char** argv) {
   t->add_option("--rater", tr.rater, "simulated or external")
       ->check(CLI::IsMember({"simulated", "external"}));
   t->add_option("--rater-command", tr.command, "External rater program (run by /bin/sh)");
+  t->add_option("--rater-protocol", tr.protocol,
+                "External rater protocol: 2 (answers echo the query id) or 1 (no ids)")
+      ->check(CLI::Range(1, 2));
   t->add_option("--beta", tr.beta, "Simulated rater rationality")->check(CLI::NonNegativeNumber);
   t->add_option("--lapse", tr.lapse, "Simulated rater lapse rate")->check(CLI::Range(0.0, 1.0));
   t->add_option("--labels", tr.options.labels, "Label budget")->check(CLI::Range(1, 100000));

@@ -49,8 +49,9 @@ bool GoodName(const std::string& s) {
 
 // Parses a JSON object body; on failure replies 400 and returns false.
 bool ParseBody(const httplib::Request& req, httplib::Response& res, json* out) {
-  *out = json::parse(req.body, nullptr, false);
-  if (out->is_discarded() || !out->is_object()) {
+  std::optional<json> parsed = TryParseJson(req.body, nullptr);
+  if (parsed) *out = std::move(*parsed);
+  if (!parsed || !out->is_object()) {
     Error(res, 400, "malformed request body: expected a JSON object");
     return false;
   }

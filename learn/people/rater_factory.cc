@@ -15,7 +15,7 @@ std::unique_ptr<Rater> MakeRater(const RaterConfig& c, const RaterSetup& s,
     case RaterKind::kExternal:
       if (c.command.empty())
         throw InputError(field + ".command: an external rater needs a command");
-      return std::make_unique<ExternalRater>(c.command, c.timeout_s);
+      return std::make_unique<ExternalRater>(c.command, c.timeout_s, c.protocol);
     case RaterKind::kHuman: {
       if (s.run_dir.empty() || s.job.empty())
         throw InputError(field +

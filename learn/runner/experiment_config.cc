@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/style_features.h"
+#include "core/trajectory.h"
 #include "learn/runner/config_io.h"
 #include "learn/style_cost.h"
 #include "tasks/task.h"
@@ -70,7 +71,7 @@ TraitWeights ReadTraits(const YamlReader& r, const YAML::Node& t, const std::str
   TraitWeights w;
   const auto& names = TraitWeights::Names();
   for (const auto& kv : t) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
     const auto it = std::find(names.begin(), names.end(), k);
     if (it == names.end()) {
       std::string list;
@@ -312,8 +313,8 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
   v("robot", c.robot);
   v("batch", c.batch, Rule::AtLeast(1));
   v("lambda", c.lambda, Rule::NonNegative());
-  v("T", c.T, Rule::AtLeast(3));
-  v("duration", c.duration, Rule::Positive());
+  v("T", c.T, Rule::Range(3, kMaxWaypoints));
+  v("duration", c.duration, Rule::PositiveAtMost(kMaxDuration));
   v("video", c.video);
   v("jobs", c.jobs, Rule::AtLeast(0));
   v.Custom(

@@ -100,7 +100,7 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
              Catch::Contains("bad.yaml:7: styles[0].labels: expected a positive label budget"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nT: 2")),
-             Catch::Contains("bad.yaml:3: T: expected an integer >= 3, got 2"));
+             Catch::Contains("bad.yaml:3: T: expected an integer in [3, 1000], got 2"));
   CHECK_THAT(ConfigError(Replace(kSmall, "  - task: handover",
                                  "  - task: handover\n    train: [table_left_to_person]\n"
                                  "    held_out: [held_out_table_to_person, table_left_to_person]")),
@@ -308,10 +308,14 @@ while IFS= read -r line; do
   echo "$id" >> "$dir/asked.txt"
   if [ -f "$dir/armed" ] && [ "$n" -ge 7 ]; then
     rm -f "$dir/armed"
-    pg=$(cut -d' ' -f5 /proc/$$/stat)
+    # The run's process group: the rater has its own, so go up to the first other one.
+    me=$(cut -d' ' -f5 /proc/$$/stat)
+    p=$PPID
+    pg=$(cut -d' ' -f5 /proc/$p/stat)
+    while [ "$pg" = "$me" ]; do p=$(cut -d' ' -f4 /proc/$p/stat); pg=$(cut -d' ' -f5 /proc/$p/stat); done
     kill -KILL -"$pg"
   fi
-  echo '{"choice": "A"}'
+  echo "{\"id\": $id, \"choice\": \"A\"}"
 done
 )");
   std::string cfg =

@@ -1,5 +1,7 @@
 // Learning from preferences: recovering known costs, queries, raters, cost files.
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -250,14 +252,16 @@ TEST_CASE("External raters: the protocol, a crash, garbage, a timeout") {
   CHECK(line["a"]["video"].is_null());
 
   // A rater that reads the query and answers by the style it was asked about.
+  // Protocol 1 (answers without ids, asked for explicitly).
   ExternalRater ok(
-      R"(while read -r line; do case "$line" in *'"style":"sad"'*) echo '{"choice": "B"}';; *) echo '{"choice": "tie"}';; esac; done)");
+      R"(while read -r line; do case "$line" in *'"style":"sad"'*) echo '{"choice": "B"}';; *) echo '{"choice": "tie"}';; esac; done)",
+      30, 1);
   CHECK(ok.Answer(q) == Choice::kB);
   q.style = "happy";
   CHECK(ok.Answer(q) == Choice::kTie);
   CHECK(ok.Answer(q) == Choice::kTie);  // the same process answers again
 
-  ExternalRater crash(R"(read -r line; echo '{"choice": "A"}'; read -r line; exit 3)");
+  ExternalRater crash(R"(read -r line; echo '{"id": 7, "choice": "A"}'; read -r line; exit 3)");
   CHECK(crash.Answer(q) == Choice::kA);
   CHECK_THROWS_WITH(crash.Answer(q), Catch::Contains("exited with status 3 before answering"));
   ExternalRater garbage(R"(read -r line; echo 'hello')");
@@ -266,6 +270,47 @@ TEST_CASE("External raters: the protocol, a crash, garbage, a timeout") {
   CHECK_THROWS_WITH(wrong.Answer(q), Catch::Contains("malformed answer"));
   ExternalRater slow("sleep 5", 0.3);
   CHECK_THROWS_WITH(slow.Answer(q), Catch::Contains("no answer within"));
+
+  // Protocol 2 (the default): the query carries its protocol; an answer must echo its id.
+  CHECK(nlohmann::json::parse(ExternalRater::QueryLine(q))["protocol"] == 2);
+  ExternalRater echo(
+      R"(while read -r line; do id=$(printf '%s' "$line" | sed -n 's/.*"id":\([0-9]*\).*/\1/p'); echo "{\"id\": $id, \"choice\": \"B\"}"; done)");
+  CHECK(echo.Answer(q) == Choice::kB);
+  ExternalRater no_id(R"(read -r line; echo '{"choice": "A"}')");
+  CHECK_THROWS_WITH(no_id.Answer(q),
+                    Catch::Contains("query 7") && Catch::Contains("carries no \"id\""));
+  ExternalRater wrong_id(R"(read -r line; echo '{"id": 6, "choice": "A"}')");
+  CHECK_THROWS_WITH(wrong_id.Answer(q), Catch::Contains("is for query 6"));
+  // A doubled answer (../shared/repro/rater_double_answer.py): the extra line is refused at the
+  // next query instead of shifting every later label.
+  ExternalRater twice(
+      R"(while read -r line; do id=$(printf '%s' "$line" | sed -n 's/.*"id":\([0-9]*\).*/\1/p'); echo "{\"id\": $id, \"choice\": \"A\"}"; echo "{\"id\": $id, \"choice\": \"A\"}"; done)");
+  CHECK(twice.Answer(q) == Choice::kA);
+  q.id = 8;
+  CHECK_THROWS_WITH(twice.Answer(q), Catch::Contains("is for query 7"));
+}
+
+TEST_CASE("The external-rater timeout holds when the rater closes its output and keeps running") {
+  // ../shared/repro/rater_closes_stdout.py: EOF on its output, but the program lives on (exec:
+  // no shell in between). The answer must fail within the timeout, and the process group die.
+  RaterQuery q;
+  TrackedMotion m;
+  m.duration = 1;
+  q.a = q.b = &m;
+  q.id = 1;
+  q.style = "sad";
+  const std::string pidfile = (fs::temp_directory_path() / "stylecost_closes_stdout.pid").string();
+  fs::remove(pidfile);
+  ExternalRater r("echo $$ > " + pidfile + "; exec 1>&-; exec sleep 30", 0.5);
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(r.Answer(q), Catch::Contains("closed its output (and kept running)"));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(s < 2.0);  // the 0.5 s timeout (plus the 0.1 s grace of Stop), not the 30 s sleep
+  std::ifstream in(pidfile);
+  long pid = 0;
+  in >> pid;
+  REQUIRE(pid > 0);
+  CHECK(kill(static_cast<pid_t>(pid), 0) != 0);  // ended (its group killed and reaped)
 }
 
 TEST_CASE("A rater crashing mid-batch stops training and loses no label given before") {
@@ -278,7 +323,8 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
   const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.seed);
   // Answers five queries, then crashes inside the second batch.
   ExternalRater rater(
-      R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)");
+      R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)",
+      30, 1);
   CHECK_THROWS_AS(TrainStyleCost(o, scenes, &rater), RaterError);
   std::ifstream in(o.label_log);
   int lines = 0;

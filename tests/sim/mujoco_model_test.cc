@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 #include "core/world_io.h"
@@ -84,4 +85,31 @@ TEST_CASE("The world files of core's tests equal the worlds sim builds from the 
   bad["robot"]["shapes"][1]["type"] = "torus";
   CHECK_THROWS_WITH(WorldFromJson(bad, "w.json"),
                     Catch::Contains("w.json.robot.shapes[1].type: expected sphere, capsule"));
+}
+
+TEST_CASE("Unnamed bodies and geoms on the arm get generated names, not a crash") {
+  // The reproducer ../shared/repro/unnamed_arm_body.sh: `<body/>` (and an unnamed geom) in the
+  // hand's payload file. MuJoCo accepts the model; mj_id2name returns NULL for them.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "stylecost_unnamed_body";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy(DefaultAssetsDir(), dir / "assets", fs::copy_options::recursive);
+  const fs::path payload = dir / "assets/scenes/carry/payload.xml";
+  std::ifstream in(payload);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = xml.find("<mujoco>");
+  REQUIRE(at != std::string::npos);
+  xml.insert(at + 8, "<body/><geom type=\"sphere\" size=\"0.01\" pos=\"0 0 0.3\" group=\"3\"/>");
+  std::ofstream(payload) << xml;
+  const auto model = MujocoModel::Load((dir / "assets/scenes/carry/scene.xml").string());
+  const CollisionWorld& w = model->world();
+  CHECK(w.robot.dof() == 7);
+  bool generated_body = false, generated_geom = false;
+  for (const auto& b : w.robot.bodies) generated_body |= b.name.rfind("body#", 0) == 0;
+  for (const auto& s : w.robot.shapes) generated_geom |= s.name.rfind("geom#", 0) == 0;
+  CHECK(generated_body);
+  CHECK(generated_geom);
+  CHECK(MjName(model->model(), 1 /* mjOBJ_BODY */, 0) == "world");
+  fs::remove_all(dir);
 }

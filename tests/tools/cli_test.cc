@@ -221,12 +221,18 @@ TEST_CASE("stylecost train learns a cost file that plan uses, bad training reque
   CHECK(planned.provenance["cost_file"] == cost);
   CHECK(planned.provenance["result"]["cost_terms"].contains("style"));
 
-  // The neural cost with an external rater program.
+  // The neural cost with an external rater program, one written for protocol 1 (no ids): it is
+  // refused unless protocol 1 is asked for.
   const std::string nn = (dir / "happy.nn.json").string();
-  r =
-      Sh("train --style happy --cost nn --labels 4 --steps 50 --tasks handover --rater external "
-         "--rater-command \"while read -r l; do echo '{\\\"choice\\\": \\\"B\\\"}'; done\" -o " +
-         nn);
+  const std::string v1 =
+      "train --style happy --cost nn --labels 4 --steps 50 --tasks handover --rater external "
+      "--rater-command \"while read -r l; do echo '{\\\"choice\\\": \\\"B\\\"}'; done\" -o " +
+      nn;
+  r = Sh(v1);
+  CHECK(r.code == 4);
+  CHECK_THAT(r.out, Catch::Contains("query 1") && Catch::Contains("carries no \"id\""));
+  fs::remove(nn + ".labels.jsonl");
+  r = Sh(v1 + " --rater-protocol 1");
   INFO(r.out);
   REQUIRE(r.code == 0);
   CHECK(nlohmann::json::parse(ReadFile(nn))["kind"] == "neural");

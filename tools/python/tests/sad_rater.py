@@ -12,4 +12,4 @@ for line in sys.stdin:
 
     za, zb = mean_z(q["a"]), mean_z(q["b"])
     choice = "tie" if abs(za - zb) < 1e-3 else ("A" if za < zb else "B")
-    print(json.dumps({"choice": choice}), flush=True)
+    print(json.dumps({"id": q["id"], "choice": choice}), flush=True)

@@ -1,0 +1,107 @@
+// Bad input is exit 2 with a message naming the file (and line) and the field, never a crash
+// or exit 3: the reproducers of ../shared/repro, kept in tests/data/repro.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/file_util.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRepro = std::string(STYLECOST_TEST_DATA) + "/repro/";
+
+struct Run {
+  int code;
+  std::string out;
+};
+Run Sh(const std::string& args) {
+  const std::string cmd = std::string(STYLECOST_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WEXITSTATUS(st), out};
+}
+
+void ExpectBadInput(const std::string& args, const std::vector<std::string>& parts) {
+  const Run r = Sh(args);
+  INFO(args << "\n" << r.out);
+  CHECK(r.code == 2);
+  for (const auto& p : parts) CHECK(r.out.find(p) != std::string::npos);
+  CHECK(r.out.find("internal error") == std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("YAML keys that are lists or maps, and repeated keys, are bad input at their line") {
+  ExpectBadInput("run " + kRepro + "nonscalar_key_experiment.yaml --check",
+                 {"nonscalar_key_experiment.yaml:3: key: a key must be text, got a list"});
+  ExpectBadInput("plan " + kRepro + "nonscalar_key_task.yaml",
+                 {"nonscalar_key_task.yaml:3: key: a key must be text, got a mapping"});
+  ExpectBadInput("plan " + kRepro + "duplicate_key_task.yaml",
+                 {"duplicate_key_task.yaml:5: T: duplicate key"});
+}
+
+TEST_CASE("Numbers that overflow and documents nested too deep are bad input naming the file") {
+  const std::string scene = test::ScenePath("carry");
+  ExpectBadInput(
+      "plan carry --instance left_to_right --cost " + kRepro + "number_overflow_cost.json",
+      {"number_overflow_cost.json: not valid JSON", "number overflow"});
+  ExpectBadInput("simulate " + kRepro + "number_overflow_traj.json --model " + scene,
+                 {"number_overflow_traj.json: not valid JSON", "number overflow"});
+  // A cost file whose training record nests 100,000 deep (../shared/repro/deep_json.py): refused
+  // at parse time instead of overflowing the stack when copied.
+  const fs::path dir = fs::temp_directory_path() / "stylecost_bad_input_test";
+  fs::create_directories(dir);
+  nlohmann::json cost = ReadJsonFile(kRepro + "cost_T_mismatch.json");
+  cost["T"] = 10;
+  std::string text = cost.dump();
+  const int n = 100000;
+  std::string deep;
+  deep.reserve(6 * n + 1);
+  for (int i = 0; i < n; ++i) deep += "{\"a\":";
+  deep += "1" + std::string(n, '}');
+  text.insert(text.size() - 1, ",\"deep_training\":" + deep);
+  const std::string path = (dir / "deep.json").string();
+  std::ofstream(path) << text;
+  ExpectBadInput("plan carry --instance left_to_right --cost " + path,
+                 {"deep.json: not valid JSON: nested deeper than 64 levels"});
+  // 64 levels are fine for the parser, 65 are not.
+  std::string ok;
+  for (int i = 0; i < 64; ++i) ok += "[";
+  ok += std::string(64, ']');
+  std::string error;
+  CHECK(TryParseJson(ok, &error));
+  CHECK_FALSE(TryParseJson("[" + ok + "]", &error));
+  CHECK(error == "nested deeper than 64 levels");
+}
+
+TEST_CASE("A cost file for another T, and huge T or durations, are bad input with bounds") {
+  ExpectBadInput("plan carry --instance left_to_right --cost " + kRepro + "cost_T_mismatch.json",
+                 {"cost_T_mismatch.json: T: the featurized cost was learned for T = 3 waypoints, "
+                  "but the plan has 10"});
+  ExpectBadInput(
+      "simulate " + kRepro + "huge_duration_traj.json --model " + test::ScenePath("carry"),
+      {"huge_duration_traj.json: duration_s: expected a positive number of seconds <= "
+       "600"});
+  const fs::path dir = fs::temp_directory_path() / "stylecost_bad_input_test";
+  fs::create_directories(dir);
+  const std::string base = "name: big\ntasks: [{task: carry}]\nstyles: [{name: sad}]\n";
+  std::ofstream(dir / "bigT.yaml") << base << "T: 1000000\n";
+  ExpectBadInput("run " + (dir / "bigT.yaml").string() + " --check",
+                 {"bigT.yaml:4: T: expected an integer in [3, 1000], got 1000000"});
+  std::ofstream(dir / "longd.yaml") << base << "duration: 1e9\n";
+  ExpectBadInput("run " + (dir / "longd.yaml").string() + " --check",
+                 {"longd.yaml:4: duration: expected a positive number <= 600"});
+  std::ofstream(dir / "task.yaml") << "scene: carry\nT: 5000\n";
+  ExpectBadInput("plan " + (dir / "task.yaml").string(),
+                 {"task.yaml:2: T: expected an integer in [3, 1000]"});
+}
