@@ -209,7 +209,7 @@ std::shared_ptr<const Feature> MakeFeature(const std::string& name) {
   if (name == "height") return std::make_shared<HeightFeature>();
   if (name == "orientation") return std::make_shared<OrientationFeature>();
   if (name == "velocity") return std::make_shared<VelocityFeature>();
-  throw InputError("unknown feature '" + name +
+  throw InputError("unknown feature '" + Excerpt(name) +
                    "' (expected: radius, height, orientation, velocity)");
 }
 
@@ -232,7 +232,8 @@ FeaturizedCost::FeaturizedCost(std::shared_ptr<const RobotModel> robot,
   int n = 0;
   for (const auto& name : names_) {
     for (const auto& f : features_)
-      if (f->name() == name) throw InputError("featurized cost: feature '" + name + "' twice");
+      if (f->name() == name)
+        throw InputError("featurized cost: feature '" + Excerpt(name) + "' twice");
     features_.push_back(MakeFeature(name));
     offset_.push_back(n);
     n += features_.back()->Size(T_);

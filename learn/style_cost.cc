@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/trajectory.h"
 
 namespace stylecost {
 
@@ -113,7 +114,8 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
     c.kind = *k;
     if (c.kind == CostKind::kFeaturized) {
       const auto& T = get("T");
-      if (!T.is_number_integer() || T.get<int>() < 3) fail("T", "expected an integer >= 3");
+      if (!T.is_number_integer() || T.get<long long>() < 3 || T.get<long long>() > kMaxWaypoints)
+        fail("T", "expected an integer in [3, " + std::to_string(kMaxWaypoints) + "]");
       const auto& f = get("features");
       if (!f.is_array()) fail("features", "expected an array of feature names");
       std::vector<std::string> feats;
@@ -128,7 +130,8 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
       if (!l.is_array()) fail("layers", "expected an array of layer sizes");
       std::vector<int> sizes;
       for (const auto& n : l) {
-        if (!n.is_number_integer()) fail("layers", "expected an array of layer sizes");
+        if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 10000)
+          fail("layers", "expected an array of layer sizes from 1 to 10000");
         sizes.push_back(n.get<int>());
       }
       Mlp mlp(sizes, 0);

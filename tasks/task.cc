@@ -18,6 +18,38 @@ namespace stylecost {
 std::string DefaultAssetsDir() { return STYLECOST_ASSETS_DIR; }
 std::string DefaultTasksDir() { return STYLECOST_TASKS_DIR; }
 
+std::string SceneReference(const std::string& scene_path, const std::string& file_path) {
+  namespace fs = std::filesystem;
+  const fs::path scene = fs::absolute(scene_path).lexically_normal();
+  const fs::path shipped = fs::absolute(DefaultAssetsDir() + "/scenes").lexically_normal();
+  const fs::path rel = scene.lexically_relative(shipped);
+  if (!rel.empty() && rel.begin()->string() != ".." && std::distance(rel.begin(), rel.end()) == 2 &&
+      rel.filename() == "scene.xml")
+    return rel.begin()->string();
+  const fs::path dir = fs::absolute(file_path).parent_path();
+  return scene.lexically_relative(dir).string();
+}
+
+std::string ResolveSceneReference(const std::string& ref, const std::string& file_path) {
+  namespace fs = std::filesystem;
+  if (ref.find('/') == std::string::npos && fs::path(ref).extension() != ".xml")
+    return DefaultAssetsDir() + "/scenes/" + ref + "/scene.xml";
+  fs::path p(ref);
+  if (p.is_relative()) p = fs::absolute(file_path).parent_path() / p;
+  p = p.lexically_normal();
+  if (!fs::exists(p)) {
+    // An absolute path into another checkout's shipped scenes: the same scene here.
+    const std::string s = p.string();
+    const size_t at = s.rfind("/assets/scenes/");
+    if (at != std::string::npos && fs::path(s).filename() == "scene.xml") {
+      const std::string name = fs::path(s).parent_path().filename().string();
+      const std::string here = DefaultAssetsDir() + "/scenes/" + name + "/scene.xml";
+      if (fs::exists(here)) return here;
+    }
+  }
+  return p.string();
+}
+
 std::string ResolveTaskPath(const std::string& s) {
   if (s.find('/') == std::string::npos && s.find(".yaml") == std::string::npos)
     return DefaultTasksDir() + "/" + s + ".yaml";

@@ -70,6 +70,15 @@ struct Instance {
 std::string DefaultAssetsDir();
 // Directory of the shipped task files (carry.yaml, place.yaml, handover.yaml).
 std::string DefaultTasksDir();
+// How a trajectory file names its scene, so that a moved checkout or a colleague's file still
+// works: a shipped scene (DefaultAssetsDir()/scenes/NAME/scene.xml) by its NAME, another by its
+// path relative to the file's folder.
+std::string SceneReference(const std::string& scene_path, const std::string& file_path);
+// The MJCF path a file's "scene" names: a shipped NAME, a path relative to the file's folder,
+// or an absolute path (one into another checkout's assets/scenes/NAME/ falls back to the
+// shipped NAME when it does not exist here).
+std::string ResolveSceneReference(const std::string& ref, const std::string& file_path);
+
 // Resolves "carry" to DefaultTasksDir()/carry.yaml; paths are kept as they are.
 std::string ResolveTaskPath(const std::string& name_or_path);
 

@@ -41,9 +41,9 @@ void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth
                   : kv.first.IsMap()    ? "mapping"
                                         : "null") +
                  " (write the key itself, e.g. seed: 1)");
-      const std::string k = kv.first.Scalar();
+      const std::string k = Excerpt(kv.first.Scalar());
       const std::string full = at.empty() ? k : at + "." + k;
-      if (!seen.insert(k).second)
+      if (!seen.insert(kv.first.Scalar()).second)
         Fail(kv.first, full, "duplicate key (each key may appear once in a mapping)");
       CheckKeys(kv.second, full, depth + 1);
     }
@@ -66,7 +66,7 @@ void YamlReader::ExpectMap(const YAML::Node& node, const std::string& key,
     if (!ok) {
       std::string list;
       for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      Fail(kv.first, key.empty() ? k : key + "." + k,
+      Fail(kv.first, key.empty() ? Excerpt(k) : key + "." + Excerpt(k),
            "unknown key (expected one of: " + list + ")");
     }
   }
@@ -91,7 +91,7 @@ double YamlReader::Number(const YAML::Node& node, const std::string& key) const 
   try {
     v = node.as<double>();
   } catch (const YAML::Exception&) {
-    Fail(node, key, "expected a number, got '" + node.as<std::string>() + "'");
+    Fail(node, key, "expected a number, got '" + Excerpt(node.Scalar()) + "'");
   }
   if (!std::isfinite(v)) Fail(node, key, "expected a finite number");
   return v;
@@ -102,7 +102,7 @@ int YamlReader::Integer(const YAML::Node& node, const std::string& key) const {
   try {
     return node.as<int>();
   } catch (const YAML::Exception&) {
-    Fail(node, key, "expected an integer, got '" + node.as<std::string>() + "'");
+    Fail(node, key, "expected an integer, got '" + Excerpt(node.Scalar()) + "'");
   }
 }
 

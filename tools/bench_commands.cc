@@ -42,6 +42,7 @@ int RunBench(const BenchArgs& a) {
     const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
     const double gen_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    const bool tty = isatty(fileno(stderr));
     WeightedSumCost cost = MakeCost(a.cost, model->world().robot, a.lambda);
     for (int T : a.T) MakeCost(a.cost, model->world().robot, a.lambda, T);  // T must fit the cost
     Planner planner(model->world(), a.planner);
@@ -62,9 +63,14 @@ int RunBench(const BenchArgs& a) {
         pooled_ok[T] += r.ok();
         ok += r.ok();
         statuses[ToString(r.status)]++;
-        std::fprintf(stderr, "\r%s T=%d: %zu/%zu", name.c_str(), T, i + 1, instances.size());
+        // A terminal gets one line rewritten in place; a log gets a line per 10%.
+        const size_t n = instances.size();
+        if (tty)
+          std::fprintf(stderr, "\r%s T=%d: %zu/%zu", name.c_str(), T, i + 1, n);
+        else if ((i + 1) * 10 / n != i * 10 / n)
+          std::fprintf(stderr, "%s T=%d: %zu/%zu\n", name.c_str(), T, i + 1, n);
       }
-      std::fprintf(stderr, "\r%*s\r", 40, "");
+      if (tty) std::fprintf(stderr, "\r%*s\r", 40, "");
       const double rate = ok / static_cast<double>(instances.size());
       std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %8.2f %7.2f\n",
                   name.c_str(), T, instances.size(), 100 * rate, Median(times),

@@ -56,6 +56,7 @@ def main():
         m = re.search(r"labeling page: (http://\S+)", line)
         if m:
             url = m.group(1).rsplit("/label", 1)[0]
+            tok = re.search(r"token=([0-9a-f]+)", m.group(1)).group(1)
             break
     if not url:
         print("bench_label: the server did not start", file=sys.stderr)
@@ -65,6 +66,10 @@ def main():
     lat = {"next": [], "answer": [], "video": []}
 
     def timed(kind, req):
+        # Every request carries the access token (the server asks for it on loopback too).
+        if isinstance(req, str):
+            req = urllib.request.Request(req)
+        req.add_header("X-Stylecost-Token", tok)
         t = time.perf_counter()
         with urllib.request.urlopen(req, timeout=30) as r:
             body = r.read()

@@ -72,18 +72,23 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
     if (print_messages || !r.ok()) std::printf("    %s\n", r.message.c_str());
     failures += !r.ok();
     if (!out.empty()) {
+      const std::string path =
+          single_file ? out : out + "/" + task.name + "_" + inst.name + ".json";
       TrajectoryFile f;
       f.joint_names = world.robot.joint_names;
       f.trajectory = traj;
-      f.provenance = {{"task", task.name},     {"task_file", task.file}, {"scene", task.scene_path},
-                      {"instance", inst.name}, {"split", inst.split},    {"cost", cost.Describe()},
-                      {"seed", seed},          {"result", ToJson(r)}};
+      f.provenance = {{"task", task.name},
+                      {"task_file", task.file},
+                      {"scene", SceneReference(task.scene_path, path)},
+                      {"instance", inst.name},
+                      {"split", inst.split},
+                      {"cost", cost.Describe()},
+                      {"seed", seed},
+                      {"result", ToJson(r)}};
       if (cost_name != "ssd") {
         f.provenance["cost_file"] = cost_name;
         f.provenance["lambda"] = lambda;
       }
-      const std::string path =
-          single_file ? out : out + "/" + task.name + "_" + inst.name + ".json";
       WriteTrajectoryFile(path, f);
       if (written && r.ok()) written->push_back({path, inst.split});
     }
@@ -111,9 +116,15 @@ Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_
     const auto it = l.file.provenance.find("scene");
     if (it == l.file.provenance.end() || !it->is_string())
       throw InputError(path + ": no \"scene\" field naming the model; give --model");
-    model_path = it->get<std::string>();
+    model_path = ResolveSceneReference(it->get<std::string>(), path);
   }
-  l.model = MujocoModel::Load(model_path);
+  try {
+    l.model = MujocoModel::Load(model_path);
+  } catch (const InputError& e) {
+    throw InputError(model_override.empty()
+                         ? path + ": scene: " + e.what() + " (give --model to use another scene)"
+                         : std::string("--model: ") + e.what());
+  }
   const auto& names = l.model->world().robot.joint_names;
   if (l.file.joint_names != names) {
     std::string want;
@@ -267,7 +278,7 @@ int RunDemo(const DemoArgs& a) {
   int bad_tracking = 0;
   for (const auto& [path, split] : written) {
     const TrajectoryFile f = ReadTrajectoryFile(path);
-    const std::string scene = f.provenance["scene"].get<std::string>();
+    const std::string scene = ResolveSceneReference(f.provenance["scene"].get<std::string>(), path);
     if (!models.count(scene)) models[scene] = MujocoModel::Load(scene);
     const MujocoModel& model = *models[scene];
     const TrackedMotion m = Execute(model, f.trajectory, track);

@@ -1,4 +1,7 @@
 // stylecost: command-line entry point. Subcommands are in commands.cc.
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -39,7 +42,28 @@ void AddServerOptions(CLI::App* c, ServerOptions* o) {
 
 }  // namespace
 
+namespace {
+
+pid_t main_pid = 0;
+
+// SIGINT and SIGTERM: say how to go on (runs resume from their files), then die of the signal;
+// the forked jobs and scripts end with us (PR_SET_PDEATHSIG).
+void OnInterrupt(int sig) {
+  if (getpid() == main_pid) {
+    const char msg[] = "\ninterrupted; run the same command again to resume\n";
+    if (::write(2, msg, sizeof msg - 1) < 0) {
+    }
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  main_pid = getpid();
+  signal(SIGINT, OnInterrupt);
+  signal(SIGTERM, OnInterrupt);
   CLI::App app{"stylecost: robot motion style as trajectory-optimization costs"};
   app.require_subcommand(1);
 

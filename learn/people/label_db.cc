@@ -275,19 +275,22 @@ void LabelDb::Release(const std::string& labeler) {
 }
 
 AnswerStatus LabelDb::Answer(const std::string& query, const std::string& labeler,
-                             const std::string& choice, std::string* answered_by) {
+                             const std::string& choice, std::string* answered_by, double lease_s) {
   std::lock_guard<std::mutex> l(mu_);
   Transaction t(db_, path_);
-  Stmt q(db_, path_, "SELECT consumed FROM queries WHERE id = ?");
-  q.Bind(1, query);
+  Stmt q(db_, path_,
+         "SELECT consumed, leased_by = ?2 AND leased_at >= ?3 FROM queries WHERE id = ?1");
+  q.Bind(1, query).Bind(2, labeler).Bind(3, UnixNow() - lease_s);
   if (!q.Step()) return AnswerStatus::kUnknownQuery;
   if (q.Int(0)) return AnswerStatus::kConsumed;
+  const bool mine = q.Int(1) == 1;
   Stmt a(db_, path_, "SELECT labeler FROM answers WHERE query = ? AND undone IS NULL");
   a.Bind(1, query);
   if (a.Step()) {
     if (answered_by) *answered_by = a.Text(0);
     return AnswerStatus::kAlreadyAnswered;
   }
+  if (lease_s > 0 && !mine) return AnswerStatus::kHeldByOther;
   Stmt s(db_, path_, "INSERT INTO answers(query, labeler, choice, time) VALUES(?, ?, ?, ?)");
   s.Bind(1, query).Bind(2, labeler).Bind(3, choice).Bind(4, IsoNow()).Run();
   Stmt u(db_, path_, "UPDATE queries SET leased_by = NULL, leased_at = NULL WHERE id = ?");

@@ -40,7 +40,9 @@ struct LabelProgress {
   std::map<std::string, std::pair<int, int>> per_style;  // style -> (answered, budget)
 };
 
-enum class AnswerStatus { kOk, kUnknownQuery, kAlreadyAnswered, kConsumed };
+// kHeldByOther: lease_s > 0 and the query is leased (unexpired) to another labeler, or to
+// nobody (a labeler answers only the query /next gave it).
+enum class AnswerStatus { kOk, kUnknownQuery, kAlreadyAnswered, kConsumed, kHeldByOther };
 enum class UndoStatus { kOk, kNothing, kConsumed };
 
 class LabelDb {
@@ -71,8 +73,10 @@ class LabelDb {
   std::optional<DbQuery> Next(const std::string& labeler, double lease_s);
   // Gives back the queries this labeler holds (the page was closed).
   void Release(const std::string& labeler);
+  // lease_s > 0: only the labeler holding the query's lease (of lease_s) may answer it.
   AnswerStatus Answer(const std::string& query, const std::string& labeler,
-                      const std::string& choice, std::string* answered_by = nullptr);
+                      const std::string& choice, std::string* answered_by = nullptr,
+                      double lease_s = 0);
   // Withdraws this labeler's last answer if its batch was not yet used for learning.
   UndoStatus UndoLast(const std::string& labeler, std::string* query = nullptr);
   bool CanUndo(const std::string& labeler);

@@ -11,6 +11,8 @@
 #include "learn/preferences.h"
 
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen's headers included after it.
+// Debian's cpp-httplib is a compiled library: its CPPHTTPLIB_* sizes (8 threads, a backlog of
+// 5) are fixed there, so Guards() and Bind() set them at run time.
 #include <httplib.h>
 #undef _res
 
@@ -88,6 +90,7 @@ struct WebServer::Impl {
   ServerOptions o;
   bool need_token = false;
   int port = 0;
+  int listen_fd = -1;  // the listening socket (its backlog is raised after bind)
   httplib::Server svr;
   std::unique_ptr<LabelDb> db;
   std::unique_ptr<StudyDesign> design;
@@ -107,8 +110,8 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
   m.o = std::move(o);
   if (m.o.port < 0 || m.o.port > 65535)
     throw InputError("--port: expected 0..65535, got " + std::to_string(m.o.port));
-  m.need_token = !IsLoopback(m.o.bind) || !m.o.token.empty();
-  if (m.need_token && m.o.token.empty()) m.o.token = RandomHex(16);
+  m.need_token = true;  // loopback included: other pages in the browser reach loopback too
+  if (m.o.token.empty()) m.o.token = RandomHex(16);
   const std::string web = std::string(STYLECOST_SOURCE_DIR) + "/assets/web/";
   const std::string common = ReadFile(web + "common.js");
   auto inline_common = [&](std::string html, const std::string& file) {
@@ -145,6 +148,7 @@ int WebServer::Bind() {
                        ": cannot listen (address in use or not on this machine)");
     m.port = m.o.port;
   }
+  if (m.listen_fd >= 0) ::listen(m.listen_fd, 128);  // Linux: a second listen() sets the backlog
   return m.port;
 }
 
@@ -187,17 +191,95 @@ void WebServer::Impl::Routes() {
   if (o.study) StudyRoutes();
 }
 
+namespace {
+
+// The host part of a Host header ("127.0.0.1:8080" -> "127.0.0.1", "[::1]:80" -> "::1").
+std::string HostName(const std::string& host) {
+  if (!host.empty() && host[0] == '[') {
+    const size_t close = host.find(']');
+    return close == std::string::npos ? host : host.substr(1, close - 1);
+  }
+  return host.substr(0, host.find(':'));
+}
+
+// The value of cookie `name` in a Cookie header, or "".
+std::string CookieValue(const std::string& header, const std::string& name) {
+  size_t pos = 0;
+  while (pos < header.size()) {
+    const size_t end = std::min(header.find(';', pos), header.size());
+    std::string kv = header.substr(pos, end - pos);
+    const size_t b = kv.find_first_not_of(' ');
+    kv = b == std::string::npos ? "" : kv.substr(b);
+    if (kv.rfind(name + "=", 0) == 0) return kv.substr(name.size() + 1);
+    pos = end + 1;
+  }
+  return "";
+}
+
+// Constant-time comparison of two tokens.
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return d == 0;
+}
+
+}  // namespace
+
 void WebServer::Impl::Guards() {
   svr.set_payload_max_length(1 << 20);
+  // Slow clients must not starve the server: many threads (a half-sent request holds one until
+  // its read timeout), no Nagle delay on keep-alive responses, a deep backlog (Bind()).
+  svr.new_task_queue = [] { return new httplib::ThreadPool(64); };
+  svr.set_tcp_nodelay(true);
+  svr.set_socket_options([this](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listen_fd = sock;
+  });
+  svr.set_read_timeout(2, 0);  // a client that sends nothing for 2 s is dropped
+  svr.set_write_timeout(5, 0);
+  svr.set_keep_alive_timeout(2);
   svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    if (!need_token) return httplib::Server::HandlerResponse::Unhandled;
-    const std::string t = req.has_param("token") ? req.get_param_value("token")
-                                                 : req.get_header_value("X-Stylecost-Token");
-    if (t == o.token) return httplib::Server::HandlerResponse::Unhandled;
-    Error(res, 401,
-          "missing or wrong access token: this server is not on loopback; open the URL "
-          "it printed (with ?token=...)");
-    return httplib::Server::HandlerResponse::Handled;
+    using R = httplib::Server::HandlerResponse;
+    // DNS rebinding: a foreign name resolving to this address.
+    const std::string host = HostName(req.get_header_value("Host"));
+    const bool loopback = IsLoopback(o.bind);
+    const bool host_ok =
+        o.bind == "0.0.0.0" || o.bind == "::" || host == o.bind ||
+        (loopback && (host == "localhost" || host == "127.0.0.1" || host == "::1"));
+    if (!host_ok) {
+      Error(res, 403,
+            "Host '" + host.substr(0, 80) + "' is not this server's address (" + o.bind +
+                "); open the URL it printed");
+      return R::Handled;
+    }
+    const std::string cookie = "stylecost_token_" + std::to_string(port);
+    const std::string given = req.has_param("token") ? req.get_param_value("token")
+                              : req.has_header("X-Stylecost-Token")
+                                  ? req.get_header_value("X-Stylecost-Token")
+                                  : CookieValue(req.get_header_value("Cookie"), cookie);
+    if (!SameToken(given, o.token)) {
+      Error(res, 401,
+            "missing or wrong access token: open the URL the server printed (with ?token=...)");
+      return R::Handled;
+    }
+    if (req.method == "POST") {
+      const std::string origin = req.get_header_value("Origin");
+      if (!origin.empty() && origin != "http://" + req.get_header_value("Host")) {
+        Error(res, 403, "Origin '" + origin.substr(0, 80) + "' is not this server");
+        return R::Handled;
+      }
+      const std::string type = req.get_header_value("Content-Type");
+      if (type.rfind("application/json", 0) != 0 && req.path != "/api/label/release") {
+        Error(res, 415, "Content-Type: expected application/json");
+        return R::Handled;
+      }
+    }
+    // A page opened with the token keeps it in a cookie: links without it work afterwards.
+    if (req.has_param("token") && req.method == "GET")
+      res.set_header("Set-Cookie", cookie + "=" + o.token + "; Path=/; HttpOnly; SameSite=Strict");
+    return R::Unhandled;
   });
   svr.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
@@ -220,7 +302,6 @@ void WebServer::Impl::PageRoutes() {
   svr.Get("/", [this](const httplib::Request&, httplib::Response& res) {
     res.status = 302;
     std::string to = o.study && !o.label ? "/study" : "/label";
-    if (need_token) to += "?token=" + o.token;
     res.set_header("Location", to);
   });
   auto page = [](const std::string& html) {
@@ -269,9 +350,14 @@ void WebServer::Impl::LabelRoutes() {
         return Error(res, 400, "choice: expected \"A\", \"B\" or \"tie\"");
       const std::string q = b["query"];
       std::string by;
-      switch (db->Answer(q, who, b["choice"], &by)) {
+      switch (db->Answer(q, who, b["choice"], &by, o.lease_s)) {
         case AnswerStatus::kOk:
           return Reply(res, 200, LabelState(who));
+        case AnswerStatus::kHeldByOther:
+          return Error(res, 409,
+                       "query '" + q + "': not shown to " + who +
+                           " (another labeler holds it, or its lease ended); ask "
+                           "/api/label/next for a query");
         case AnswerStatus::kUnknownQuery:
           return Error(res, 404, "query '" + q + "': no such query in this run");
         case AnswerStatus::kAlreadyAnswered:
@@ -341,9 +427,10 @@ void WebServer::Impl::StudyRoutes() {
       if (!b.contains("page") || !b["page"].is_number_integer())
         return Error(res, 400, "page: expected a page index");
       const json plan = json::parse(p->plan);
-      const int k = b["page"];
-      if (k < 0 || k >= static_cast<int>(plan.size()))
-        return Error(res, 404, "page: no page " + std::to_string(k));
+      const long long page = b["page"].get<long long>();  // not an int: 2^40 is not page 0
+      if (page < 0 || page >= static_cast<long long>(plan.size()))
+        return Error(res, 404, "page: no page " + std::to_string(page));
+      const int k = static_cast<int>(page);
       const std::string bad = CheckPageAnswer(*design, plan[k], b.value("answer", json()));
       if (!bad.empty()) return Error(res, 400, bad);
       switch (db->AnswerPage(p->id, k, b["answer"].dump())) {

@@ -1,8 +1,18 @@
 // The local web server for people in the loop (cpp-httplib): the labeling page of a run's
 // pairwise queries and the pages of the user studies, both backed by the run's SQLite database
-// (learn/label_db.h). Binds to 127.0.0.1 by default; any other address requires the access
-// token in every request (?token=... or the X-Stylecost-Token header). Serves only the run's
-// own videos: those its database or its study design names, never a path from the request.
+// (learn/label_db.h). Binds to 127.0.0.1 by default. As Jupyter does, against other web pages
+// the person has open:
+// - every request needs the access token, loopback included: ?token=... (in the printed URL),
+//   the X-Stylecost-Token header, or the cookie a page visit with the token sets (HttpOnly,
+//   SameSite=Strict), so that links without the token still work in that browser;
+// - the Host header must name this server (the bound address, localhost or 127.0.0.1 on a
+//   loopback bind), against DNS rebinding;
+// - a POST must come from this origin (an Origin header, when sent, must match the Host) and
+//   carry JSON (Content-Type: application/json; the page's close beacon to /release excepted);
+// - an answer counts only from the labeler holding the query's lease.
+// Serves only the run's own videos: those its database or its study design names, never a path
+// from the request. Slow clients cannot starve it: read and write timeouts, a thread pool of
+// 64, a listen backlog of 128, TCP_NODELAY.
 //
 // Labeling API (JSON):
 //   GET  /api/label/next?labeler=NAME   -> {query: {id, question, video_a, video_b, ...} | null,
@@ -27,7 +37,7 @@ namespace stylecost {
 struct ServerOptions {
   std::string bind = "127.0.0.1";
   int port = 8080;      // 0: any free port
-  std::string token;    // required on a non-loopback bind; generated when empty
+  std::string token;    // the access token; generated when empty
   std::string run_dir;  // the database is run_dir/people.sqlite
   bool label = true;    // serve the labeling page
   bool study = false;   // serve the study pages (needs a complete run with videos)

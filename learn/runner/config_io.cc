@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/error.h"
+
 namespace stylecost {
 
 YamlIn::YamlIn(const YamlReader& r, const YAML::Node& node, std::string prefix)
@@ -35,7 +37,7 @@ void YamlIn::FailOneOf(const char* key, const std::string& got,
                        const std::vector<const char*>& names) const {
   std::string list;
   for (const char* a : names) list += std::string(list.empty() ? "" : ", ") + a;
-  Fail(key, "expected one of " + list + ", got '" + got + "'");
+  Fail(key, "expected one of " + list + ", got '" + Excerpt(got) + "'");
 }
 
 double YamlIn::Checked(const char* key, double v, Rule rule, bool integer) const {
@@ -72,7 +74,8 @@ void YamlIn::operator()(const char* key, uint64_t& v) {
     }
   }
   if (!ok || used != s.size())
-    Fail(key, "expected an integer in [0, 2^64 - 1], got '" + (n.IsScalar() ? s : "?") + "'");
+    Fail(key,
+         "expected an integer in [0, 2^64 - 1], got '" + (n.IsScalar() ? Excerpt(s) : "?") + "'");
   v = x;
 }
 
@@ -83,7 +86,7 @@ void YamlIn::operator()(const char* key, bool& v) {
   try {
     v = n.as<bool>();
   } catch (const YAML::Exception&) {
-    Fail(key, "expected true or false, got '" + n.as<std::string>() + "'");
+    Fail(key, "expected true or false, got '" + Excerpt(n.Scalar()) + "'");
   }
 }
 
@@ -131,7 +134,7 @@ void YamlIn::Finish() const {
     if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
     std::string list;
     for (const auto& a : known_) list += (list.empty() ? "" : ", ") + a;
-    r_.Fail(kv.first, Key(k), "unknown key (expected one of: " + list + ")");
+    r_.Fail(kv.first, Key(Excerpt(k)), "unknown key (expected one of: " + list + ")");
   }
 }
 

@@ -50,9 +50,10 @@ void WriteMotion(const ExperimentConfig& c, VideoMode video, const RunScene& s,
     TrajectoryFile f;
     f.joint_names = robot.joint_names;
     f.trajectory = m->traj;
+    m->traj_file = "trajectories/" + base + ".json";
     f.provenance = {{"task", m->task},
                     {"task_file", s.task.file},
-                    {"scene", s.task.scene_path},
+                    {"scene", SceneReference(s.task.scene_path, run->Path(m->traj_file))},
                     {"instance", m->instance},
                     {"split", "held_out"},
                     {"style", m->style.empty() ? json(nullptr) : json(m->style)},
@@ -60,7 +61,6 @@ void WriteMotion(const ExperimentConfig& c, VideoMode video, const RunScene& s,
                     {"lambda", c.lambda},
                     {"planned_ok", m->planned_ok},
                     {"result", ToJson(m->result)}};
-    m->traj_file = "trajectories/" + base + ".json";
     run->MakeDir("trajectories/" + m->task + "/" + m->instance);
     WriteTrajectoryFile(run->Path(m->traj_file), f);
     run->Wrote(m->traj_file);

@@ -86,8 +86,9 @@ void RunJobPool(const std::vector<PoolJob>& jobs, const std::function<void(size_
       for (const auto& r : running) kill(r.first, SIGKILL);
       for (size_t k = 0; k < running.size(); ++k) waitpid(-1, nullptr, 0);
       if (o.on_watched_exit) o.on_watched_exit();
-      throw std::runtime_error("the labeling server stopped (status " + std::to_string(status) +
-                               "); run the same command again to resume");
+      // Nobody can answer the jobs' queries now: a rater failure (exit 4), like any other.
+      throw RaterError("the labeling server stopped (status " + std::to_string(status) +
+                       "); every answer given is kept: run the same command again to resume");
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;

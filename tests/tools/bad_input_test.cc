@@ -105,3 +105,64 @@ TEST_CASE("A cost file for another T, and huge T or durations, are bad input wit
   ExpectBadInput("plan " + (dir / "task.yaml").string(),
                  {"task.yaml:2: T: expected an integer in [3, 1000]"});
 }
+
+TEST_CASE("Trajectory files name their scene so that a moved file or checkout still works") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_moved_files";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a");
+  const std::string t = (dir / "a/t.json").string();
+  Run r = Sh("plan carry --instance left_to_right -o " + t);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  nlohmann::json j = ReadJsonFile(t);
+  CHECK(j["scene"] == "carry");  // a shipped scene by its name, not this checkout's path
+  fs::create_directories(dir / "b/c");
+  fs::copy_file(t, dir / "b/c/moved.json");
+  r = Sh("simulate " + (dir / "b/c/moved.json").string());
+  CHECK(r.code == 0);
+  // A file from another checkout (its absolute path does not exist here): the shipped scene.
+  j["scene"] = "/home/colleague/stylecost/assets/scenes/carry/scene.xml";
+  std::ofstream(dir / "b/other.json") << j.dump();
+  r = Sh("simulate " + (dir / "b/other.json").string());
+  INFO(r.out);
+  CHECK(r.code == 0);
+  // A scene of one's own: relative to the file, so both move together.
+  CHECK(SceneReference(DefaultAssetsDir() + "/scenes/place/scene.xml", t) == "place");
+  CHECK(SceneReference((dir / "scenes/x.xml").string(), t) == "../scenes/x.xml");
+  CHECK(ResolveSceneReference("../scenes/x.xml", t) == (dir / "scenes/x.xml").string());
+  CHECK(ResolveSceneReference("carry", t) == DefaultAssetsDir() + "/scenes/carry/scene.xml");
+  // A missing scene is bad input naming the file's scene, and --model still overrides.
+  j["scene"] = "nosuchscene";
+  std::ofstream(dir / "b/missing.json") << j.dump();
+  r = Sh("simulate " + (dir / "b/missing.json").string());
+  CHECK(r.code == 2);
+  CHECK(r.out.find("missing.json: scene: ") != std::string::npos);
+  r = Sh("simulate " + (dir / "b/missing.json").string() + " --model " + DefaultAssetsDir() +
+         "/scenes/carry/scene.xml");
+  CHECK(r.code == 0);
+}
+
+TEST_CASE("SIGTERM to stylecost alone says how to resume and leaves no job behind") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_sigterm_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "run").string();
+  const std::string err = (dir / "err.txt").string();
+  const std::string script = std::string(STYLECOST_BINARY) + " run " + STYLECOST_SOURCE_DIR +
+                             "/experiments/quickstart.yaml -o " + out + " 2> " + err +
+                             " > /dev/null & pid=$!; sleep 2; kill -TERM $pid; wait $pid; "
+                             "echo rc=$?; sleep 0.5; pgrep -f -- '" +
+                             out + "' | wc -l";
+  const std::string file = (dir / "kill.sh").string();  // its command line names no run
+  std::ofstream(file) << script << "\n";
+  FILE* p = popen(("sh " + file).c_str(), "r");
+  std::string o;
+  char buf[512];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) o.append(buf, n);
+  pclose(p);
+  INFO(o);
+  CHECK(o.find("rc=143") != std::string::npos);  // died of SIGTERM
+  CHECK(o.substr(o.find("rc=143") + 7).find_first_not_of(" \n0") == std::string::npos);  // 0 left
+  CHECK(ReadFile(err).find("interrupted; run the same command again to resume") !=
+        std::string::npos);
+}

@@ -18,6 +18,7 @@ import json
 import os
 import re
 import shutil
+import socket
 import signal
 import sqlite3
 import subprocess
@@ -75,6 +76,17 @@ class Label:
 
     def base(self):
         return re.match(r"(http://[^/]+)", self.url).group(1)
+
+    def token(self):
+        return re.search(r"token=([0-9a-f]+)", self.url).group(1)
+
+    def page(self, extra):
+        """The printed URL (with its token) plus more query parameters."""
+        return self.url + ("&" if "?" in self.url else "?") + extra
+
+    def api(self, path):
+        """A path of this server with the access token."""
+        return self.base() + path + ("&" if "?" in path else "?") + "token=" + self.token()
 
     def kill(self):
         try:
@@ -185,7 +197,7 @@ def test_labeling():
     run = os.path.join(ARGS.work, "labeling")
     shutil.rmtree(run, ignore_errors=True)
     srv = Label(label_cmd(run, True), "labeling page: ")
-    page = srv.url + "?labeler=alice"
+    page = srv.page("labeler=alice")
     a = browser()
     try:
         # Batch 1: button, key, button, undo, then answer again; by alice.
@@ -229,7 +241,7 @@ def test_labeling():
         print("next batch shown %.1f s after the last answer of batch 1" % (time.time() - t_last))
         check(q5 == "happy_featurized/5", "first query of batch 2: %s" % q5)
         check(not a.find_element(By.ID, "btn-undo").is_enabled(), "undo enabled after the batch was used")
-        st, body = post(srv.base() + "/api/label/undo", {"labeler": "alice"})
+        st, body = post(srv.api("/api/label/undo"), {"labeler": "alice"})
         check(st == 409 and "already used for learning" in body.get("error", ""), "undo after use: %s %s" % (st, body))
         check(len(current(run)) == 4, "an undo after use changed the database")
         with db(run) as c:
@@ -237,7 +249,7 @@ def test_labeling():
         # Batch 2: two browsers at once (alice and bob); the server hands them different queries.
         b = browser()
         try:
-            b.get(srv.url + "?labeler=bob")
+            b.get(srv.page("labeler=bob"))
             seen = {"alice": [], "bob": []}
             errors = []
 
@@ -296,7 +308,7 @@ def test_labeling():
             check(len(f.read().splitlines()) == 8, "label log holds the two used batches")
         # Restart: resumes; the page starts at the first unanswered query.
         srv = Label(label_cmd(run, False), "labeling page: ")
-        a.get(srv.url + "?labeler=alice")
+        a.get(srv.page("labeler=alice"))
         q11 = wait_query(a, timeout=120)
         check(q11 == "happy_featurized/11", "after the restart the page shows %s" % q11)
         check(current(run) == before, "the restart changed committed answers")
@@ -348,17 +360,16 @@ def test_study():
     run = os.path.join(ARGS.work, "labeling")
     check(os.path.exists(os.path.join(run, "manifest.json")), "needs the labeling test's run")
     srv = Label([ARGS.stylecost, "study", run, "--port", "0"], "Study 1: ")
-    base = srv.base()
     d = browser()
     styles = json.load(open(os.path.join(run, "manifest.json")))["config"]["styles"]
     styles = [s["name"] for s in styles]
     codes = {}
     real = json.load(open(os.path.join(run, "metrics.json")))["motions"][0]["video"]
-    st, _ = get(base + "/videos/" + real)
+    st, _ = get(srv.api("/videos/" + real))
     check(st == 404, "a stimulus served under its real name (which names its cost): %s" % st)
     try:
         for study in (1, 2):
-            d.get(base + "/study?s=%d" % study)
+            d.get(srv.api("/study?s=%d" % study))
             WebDriverWait(d, 20).until(lambda d: d.find_elements(By.ID, "start"))
             d.find_element(By.ID, "start").click()
             WebDriverWait(d, 20).until(lambda d: d.find_elements(By.ID, "next"))
@@ -462,7 +473,96 @@ def test_bad_requests():
         check(st == 200, "next with token: %s" % st)
     finally:
         srv.kill()
+    test_other_pages()
     print("bad_requests: ok")
+
+
+def raw(port, text, timeout=10):
+    """Sends a raw HTTP request; returns (status, headers text, body)."""
+    with socket.create_connection(("127.0.0.1", port), timeout=timeout) as c:
+        c.sendall(text.encode())
+        data = b""
+        while True:
+            chunk = c.recv(65536)
+            if not chunk:
+                break
+            data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    return int(head.split()[1]), head.decode(errors="replace"), body
+
+
+def test_other_pages():
+    """On the default loopback bind: a token is needed (kept in a cookie after the first visit),
+    a foreign Host is refused (DNS rebinding), a cross-site or non-JSON POST is refused, an
+    answer counts only from the labeler holding the query, and slow clients starve nobody."""
+    run = os.path.join(ARGS.work, "other_pages")
+    shutil.rmtree(run, ignore_errors=True)
+    srv = Label(label_cmd(run, True), "labeling page: ")
+    try:
+        check("token=" in srv.url, "a loopback bind printed no token: %s" % srv.url)
+        port = int(srv.base().rsplit(":", 1)[1])
+        tok = srv.token()
+        st, _ = get(srv.base() + "/api/label/next?labeler=alice")
+        check(st == 401, "loopback without token: %s" % st)
+        body = json.dumps({"labeler": "x", "query": "happy_featurized/1", "choice": "A"})
+        # A cross-site form post (text/plain, foreign Origin), with or without the token.
+        for path in ("/api/label/answer", "/api/label/answer?token=" + tok):
+            st, _, _ = raw(port, "POST %s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nOrigin: http://evil.example\r\n"
+                           "Content-Type: text/plain\r\nContent-Length: %d\r\nConnection: close\r\n\r\n%s"
+                           % (path, port, len(body), body))
+            check(st in (401, 403), "cross-site POST %s: %s" % (path, st))
+        st, _, _ = raw(port, "POST /api/label/answer?token=%s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n"
+                       "Content-Type: text/plain\r\nContent-Length: %d\r\nConnection: close\r\n\r\n%s"
+                       % (tok, port, len(body), body))
+        check(st == 415, "a text/plain POST with the token: %s" % st)
+        # DNS rebinding: a foreign Host, even with the token.
+        st, _, _ = raw(port, "GET /api/label/next?labeler=alice&token=%s HTTP/1.1\r\nHost: evil.example:%d\r\n"
+                       "Connection: close\r\n\r\n" % (tok, port))
+        check(st == 403, "foreign Host: %s" % st)
+        st, _, _ = raw(port, "GET /api/label/next?labeler=alice&token=%s HTTP/1.1\r\nHost: localhost:%d\r\n"
+                       "Connection: close\r\n\r\n" % (tok, port))
+        check(st == 200, "Host localhost: %s" % st)
+        # The first visit with the token sets a cookie; with it, no token is needed.
+        st, head, _ = raw(port, "GET /label?token=%s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nConnection: close\r\n\r\n"
+                          % (tok, port))
+        m = re.search(r"Set-Cookie: ([^=]+)=([0-9a-f]+);[^\r]*HttpOnly; SameSite=Strict", head)
+        check(st == 200 and m and m.group(2) == tok, "no token cookie: %s" % head)
+        st, _, _ = raw(port, "GET /api/label/next?labeler=alice HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n"
+                       "Cookie: %s=%s\r\nConnection: close\r\n\r\n" % (port, m.group(1), tok))
+        check(st == 200, "cookie instead of the token: %s" % st)
+        # Leases: bob cannot answer the query alice holds; alice can.
+        q = None
+        deadline = time.time() + 120
+        while q is None and time.time() < deadline:
+            st, b = get(srv.api("/api/label/next?labeler=alice"))
+            q = json.loads(b)["query"]
+            if q is None:
+                time.sleep(0.2)
+        check(q, "no query published")
+        st, b = post(srv.api("/api/label/answer"), {"labeler": "bob", "query": q["id"], "choice": "A"})
+        check(st == 409 and "not shown to bob" in b["error"], "bob answered alice's query: %s %s" % (st, b))
+        st, b = post(srv.api("/api/label/answer"), {"labeler": "alice", "query": q["id"], "choice": "A"})
+        check(st == 200, "alice's answer: %s %s" % (st, b))
+        # 20 slow clients (half-sent requests) must not delay a normal request.
+        slow = []
+        for _ in range(20):
+            c = socket.create_connection(("127.0.0.1", port), timeout=10)
+            c.sendall(b"GET /api/label/next?labeler=slow HTTP/1.1\r\nHost: 127.0.0.1\r\n")
+            slow.append(c)
+        time.sleep(0.3)
+        times = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            st, _ = get(srv.api("/api/label/next?labeler=carol"))
+            times.append(time.perf_counter() - t0)
+            check(st == 200, "next beside slow clients: %s" % st)
+        for c in slow:
+            c.close()
+        worst = max(times)
+        print("other_pages: a request beside 20 slow clients took %.1f ms (worst of 5)" % (1e3 * worst))
+        check(worst < 0.5, "a request beside 20 slow clients took %.3f s" % worst)
+    finally:
+        srv.kill()
 
 
 def main():
