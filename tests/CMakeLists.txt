@@ -3,7 +3,13 @@ include(Catch)
 # core's tests: no MuJoCo, no task files (the shipped scenes' worlds come from tests/data/worlds).
 add_executable(stylecost_core_tests
   core/cost_test.cc core/style_cost_test.cc core/kinematics_test.cc core/gradient_test.cc
-  core/kkt_solver_test.cc core/collision_test.cc core/planner_test.cc)
+  core/collision_test.cc core/planner_test.cc)
+if(TARGET stylecost_planning)
+  get_target_property(_kkt stylecost_planning INTERFACE_COMPILE_DEFINITIONS)
+  if("${_kkt}" MATCHES "STYLECOST_CONDENSED_KKT")
+    target_sources(stylecost_core_tests PRIVATE core/kkt_solver_test.cc)
+  endif()
+endif()
 target_link_libraries(stylecost_core_tests PRIVATE stylecost_planning PkgConfig::IPOPT
   Catch2::Catch2WithMain)
 target_include_directories(stylecost_core_tests PRIVATE ${PROJECT_SOURCE_DIR})

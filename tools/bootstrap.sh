@@ -30,7 +30,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # STYLECOST_CMAKE_ARGS: more configure flags for a new build directory (.ci/run: the MUMPS build).
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release ${STYLECOST_CMAKE_ARGS:-} >/dev/null
 fi
 cmake --build "$BUILD" -j"$(nproc)" -- --no-print-directory 2>&1 | { grep -v -E '^\[|^Consolidate|^Built target|Scanning|Building|Linking' || true; }
 test "${PIPESTATUS[0]}" -eq 0

@@ -4,10 +4,15 @@ add_library(stylecost_planning constraints.cc optimizer.cc path_check.cc planner
 target_link_libraries(stylecost_planning PUBLIC stylecost_collision PRIVATE PkgConfig::IPOPT)
 # The condensed KKT solver builds on Ipopt's internal headers (third_party/ipopt, taken from
 # Debian's source of Ipopt 3.11.9): only for that version; otherwise Ipopt uses MUMPS.
-if(IPOPT_VERSION VERSION_EQUAL 3.11.9)
+# STYLECOST_FORCE_MUMPS builds the MUMPS path here too (.ci/run tests both), so that an Ipopt
+# upgrade can cost speed but never correctness.
+option(STYLECOST_FORCE_MUMPS "Plan with Ipopt's MUMPS only (no condensed KKT solver)" OFF)
+if(IPOPT_VERSION VERSION_EQUAL 3.11.9 AND NOT STYLECOST_FORCE_MUMPS)
   target_sources(stylecost_planning PRIVATE kkt_solver.cc)
   target_compile_definitions(stylecost_planning PUBLIC STYLECOST_CONDENSED_KKT=1)
   target_link_libraries(stylecost_planning PRIVATE PkgConfig::LAPACK)
+elseif(STYLECOST_FORCE_MUMPS)
+  message(STATUS "STYLECOST_FORCE_MUMPS: planning uses MUMPS (slower)")
 else()
   message(WARNING "Ipopt ${IPOPT_VERSION} is not 3.11.9: planning uses MUMPS (slower)")
 endif()

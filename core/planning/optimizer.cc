@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <random>
 #include <sstream>
 
@@ -21,6 +22,13 @@
 #endif
 
 namespace stylecost {
+
+// Ipopt's MUMPS interface is not thread-safe (two planners solving at once crashed in the
+// Python GIL test): MUMPS solves are serialized. The condensed solver has no shared state.
+static std::mutex& MumpsMutex() {
+  static std::mutex m;
+  return m;
+}
 
 namespace {
 
@@ -371,9 +379,11 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error) 
     st = app->OptimizeNLP(adapter, builder);
   } else {
     o.SetStringValue("linear_solver", "mumps");
+    std::lock_guard<std::mutex> lock(MumpsMutex());
     st = app->OptimizeTNLP(tnlp);
   }
 #else
+  std::lock_guard<std::mutex> lock(MumpsMutex());
   st = app->OptimizeTNLP(tnlp);
 #endif
   return st;

@@ -863,6 +863,9 @@ void Register(py::module_& m) {
       },
       py::arg("run_dir"), "A run's metrics.json as a dict.");
   m.attr("__version__") = STYLECOST_VERSION;
+  // "condensed" (the default with Debian's Ipopt 3.11.9) or "mumps" (serialized: not
+  // thread-safe, so threads do not plan in parallel).
+  m.attr("linear_solver") = PlannerOptions::DefaultLinearSolver();
 }
 
 }  // namespace

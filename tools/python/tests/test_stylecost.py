@@ -226,6 +226,8 @@ def test_run_experiment_and_metrics(tmp_path):
     assert m["experiment"] == "tiny" and m["learning"][0]["labels"] == 8
 
 
+@pytest.mark.skipif(sc.linear_solver != "condensed",
+                    reason="MUMPS is not thread-safe: its solves are serialized")
 def test_planning_releases_the_gil(carry):
     names = [i.name for i in carry.instances] * 2
 
