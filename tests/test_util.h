@@ -1,6 +1,9 @@
 // Shared helpers for the tests above core: shipped scenes (MuJoCo) and the core helpers.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <string>
 
 #include "sim/mujoco_model.h"
@@ -12,5 +15,22 @@ namespace stylecost::test {
 inline std::string ScenePath(const std::string& name) {
   return DefaultAssetsDir() + "/scenes/" + name + "/scene.xml";
 }
+
+#ifdef STYLECOST_BINARY
+struct ShRun {
+  int code;         // exit status
+  std::string out;  // stdout and stderr
+};
+// Runs the stylecost program with `args` (through /bin/sh, so quoting and redirections work).
+inline ShRun Sh(const std::string& args) {
+  const std::string cmd = std::string(STYLECOST_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WEXITSTATUS(st), out};
+}
+#endif
 
 }  // namespace stylecost::test

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "tests/test_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -45,19 +46,8 @@ std::string ErrorOf(const std::string& path) {
   return "";
 }
 
-struct Run {
-  int code;
-  std::string out;
-};
-Run Sh(const std::string& args) {
-  const std::string cmd = std::string(STYLECOST_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using Run = test::ShRun;
+using test::Sh;
 
 }  // namespace
 

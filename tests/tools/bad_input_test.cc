@@ -17,19 +17,8 @@ namespace {
 
 const std::string kRepro = std::string(STYLECOST_TEST_DATA) + "/repro/";
 
-struct Run {
-  int code;
-  std::string out;
-};
-Run Sh(const std::string& args) {
-  const std::string cmd = std::string(STYLECOST_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using Run = test::ShRun;
+using test::Sh;
 
 void ExpectBadInput(const std::string& args, const std::vector<std::string>& parts) {
   const Run r = Sh(args);
