@@ -5,7 +5,7 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is 
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
-pybind11_add_module(stylecost_python MODULE stylecost_module.cc)
+pybind11_add_module(stylecost_python MODULE stylecost_module.cc bindings.cc learning_bindings.cc)
 set_target_properties(stylecost_python PROPERTIES OUTPUT_NAME stylecost
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_include_directories(stylecost_python PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,12 +1,5 @@
-// The Python module `stylecost` (pybind11): tasks, planning, execution, rendering, costs,
-// raters, learning and experiments, with numpy arrays. Waypoints are ndarray[T, D] float64 in
-// radians (row t is waypoint t; C++ holds the same numbers as a D x T column-major matrix, so
-// the memory is shared in layout). The GIL is released while C++ plans, simulates, renders,
-// trains and runs experiments; a Python rater's calls take it back. stylecost's input errors
-// (InputError) become ValueError with the same "FILE:LINE: field: ..." message; rater failures
-// become stylecost.RaterError; an exception raised by a Python rater stops training and
-// reaches the caller unchanged (the answers before it are in the label log).
-#include <pybind11/functional.h>
+// The Python module `stylecost` (pybind11): tasks, planning, execution, rendering and costs
+// here, raters, learning and experiments in learning_bindings.cc; conventions in bindings.h.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -21,98 +14,19 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/file_util.h"
 #include "core/planning/optimizer.h"
 #include "core/style_features.h"
-#include "learn/people/rater_factory.h"
-#include "learn/runner/experiment.h"
-#include "learn/runner/manifest.h"
-#include "learn/style_cost.h"
+#include "learn/raters.h"
 #include "learn/trainer.h"
-#include "sim/executor.h"
 #include "sim/render.h"
 #include "sim/video.h"
 #include "tasks/task.h"
-#include "tools/report_script.h"
+#include "tools/python/bindings.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
 
-namespace stylecost {
-namespace {
-
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-// ---------------------------------------------------------------------------------------------
-// numpy <-> Eigen
-
-// A [rows, cols] float64 array (any float dtype is cast); ValueError naming `what` otherwise.
-Eigen::MatrixXd Matrix(const py::handle& obj, const char* what, int rows, int cols,
-                       const char* shape) {
-  Array a;
-  try {
-    a = Array::ensure(obj);
-  } catch (...) {
-  }
-  if (!a) throw py::value_error(std::string(what) + ": expected a float array of shape " + shape);
-  if (a.ndim() != 2 || (rows >= 0 && a.shape(0) != rows) || (cols >= 0 && a.shape(1) != cols)) {
-    std::string got = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) got += (i ? ", " : "") + std::to_string(a.shape(i));
-    throw py::value_error(std::string(what) + ": expected shape " + shape + ", got " + got +
-                          (a.ndim() == 1 ? ",)" : ")"));
-  }
-  // Row-major [r, c] is column-major [c, r]: transpose into D x T.
-  Eigen::MatrixXd m =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          a.data(), a.shape(0), a.shape(1));
-  for (Eigen::Index i = 0; i < m.size(); ++i)
-    if (!std::isfinite(m.data()[i]))
-      throw py::value_error(std::string(what) + ": expected finite values, found " +
-                            std::to_string(m.data()[i]));
-  return m;
-}
-
-// Waypoints [T, D] as the D x T matrix C++ plans with.
-Eigen::MatrixXd Waypoints(const py::handle& obj, int D, const char* what = "waypoints") {
-  const std::string shape = "(T, " + std::to_string(D) + ")";
-  Eigen::MatrixXd rows = Matrix(obj, what, -1, D, shape.c_str());
-  if (rows.rows() < 3)
-    throw py::value_error(std::string(what) + ": expected at least 3 waypoints, got " +
-                          std::to_string(rows.rows()));
-  return rows.transpose();
-}
-
-Eigen::VectorXd Vector(const py::handle& obj, const char* what, int n) {
-  Array a;
-  try {
-    a = Array::ensure(obj);
-  } catch (...) {
-  }
-  if (!a || a.ndim() != 1 || (n >= 0 && a.shape(0) != n))
-    throw py::value_error(std::string(what) + ": expected a float array of shape (" +
-                          (n >= 0 ? std::to_string(n) : std::string("N")) + ",)");
-  Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
-  for (double x : v)
-    if (!std::isfinite(x)) throw py::value_error(std::string(what) + ": expected finite values");
-  return v;
-}
-
-// A column-major matrix (rows x cols) as ndarray[cols, rows] (its transpose, C order).
-py::array_t<double> Transposed(const Eigen::MatrixXd& m) {
-  py::array_t<double> a({m.cols(), m.rows()});
-  Eigen::Map<Eigen::MatrixXd>(a.mutable_data(), m.rows(), m.cols()) = m;
-  return a;
-}
-
-py::array_t<double> ToArray(const Eigen::VectorXd& v) {
-  py::array_t<double> a(v.size());
-  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
-  return a;
-}
-
-py::object JsonToPy(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
+namespace stylecost::bindings {
 
 // ---------------------------------------------------------------------------------------------
 // Tasks
@@ -190,14 +104,6 @@ PyInstance ToPy(const Instance& i) { return {i.name, i.split, i.start, i.goal}; 
 // ---------------------------------------------------------------------------------------------
 // Costs
 
-// Any cost a Python user holds: its C++ cost, the robot it reads, and (learned) its file data.
-struct PyCost {
-  std::shared_ptr<const Cost> cost;
-  std::shared_ptr<const RobotModel> robot;  // null for SSD
-  std::optional<StyleCost> style;           // a learned or weight-given style cost
-  std::string kind;                         // "ssd", "featurized", "neural"
-};
-
 double CostValue(const PyCost& c, const py::handle& wp) {
   const int D = c.robot ? c.robot->dof() : -1;
   Eigen::MatrixXd x;
@@ -254,109 +160,6 @@ WeightedSumCost PlanCost(const py::object& cost, double lambda) {
   if (c.kind == "ssd") return PlanningCost(nullptr, 1.0);
   return PlanningCost(&*c.style, lambda);
 }
-
-// ---------------------------------------------------------------------------------------------
-// Tracked motions
-
-py::dict TrackedDict(const TrackedMotion& m) {
-  const int N = m.num_steps(), T = static_cast<int>(m.waypoint_time.size());
-  py::array_t<double> pos({N, 3}), quat({N, 4}), vel({N, 3}), dir({N, 3}), wpos({T, 3});
-  auto P = pos.mutable_unchecked<2>();
-  auto Q = quat.mutable_unchecked<2>();
-  auto V = vel.mutable_unchecked<2>();
-  auto R = dir.mutable_unchecked<2>();
-  for (int k = 0; k < N; ++k) {
-    const EeState& e = m.ee[k];
-    for (int i = 0; i < 3; ++i) {
-      P(k, i) = e.position[i];
-      V(k, i) = e.velocity[i];
-      R(k, i) = e.direction[i];
-    }
-    Q(k, 0) = e.orientation.w();
-    Q(k, 1) = e.orientation.x();
-    Q(k, 2) = e.orientation.y();
-    Q(k, 3) = e.orientation.z();
-  }
-  auto W = wpos.mutable_unchecked<2>();
-  for (int t = 0; t < T; ++t)
-    for (int i = 0; i < 3; ++i) W(t, i) = m.waypoint_ee[t].position[i];
-  py::dict d;
-  d["joint_names"] = m.joint_names;
-  d["duration"] = m.duration;
-  d["times"] = ToArray(m.time);
-  d["joints"] = Transposed(m.q);
-  d["joint_velocities"] = Transposed(m.qd);
-  d["reference"] = Transposed(m.q_ref);
-  d["torques"] = Transposed(m.tau);
-  d["ee_position"] = pos;
-  d["ee_quaternion"] = quat;
-  d["ee_velocity"] = vel;
-  d["ee_direction"] = dir;
-  d["waypoint_times"] = ToArray(m.waypoint_time);
-  d["waypoint_joints"] = Transposed(m.waypoint_q);
-  d["waypoint_ee_position"] = wpos;
-  d["report"] = JsonToPy(ToJson(m.report));
-  d["ok"] = m.report.ok();
-  return d;
-}
-
-// A simulated motion kept for the rater that reads it (SimulatedRater.probability_a).
-struct PyTracked {
-  TrackedMotion motion;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Raters
-
-// A Python callable as a rater: query dict in, "A" | "B" | "tie" out.
-class PyRater final : public Rater {
- public:
-  explicit PyRater(py::object f) : f_(std::move(f)) {}
-  Choice Answer(const RaterQuery& q) override {
-    py::gil_scoped_acquire gil;
-    std::string answer;
-    try {
-      py::dict d;
-      d["id"] = q.id;
-      d["style"] = q.style;
-      d["question"] = StyleQuestion(q.style);
-      d["task"] = q.task;
-      d["instance"] = q.instance;
-      d["batch"] = q.batch;
-      py::dict a = TrackedDict(*q.a), b = TrackedDict(*q.b);
-      a["video"] = q.video_a.empty() ? py::object(py::none()) : py::object(py::str(q.video_a));
-      b["video"] = q.video_b.empty() ? py::object(py::none()) : py::object(py::str(q.video_b));
-      if (q.waypoints_a) a["waypoints"] = Transposed(*q.waypoints_a);
-      if (q.waypoints_b) b["waypoints"] = Transposed(*q.waypoints_b);
-      d["a"] = a;
-      d["b"] = b;
-      answer = py::str(f_(d)).cast<std::string>();
-    } catch (py::error_already_set&) {
-      error_ = std::current_exception();
-      throw RaterError("the Python rater raised an exception at query " + std::to_string(q.id));
-    }
-    const auto c = ChoiceFromString(answer);
-    if (!c) {
-      error_ = std::make_exception_ptr(py::value_error(
-          "rater: expected \"A\", \"B\" or \"tie\" from the Python rater at query " +
-          std::to_string(q.id) + ", got '" + answer.substr(0, 80) + "'"));
-      throw RaterError("the Python rater gave '" + answer.substr(0, 80) + "'");
-    }
-    return *c;
-  }
-  std::string Describe() const override { return "python callable"; }
-  std::exception_ptr error() const { return error_; }
-
- private:
-  py::object f_;
-  std::exception_ptr error_;
-};
-
-struct PySimulatedRater {
-  std::string style;
-  double beta = 5, lapse = 0.05, tie_band = 0;
-  uint64_t seed = 1;
-};
 
 // ---------------------------------------------------------------------------------------------
 // The functions
@@ -680,201 +483,19 @@ void Register(py::module_& m) {
         "as `stylecost plan`. Returns (waypoints ndarray[T, D] in rad, result) with the result's "
         "status, ok, iterations, wall_time_s, cost, cost_terms, min_clearance_m and message.");
 
-  // Raters and learning.
-  py::class_<PySimulatedRater>(m, "SimulatedRater",
-                               "A built-in simulated rater of a paper style (happy, sad, "
-                               "hesitant): Boltzmann choice with a lapse, seeded.")
-      .def(py::init([](const std::string& style, double beta, double lapse, uint64_t seed,
-                       double tie_band) {
-             if (!HasBuiltinRater(style))
-               throw py::value_error("style: no built-in simulated rater for '" + style +
-                                     "' (happy, sad, hesitant)");
-             if (!(beta >= 0)) throw py::value_error("beta: expected >= 0");
-             if (!(lapse >= 0 && lapse <= 1)) throw py::value_error("lapse: expected 0 to 1");
-             return PySimulatedRater{style, beta, lapse, tie_band, seed};
-           }),
-           py::arg("style"), py::arg("beta") = 5.0, py::arg("lapse") = 0.05, py::arg("seed") = 1,
-           py::arg("tie_band") = 0.0)
-      .def_readonly("style", &PySimulatedRater::style)
-      .def(
-          "probability_a",
-          [](const PySimulatedRater& r, const PyTracked& a, const PyTracked& b) {
-            SimulatedRater s(r.style, r.beta, r.lapse, r.seed, r.tie_band);
-            return s.ProbabilityA(a.motion, b.motion);
-          },
-          py::arg("a"), py::arg("b"),
-          "P(the rater says A looks more of the style) for two simulate(..., keep=True) motions.");
-
-  m.def(
-      "train",
-      [](const std::string& style, const std::string& kind, const py::object& rater, int labels,
-         int batch, const std::vector<std::string>& tasks, uint64_t seed,
-         const std::string& label_log, bool resume, const std::string& queries,
-         const std::vector<std::string>& features, int T, double duration, double lambda,
-         const std::string& out, const py::object& progress) {
-        TrainOptions o;
-        o.style = style;
-        const auto k = CostKindFromString(kind == "nn" ? "neural" : kind);
-        if (!k) throw py::value_error("kind: expected featurized or neural, got '" + kind + "'");
-        o.kind = *k;
-        o.labels = labels;
-        o.batch = batch;
-        o.seed = seed;
-        o.features = features;
-        o.T = T;
-        o.duration = duration;
-        o.lambda = lambda;
-        o.fields = {"labels", "batch", "T", "features", "tasks", "candidates", "ensemble"};
-        if (!queries.empty()) {
-          const auto s = QueryStrategyFromString(queries);
-          if (!s)
-            throw py::value_error(
-                "queries: expected random, information_gain or disagreement, got '" + queries +
-                "'");
-          (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *s;
-        }
-        o.label_log = label_log;
-        if (!label_log.empty() && fs::exists(label_log)) {
-          if (!resume)
-            throw py::value_error("label_log: " + label_log +
-                                  " exists; give resume=True to continue it, or another path");
-          o.replay = ReadLabelLog(label_log);
-        }
-        std::unique_ptr<Rater> owned;
-        std::unique_ptr<PyRater> py_rater;
-        Rater* r = nullptr;
-        if (py::isinstance<PySimulatedRater>(rater)) {
-          const auto& s = rater.cast<const PySimulatedRater&>();
-          owned = std::make_unique<SimulatedRater>(s.style, s.beta, s.lapse, s.seed, s.tie_band);
-          r = owned.get();
-        } else if (py::isinstance<py::str>(rater) && rater.cast<std::string>() == "simulated") {
-          if (!HasBuiltinRater(style))
-            throw py::value_error("rater: no built-in simulated rater for style '" + style +
-                                  "'; give a Python callable");
-          owned = std::make_unique<SimulatedRater>(style, 5.0, 0.05, seed);
-          r = owned.get();
-        } else if (PyCallable_Check(rater.ptr())) {
-          py_rater = std::make_unique<PyRater>(rater);
-          r = py_rater.get();
-        } else {
-          throw py::type_error(
-              "rater: expected \"simulated\", a SimulatedRater or a callable(query) -> "
-              "\"A\" | \"B\" | \"tie\"");
-        }
-        std::vector<TrainingScene> scenes =
-            LoadTrainingScenes(tasks, {}, PlannerOptions(), seed, "tasks");
-        TrainResult res;
-        try {
-          py::gil_scoped_release release;
-          res = TrainStyleCost(o, scenes, r, [&](const BatchLog& b) {
-            if (progress.is_none()) return;
-            py::gil_scoped_acquire gil;
-            py::dict d;
-            d["batch"] = b.batch;
-            d["labels"] = b.labels;
-            d["task"] = b.task;
-            d["instance"] = b.instance;
-            d["plan_ms"] = b.plan_ms;
-            d["execute_ms"] = b.execute_ms;
-            d["asked"] = b.asked;
-            d["replayed"] = b.replayed;
-            progress(d);
-          });
-        } catch (const RaterError&) {
-          if (py_rater && py_rater->error()) std::rethrow_exception(py_rater->error());
-          throw;
-        }
-        PyCost c;
-        c.robot = std::make_shared<RobotModel>(scenes.front().model->world().robot);
-        c.cost = res.cost.cost();
-        c.kind = ToString(res.cost.kind);
-        c.style = res.cost;
-        if (!out.empty()) SaveStyleCost(out, res.cost, c.robot->joint_names);
-        py::dict d;
-        d["cost"] = c;
-        d["labels"] = res.pairs.size();
-        d["seconds"] = res.seconds;
-        d["batches"] = res.batches.size();
-        d["label_log"] = label_log;
-        return d;
-      },
-      py::arg("style"), py::arg("kind") = "featurized", py::arg("rater") = "simulated",
-      py::arg("labels") = 16, py::arg("batch") = 4,
-      py::arg("tasks") = std::vector<std::string>{"carry", "place", "handover"},
-      py::arg("seed") = 1, py::arg("label_log") = "", py::arg("resume") = false,
-      py::arg("queries") = "", py::arg("features") = std::vector<std::string>{}, py::arg("T") = 10,
-      py::arg("duration") = 3.0, py::arg("lam") = 1.0, py::arg("out") = "",
-      py::arg("progress") = py::none(),
-      "Learns a style cost from pairwise answers, as `stylecost train`. rater: \"simulated\" "
-      "(the style's built-in rater), a SimulatedRater, or a callable taking a query dict (id, "
-      "style, question, task, instance, batch, and a and b: the motions as simulate returns "
-      "them plus waypoints[T, D] and video) and returning \"A\", \"B\" or \"tie\". Every answer "
-      "goes to label_log as it arrives (resume=True continues an existing log). A rater that "
-      "raises stops training with its exception. Returns {cost, labels, seconds, batches}.");
-
-  // Experiments.
-  m.def(
-      "run_experiment",
-      [](const std::string& path, const std::string& out_dir, int jobs, bool fresh, bool quiet,
-         const std::string& video, bool report) {
-        const ExperimentConfig c = LoadExperiment(path);
-        RunOptions ro;
-        ro.out = out_dir;
-        ro.jobs = jobs;
-        ro.fresh = fresh;
-        ro.quiet = quiet;
-        if (!video.empty()) {
-          ro.video = VideoModeFromString(video);
-          if (!ro.video)
-            throw py::value_error("video: expected off, fast or study, got '" + video + "'");
-        }
-        RunSummary s;
-        std::optional<std::vector<std::string>> files;
-        std::string report_out;
-        {
-          py::gil_scoped_release release;
-          s = RunExperiment(c, ro);
-          if (report && (c.output.plots || c.output.report)) {
-            files = RunReportScript(s.out_dir, c.output.plots, c.output.report, &report_out);
-            if (files) AddToManifest(s.out_dir, *files);
-          }
-        }
-        py::dict d;
-        d["out_dir"] = s.out_dir;
-        d["seconds"] = s.seconds;
-        d["labels_asked"] = s.labels_asked;
-        d["labels_replayed"] = s.labels_replayed;
-        d["plans"] = s.plans;
-        d["plans_failed"] = s.plans_failed;
-        d["warnings"] = s.warnings;
-        d["report"] =
-            files ? py::object(py::str(s.out_dir + "/report.html")) : py::object(py::none());
-        return d;
-      },
-      py::arg("path"), py::arg("out_dir") = "", py::arg("jobs") = -1, py::arg("fresh") = false,
-      py::arg("quiet") = true, py::arg("video") = "", py::arg("report") = true,
-      "Runs an experiment file as `stylecost run` (resuming an interrupted run in out_dir), then "
-      "its plots and report. Returns the summary: out_dir, seconds, labels_asked, "
-      "labels_replayed, plans, plans_failed, warnings, report.");
-  m.def(
-      "read_metrics",
-      [](const std::string& run_dir) {
-        return JsonToPy(ReadJsonFile(run_dir + "/metrics.json", "a run's metrics"));
-      },
-      py::arg("run_dir"), "A run's metrics.json as a dict.");
+  RegisterLearning(m);  // learning_bindings.cc
   m.attr("__version__") = STYLECOST_VERSION;
   // "condensed" (the default with Debian's Ipopt 3.11.9) or "mumps" (serialized: not
   // thread-safe, so threads do not plan in parallel).
   m.attr("linear_solver") = PlannerOptions::DefaultLinearSolver();
 }
 
-}  // namespace
-}  // namespace stylecost
+}  // namespace stylecost::bindings
 
 PYBIND11_MODULE(stylecost, m) {
   m.doc() =
       "stylecost: robot motion style costs (Zhou and Dragan, IROS 2018): tasks, planning "
       "(Ipopt, FCL), MuJoCo execution, OSMesa rendering, featurized and neural costs, raters, "
       "learning from preferences, experiments. Waypoints are ndarray[T, D] float64 in rad.";
-  stylecost::Register(m);
+  stylecost::bindings::Register(m);
 }

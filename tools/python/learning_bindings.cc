@@ -1,0 +1,265 @@
+// The Python module's raters, learning and experiments (conventions in bindings.h).
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "learn/people/rater_factory.h"
+#include "learn/runner/experiment.h"
+#include "learn/runner/manifest.h"
+#include "learn/trainer.h"
+#include "tools/python/bindings.h"
+#include "tools/report_script.h"
+
+namespace stylecost::bindings {
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Raters
+
+// A Python callable as a rater: query dict in, "A" | "B" | "tie" out.
+class PyRater final : public Rater {
+ public:
+  explicit PyRater(py::object f) : f_(std::move(f)) {}
+  Choice Answer(const RaterQuery& q) override {
+    py::gil_scoped_acquire gil;
+    std::string answer;
+    try {
+      py::dict d;
+      d["id"] = q.id;
+      d["style"] = q.style;
+      d["question"] = StyleQuestion(q.style);
+      d["task"] = q.task;
+      d["instance"] = q.instance;
+      d["batch"] = q.batch;
+      py::dict a = TrackedDict(*q.a), b = TrackedDict(*q.b);
+      a["video"] = q.video_a.empty() ? py::object(py::none()) : py::object(py::str(q.video_a));
+      b["video"] = q.video_b.empty() ? py::object(py::none()) : py::object(py::str(q.video_b));
+      if (q.waypoints_a) a["waypoints"] = Transposed(*q.waypoints_a);
+      if (q.waypoints_b) b["waypoints"] = Transposed(*q.waypoints_b);
+      d["a"] = a;
+      d["b"] = b;
+      answer = py::str(f_(d)).cast<std::string>();
+    } catch (py::error_already_set&) {
+      error_ = std::current_exception();
+      throw RaterError("the Python rater raised an exception at query " + std::to_string(q.id));
+    }
+    const auto c = ChoiceFromString(answer);
+    if (!c) {
+      error_ = std::make_exception_ptr(py::value_error(
+          "rater: expected \"A\", \"B\" or \"tie\" from the Python rater at query " +
+          std::to_string(q.id) + ", got '" + answer.substr(0, 80) + "'"));
+      throw RaterError("the Python rater gave '" + answer.substr(0, 80) + "'");
+    }
+    return *c;
+  }
+  std::string Describe() const override { return "python callable"; }
+  std::exception_ptr error() const { return error_; }
+
+ private:
+  py::object f_;
+  std::exception_ptr error_;
+};
+
+struct PySimulatedRater {
+  std::string style;
+  double beta = 5, lapse = 0.05, tie_band = 0;
+  uint64_t seed = 1;
+};
+
+}  // namespace
+
+void RegisterLearning(py::module_& m) {
+  // Raters and learning.
+  py::class_<PySimulatedRater>(m, "SimulatedRater",
+                               "A built-in simulated rater of a paper style (happy, sad, "
+                               "hesitant): Boltzmann choice with a lapse, seeded.")
+      .def(py::init([](const std::string& style, double beta, double lapse, uint64_t seed,
+                       double tie_band) {
+             if (!HasBuiltinRater(style))
+               throw py::value_error("style: no built-in simulated rater for '" + style +
+                                     "' (happy, sad, hesitant)");
+             if (!(beta >= 0)) throw py::value_error("beta: expected >= 0");
+             if (!(lapse >= 0 && lapse <= 1)) throw py::value_error("lapse: expected 0 to 1");
+             return PySimulatedRater{style, beta, lapse, tie_band, seed};
+           }),
+           py::arg("style"), py::arg("beta") = 5.0, py::arg("lapse") = 0.05, py::arg("seed") = 1,
+           py::arg("tie_band") = 0.0)
+      .def_readonly("style", &PySimulatedRater::style)
+      .def(
+          "probability_a",
+          [](const PySimulatedRater& r, const PyTracked& a, const PyTracked& b) {
+            SimulatedRater s(r.style, r.beta, r.lapse, r.seed, r.tie_band);
+            return s.ProbabilityA(a.motion, b.motion);
+          },
+          py::arg("a"), py::arg("b"),
+          "P(the rater says A looks more of the style) for two simulate(..., keep=True) motions.");
+
+  m.def(
+      "train",
+      [](const std::string& style, const std::string& kind, const py::object& rater, int labels,
+         int batch, const std::vector<std::string>& tasks, uint64_t seed,
+         const std::string& label_log, bool resume, const std::string& queries,
+         const std::vector<std::string>& features, int T, double duration, double lambda,
+         const std::string& out, const py::object& progress) {
+        TrainOptions o;
+        o.style = style;
+        const auto k = CostKindFromString(kind == "nn" ? "neural" : kind);
+        if (!k) throw py::value_error("kind: expected featurized or neural, got '" + kind + "'");
+        o.kind = *k;
+        o.labels = labels;
+        o.batch = batch;
+        o.seed = seed;
+        o.features = features;
+        o.T = T;
+        o.duration = duration;
+        o.lambda = lambda;
+        o.fields = {"labels", "batch", "T", "features", "tasks", "candidates", "ensemble"};
+        if (!queries.empty()) {
+          const auto s = QueryStrategyFromString(queries);
+          if (!s)
+            throw py::value_error(
+                "queries: expected random, information_gain or disagreement, got '" + queries +
+                "'");
+          (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *s;
+        }
+        o.label_log = label_log;
+        if (!label_log.empty() && fs::exists(label_log)) {
+          if (!resume)
+            throw py::value_error("label_log: " + label_log +
+                                  " exists; give resume=True to continue it, or another path");
+          o.replay = ReadLabelLog(label_log);
+        }
+        std::unique_ptr<Rater> owned;
+        std::unique_ptr<PyRater> py_rater;
+        Rater* r = nullptr;
+        if (py::isinstance<PySimulatedRater>(rater)) {
+          const auto& s = rater.cast<const PySimulatedRater&>();
+          owned = std::make_unique<SimulatedRater>(s.style, s.beta, s.lapse, s.seed, s.tie_band);
+          r = owned.get();
+        } else if (py::isinstance<py::str>(rater) && rater.cast<std::string>() == "simulated") {
+          if (!HasBuiltinRater(style))
+            throw py::value_error("rater: no built-in simulated rater for style '" + style +
+                                  "'; give a Python callable");
+          owned = std::make_unique<SimulatedRater>(style, 5.0, 0.05, seed);
+          r = owned.get();
+        } else if (PyCallable_Check(rater.ptr())) {
+          py_rater = std::make_unique<PyRater>(rater);
+          r = py_rater.get();
+        } else {
+          throw py::type_error(
+              "rater: expected \"simulated\", a SimulatedRater or a callable(query) -> "
+              "\"A\" | \"B\" | \"tie\"");
+        }
+        std::vector<TrainingScene> scenes =
+            LoadTrainingScenes(tasks, {}, PlannerOptions(), seed, "tasks");
+        TrainResult res;
+        try {
+          py::gil_scoped_release release;
+          res = TrainStyleCost(o, scenes, r, [&](const BatchLog& b) {
+            if (progress.is_none()) return;
+            py::gil_scoped_acquire gil;
+            py::dict d;
+            d["batch"] = b.batch;
+            d["labels"] = b.labels;
+            d["task"] = b.task;
+            d["instance"] = b.instance;
+            d["plan_ms"] = b.plan_ms;
+            d["execute_ms"] = b.execute_ms;
+            d["asked"] = b.asked;
+            d["replayed"] = b.replayed;
+            progress(d);
+          });
+        } catch (const RaterError&) {
+          if (py_rater && py_rater->error()) std::rethrow_exception(py_rater->error());
+          throw;
+        }
+        PyCost c;
+        c.robot = std::make_shared<RobotModel>(scenes.front().model->world().robot);
+        c.cost = res.cost.cost();
+        c.kind = ToString(res.cost.kind);
+        c.style = res.cost;
+        if (!out.empty()) SaveStyleCost(out, res.cost, c.robot->joint_names);
+        py::dict d;
+        d["cost"] = c;
+        d["labels"] = res.pairs.size();
+        d["seconds"] = res.seconds;
+        d["batches"] = res.batches.size();
+        d["label_log"] = label_log;
+        return d;
+      },
+      py::arg("style"), py::arg("kind") = "featurized", py::arg("rater") = "simulated",
+      py::arg("labels") = 16, py::arg("batch") = 4,
+      py::arg("tasks") = std::vector<std::string>{"carry", "place", "handover"},
+      py::arg("seed") = 1, py::arg("label_log") = "", py::arg("resume") = false,
+      py::arg("queries") = "", py::arg("features") = std::vector<std::string>{}, py::arg("T") = 10,
+      py::arg("duration") = 3.0, py::arg("lam") = 1.0, py::arg("out") = "",
+      py::arg("progress") = py::none(),
+      "Learns a style cost from pairwise answers, as `stylecost train`. rater: \"simulated\" "
+      "(the style's built-in rater), a SimulatedRater, or a callable taking a query dict (id, "
+      "style, question, task, instance, batch, and a and b: the motions as simulate returns "
+      "them plus waypoints[T, D] and video) and returning \"A\", \"B\" or \"tie\". Every answer "
+      "goes to label_log as it arrives (resume=True continues an existing log). A rater that "
+      "raises stops training with its exception. Returns {cost, labels, seconds, batches}.");
+
+  // Experiments.
+  m.def(
+      "run_experiment",
+      [](const std::string& path, const std::string& out_dir, int jobs, bool fresh, bool quiet,
+         const std::string& video, bool report) {
+        const ExperimentConfig c = LoadExperiment(path);
+        RunOptions ro;
+        ro.out = out_dir;
+        ro.jobs = jobs;
+        ro.fresh = fresh;
+        ro.quiet = quiet;
+        if (!video.empty()) {
+          ro.video = VideoModeFromString(video);
+          if (!ro.video)
+            throw py::value_error("video: expected off, fast or study, got '" + video + "'");
+        }
+        RunSummary s;
+        std::optional<std::vector<std::string>> files;
+        std::string report_out;
+        {
+          py::gil_scoped_release release;
+          s = RunExperiment(c, ro);
+          if (report && (c.output.plots || c.output.report)) {
+            files = RunReportScript(s.out_dir, c.output.plots, c.output.report, &report_out);
+            if (files) AddToManifest(s.out_dir, *files);
+          }
+        }
+        py::dict d;
+        d["out_dir"] = s.out_dir;
+        d["seconds"] = s.seconds;
+        d["labels_asked"] = s.labels_asked;
+        d["labels_replayed"] = s.labels_replayed;
+        d["plans"] = s.plans;
+        d["plans_failed"] = s.plans_failed;
+        d["warnings"] = s.warnings;
+        d["report"] =
+            files ? py::object(py::str(s.out_dir + "/report.html")) : py::object(py::none());
+        return d;
+      },
+      py::arg("path"), py::arg("out_dir") = "", py::arg("jobs") = -1, py::arg("fresh") = false,
+      py::arg("quiet") = true, py::arg("video") = "", py::arg("report") = true,
+      "Runs an experiment file as `stylecost run` (resuming an interrupted run in out_dir), then "
+      "its plots and report. Returns the summary: out_dir, seconds, labels_asked, "
+      "labels_replayed, plans, plans_failed, warnings, report.");
+  m.def(
+      "read_metrics",
+      [](const std::string& run_dir) {
+        return JsonToPy(ReadJsonFile(run_dir + "/metrics.json", "a run's metrics"));
+      },
+      py::arg("run_dir"), "A run's metrics.json as a dict.");
+}
+
+}  // namespace stylecost::bindings
