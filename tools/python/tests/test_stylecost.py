@@ -226,26 +226,33 @@ def test_run_experiment_and_metrics(tmp_path):
     assert m["experiment"] == "tiny" and m["learning"][0]["labels"] == 8
 
 
-@pytest.mark.skipif(sc.linear_solver != "condensed",
-                    reason="MUMPS is not thread-safe: its solves are serialized")
 def test_planning_releases_the_gil(carry):
-    names = [i.name for i in carry.instances] * 2
+    # While one thread plans, a pure-Python thread must keep running. It can only run
+    # while it holds the GIL, so with the GIL held through `plan` it would run only in
+    # the short gaps between calls (a 5 ms switch interval per ~100 ms call). This
+    # checks the property, not a speed-up: wall-time ratios depend on the machine's
+    # load (tools/python/bench_plan.py measures the two-thread speed-up).
+    name = carry.instances[0].name
+    sc.plan(carry, name, T=60)  # warm up (loads the scene)
+    window = {}
 
     def work():
-        for n in names:
-            sc.plan(carry, n)
+        window["start"] = time.perf_counter()
+        for _ in range(6):
+            sc.plan(carry, name, T=60)
+        window["end"] = time.perf_counter()
 
-    work()  # warm up
-    t0 = time.perf_counter()
-    work()
-    work()
-    serial = time.perf_counter() - t0
-    threads = [threading.Thread(target=work) for _ in range(2)]
-    t0 = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    parallel = time.perf_counter() - t0
-    # Two cores: about half; with the GIL held it would be the same as serial or worse.
-    assert parallel < 0.8 * serial, (parallel, serial)
+    samples = []
+    planner = threading.Thread(target=work)
+    planner.start()
+    while planner.is_alive():
+        samples.append(time.perf_counter())
+    planner.join()
+    t0, t1 = window["start"], window["end"]
+    bin_s = 0.005
+    bins = int((t1 - t0) / bin_s)
+    covered = {int((t - t0) / bin_s) for t in samples if t0 <= t < t1}
+    coverage = len(covered) / bins
+    # Released: ~0.98 on two cores. Held: ~0.1 (one 5 ms slice per call).
+    assert bins >= 40, (t1 - t0)
+    assert coverage > 0.5, (coverage, bins)
