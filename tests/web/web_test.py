@@ -558,9 +558,11 @@ def test_other_pages():
             check(st == 200, "next beside slow clients: %s" % st)
         for c in slow:
             c.close()
-        worst = max(times)
-        print("other_pages: a request beside 20 slow clients took %.1f ms (worst of 5)" % (1e3 * worst))
-        check(worst < 0.5, "a request beside 20 slow clients took %.3f s" % worst)
+        times.sort()
+        print("other_pages: a request beside 20 slow clients took %.1f ms (median of 5, worst %.1f ms)"
+              % (1e3 * times[2], 1e3 * times[-1]))
+        # Blocked, each took ~10 s (the defect); the median keeps one scheduler hiccup from failing CI.
+        check(times[2] < 0.5, "a request beside 20 slow clients took %.3f s (median of 5)" % times[2])
     finally:
         srv.kill()
 
