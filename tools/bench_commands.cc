@@ -310,31 +310,49 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   if (a.costs.empty()) {
     const auto scenes =
         LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
-    for (const CostKind kind : EnumValues(CostKind{})) {
-      TrainOptions o;
-      o.style = "sad";
-      o.kind = kind;
-      o.labels = 16;
-      o.seed = a.seed;
-      SimulatedRater rater("sad", 5, 0.05, a.seed);
-      std::fprintf(stderr, "training a %s sad cost (16 simulated labels)...\n", ToString(kind));
-      costs.push_back({std::string(ToString(kind)) + " sad (16 labels)",
-                       TrainStyleCost(o, scenes, &rater).cost});
-    }
+    for (const std::string& style : a.styles)
+      for (const CostKind kind : EnumValues(CostKind{}))
+        for (int k = 0; k < a.learn_seeds; ++k) {
+          TrainOptions o;
+          o.style = style;
+          o.kind = kind;
+          o.labels = a.labels;
+          o.seed = a.seed + k;
+          SimulatedRater rater(style, 5, 0.05, o.seed);
+          std::fprintf(stderr, "training a %s %s cost (%d simulated labels, seed %llu)...\n",
+                       ToString(kind), style.c_str(), a.labels,
+                       static_cast<unsigned long long>(o.seed));
+          costs.push_back({std::string(ToString(kind)) + " " + style + " (" +
+                               std::to_string(a.labels) + " labels, seed " +
+                               std::to_string(o.seed) + ")",
+                           TrainStyleCost(o, scenes, &rater).cost});
+          if (!a.save_costs.empty()) {
+            std::filesystem::create_directories(a.save_costs);
+            SaveStyleCost(a.save_costs + "/" + ToString(kind) + "_" + style + "_seed" +
+                              std::to_string(o.seed) + ".json",
+                          costs.back().second, robot->joint_names);
+          }
+        }
   } else {
     for (const auto& f : a.costs) costs.push_back({f, LoadStyleCost(f, robot)});
   }
   std::printf("\nPlanning at T = 10, %d random instances per task (median ms, success)\n", a.count);
-  std::printf("%-10s %16s", "task", "ssd");
-  for (const auto& c : costs) std::printf(" %30s", c.first.c_str());
-  std::printf("\n");
+  const bool wide = costs.size() <= 3;  // one column per cost; else one row per task and cost
+  if (wide) {
+    std::printf("%-10s %16s", "task", "ssd");
+    for (const auto& c : costs) std::printf(" %30s", c.first.c_str());
+    std::printf("\n");
+  }
   std::vector<std::vector<double>> pooled(costs.size() + 1);  // solve times over all tasks
+  int style_solves = 0, style_ok = 0;
+  nlohmann::json failures = nlohmann::json::array();
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
     const auto inst = GenerateInstances(task, model->world(), a.count, a.seed);
     Planner planner(model->world(), PlannerOptions{});
-    auto run = [&](const WeightedSumCost& cost, double* rate, std::vector<double>* all) {
+    auto run = [&](const WeightedSumCost& cost, const std::string& label, double* rate,
+                   std::vector<double>* all) {
       std::vector<double> t;
       int ok = 0;
       for (const Instance& i : inst) {
@@ -342,37 +360,61 @@ int RunBenchLearn(const BenchLearnArgs& a) {
             planner.Plan(cost, i.start, i.goal, 10, task.duration, i.name, nullptr);
         t.push_back(1e3 * r.wall_time_s);
         ok += r.ok();
+        if (!r.ok())
+          failures.push_back({{"task", name},
+                              {"instance", i.name},
+                              {"cost", label},
+                              {"status", ToString(r.status)},
+                              {"message", r.message}});
       }
       *rate = ok / static_cast<double>(inst.size());
       all->insert(all->end(), t.begin(), t.end());
       return Median(t);
     };
     double rate;
-    const double ssd = run(PlanningCost(nullptr, 1.0), &rate, &pooled[0]);
-    std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
+    const double ssd = run(PlanningCost(nullptr, 1.0), "ssd", &rate, &pooled[0]);
+    if (wide) std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
+    else std::printf("%-10s %-40s %8.1f ms (%5.1f%%)\n", name, "ssd", ssd, 100 * rate);
     nlohmann::json row = {{"task", name}, {"ssd_median_ms", ssd}, {"ssd_success", rate}};
     for (size_t k = 0; k < costs.size(); ++k) {
       const auto& c = costs[k];
-      const double m = run(PlanningCost(&c.second, 1.0), &rate, &pooled[k + 1]);
-      std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
+      const double m = run(PlanningCost(&c.second, 1.0), c.first, &rate, &pooled[k + 1]);
+      style_solves += static_cast<int>(inst.size());
+      style_ok += static_cast<int>(std::lround(rate * inst.size()));
+      if (wide) std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
+      else
+        std::printf("%-10s %-40s %8.1f ms (%5.1f%%, %4.2fx)\n", name, c.first.c_str(), m,
+                    100 * rate, m / ssd);
       row["costs"].push_back(
           {{"cost", c.first}, {"median_ms", m}, {"success", rate}, {"ratio_to_ssd", m / ssd}});
     }
-    std::printf("\n");
+    if (wide) std::printf("\n");
     report["planning"].push_back(row);
   }
   // Pooled over the three tasks: the median of every solve.
   const double ssd_all = Median(pooled[0]);
-  std::printf("%-10s %9.1f       ", "all", ssd_all);
+  if (wide) std::printf("%-10s %9.1f       ", "all", ssd_all);
   nlohmann::json row = {{"task", "all"}, {"ssd_median_ms", ssd_all}};
   for (size_t k = 0; k < costs.size(); ++k) {
     const double m = Median(pooled[k + 1]);
-    std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
+    if (wide) std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
+    else
+      std::printf("%-10s %-40s %8.1f ms (%4.2fx)\n", "all", costs[k].first.c_str(), m,
+                  m / ssd_all);
     row["costs"].push_back(
         {{"cost", costs[k].first}, {"median_ms", m}, {"ratio_to_ssd", m / ssd_all}});
   }
   std::printf("\n");
   report["planning"].push_back(row);
+  report["style_solves"] = style_solves;
+  report["style_success"] = style_solves ? style_ok / static_cast<double>(style_solves) : 1.0;
+  report["failures"] = failures;
+  std::printf("style-cost solves: %d of %d succeeded (%.2f%%)\n", style_ok, style_solves,
+              style_solves ? 100.0 * style_ok / style_solves : 100.0);
+  for (const auto& f : failures)
+    std::printf("  failed: %s/%s %s: %s\n", f["task"].get<std::string>().c_str(),
+                f["instance"].get<std::string>().c_str(), f["cost"].get<std::string>().c_str(),
+                f["message"].get<std::string>().c_str());
   if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
   return 0;
 }

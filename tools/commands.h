@@ -119,7 +119,11 @@ int RunStudyCommand(const StudyArgs& a);
 
 struct BenchLearnArgs {
   int count = 30;                  // planning instances per task
-  std::vector<std::string> costs;  // cost files; default: train sad featurized and neural
+  std::vector<std::string> costs;  // cost files; default: train each style, both kinds
+  std::vector<std::string> styles{"happy", "sad", "hesitant"};  // simulated raters to learn from
+  int learn_seeds = 1;  // costs learned per style and kind (seeds seed, seed+1, ...)
+  int labels = 16;      // per learned cost
+  std::string save_costs;  // directory: write each learned cost there (to replay failures)
   int nn_pairs = 1000;
   uint64_t seed = 1;
   std::string json;

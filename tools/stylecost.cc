@@ -287,8 +287,17 @@ int main(int argc, char** argv) {
       "bench-learn", "Benchmark fitting style costs and planning with them against SSD alone");
   bls->add_option("-n,--count", bl.count, "Planning instances per task")
       ->check(CLI::Range(1, 10000));
-  bls->add_option("--costs", bl.costs, "Cost files (default: train sad featurized and neural)")
+  bls->add_option("--costs", bl.costs,
+                  "Cost files (default: learn each of --styles, featurized and neural)")
       ->delimiter(',');
+  bls->add_option("--styles", bl.styles, "Simulated raters to learn costs from")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"happy", "sad", "hesitant"}));
+  bls->add_option("--learn-seeds", bl.learn_seeds, "Costs learned per style and kind")
+      ->check(CLI::Range(1, 1000));
+  bls->add_option("--labels", bl.labels, "Labels per learned cost")->check(CLI::Range(1, 10000));
+  bls->add_option("--save-costs", bl.save_costs,
+                  "Write the learned costs to this directory (KIND_STYLE_seedK.json)");
   bls->add_option("--nn-pairs", bl.nn_pairs, "Pairs for the neural fit")
       ->check(CLI::Range(16, 1000000));
   bls->add_option("--seed", bl.seed, "Random seed");

@@ -64,30 +64,30 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
                           const Eigen::MatrixXd* initial) {
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t q0 = checker_.fcl_queries();
-  SolveResult res = PlanOnce(cost, start, goal, T, duration, what, out, initial, options_.mu_init);
+  SolveResult res =
+      PlanOnce(cost, start, goal, T, duration, what, out, initial, options_.mu_init, 0.0);
   std::mt19937_64 rng(options_.restart_seed);
   int iterations = res.iterations;
   double eval = res.eval_time_s, check = res.check_time_s;
-  const double mu = options_.restart_mu_init;
+  const double damp = options_.restart_damping;
   for (int r = 0; r < options_.restarts; ++r) {
     if (res.ok() || res.status == SolveStatus::kInvalidInput) break;
-    if (r == 0 && options_.restart_mu_init != options_.mu_init) {
-      // The same start, with the more conservative barrier parameter.
-      res = PlanOnce(cost, start, goal, T, duration, what, out, initial, mu);
-      iterations += res.iterations;
-      eval += res.eval_time_s;
-      check += res.check_time_s;
-      res.restarts = 1;
-      continue;
-    }
-    Eigen::VectorXd dir(start.size());
-    for (int j = 0; j < dir.size(); ++j) dir[j] = std::normal_distribution<double>()(rng);
-    dir *= options_.restart_size / dir.norm();
-    Eigen::MatrixXd x0 = initial ? *initial : StraightLine(start, goal, T);
-    for (int t = 1; t + 1 < T; ++t) x0.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
-    x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T))
-             .cwiseMin(world_.robot.upper.replicate(1, T));
-    res = PlanOnce(cost, start, goal, T, duration, what, out, &x0, mu);
+    Eigen::MatrixXd x0;
+    const Eigen::MatrixXd* guess = initial;  // null: the planner's own initial guess
+    double mu = options_.restart_mu_init;
+    if (r == 0) {
+      mu = options_.mu_init;  // the same start, damped
+    } else if (r > 1) {
+      Eigen::VectorXd dir(start.size());
+      for (int j = 0; j < dir.size(); ++j) dir[j] = std::normal_distribution<double>()(rng);
+      dir *= options_.restart_size / dir.norm();
+      x0 = initial ? *initial : StraightLine(start, goal, T);
+      for (int t = 1; t + 1 < T; ++t) x0.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
+      x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T))
+               .cwiseMin(world_.robot.upper.replicate(1, T));
+      guess = &x0;
+    }  // r == 1: the same start, damped, with the more conservative barrier parameter
+    res = PlanOnce(cost, start, goal, T, duration, what, out, guess, mu, damp);
     iterations += res.iterations;
     eval += res.eval_time_s;
     check += res.check_time_s;
@@ -394,7 +394,7 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error) 
 SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                               const Eigen::VectorXd& goal, int T, double duration,
                               const std::string& what, Trajectory* out,
-                              const Eigen::MatrixXd* initial, double mu) {
+                              const Eigen::MatrixXd* initial, double mu, double damping) {
   const auto t0 = std::chrono::steady_clock::now();
   SolveResult res;
   auto fail = [&](SolveStatus status, const std::string& msg) {
@@ -424,7 +424,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     cons.RelaxEndRows(sel.start_clearance, sel.goal_clearance);
     cons.RelaxEndLimitRows(start, goal);
     Ipopt::SmartPtr<TrajectoryNlp> nlp =
-        new TrajectoryNlp(cost, cons, &checker_, world_.robot, x, options_.constraint_hessian);
+        new TrajectoryNlp(cost, cons, &checker_, world_.robot, x, options_.constraint_hessian,
+                          damping);
     std::string error;
     st =
         static_cast<Ipopt::ApplicationReturnStatus>(RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error));

@@ -26,10 +26,18 @@ struct PlannerOptions {
   // Per attempt: min(max_iterations, iterations_per_waypoint * T). A solve that needs far more
   // than that is usually stuck (deep in an obstacle); a restart from a bent guess is cheaper.
   int iterations_per_waypoint = 8;
-  // After a failed solve, restart from the straight line bent by a smooth random offset
+  // After a failed solve, up to `restarts` more: the same initial guess with restart_damping,
+  // then also with restart_mu_init, then from the straight line bent by a smooth random offset
   // (sin(pi t / (T - 1)) times a random joint-space direction of norm restart_size rad),
   // drawn from restart_seed: deterministic.
-  int restarts = 4;
+  int restarts = 5;
+  // Restarts add restart_damping * A to the Lagrangian Hessian, A being SSD's Hessian (the
+  // smoothness metric of CHOMP and of the paper's perturbations): Newton steps become shorter
+  // and smooth. Learned costs (the neural cost's Gauss-Newton Hessian, sharp velocity terms)
+  // otherwise take long steps into obstacles or cycle at the iteration limit. The damping
+  // changes the steps, not the problem: a damped solve converges to a KKT point of the same
+  // cost. In units of the cost per rad^2, like lambda (SSD's weight). 0: no damping.
+  double restart_damping = 1.0;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -99,6 +107,7 @@ struct PlannerOptions {
     v("max_cpu_time_s", max_cpu_time_s, Rule::Positive());
     v("mu_init", mu_init, Rule::Positive());
     v("restart_mu_init", restart_mu_init, Rule::Positive());
+    v("restart_damping", restart_damping, Rule::NonNegative());
     v("print_level", print_level, Rule::AtLeast(0));
     v.OneOf("linear_solver", linear_solver, {"condensed", "mumps"});
     v("constraint_hessian", constraint_hessian);
@@ -187,10 +196,11 @@ class Planner {
   // check of the returned guess (for row selection).
   Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                                Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint);
-  // One attempt from one initial guess with Ipopt's initial barrier parameter mu.
+  // One attempt from one initial guess with Ipopt's initial barrier parameter mu and
+  // Hessian damping (see restart_damping).
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
-                       Trajectory* out, const Eigen::MatrixXd* initial, double mu);
+                       Trajectory* out, const Eigen::MatrixXd* initial, double mu, double damping);
   // Why start, goal, T or duration cannot be planned ("" when they can).
   std::string CheckEndpoints(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                              double duration, const std::string& what);

@@ -19,7 +19,8 @@ using Ipopt::Number;
 class TrajectoryNlp : public Ipopt::TNLP {
  public:
   TrajectoryNlp(const WeightedSumCost& cost, const PathConstraints& cons, CollisionChecker* checker,
-                const RobotModel& robot, const Eigen::MatrixXd& x0, bool constraint_hessian)
+                const RobotModel& robot, const Eigen::MatrixXd& x0, bool constraint_hessian,
+                double damping = 0)
       : cost_(cost),
         cons_(cons),
         checker_(checker),
@@ -29,7 +30,8 @@ class TrajectoryNlp : public Ipopt::TNLP {
         D_(static_cast<int>(x0.rows())),
         T_(static_cast<int>(x0.cols())),
         H_(D_, T_),
-        use_constraint_hessian_(constraint_hessian) {}
+        use_constraint_hessian_(constraint_hessian),
+        damping_(damping) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -135,6 +137,8 @@ class TrajectoryNlp : public Ipopt::TNLP {
     Load(z);
     H_.SetZero();
     cost_.AddHessian(x_, obj_factor, &H_);
+    // Damping in the smoothness metric A (SSD's Hessian): shorter, smooth Newton steps.
+    if (damping_ > 0) SsdCost().AddHessian(x_, obj_factor * damping_, &H_);
     Hd_.setZero(n, n);
     for (int i = 0; i < I; ++i) {
       Hd_.block(i * D_, i * D_, D_, D_) = H_.diag[i + 1];
@@ -193,6 +197,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
   Eigen::MatrixXd Hd_;
   Eigen::VectorXd g_, jac_, lambda_;
   bool use_constraint_hessian_ = true;
+  double damping_ = 0;  // weight of A added to the Lagrangian Hessian (times obj_factor)
   double eval_s_ = 0;  // time spent in our callbacks (cost, constraints, Hessian)
   struct Timer {
     explicit Timer(double* acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}

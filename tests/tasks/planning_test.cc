@@ -1,7 +1,11 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <random>
+#include <tuple>
 
 #include "core/planning/optimizer.h"
+#include "learn/style_cost.h"
+#include "learn/trainer.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -112,4 +116,45 @@ TEST_CASE("Planning is deterministic") {
   const auto rb = p2.Plan(cost, inst[0].start, inst[0].goal, 10, 3, "b", &b);
   CHECK(ra.iterations == rb.iterations);
   CHECK((a.waypoints - b.waypoints).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") {
+  // tests/data/learned_costs/README.md: two neural costs from paper.yaml runs.
+  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases{
+      {"sad_neural_seed2.cost.json", "carry", "held_out_home_to_right"},
+      {"sad_neural_seed3.cost.json", "handover", "held_out_table_to_person"}};
+  for (const auto& [file, task_name, instance] : cases) {
+    const Task task = LoadTask(ResolveTaskPath(task_name));
+    const auto model = MujocoModel::Load(task.scene_path);
+    const auto robot = std::make_shared<RobotModel>(model->world().robot);
+    const StyleCost style = LoadStyleCost(dir + file, robot);
+    const WeightedSumCost cost = PlanningCost(&style, 1.0);
+    const auto instances = ResolveInstances(task, model->world());
+    const auto it = std::find_if(instances.begin(), instances.end(),
+                                 [&](const Instance& i) { return i.name == instance; });
+    REQUIRE(it != instances.end());
+    PlannerOptions undamped;
+    undamped.restart_damping = 0;
+    Planner plain(model->world(), undamped);
+    const SolveResult r0 = plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance,
+                                      nullptr);
+    INFO(file << " undamped: " << r0.message);
+    CHECK(r0.status == SolveStatus::kIterationLimit);
+    Planner planner(model->world(), PlannerOptions{});
+    Trajectory traj;
+    const SolveResult r =
+        planner.Plan(cost, it->start, it->goal, task.T, task.duration, instance, &traj);
+    INFO(file << " damped: " << r.message);
+    CHECK(r.ok());
+    CHECK(r.restarts >= 1);  // the first (undamped) attempt still fails
+    CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
+    // A damped solve is a KKT point of the same problem: here, no worse than the SSD plan's
+    // style-plus-SSD cost, from which it could have descended.
+    Trajectory ssd;
+    REQUIRE(planner.Plan(PlanningCost(nullptr, 1.0), it->start, it->goal, task.T,
+                         task.duration, instance, &ssd)
+                .ok());
+    CHECK(r.cost <= cost.Eval(ssd.waypoints, nullptr) + 1e-9);
+  }
 }

@@ -75,7 +75,9 @@ std::shared_ptr<PyTask> LoadPyTask(const std::string& name_or_path, uint64_t see
   return t;
 }
 
-const Instance& FindInstance(const PyTask& t, const py::handle& inst) {
+// A name or index of the task's instances, or an Instance itself (e.g. from generate(), which
+// the task does not list): then its own start and goal.
+Instance FindInstance(const PyTask& t, const py::handle& inst) {
   if (py::isinstance<py::int_>(inst)) {
     const long i = inst.cast<long>();
     if (i < 0 || i >= static_cast<long>(t.instances.size()))
@@ -84,9 +86,15 @@ const Instance& FindInstance(const PyTask& t, const py::handle& inst) {
     return t.instances[i];
   }
   std::string name;
-  if (py::isinstance<PyInstance>(inst))
-    name = inst.cast<PyInstance>().name;
-  else if (py::isinstance<py::str>(inst))
+  if (py::isinstance<PyInstance>(inst)) {
+    const PyInstance p = inst.cast<PyInstance>();
+    const long D = t.model->world().robot.dof();
+    if (p.start.size() != D || p.goal.size() != D)
+      throw py::value_error("instance: " + p.name + " has " + std::to_string(p.start.size()) +
+                            " joints, the task's robot " + std::to_string(D));
+    return Instance{p.name, p.split, p.start, p.goal};
+  }
+  if (py::isinstance<py::str>(inst))
     name = inst.cast<std::string>();
   else
     throw py::type_error("instance: expected a name, an index or an Instance");
@@ -166,7 +174,7 @@ WeightedSumCost PlanCost(const py::object& cost, double lambda) {
 
 py::tuple Plan(const PyTask& t, const py::handle& instance, const py::object& cost, int T,
                double duration, double lambda, int max_iterations, const py::object& initial) {
-  const Instance& inst = FindInstance(t, instance);
+  const Instance inst = FindInstance(t, instance);
   if (T <= 0) T = t.task.T;
   if (!(duration > 0)) duration = t.task.duration;
   if (T < 3) throw py::value_error("T: expected at least 3 waypoints, got " + std::to_string(T));

@@ -39,6 +39,10 @@ def test_task_and_instances(carry):
     assert len(gen) == 3 and all(g.start.shape == (7,) for g in gen)
     again = sc.generate(carry, 3, seed=5)
     assert all(np.array_equal(a.start, b.start) for a, b in zip(gen, again))
+    # A generated instance is not in the task's list: plan() takes its own start and goal.
+    w, r = sc.plan(carry, gen[0])
+    assert r["ok"], r["message"]
+    assert np.allclose(w[0], gen[0].start, atol=1e-12) and np.allclose(w[-1], gen[0].goal, atol=1e-12)
 
 
 def test_plan_equals_the_cli(carry, tmp_path):
