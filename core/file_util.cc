@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -30,7 +31,21 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
   }
 }
 
+bool PathExists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+bool IsDirectory(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec);
+}
+bool IsRegularFile(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec);
+}
+
 std::string ReadFile(const std::string& path) {
+  if (IsDirectory(path)) throw InputError(path + ": is a directory; expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;

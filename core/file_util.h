@@ -2,11 +2,19 @@
 // target, then rename it over the target (atomic on POSIX file systems).
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 namespace stylecost {
+
+// std::filesystem's exists / is_directory / is_regular_file without exceptions: false also when
+// the path cannot be examined (a name too long, no permission). For paths from user input,
+// where the throwing versions turned bad input into "internal error".
+bool PathExists(const std::filesystem::path& p);
+bool IsDirectory(const std::filesystem::path& p);
+bool IsRegularFile(const std::filesystem::path& p);
 
 // Throws InputError naming the path when the file cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);

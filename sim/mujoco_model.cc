@@ -1,4 +1,5 @@
 #include "sim/mujoco_model.h"
+#include "core/file_util.h"
 
 #include <mujoco/mujoco.h>
 
@@ -123,7 +124,7 @@ std::vector<std::string> TakeMujocoWarnings() {
 
 std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& path) {
   InstallMujocoHandlers();
-  if (!std::filesystem::exists(path)) throw InputError(path + ": model file not found");
+  if (!PathExists(path)) throw InputError(path + ": model file not found");
   char err[1024] = "";
   mjModel* m = nullptr;
   try {

@@ -1,4 +1,5 @@
 #include "sim/video.h"
+#include "core/file_util.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -145,7 +146,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
                      ": expected even sizes of at least 16 pixels");
   if (!(fps > 0 && fps <= 240)) throw InputError(path + ": fps: expected 0 < fps <= 240");
   const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent))
+  if (!parent.empty() && !IsDirectory(parent))
     throw InputError(path + ": directory " + parent.string() + " does not exist");
   v.path = path;
   v.tmp = path + ".partial";
@@ -249,7 +250,7 @@ int VideoWriter::frames() const { return impl_->frames; }
 double VideoWriter::encode_time_s() const { return impl_->encode_s; }
 
 VideoInfo ProbeVideo(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path + ": video file not found");
+  if (!PathExists(path)) throw InputError(path + ": video file not found");
   av_log_set_level(AV_LOG_ERROR);
   AVFormatContext* fmt = nullptr;
   int r = avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);

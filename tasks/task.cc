@@ -37,14 +37,14 @@ std::string ResolveSceneReference(const std::string& ref, const std::string& fil
   fs::path p(ref);
   if (p.is_relative()) p = fs::absolute(file_path).parent_path() / p;
   p = p.lexically_normal();
-  if (!fs::exists(p)) {
+  if (!PathExists(p)) {
     // An absolute path into another checkout's shipped scenes: the same scene here.
     const std::string s = p.string();
     const size_t at = s.rfind("/assets/scenes/");
     if (at != std::string::npos && fs::path(s).filename() == "scene.xml") {
       const std::string name = fs::path(s).parent_path().filename().string();
       const std::string here = DefaultAssetsDir() + "/scenes/" + name + "/scene.xml";
-      if (fs::exists(here)) return here;
+      if (PathExists(here)) return here;
     }
   }
   return p.string();
@@ -112,9 +112,9 @@ Task LoadTask(const std::string& path, const std::string& assets_dir) {
   } else {
     task.scene_path = assets_dir + "/scenes/" + task.scene + "/scene.xml";
   }
-  if (!fs::exists(task.scene_path))
+  if (!PathExists(task.scene_path))
     y.Fail(scene, "scene",
-           "no scene '" + task.scene + "' (looked for " + task.scene_path +
+           "no scene '" + Excerpt(task.scene) + "' (looked for " + Excerpt(task.scene_path, 200) +
                "); expected carry, place, handover or a path to an .xml file");
   if (y.Has(r, "T")) {
     task.T = y.Integer(r["T"], "T");

@@ -5,11 +5,13 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/file_util.h"
 
 namespace stylecost {
 
 YamlReader::YamlReader(const std::string& path) : path_(path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+  if (!PathExists(path)) throw InputError(path + ": file not found");
+  if (IsDirectory(path)) throw InputError(path + ": is a directory; expected a YAML file");
   try {
     root_ = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
@@ -17,6 +19,8 @@ YamlReader::YamlReader(const std::string& path) : path_(path) {
                      ": YAML syntax error: " + e.msg);
   } catch (const YAML::BadFile&) {
     throw InputError(path + ": cannot open file");
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(path + ": cannot read file: " + e.what());
   }
   CheckKeys(root_, "", 0);
 }

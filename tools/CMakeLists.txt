@@ -10,3 +10,6 @@ target_link_libraries(stylecost PRIVATE stylecost_commands CLI11::CLI11)
 
 # The Python module `stylecost` (tools/python/README.md).
 add_subdirectory(python)
+if(STYLECOST_FUZZ)
+  add_subdirectory(fuzz)
+endif()

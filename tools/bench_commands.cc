@@ -373,15 +373,18 @@ int RunBenchLearn(const BenchLearnArgs& a) {
     };
     double rate;
     const double ssd = run(PlanningCost(nullptr, 1.0), "ssd", &rate, &pooled[0]);
-    if (wide) std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
-    else std::printf("%-10s %-40s %8.1f ms (%5.1f%%)\n", name, "ssd", ssd, 100 * rate);
+    if (wide)
+      std::printf("%-10s %9.1f (%3.0f%%)", name, ssd, 100 * rate);
+    else
+      std::printf("%-10s %-40s %8.1f ms (%5.1f%%)\n", name, "ssd", ssd, 100 * rate);
     nlohmann::json row = {{"task", name}, {"ssd_median_ms", ssd}, {"ssd_success", rate}};
     for (size_t k = 0; k < costs.size(); ++k) {
       const auto& c = costs[k];
       const double m = run(PlanningCost(&c.second, 1.0), c.first, &rate, &pooled[k + 1]);
       style_solves += static_cast<int>(inst.size());
       style_ok += static_cast<int>(std::lround(rate * inst.size()));
-      if (wide) std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
+      if (wide)
+        std::printf(" %15.1f (%3.0f%%, %4.2fx)", m, 100 * rate, m / ssd);
       else
         std::printf("%-10s %-40s %8.1f ms (%5.1f%%, %4.2fx)\n", name, c.first.c_str(), m,
                     100 * rate, m / ssd);
@@ -397,10 +400,10 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   nlohmann::json row = {{"task", "all"}, {"ssd_median_ms", ssd_all}};
   for (size_t k = 0; k < costs.size(); ++k) {
     const double m = Median(pooled[k + 1]);
-    if (wide) std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
+    if (wide)
+      std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
     else
-      std::printf("%-10s %-40s %8.1f ms (%4.2fx)\n", "all", costs[k].first.c_str(), m,
-                  m / ssd_all);
+      std::printf("%-10s %-40s %8.1f ms (%4.2fx)\n", "all", costs[k].first.c_str(), m, m / ssd_all);
     row["costs"].push_back(
         {{"cost", costs[k].first}, {"median_ms", m}, {"ratio_to_ssd", m / ssd_all}});
   }

@@ -311,7 +311,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
   std::vector<PoolJob> jobs;
   std::vector<size_t> todo;
   for (size_t i = 0; i < runs.size(); ++i)
-    if (!fs::exists(a.out + "/runs/" + runs[i].name + ".json")) {
+    if (!PathExists(a.out + "/runs/" + runs[i].name + ".json")) {
       jobs.push_back({runs[i].name, runs[i].name});
       todo.push_back(i);
     }

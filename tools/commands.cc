@@ -208,7 +208,7 @@ int RunTrain(const TrainArgs& a) {
                      "'");
   (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *strategy;
   if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
-  if (!o.label_log.empty() && fs::exists(o.label_log))
+  if (!o.label_log.empty() && PathExists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
   if (a.out.empty()) throw InputError("-o: give the output cost file (.json)");
   RaterConfig rc;

@@ -423,9 +423,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     PathConstraints cons(world_, T, popt, &sel.pairs, &sel.joints);
     cons.RelaxEndRows(sel.start_clearance, sel.goal_clearance);
     cons.RelaxEndLimitRows(start, goal);
-    Ipopt::SmartPtr<TrajectoryNlp> nlp =
-        new TrajectoryNlp(cost, cons, &checker_, world_.robot, x, options_.constraint_hessian,
-                          damping);
+    Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, world_.robot, x,
+                                                           options_.constraint_hessian, damping);
     std::string error;
     st =
         static_cast<Ipopt::ApplicationReturnStatus>(RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error));

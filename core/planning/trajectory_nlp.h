@@ -198,7 +198,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
   Eigen::VectorXd g_, jac_, lambda_;
   bool use_constraint_hessian_ = true;
   double damping_ = 0;  // weight of A added to the Lagrangian Hessian (times obj_factor)
-  double eval_s_ = 0;  // time spent in our callbacks (cost, constraints, Hessian)
+  double eval_s_ = 0;   // time spent in our callbacks (cost, constraints, Hessian)
   struct Timer {
     explicit Timer(double* acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
     ~Timer() {

@@ -1,4 +1,5 @@
 #include "learn/people/human_rater.h"
+#include "core/file_util.h"
 
 #include <chrono>
 #include <cmath>
@@ -63,7 +64,7 @@ std::string HumanRater::Render(const RaterQuery& q, const TrackedMotion& m,
   Mix(waypoints, &h);
   const std::string rel = "label_videos/" + o_.job + "/" + Hex(h) + ".mp4";
   const std::string path = o_.run_dir + "/" + rel;
-  if (fs::exists(path)) return rel;
+  if (PathExists(path)) return rel;
   if (!q.model) throw std::logic_error("HumanRater: a query without its scene");
   auto& r = renderers_[q.model];
   if (!r) r = std::make_unique<Renderer>(*q.model, o_.width, o_.height, 1, o_.preset, "front");

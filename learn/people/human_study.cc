@@ -58,7 +58,7 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
   StudyDesign d;
   d.run_dir = run_dir;
   const std::string mf = run_dir + "/manifest.json";
-  if (!fs::exists(mf))
+  if (!PathExists(mf))
     throw InputError(run_dir + ": not a stylecost run directory (no manifest.json)");
   const json m = ReadJsonFile(mf, "the run's manifest");
   if (m.value("status", "") != "complete")
@@ -87,7 +87,7 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
     throw InputError(run_dir + ": manifest.json or metrics.json: " + e.what());
   }
   for (const auto& it : d.motions) {
-    if (it.video.empty() || !fs::exists(run_dir + "/" + it.video))
+    if (it.video.empty() || !PathExists(run_dir + "/" + it.video))
       throw InputError(run_dir + ": motion " + it.task + "/" + it.instance + " " +
                        (it.style.empty() ? "ssd" : it.style + "_" + it.cost) +
                        " has no video: the study shows videos; run the experiment again with "

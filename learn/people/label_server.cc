@@ -34,7 +34,8 @@ std::string RandomHex(int bytes) {
 
 void Reply(httplib::Response& res, int status, const json& j) {
   res.status = status;
-  res.set_content(j.dump(), "application/json");
+  // Invalid UTF-8 from the request (a Host header quoted in an error) is replaced, not a 500.
+  res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
   res.set_header("Cache-Control", "no-store");
 }
 void Error(httplib::Response& res, int status, const std::string& msg) {

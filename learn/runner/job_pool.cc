@@ -50,7 +50,7 @@ namespace {
 
 std::string FailureMessage(const PoolJob& j, int code, const JobPoolOptions& o) {
   const std::string ef = o.error_file ? o.error_file(j.key) : "";
-  std::string msg = !ef.empty() && std::filesystem::exists(ef)
+  std::string msg = !ef.empty() && PathExists(ef)
                         ? ReadFile(ef)
                         : "the job's process died (status " + std::to_string(code) + ")";
   while (!msg.empty() && msg.back() == '\n') msg.pop_back();

@@ -124,7 +124,7 @@ void RunJob(const ExperimentConfig& c, const RunOptions& o, const RunScenes& sce
 
 bool Finished(const ExperimentConfig& c, const RunDir& run, const Job& j) {
   const std::string res = run.Path("learning/" + j.key + ".json");
-  if (!fs::exists(res) || !fs::exists(run.Path("costs/" + j.key + ".cost.json"))) return false;
+  if (!PathExists(res) || !PathExists(run.Path("costs/" + j.key + ".cost.json"))) return false;
   return ReadJsonFile(res, "a learning result").value("fingerprint", "") == Fingerprint(c);
 }
 
@@ -133,7 +133,7 @@ void LoadResults(const std::vector<Job>& all, const std::set<std::string>& ran,
                  const RunScenes& scenes, RunDir* run, LearnedCosts* out) {
   for (const Job& j : all) {
     const std::string ef = run->Path("learning/" + j.key + ".error");
-    if (fs::exists(ef)) fs::remove(ef);
+    if (PathExists(ef)) fs::remove(ef);
     out->costs[j.key] = LoadStyleCost(run->Path("costs/" + j.key + ".cost.json"), scenes.robot);
     out->results[j.key] =
         ReadJsonFile(run->Path("learning/" + j.key + ".json"), "a learning result");
@@ -141,7 +141,7 @@ void LoadResults(const std::vector<Job>& all, const std::set<std::string>& ran,
     run->Wrote("costs/" + j.key + ".cost.json");
     run->Wrote("learning/" + j.key + ".json");
     const std::string tf = run->Path("learning/" + j.key + ".timing.json");
-    if (fs::exists(tf)) {
+    if (PathExists(tf)) {
       const json tj = ReadJsonFile(tf, "a learning timing");
       out->timing["learning"][j.key] = tj;
       if (ran.count(j.key)) {

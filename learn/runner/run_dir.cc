@@ -37,15 +37,15 @@ RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool
                     bool* resumed) {
   *resumed = false;
   const std::string manifest = dir + "/manifest.json";
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
+  if (PathExists(dir) && !fs::is_empty(dir)) {
     if (fresh) {
-      if (!fs::exists(manifest))
+      if (!PathExists(manifest))
         throw InputError(dir +
                          ": not empty and holds no stylecost run (manifest.json); refusing "
                          "to delete it with --fresh");
       fs::remove_all(dir);
     } else {
-      if (!fs::exists(manifest))
+      if (!PathExists(manifest))
         throw InputError(dir +
                          ": not empty and holds no stylecost run (manifest.json); give "
                          "another --out");

@@ -254,7 +254,9 @@ Sweep LoadSweep(const std::string& path) {
   fs::path bp(base);
   if (bp.is_relative()) bp = fs::path(path).parent_path() / bp;
   s.base = bp.lexically_normal().string();
-  if (!fs::exists(s.base)) r.Fail(root["base"], "base", "experiment file not found: " + s.base);
+  if (!PathExists(s.base)) r.Fail(root["base"], "base", "experiment file not found: " + s.base);
+  if (IsDirectory(s.base))
+    r.Fail(root["base"], "base", "expected an experiment file, got a directory: " + s.base);
   const std::string pattern =
       root["name_pattern"] ? r.String(root["name_pattern"], "name_pattern") : "{name}-{index}";
   const std::string pattern_where = root["name_pattern"] ? Where(r, root["name_pattern"]) : path;
@@ -353,7 +355,7 @@ void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
                       {"status", "pending"}});
   }
   const std::string manifest = dir + "/sweep.json";
-  if (fs::exists(manifest)) {
+  if (PathExists(manifest)) {
     const json old = ReadJsonFile(manifest, "the sweep's manifest");
     bool same = old.value("points", json::array()).size() == points.size();
     for (size_t i = 0; same && i < points.size(); ++i) {
@@ -367,7 +369,7 @@ void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
                        " points); give another -o or delete it");
     return;  // the same sweep: nothing to do
   }
-  if (fs::exists(dir) && !fs::is_empty(dir))
+  if (PathExists(dir) && !fs::is_empty(dir))
     throw InputError(dir + ": not empty and holds no sweep (sweep.json); give another -o");
   fs::create_directories(dir + "/points");
   for (const auto& p : s.points) {
@@ -419,7 +421,7 @@ void WriteSweepPointStatus(const std::string& dir, int index, const std::string&
 bool SweepPointComplete(const std::string& dir, const json& point) {
   const std::string sf = StatusFile(dir, point.at("index").get<int>());
   const std::string rm = dir + "/" + SweepRunDir(point) + "/manifest.json";
-  if (!fs::exists(sf) || !fs::exists(rm)) return false;
+  if (!PathExists(sf) || !PathExists(rm)) return false;
   try {
     const json st = ReadJsonFile(sf);
     const json m = ReadJsonFile(rm);
@@ -432,7 +434,7 @@ bool SweepPointComplete(const std::string& dir, const json& point) {
 
 json ReadSweepManifest(const std::string& dir, bool write) {
   const std::string path = dir + "/sweep.json";
-  if (!fs::exists(path))
+  if (!PathExists(path))
     throw InputError(
         dir + ": holds no sweep (sweep.json); expand one with stylecost sweep FILE -o " + dir);
   json m = ReadJsonFile(path, "the sweep's manifest");
@@ -443,7 +445,7 @@ json ReadSweepManifest(const std::string& dir, bool write) {
     const int index = p.at("index").get<int>();
     const std::string sf = StatusFile(dir, index);
     json st = json::object();
-    if (fs::exists(sf)) {
+    if (PathExists(sf)) {
       try {
         st = ReadJsonFile(sf);
       } catch (const InputError&) {

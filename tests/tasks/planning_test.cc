@@ -137,8 +137,8 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     PlannerOptions undamped;
     undamped.restart_damping = 0;
     Planner plain(model->world(), undamped);
-    const SolveResult r0 = plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance,
-                                      nullptr);
+    const SolveResult r0 =
+        plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance, nullptr);
     INFO(file << " undamped: " << r0.message);
     CHECK(r0.status == SolveStatus::kIterationLimit);
     Planner planner(model->world(), PlannerOptions{});
@@ -152,8 +152,9 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     // A damped solve is a KKT point of the same problem: here, no worse than the SSD plan's
     // style-plus-SSD cost, from which it could have descended.
     Trajectory ssd;
-    REQUIRE(planner.Plan(PlanningCost(nullptr, 1.0), it->start, it->goal, task.T,
-                         task.duration, instance, &ssd)
+    REQUIRE(planner
+                .Plan(PlanningCost(nullptr, 1.0), it->start, it->goal, task.T, task.duration,
+                      instance, &ssd)
                 .ok());
     CHECK(r.cost <= cost.Eval(ssd.waypoints, nullptr) + 1e-9);
   }

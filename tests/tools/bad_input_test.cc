@@ -155,3 +155,17 @@ TEST_CASE("SIGTERM to stylecost alone says how to resume and leaves no job behin
   CHECK(ReadFile(err).find("interrupted; run the same command again to resume") !=
         std::string::npos);
 }
+
+TEST_CASE("Inputs that tools/fuzz.sh found (directories and over-long names) are bad input") {
+  const std::string seeds = std::string(STYLECOST_SOURCE_DIR) + "/tests/fuzz/seeds/";
+  // A sweep whose base is a directory was exit 3 (an ios_base::failure reading it).
+  ExpectBadInput("sweep " + seeds + "sweep/regression_base_is_a_directory.yaml -o " +
+                     (fs::temp_directory_path() / "stylecost_sweep_dir_base").string(),
+                 {"regression_base_is_a_directory.yaml:3: base: expected an experiment file, got "
+                  "a directory"});
+  // A scene name longer than a file name may be was exit 3 (std::filesystem threw).
+  ExpectBadInput("plan " + seeds + "task/regression_scene_name_too_long.yaml",
+                 {"regression_scene_name_too_long.yaml:", "scene: no scene '"});
+  // An experiment file that is a directory.
+  ExpectBadInput("run " + seeds + " --check", {"is a directory"});
+}

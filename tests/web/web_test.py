@@ -480,7 +480,7 @@ def test_bad_requests():
 def raw(port, text, timeout=10):
     """Sends a raw HTTP request; returns (status, headers text, body)."""
     with socket.create_connection(("127.0.0.1", port), timeout=timeout) as c:
-        c.sendall(text.encode())
+        c.sendall(text if isinstance(text, bytes) else text.encode())
         data = b""
         while True:
             chunk = c.recv(65536)
@@ -519,6 +519,10 @@ def test_other_pages():
         st, _, _ = raw(port, "GET /api/label/next?labeler=alice&token=%s HTTP/1.1\r\nHost: evil.example:%d\r\n"
                        "Connection: close\r\n\r\n" % (tok, port))
         check(st == 403, "foreign Host: %s" % st)
+        # Invalid UTF-8 in the Host (quoted in the error): 403, not a 500 (found by tools/fuzz.sh).
+        st, _, _ = raw(port, b"GET /api/label/next?labeler=alice&token=" + tok.encode() +
+                       b" HTTP/1.1\r\nHost: 127.0.0.\xcf\xc5\xbf\r\nConnection: close\r\n\r\n")
+        check(st == 403, "Host with invalid UTF-8: %s" % st)
         st, _, _ = raw(port, "GET /api/label/next?labeler=alice&token=%s HTTP/1.1\r\nHost: localhost:%d\r\n"
                        "Connection: close\r\n\r\n" % (tok, port))
         check(st == 200, "Host localhost: %s" % st)

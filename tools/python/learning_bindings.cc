@@ -132,7 +132,7 @@ void RegisterLearning(py::module_& m) {
           (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *s;
         }
         o.label_log = label_log;
-        if (!label_log.empty() && fs::exists(label_log)) {
+        if (!label_log.empty() && PathExists(label_log)) {
           if (!resume)
             throw py::value_error("label_log: " + label_log +
                                   " exists; give resume=True to continue it, or another path");
