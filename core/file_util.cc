@@ -76,7 +76,17 @@ std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string*
   } catch (const TooDeep&) {
     if (error) *error = "nested deeper than " + std::to_string(max_depth) + " levels";
   } catch (const json::exception& e) {  // syntax errors, number overflow (1e999)
-    if (error) *error = e.what();
+    if (error) {
+      // The parser quotes what it last read, which can be the whole input: keep ~80 characters.
+      std::string m = e.what();
+      const size_t at = m.find("; last read: '");
+      if (at != std::string::npos) {
+        const size_t from = at + 14, to = m.rfind('\'');
+        const std::string read = m.substr(from, to > from ? to - from : std::string::npos);
+        m = m.substr(0, from) + Excerpt(read) + "'";
+      }
+      *error = Excerpt(m, 400);
+    }
   }
   return std::nullopt;
 }

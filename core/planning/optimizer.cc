@@ -93,14 +93,47 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
     check += res.check_time_s;
     res.restarts = r + 1;
   }
+  // Last: a continuation from SSD's optimum, the other terms' weights ramped up (damped).
+  bool continued = false;
+  const auto& terms = cost.terms();
+  const bool has_ssd = std::any_of(terms.begin(), terms.end(),
+                                   [](const WeightedSumCost::Term& t) { return t.name == "ssd"; });
+  if (!res.ok() && res.status != SolveStatus::kInvalidInput && options_.continuation && has_ssd &&
+      terms.size() > 1) {
+    continued = true;
+    Trajectory stage;
+    Eigen::MatrixXd x;
+    bool have = false;
+    for (const double scale : {0.0, 0.25, 0.5, 1.0}) {
+      WeightedSumCost c;
+      for (const auto& t : terms)
+        c.AddCost(t.name, t.cost, t.name == "ssd" ? t.weight : scale * t.weight);
+      const SolveResult rs = PlanOnce(c, start, goal, T, duration, what, &stage,
+                                      have ? &x : initial, options_.mu_init, damp);
+      iterations += rs.iterations;
+      eval += rs.eval_time_s;
+      check += rs.check_time_s;
+      if (!rs.ok()) continue;  // the next stage starts from the last one that succeeded
+      x = stage.waypoints;
+      have = true;
+      if (scale == 1.0) {
+        const int restarts = res.restarts;
+        res = rs;
+        res.restarts = restarts;
+        if (out) *out = stage;
+      }
+    }
+  }
   res.iterations = iterations;
   res.eval_time_s = eval;
   res.check_time_s = check;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.fcl_queries = checker_.fcl_queries() - q0;
-  if (res.restarts > 0)
-    res.message += " (after " + std::to_string(res.restarts) + " restart" +
-                   (res.restarts > 1 ? "s" : "") + ")";
+  if (res.restarts > 0 || continued) {
+    std::string how = std::to_string(res.restarts) + " restart" + (res.restarts != 1 ? "s" : "");
+    if (continued) how += " and a continuation from SSD's optimum";
+    res.message += " (after " + how + ")";
+  }
   return res;
 }
 

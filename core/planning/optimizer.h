@@ -38,6 +38,10 @@ struct PlannerOptions {
   // changes the steps, not the problem: a damped solve converges to a KKT point of the same
   // cost. In units of the cost per rad^2, like lambda (SSD's weight). 0: no damping.
   double restart_damping = 1.0;
+  // When every restart failed and the cost has an "ssd" term beside others: plan SSD alone,
+  // then the other terms at 1/4, 1/2 and their full weight, each from the last solution
+  // (damped). The result is that of the full cost; intermediate stages only give its start.
+  bool continuation = true;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -108,6 +112,7 @@ struct PlannerOptions {
     v("mu_init", mu_init, Rule::Positive());
     v("restart_mu_init", restart_mu_init, Rule::Positive());
     v("restart_damping", restart_damping, Rule::NonNegative());
+    v("continuation", continuation);
     v("print_level", print_level, Rule::AtLeast(0));
     v.OneOf("linear_solver", linear_solver, {"condensed", "mumps"});
     v("constraint_hessian", constraint_hessian);

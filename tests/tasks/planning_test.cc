@@ -136,6 +136,7 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     REQUIRE(it != instances.end());
     PlannerOptions undamped;
     undamped.restart_damping = 0;
+    undamped.continuation = false;
     Planner plain(model->world(), undamped);
     const SolveResult r0 =
         plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance, nullptr);
@@ -157,5 +158,19 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
                       instance, &ssd)
                 .ok());
     CHECK(r.cost <= cost.Eval(ssd.waypoints, nullptr) + 1e-9);
+    // The continuation alone (no restarts): SSD's optimum, then the style term ramped up. Its
+    // result is the full cost's: the returned path's cost is the full cost at that path.
+    PlannerOptions cont;
+    cont.restarts = 0;
+    Planner ramp(model->world(), cont);
+    Trajectory tc;
+    const SolveResult rc =
+        ramp.Plan(cost, it->start, it->goal, task.T, task.duration, instance, &tc);
+    INFO(file << " continuation: " << rc.message);
+    if (rc.ok()) {
+      CHECK_THAT(rc.message, Catch::Contains("continuation from SSD's optimum"));
+      CHECK(rc.cost == Approx(cost.Eval(tc.waypoints, nullptr)).epsilon(1e-12));
+      CHECK(CheckPathWithMujoco(*model, tc.waypoints, 50).colliding_points == 0);
+    }
   }
 }
