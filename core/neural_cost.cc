@@ -151,17 +151,17 @@ Eigen::MatrixXd Mlp::InputJacobian(const Eigen::Ref<const Eigen::VectorXd>& z) c
   return J;
 }
 
-int NeuralInputSize(int D) { return 2 * D + 7; }
+int NeuralInputSize(int D, int context) { return context * D + 7; }
 
-Eigen::MatrixXd NeuralInputs(const WaypointStates& s) {
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context) {
   const int D = s.D(), T = s.T();
-  Eigen::MatrixXd in(NeuralInputSize(D), T);
+  Eigen::MatrixXd in(NeuralInputSize(D, context), T);
+  const int c = context * D;
   for (int t = 0; t < T; ++t) {
-    in.col(t).head(D) = s.q.col(t);
-    in.col(t).segment(D, D) = s.q.col(t > 0 ? t - 1 : 0);
-    in(2 * D, t) = T > 1 ? t / static_cast<double>(T - 1) : 0.0;
-    in.col(t).segment(2 * D + 1, 3) = s.position.col(t);
-    in.col(t).segment(2 * D + 4, 3) = s.direction.col(t);
+    for (int k = 0; k < context; ++k) in.col(t).segment(k * D, D) = s.q.col(std::max(t - k, 0));
+    in(c, t) = T > 1 ? t / static_cast<double>(T - 1) : 0.0;
+    in.col(t).segment(c + 1, 3) = s.position.col(t);
+    in.col(t).segment(c + 4, 3) = s.direction.col(t);
   }
   return in;
 }
@@ -175,10 +175,14 @@ NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::
       out_scale_(output_scale) {
   if (!(out_scale_ > 0) || !std::isfinite(out_scale_))
     throw InputError("neural cost: the output scale must be positive and finite");
-  const int n = NeuralInputSize(robot_->dof());
+  const int D = robot_->dof();
+  if (mlp_.num_layers() >= 1 && mlp_.inputs() == NeuralInputSize(D, 3)) context_ = 3;
+  const int n = NeuralInputSize(D, context_);
   if (mlp_.num_layers() < 1 || mlp_.inputs() != n)
     throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
-                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n));
+                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n) +
+                     " (or 3 D + 7 = " + std::to_string(NeuralInputSize(D, 3)) +
+                     " with context 3)");
   if (mean_.size() != n || scale_.size() != n)
     throw InputError("neural cost: input normalization must have " + std::to_string(n) +
                      " entries");
@@ -191,11 +195,12 @@ std::string NeuralCost::Describe() const {
   os << "neural(";
   for (size_t i = 0; i < mlp_.sizes().size(); ++i) os << (i ? "-" : "") << mlp_.sizes()[i];
   os << ")";
+  if (context_ != 2) os << " context " << context_;
   return os.str();
 }
 
 Eigen::MatrixXd NeuralCost::Normalized(const WaypointStates& s) const {
-  Eigen::MatrixXd z = NeuralInputs(s);
+  Eigen::MatrixXd z = NeuralInputs(s, context_);
   z.colwise() -= mean_;
   z.array().colwise() /= scale_.array();
   return z;
@@ -215,29 +220,29 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
   Eigen::MatrixXd din = mlp_.Backward(cache, 2 * out_scale_ * y, nullptr);
   din.array().colwise() /= scale_.array();
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
-  const int D = s.D();
+  const int D = s.D(), c = context_ * D;
   for (int t = 0; t < s.T(); ++t) {
-    grad->col(t) += din.col(t).head(D) + g.Jp[t].transpose() * din.col(t).segment(2 * D + 1, 3) +
-                    g.Jd[t].transpose() * din.col(t).segment(2 * D + 4, 3);
-    grad->col(t > 0 ? t - 1 : 0) += din.col(t).segment(D, D);
+    grad->col(t) += g.Jp[t].transpose() * din.col(t).segment(c + 1, 3) +
+                    g.Jd[t].transpose() * din.col(t).segment(c + 4, 3);
+    for (int k = 0; k < context_; ++k) grad->col(std::max(t - k, 0)) += din.col(t).segment(k * D, D);
   }
   return out_scale_ * y.squaredNorm();
 }
 
-void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, Eigen::MatrixXd* Dcur,
-                                  Eigen::MatrixXd* Dprev) const {
+void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, std::vector<Eigen::MatrixXd>* Dk,
+                                  std::vector<int>* waypoints) const {
   const int D = robot_->dof();
-  const int n = NeuralInputSize(D);
-  Dcur->setZero(n, D);
-  Dprev->setZero(n, D);
-  Dcur->topRows(D).setIdentity();
-  if (t > 0) {
-    Dprev->middleRows(D, D).setIdentity();
-  } else {
-    Dcur->middleRows(D, D).setIdentity();  // x[-1] = x[0]
+  const int n = NeuralInputSize(D, context_), c = context_ * D;
+  Dk->assign(context_, Eigen::MatrixXd::Zero(n, D));
+  waypoints->resize(context_);
+  for (int k = 0; k < context_; ++k) {
+    const int w = std::max(t - k, 0);
+    const int first = std::min(k, t);  // the first lag that clamps to waypoint w
+    (*waypoints)[k] = w;
+    (*Dk)[first].middleRows(k * D, D) += Eigen::MatrixXd::Identity(D, D);
   }
-  Dcur->middleRows(2 * D + 1, 3) = g.Jp[t];
-  Dcur->middleRows(2 * D + 4, 3) = g.Jd[t];
+  (*Dk)[0].middleRows(c + 1, 3) = g.Jp[t];
+  (*Dk)[0].middleRows(c + 4, 3) = g.Jd[t];
 }
 
 void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
@@ -246,18 +251,22 @@ void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double
   const WaypointStates s = KinematicStates(*robot_, x, &kin);
   const Eigen::MatrixXd z = Normalized(s);
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
-  Eigen::MatrixXd Dcur, Dprev;
+  std::vector<Eigen::MatrixXd> Dk, J(context_);
+  std::vector<int> w;
   const Eigen::VectorXd inv_scale = scale_.cwiseInverse();
+  const double c = 2 * weight * out_scale_;
   for (int t = 0; t < s.T(); ++t) {
     const Eigen::MatrixXd Jin = mlp_.InputJacobian(z.col(t)) * inv_scale.asDiagonal();
-    InputDerivatives(g, t, &Dcur, &Dprev);
-    const Eigen::MatrixXd A = Jin * Dcur;
-    const double c = 2 * weight * out_scale_;
-    H->diag[t] += c * A.transpose() * A;
-    if (t > 0) {
-      const Eigen::MatrixXd B = Jin * Dprev;
-      H->diag[t - 1] += c * B.transpose() * B;
-      H->lower[t - 1] += c * A.transpose() * B;
+    InputDerivatives(g, t, &Dk, &w);
+    const int lags = std::min(context_, t + 1);  // distinct waypoints t, t-1, ... >= 0
+    for (int k = 0; k < lags; ++k) J[k] = Jin * Dk[k];
+    for (int k = 0; k < lags; ++k) {
+      H->diag[t - k] += c * J[k].transpose() * J[k];
+      if (k + 1 < lags) H->lower[t - k - 1] += c * J[k].transpose() * J[k + 1];
+    }
+    if (lags == 3) {  // the (t, t-2) cross term, bounded on the diagonal (header)
+      H->diag[t] += c * J[0].transpose() * J[0];
+      H->diag[t - 2] += c * J[2].transpose() * J[2];
     }
   }
 }

@@ -6,6 +6,12 @@
 // after each hidden layer in training only. Written with Eigen; backpropagation is analytic, to
 // the parameters (learning) and through forward kinematics to the waypoints (optimization).
 // The Hessian given to the optimizer is Gauss-Newton, 2 sum_t J_t^T J_t (a sum of squares).
+// Context 3 (an extension; the paper's is 2): in_t also holds x[t-2] (x[-2] = x[0]) after
+// x[t-1], 3 D + 7 inputs, so a step's cost can read the change of speed (second differences).
+// The context follows from the network's input count. Its Gauss-Newton term then couples
+// x[t] and x[t-2], outside the block-tridiagonal band; the band keeps the PSD upper bound
+// J^T J + (J_t - J_{t-2})^T (J_t - J_{t-2}) restricted to it: the (t, t-2) cross term
+// J_t^T J_{t-2} + J_{t-2}^T J_t is replaced by J_t^T J_t + J_{t-2}^T J_{t-2} on the diagonal.
 #pragma once
 
 #include <Eigen/Core>
@@ -60,17 +66,20 @@ class Mlp {
   std::vector<Eigen::VectorXd> b_;
 };
 
-// Builds the raw network inputs in_t (2 D + 7 rows, one column per waypoint) from states.
-Eigen::MatrixXd NeuralInputs(const WaypointStates& s);
-int NeuralInputSize(int D);
+// Builds the raw network inputs in_t (context D + 7 rows, one column per waypoint) from states.
+// context: waypoints per input, 2 (the paper's: x[t], x[t-1]) or 3 (adds x[t-2]).
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context = 2);
+int NeuralInputSize(int D, int context = 2);
 
 class NeuralCost final : public Cost {
  public:
-  // Throws InputError when sizes do not fit (mlp inputs != 2 D + 7, mean/scale sizes).
+  // Throws InputError when sizes do not fit (mlp inputs not 2 D + 7 or 3 D + 7, mean/scale
+  // sizes).
   // C = output_scale * sum_t ||y_t||^2 (output_scale > 0 sets the trade-off with SSD).
   NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
              Eigen::VectorXd input_scale, double output_scale = 1.0);
   double output_scale() const { return out_scale_; }
+  int context() const { return context_; }  // waypoints per input, 2 or 3
   const Mlp& mlp() const { return mlp_; }
   const Eigen::VectorXd& input_mean() const { return mean_; }
   const Eigen::VectorXd& input_scale() const { return scale_; }
@@ -86,13 +95,16 @@ class NeuralCost final : public Cost {
   double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const override;
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
-  // d in_t / d x[t] (2 D + 7 x D) and d in_t / d x[t-1] (2 D + 7 x D), unnormalized.
-  void InputDerivatives(const FeatureGeometry& g, int t, Eigen::MatrixXd* Dcur,
-                        Eigen::MatrixXd* Dprev) const;
+  // d in_t / d x[t - k] (inputs x D, unnormalized) for k = 0 .. context - 1, each lag that
+  // clamps to the same waypoint (x[-1] = x[0]) summed into the first of them; *waypoints the
+  // waypoint of each entry (Dk[k] is zero for a merged lag).
+  void InputDerivatives(const FeatureGeometry& g, int t, std::vector<Eigen::MatrixXd>* Dk,
+                        std::vector<int>* waypoints) const;
   std::shared_ptr<const RobotModel> robot_;
   Mlp mlp_;
   Eigen::VectorXd mean_, scale_;
   double out_scale_ = 1.0;
+  int context_ = 2;
 };
 
 }  // namespace stylecost

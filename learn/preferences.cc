@@ -134,11 +134,11 @@ std::vector<NeuralItem> AugmentedItems(const std::vector<LabeledPair>& pairs,
   std::vector<NeuralItem> items;
   std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
   for (const LabeledPair& p : pairs) {
-    items.push_back({NeuralInputs(p.a), NeuralInputs(p.b), LabelOf(p.choice)});
+    items.push_back({NeuralInputs(p.a, o.context), NeuralInputs(p.b, o.context), LabelOf(p.choice)});
     for (int r = 0; r < o.rotations; ++r) {
       const double th = angle(*rng);
-      items.push_back({NeuralInputs(RotateAboutBase(p.a, th)),
-                       NeuralInputs(RotateAboutBase(p.b, th)), LabelOf(p.choice)});
+      items.push_back({NeuralInputs(RotateAboutBase(p.a, th), o.context),
+                       NeuralInputs(RotateAboutBase(p.b, th), o.context), LabelOf(p.choice)});
     }
   }
   return items;
@@ -253,7 +253,9 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
   if (o.dropout < 0 || o.dropout >= 1 || o.steps < 0 || o.batch < 1 || o.rotations < 0)
     throw InputError("neural training: dropout in [0, 1), steps >= 0, batch >= 1, rotations >= 0");
   std::mt19937_64 rng(o.seed);
-  const int nin = NeuralInputSize(robot->dof());
+  if (o.context != 2 && o.context != 3)
+    throw InputError("neural training: context must be 2 (the paper's) or 3");
+  const int nin = NeuralInputSize(robot->dof(), o.context);
   std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
   Eigen::VectorXd mean, scale;
   Normalize(&items, &mean, &scale);

@@ -60,6 +60,9 @@ struct NeuralTrainOptions {
   // output_init 1, output_bias 0, l2 1e-4.
   double output_init = 0.05;
   double output_bias = 0.2;
+  // Waypoints each step's network reads: 2 (the paper's: x[t], x[t-1]) or 3 (adds x[t-2], so
+  // that a cost can read changes of speed: core/neural_cost.h).
+  int context = 2;
   uint64_t seed = 1;  // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
@@ -74,6 +77,7 @@ struct NeuralTrainOptions {
     v("max_rotation", max_rotation, Rule::NonNegative());
     v("output_init", output_init, Rule::NonNegative());
     v("output_bias", output_bias);
+    v("context", context, Rule::Range(2, 3));
   }
 };
 

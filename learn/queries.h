@@ -19,6 +19,13 @@ namespace stylecost {
 // Returns D x T with zero first and last columns.
 Eigen::MatrixXd SmoothPerturbation(int D, int T, double norm, std::mt19937_64* rng);
 
+// The same path at another speed profile: waypoint i moves to the path point (interpolation.h)
+// at phase (T - 1) g(i / (T - 1)), g(u) = u + sum_k a_k sin(pi k u) / (pi k), k = 1..3, with
+// random a_k scaled so that sum |a_k| = `strength` (< 1, so g' >= 1 - strength > 0: monotone,
+// the ends fixed). Step lengths (the velocity features) then vary step by step, which smooth
+// joint-space perturbations only do together.
+Eigen::MatrixXd Retime(const Eigen::MatrixXd& x, double strength, std::mt19937_64* rng);
+
 struct QueryOptions {
   double norm = 0.6;        // rad, size of each perturbation
   double clearance = 0.01;  // m, required along the whole path of a variation
@@ -34,6 +41,9 @@ struct QueryOptions {
   QueryStrategy neural_strategy = QueryStrategy::kRandom;
   int candidates = 48;  // motions in a batch's pool
   int instances = 4;    // training instances a pool spans (the batch's and the next ones)
+  // Active pools: the fraction of variations that are also retimed (Retime, sum |a_k| drawn
+  // uniformly in [0.2, 0.8]). The paper's random batches and held-out pools never are.
+  double retime = 0.5;
   template <class V>
   void Visit(V& v) {
     v("strategy", strategy);
@@ -43,14 +53,16 @@ struct QueryOptions {
     v("norm", norm, Rule::Positive());
     v("clearance", clearance, Rule::NonNegative());
     v("max_draws", max_draws, Rule::AtLeast(1));
+    v("retime", retime, Rule::Probability());
   }
 };
 
 // `count` variations of x0, each within the joint limits and at least `clearance` from every
-// obstacle along its dense path (re-drawn otherwise). Returns fewer when draws run out.
+// obstacle along its dense path (re-drawn otherwise). Returns fewer when draws run out. With
+// `retime` (active pools), a fraction o.retime of them are also retimed.
 std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Planner* checker,
                                         const QueryOptions& o, std::mt19937_64* rng,
-                                        int* redraws = nullptr);
+                                        int* redraws = nullptr, bool retime = false);
 
 // The queries over the motions {x0, x'_1, ..., x'_n} (index 0 is x0, k is x'_k), as the paper
 // pairs them: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...; n pairs for n variations.

@@ -285,7 +285,8 @@ struct PoolMotion {
 // Plans x0 on the item under the current cost (SSD alone if that fails), draws `want`
 // variations of it and executes them all; appends x0 and then the variations to `pool`.
 void AddInstanceMotions(const TrainOptions& o, const Item& it, const StyleCost* current, int want,
-                        std::mt19937_64* rng, BatchLog* bl, std::vector<PoolMotion>* pool) {
+                        std::mt19937_64* rng, BatchLog* bl, std::vector<PoolMotion>* pool,
+                        bool active = false) {
   const TrainingScene& sc = *it.scene;
   const Instance& inst = *it.inst;
   const std::string name = sc.task + "/" + inst.name;
@@ -303,7 +304,7 @@ void AddInstanceMotions(const TrainOptions& o, const Item& it, const StyleCost* 
   bl->plan_status += (bl->plan_status.empty() ? "" : ", ") + status;
   bl->plan_ms += Ms(t0);
   const std::vector<Eigen::MatrixXd> vars =
-      Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng);
+      Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng, nullptr, active);
   if (vars.empty())
     throw InputError(name + ": no collision-free variation found; lower the perturbation norm");
   t0 = std::chrono::steady_clock::now();
@@ -372,7 +373,8 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
   std::vector<std::pair<int, int>> ranges;  // each instance's [begin, end) in the pool
   for (int k = 0; k < ni; ++k) {
     const int begin = static_cast<int>(p.pool.size());
-    AddInstanceMotions(o, items[(b + k) % items.size()], current, per - 1, rng, bl, &p.pool);
+    AddInstanceMotions(o, items[(b + k) % items.size()], current, per - 1, rng, bl, &p.pool,
+                       true);
     ranges.push_back({begin, static_cast<int>(p.pool.size())});
   }
   bl->candidates = static_cast<int>(p.pool.size());

@@ -122,6 +122,7 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   o.queries.candidates = a.candidates;
   o.queries.instances = a.instances;
   o.queries.norm = a.norm;
+  o.queries.retime = a.retime;
   o.posterior.prior_norm = a.prior_norm;
   o.posterior.lapse = a.model_lapse;
   json last;
@@ -197,6 +198,7 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   o.queries.neural_strategy = *QueryStrategyFromString(run.strategy);
   o.queries.candidates = a.candidates;
   o.queries.instances = a.instances;
+  o.queries.retime = a.retime;
   double acc = 0;
   o.evaluate = [&](const StyleCost& c) {
     int right = 0, n = 0;
@@ -268,6 +270,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"candidates", a.candidates},
                  {"instances", a.instances},
                  {"norm_rad", a.norm},
+                 {"retime", a.retime},
                  {"prior_norm", a.prior_norm},
                  {"model_lapse", a.model_lapse},
                  {"neural",
@@ -280,7 +283,8 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                    {"learning_rate", a.nn.learning_rate},
                    {"ensemble", a.ensemble},
                    {"output_init", a.nn.output_init},
-                   {"output_bias", a.nn.output_bias}}},
+                   {"output_bias", a.nn.output_bias},
+                   {"context", a.nn.context}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {

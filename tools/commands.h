@@ -142,6 +142,7 @@ struct BenchQueriesArgs {
   double lapse = 0.05;
   int candidates = 48, instances = 4;  // active pool
   double norm = 0.6;                   // perturbation norm of the variations, rad
+  double retime = QueryOptions{}.retime;  // active pools: fraction of variations retimed
   double prior_norm = 150;
   double model_lapse = 0;  // featurized likelihood's lapse
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).

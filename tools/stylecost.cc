@@ -327,6 +327,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   bqs->add_option("--norm", bq.norm, "Perturbation norm of the variations (rad)")
       ->check(CLI::PositiveNumber);
+  bqs->add_option("--retime", bq.retime, "Active pools: fraction of variations also retimed")
+      ->check(CLI::Range(0.0, 1.0));
   bqs->add_option("--model-lapse", bq.model_lapse, "Featurized likelihood's lapse")
       ->check(CLI::Range(0.0, 0.99));
   bqs->add_option("--prior-norm", bq.prior_norm, "Featurized prior: rms norm of the weights")
@@ -353,6 +355,9 @@ int main(int argc, char** argv) {
   bqs->add_option("--output-init", bq.nn.output_init, "Neural: output layer init scale")
       ->check(CLI::NonNegativeNumber);
   bqs->add_option("--output-bias", bq.nn.output_bias, "Neural: output layer init bias");
+  bqs->add_option("--context", bq.nn.context,
+                  "Neural: waypoints per step's input (2: the paper's, 3: adds x[t-2])")
+      ->check(CLI::Range(2, 3));
   bqs->add_option("--nn-lr", bq.nn.learning_rate, "Neural: Adam learning rate")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--heldout-pairs", bq.heldout_pairs, "Neural: held-out pairs")

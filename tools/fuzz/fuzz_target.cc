@@ -73,6 +73,21 @@ const std::string& Dir() {
   std::abort();
 }
 
+// With STYLECOST_FUZZ_MESSAGES=FILE, every input error's message is appended to FILE (one
+// line each; the audit of what the messages name, tools/fuzz/README.md).
+void Record(const std::string& m) {
+  static FILE* f = [] {
+    const char* p = std::getenv("STYLECOST_FUZZ_MESSAGES");
+    return p ? std::fopen(p, "a") : nullptr;
+  }();
+  if (!f) return;
+  std::string line = m.substr(0, 400);
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::fprintf(f, "%s\n", line.c_str());
+  std::fflush(f);
+}
+
 // Loads; an InputError must name the file (its base name) and stay short.
 template <class F>
 void Check(const std::string& path, F&& load) {
@@ -80,6 +95,7 @@ void Check(const std::string& path, F&& load) {
     load();
   } catch (const InputError& e) {
     const std::string m = e.what();
+    Record(m);
     if (m.find(fs::path(path).filename().string()) == std::string::npos)
       Defect("an input error that names no file", m);
     if (m.size() > 1500) Defect("an input error that quotes too much of the input", m);
