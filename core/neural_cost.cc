@@ -180,9 +180,8 @@ NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::
   const int n = NeuralInputSize(D, context_);
   if (mlp_.num_layers() < 1 || mlp_.inputs() != n)
     throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
-                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n) +
-                     " (or 3 D + 7 = " + std::to_string(NeuralInputSize(D, 3)) +
-                     " with context 3)");
+                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n) + " (or 3 D + 7 = " +
+                     std::to_string(NeuralInputSize(D, 3)) + " with context 3)");
   if (mean_.size() != n || scale_.size() != n)
     throw InputError("neural cost: input normalization must have " + std::to_string(n) +
                      " entries");
@@ -224,7 +223,8 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
   for (int t = 0; t < s.T(); ++t) {
     grad->col(t) += g.Jp[t].transpose() * din.col(t).segment(c + 1, 3) +
                     g.Jd[t].transpose() * din.col(t).segment(c + 4, 3);
-    for (int k = 0; k < context_; ++k) grad->col(std::max(t - k, 0)) += din.col(t).segment(k * D, D);
+    for (int k = 0; k < context_; ++k)
+      grad->col(std::max(t - k, 0)) += din.col(t).segment(k * D, D);
   }
   return out_scale_ * y.squaredNorm();
 }

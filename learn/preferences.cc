@@ -134,7 +134,8 @@ std::vector<NeuralItem> AugmentedItems(const std::vector<LabeledPair>& pairs,
   std::vector<NeuralItem> items;
   std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
   for (const LabeledPair& p : pairs) {
-    items.push_back({NeuralInputs(p.a, o.context), NeuralInputs(p.b, o.context), LabelOf(p.choice)});
+    items.push_back(
+        {NeuralInputs(p.a, o.context), NeuralInputs(p.b, o.context), LabelOf(p.choice)});
     for (int r = 0; r < o.rotations; ++r) {
       const double th = angle(*rng);
       items.push_back({NeuralInputs(RotateAboutBase(p.a, th), o.context),
@@ -246,6 +247,29 @@ double OutputScale(const NeuralCost& raw, const std::vector<LabeledPair>& pairs)
 
 }  // namespace
 
+Eigen::MatrixXd DifferenceInputMap(int D, int context) {
+  const int n = NeuralInputSize(D, context);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(D, D);
+  M.block(D, 0, D, D) = I;  // x[t] - x[t-1]
+  M.block(D, D, D, D) = -I;
+  if (context == 3) {  // x[t] - 2 x[t-1] + x[t-2]
+    M.block(2 * D, 0, D, D) = I;
+    M.block(2 * D, D, D, D) = -2 * I;
+    M.block(2 * D, 2 * D, D, D) = I;
+  }
+  return M;
+}
+
+Mlp FoldInputMap(const Mlp& net, const Eigen::MatrixXd& M, const Eigen::VectorXd& mean,
+                 const Eigen::VectorXd& scale) {
+  Mlp out = net;
+  const Eigen::MatrixXd W = net.W()[0] * scale.cwiseInverse().asDiagonal();
+  out.W()[0] = W * M;
+  out.b()[0] = net.b()[0] - W * mean;
+  return out;
+}
+
 NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
                      const NeuralTrainOptions& o, FitReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -257,6 +281,12 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
     throw InputError("neural training: context must be 2 (the paper's) or 3");
   const int nin = NeuralInputSize(robot->dof(), o.context);
   std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
+  const Eigen::MatrixXd M = DifferenceInputMap(robot->dof(), o.context);
+  if (o.differences)
+    for (NeuralItem& it : items) {
+      it.a = M * it.a;
+      it.b = M * it.b;
+    }
   Eigen::VectorXd mean, scale;
   Normalize(&items, &mean, &scale);
   std::vector<int> sizes{nin};
@@ -270,6 +300,11 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
     if (it.a.cols() != T || it.b.cols() != T)
       throw InputError("neural training: every motion must have the same number of waypoints");
   const double last_loss = TrainAdam(items, o, T, &rng, &net);
+  if (o.differences) {
+    net = FoldInputMap(net, M, mean, scale);
+    mean = Eigen::VectorXd::Zero(nin);
+    scale = Eigen::VectorXd::Ones(nin);
+  }
   NeuralCost cost(robot, net, mean, scale, OutputScale(NeuralCost(robot, net, mean, scale), pairs));
   if (report) {
     report->iterations = o.steps;

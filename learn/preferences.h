@@ -63,6 +63,13 @@ struct NeuralTrainOptions {
   // Waypoints each step's network reads: 2 (the paper's: x[t], x[t-1]) or 3 (adds x[t-2], so
   // that a cost can read changes of speed: core/neural_cost.h).
   int context = 2;
+  // Train on differences: the network's first layer reads [x[t], x[t] - x[t-1], (x[t] - 2
+  // x[t-1] + x[t-2]), ...] (each normalized over the training motions) in the place of the
+  // waypoints; the map is linear, so afterwards it is folded into the first layer
+  // (FoldInputMap) and the cost is the same kind of network on the waypoints, with the same
+  // file format. It changes what is easy to learn (and what weight decay shrinks): steps and
+  // changes of speed get inputs of their own scale.
+  bool differences = false;
   uint64_t seed = 1;  // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
@@ -78,8 +85,16 @@ struct NeuralTrainOptions {
     v("output_init", output_init, Rule::NonNegative());
     v("output_bias", output_bias);
     v("context", context, Rule::Range(2, 3));
+    v("differences", differences);
   }
 };
+
+// The linear map from the raw inputs (NeuralInputs) to the difference inputs (n x n).
+Eigen::MatrixXd DifferenceInputMap(int D, int context);
+// Folds z = (M in - mean) / scale into the first layer, so that the returned network on raw
+// inputs `in` (normalization mean 0, scale 1) computes what `net` computed on z.
+Mlp FoldInputMap(const Mlp& net, const Eigen::MatrixXd& M, const Eigen::VectorXd& mean,
+                 const Eigen::VectorXd& scale);
 
 // Neural cost: trains a fresh network (seeded) on the pairs with Adam, with dropout and the
 // rotation augmentation; input normalization from the (augmented) training inputs.

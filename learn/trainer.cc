@@ -373,8 +373,7 @@ BatchPlan ActiveBatch(const TrainOptions& o, const std::vector<Item>& items, int
   std::vector<std::pair<int, int>> ranges;  // each instance's [begin, end) in the pool
   for (int k = 0; k < ni; ++k) {
     const int begin = static_cast<int>(p.pool.size());
-    AddInstanceMotions(o, items[(b + k) % items.size()], current, per - 1, rng, bl, &p.pool,
-                       true);
+    AddInstanceMotions(o, items[(b + k) % items.size()], current, per - 1, rng, bl, &p.pool, true);
     ranges.push_back({begin, static_cast<int>(p.pool.size())});
   }
   bl->candidates = static_cast<int>(p.pool.size());

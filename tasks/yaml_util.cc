@@ -45,7 +45,7 @@ void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth
                   : kv.first.IsMap()    ? "mapping"
                                         : "null") +
                  " (write the key itself, e.g. seed: 1)");
-      const std::string k = Excerpt(kv.first.Scalar());
+      const std::string k = kv.first.Scalar().empty() ? "\"\"" : Excerpt(kv.first.Scalar());
       const std::string full = at.empty() ? k : at + "." + k;
       if (!seen.insert(kv.first.Scalar()).second)
         Fail(kv.first, full, "duplicate key (each key may appear once in a mapping)");
@@ -57,7 +57,9 @@ void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth
 void YamlReader::Fail(const YAML::Node& node, const std::string& key,
                       const std::string& message) const {
   const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 1;
-  throw InputError(path_ + ":" + std::to_string(line) + ": " + key + ": " + message);
+  // An empty key is the document itself (its top-level mapping).
+  throw InputError(path_ + ":" + std::to_string(line) + ": " + (key.empty() ? "(document)" : key) +
+                   ": " + message);
 }
 
 void YamlReader::ExpectMap(const YAML::Node& node, const std::string& key,

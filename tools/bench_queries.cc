@@ -284,7 +284,8 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                    {"ensemble", a.ensemble},
                    {"output_init", a.nn.output_init},
                    {"output_bias", a.nn.output_bias},
-                   {"context", a.nn.context}}},
+                   {"context", a.nn.context},
+                   {"differences", a.nn.differences}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {

@@ -121,8 +121,8 @@ struct BenchLearnArgs {
   int count = 30;                  // planning instances per task
   std::vector<std::string> costs;  // cost files; default: train each style, both kinds
   std::vector<std::string> styles{"happy", "sad", "hesitant"};  // simulated raters to learn from
-  int learn_seeds = 1;  // costs learned per style and kind (seeds seed, seed+1, ...)
-  int labels = 16;      // per learned cost
+  int learn_seeds = 1;     // costs learned per style and kind (seeds seed, seed+1, ...)
+  int labels = 16;         // per learned cost
   std::string save_costs;  // directory: write each learned cost there (to replay failures)
   int nn_pairs = 1000;
   uint64_t seed = 1;
@@ -140,8 +140,8 @@ struct BenchQueriesArgs {
   std::vector<int> budgets{4, 8, 16, 32, 40, 64};
   double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
   double lapse = 0.05;
-  int candidates = 48, instances = 4;  // active pool
-  double norm = 0.6;                   // perturbation norm of the variations, rad
+  int candidates = 48, instances = 4;     // active pool
+  double norm = 0.6;                      // perturbation norm of the variations, rad
   double retime = QueryOptions{}.retime;  // active pools: fraction of variations retimed
   double prior_norm = 150;
   double model_lapse = 0;  // featurized likelihood's lapse

@@ -358,6 +358,8 @@ int main(int argc, char** argv) {
   bqs->add_option("--context", bq.nn.context,
                   "Neural: waypoints per step's input (2: the paper's, 3: adds x[t-2])")
       ->check(CLI::Range(2, 3));
+  bqs->add_flag("--differences", bq.nn.differences,
+                "Neural: train on steps and changes of speed (folded into the first layer)");
   bqs->add_option("--nn-lr", bq.nn.learning_rate, "Neural: Adam learning rate")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--heldout-pairs", bq.heldout_pairs, "Neural: held-out pairs")

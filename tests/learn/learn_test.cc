@@ -104,6 +104,43 @@ TEST_CASE("The neural trainer fits a known non-linear preference on held-out pai
   CHECK(nn.mlp().sizes() == std::vector<int>{21, 42, 21, 21});
 }
 
+TEST_CASE("Difference inputs fold into the first layer exactly and context 3 trains") {
+  const auto robot = Robot();
+  std::mt19937_64 rng(12);
+  for (int context : {2, 3}) {
+    const int n = NeuralInputSize(7, context);
+    const Mlp net({n, 9, 5}, 3);
+    const Eigen::MatrixXd M = DifferenceInputMap(7, context);
+    const Eigen::VectorXd mean = Eigen::VectorXd::Random(n),
+                          scale = Eigen::VectorXd::Random(n).cwiseAbs().array() + 0.1;
+    const Mlp folded = FoldInputMap(net, M, mean, scale);
+    const Eigen::MatrixXd in = NeuralInputs(RandomStates(*robot, 10, &rng), context);
+    const Eigen::MatrixXd z = ((M * in).colwise() - mean).array().colwise() / scale.array();
+    CHECK((net.Forward(z, nullptr) - folded.Forward(in, nullptr)).cwiseAbs().maxCoeff() < 1e-12);
+    // Row 0 (x[t] joint 1) passes through; the step rows are x[t] - x[t-1].
+    CHECK((M * in).row(7 + 2).isApprox(in.row(2) - in.row(7 + 2)));
+  }
+  // Through the trainer: with difference inputs and context 3 the folded cost still learns the
+  // height preference of the test above (a fold that did not match training would not).
+  const auto cost = [&](const WaypointStates& s) {
+    return 20 * std::abs(s.position.row(2).mean() - s.base.z() - 0.3);
+  };
+  const auto train = DrawPairs(cost, 3, 300, *robot, &rng);
+  const auto test = DrawPairs(cost, 1e6, 300, *robot, &rng);
+  NeuralTrainOptions o;
+  o.steps = 600;
+  o.context = 3;
+  o.differences = true;
+  FitReport rep;
+  const NeuralCost nn = FitNeural(robot, train, o, &rep);
+  CHECK(nn.context() == 3);
+  CHECK(nn.mlp().inputs() == 28);
+  CHECK(nn.input_mean().cwiseAbs().maxCoeff() == 0);  // folded: the network reads raw inputs
+  const double acc = PreferenceAccuracy([&](const WaypointStates& s) { return nn.Value(s); }, test);
+  INFO(rep.Describe() << "; held-out accuracy " << acc);
+  CHECK(acc >= 0.75);
+}
+
 TEST_CASE("Perturbations are smooth, keep the endpoints, have the norm, variations stay valid") {
   std::mt19937_64 rng(4);
   for (int T : {5, 10, 25}) {

@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 #include "tests/test_util.h"
@@ -45,6 +47,15 @@ TEST_CASE("Task file errors name the file, the line and the field") {
   const auto m2 = MujocoModel::Load(far.scene_path);
   CHECK_THROWS_WITH(ResolveInstances(far, m2->world()),
                     Catch::Contains("unreachable.yaml:6: instances.train[0].goal.ee: unreachable"));
+  // The document itself (found by tools/fuzz.sh's message audit: it was "FILE:1: : ...").
+  const std::string dir = (std::filesystem::temp_directory_path() / "stylecost_task_doc").string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/list.yaml") << "- 1\n- 2\n";
+  CHECK_THROWS_WITH(LoadTask(dir + "/list.yaml"),
+                    Catch::Contains("list.yaml:1: (document): expected a mapping"));
+  std::ofstream(dir + "/empty_key.yaml") << "T: 10\n\"\": 1\n\"\": 2\n";
+  CHECK_THROWS_WITH(LoadTask(dir + "/empty_key.yaml"),
+                    Catch::Contains("empty_key.yaml:3: \"\": duplicate key"));
 }
 
 TEST_CASE("The generator is reproducible from its seed and yields collision-free instances") {
