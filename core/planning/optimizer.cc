@@ -124,14 +124,35 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
       }
     }
   }
+  // Last of all: the first attempt again (undamped, the same guess) with the whole
+  // max_iterations budget.
+  bool long_solve = false;
+  if (!res.ok() && res.status != SolveStatus::kInvalidInput && options_.long_solve &&
+      options_.max_iterations > options_.iterations_per_waypoint * T) {
+    long_solve = true;
+    Trajectory last;
+    const SolveResult rs = PlanOnce(cost, start, goal, T, duration, what, &last, initial,
+                                    options_.mu_init, 0.0, true);
+    iterations += rs.iterations;
+    eval += rs.eval_time_s;
+    check += rs.check_time_s;
+    if (rs.ok()) {
+      const int restarts = res.restarts;
+      res = rs;
+      res.restarts = restarts;
+      if (out) *out = last;
+    }
+  }
   res.iterations = iterations;
   res.eval_time_s = eval;
   res.check_time_s = check;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.fcl_queries = checker_.fcl_queries() - q0;
-  if (res.restarts > 0 || continued) {
+  if (res.restarts > 0 || continued || long_solve) {
     std::string how = std::to_string(res.restarts) + " restart" + (res.restarts != 1 ? "s" : "");
-    if (continued) how += " and a continuation from SSD's optimum";
+    if (continued) how += std::string(long_solve ? ", " : " and ") + "a continuation from SSD's optimum";
+    if (long_solve)
+      how += " and a solve of up to " + std::to_string(options_.max_iterations) + " iterations";
     res.message += " (after " + how + ")";
   }
   return res;
@@ -374,7 +395,8 @@ RowSelection Planner::SelectRows(const Eigen::MatrixXd& x, const Eigen::VectorXd
   return s;
 }
 
-int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error) {
+int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error,
+                      bool full_budget) {
   if (Ipopt::IsNull(ipopt_->app)) {
     ipopt_->app = IpoptApplicationFactory();
     ipopt_->app->RethrowNonIpoptException(true);
@@ -383,8 +405,9 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error) 
   auto& o = *app->Options();
   o.SetIntegerValue("print_level", options_.print_level);
   o.SetStringValue("sb", "yes");
-  o.SetIntegerValue("max_iter",
-                    std::min(options_.max_iterations, options_.iterations_per_waypoint * T));
+  o.SetIntegerValue("max_iter", full_budget ? options_.max_iterations
+                                            : std::min(options_.max_iterations,
+                                                       options_.iterations_per_waypoint * T));
   o.SetNumericValue("tol", options_.tolerance);
   o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
   o.SetIntegerValue("acceptable_iter", 3);
@@ -427,7 +450,8 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error) 
 SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                               const Eigen::VectorXd& goal, int T, double duration,
                               const std::string& what, Trajectory* out,
-                              const Eigen::MatrixXd* initial, double mu, double damping) {
+                              const Eigen::MatrixXd* initial, double mu, double damping,
+                              bool full_budget) {
   const auto t0 = std::chrono::steady_clock::now();
   SolveResult res;
   auto fail = [&](SolveStatus status, const std::string& msg) {
@@ -460,7 +484,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
                                                            options_.constraint_hessian, damping);
     std::string error;
     st =
-        static_cast<Ipopt::ApplicationReturnStatus>(RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error));
+        static_cast<Ipopt::ApplicationReturnStatus>(
+            RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error, full_budget));
     if (!error.empty()) return fail(SolveStatus::kSolverError, what + ": " + error);
     auto stats = ipopt_->app->Statistics();
     if (IsValid(stats)) res.iterations += stats->IterationCount();

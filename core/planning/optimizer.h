@@ -42,6 +42,11 @@ struct PlannerOptions {
   // then the other terms at 1/4, 1/2 and their full weight, each from the last solution
   // (damped). The result is that of the full cost; intermediate stages only give its start.
   bool continuation = true;
+  // When that failed too: the first attempt again (undamped, the same guess) with the whole
+  // max_iterations. Some learned costs (a neural style term ~16x SSD) zigzag at a feasible
+  // point, the objective settled to ~1e-5, and need ~100-300 iterations to meet the tolerance;
+  // giving every attempt that budget would slow down the stuck ones that a restart fixes.
+  bool long_solve = true;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -113,6 +118,7 @@ struct PlannerOptions {
     v("restart_mu_init", restart_mu_init, Rule::Positive());
     v("restart_damping", restart_damping, Rule::NonNegative());
     v("continuation", continuation);
+    v("long_solve", long_solve);
     v("print_level", print_level, Rule::AtLeast(0));
     v.OneOf("linear_solver", linear_solver, {"condensed", "mumps"});
     v("constraint_hessian", constraint_hessian);
@@ -203,9 +209,11 @@ class Planner {
                                Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint);
   // One attempt from one initial guess with Ipopt's initial barrier parameter mu and
   // Hessian damping (see restart_damping).
+  // full_budget: max_iterations, not min(max_iterations, iterations_per_waypoint * T).
   SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                        const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
-                       Trajectory* out, const Eigen::MatrixXd* initial, double mu, double damping);
+                       Trajectory* out, const Eigen::MatrixXd* initial, double mu, double damping,
+                       bool full_budget = false);
   // Why start, goal, T or duration cannot be planned ("" when they can).
   std::string CheckEndpoints(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                              double duration, const std::string& what);
@@ -214,7 +222,7 @@ class Planner {
   RowSelection SelectRows(const Eigen::MatrixXd& x, const Eigen::VectorXd* guess_pp,
                           const Eigen::VectorXd* guess_pj);
   // Ipopt on nlp with this planner's options; returns Ipopt's ApplicationReturnStatus.
-  int RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error);
+  int RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error, bool full_budget);
   const CollisionWorld& world_;
   PlannerOptions options_;
   CollisionChecker checker_;

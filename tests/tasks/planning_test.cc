@@ -137,6 +137,7 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     PlannerOptions undamped;
     undamped.restart_damping = 0;
     undamped.continuation = false;
+    undamped.long_solve = false;
     Planner plain(model->world(), undamped);
     const SolveResult r0 =
         plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance, nullptr);
@@ -173,4 +174,33 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
       CHECK(CheckPathWithMujoco(*model, tc.waypoints, 50).colliding_points == 0);
     }
   }
+}
+
+TEST_CASE("A long solve plans what every restart and the continuation gave up on") {
+  // tests/data/learned_costs/README.md: a neural sad cost whose style term is ~16x SSD.
+  const std::string file =
+      std::string(STYLECOST_TEST_DATA) + "/learned_costs/sad_neural_bench13.cost.json";
+  const Task task = LoadTask(ResolveTaskPath("place"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto robot = std::make_shared<RobotModel>(model->world().robot);
+  const StyleCost style = LoadStyleCost(file, robot);
+  const WeightedSumCost cost = PlanningCost(&style, 1.0);
+  const auto instances = GenerateInstances(task, model->world(), 30, 1);
+  REQUIRE(instances.size() == 30);
+  const Instance& it = instances[14];
+  PlannerOptions without;
+  without.long_solve = false;
+  Planner short_planner(model->world(), without);
+  const SolveResult r0 =
+      short_planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, nullptr);
+  INFO("without the long solve: " << r0.message);
+  CHECK(r0.status == SolveStatus::kIterationLimit);
+  Planner planner(model->world(), PlannerOptions{});
+  Trajectory traj;
+  const SolveResult r = planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, &traj);
+  INFO("with it: " << r.message);
+  CHECK(r.ok());
+  CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
+  CHECK(r.cost == Approx(cost.Eval(traj.waypoints, nullptr)).epsilon(1e-12));
+  CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
 }
