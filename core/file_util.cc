@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -84,6 +85,19 @@ std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string*
         const size_t from = at + 14, to = m.rfind('\'');
         const std::string read = m.substr(from, to > from ? to - from : std::string::npos);
         m = m.substr(0, from) + Excerpt(read) + "'";
+      }
+      // A number overflow (out_of_range.406) has no position: find the number it quotes.
+      const size_t q = m.find("number overflow parsing '");
+      if (q != std::string::npos) {
+        const size_t from = q + 25, to = m.find('\'', from);
+        const size_t pos =
+            to == std::string::npos ? std::string::npos : text.find(m.substr(from, to - from));
+        if (pos != std::string::npos) {
+          const size_t line = 1 + std::count(text.begin(), text.begin() + pos, '\n');
+          const size_t nl = text.rfind('\n', pos);
+          const size_t column = pos - (nl == std::string::npos ? 0 : nl + 1) + 1;
+          m += " at line " + std::to_string(line) + ", column " + std::to_string(column);
+        }
       }
       *error = Excerpt(m, 400);
     }

@@ -119,9 +119,14 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
       const auto& f = get("features");
       if (!f.is_array()) fail("features", "expected an array of feature names");
       std::vector<std::string> feats;
-      for (const auto& n : f) {
-        if (!n.is_string()) fail("features", "expected an array of feature names");
-        feats.push_back(n.get<std::string>());
+      for (size_t i = 0; i < f.size(); ++i) {
+        if (!f[i].is_string()) fail("features", "expected an array of feature names");
+        feats.push_back(f[i].get<std::string>());
+        try {
+          MakeFeature(feats.back());
+        } catch (const InputError& e) {
+          fail("features[" + std::to_string(i) + "]", e.what());
+        }
       }
       c.featurized =
           std::make_shared<FeaturizedCost>(robot, feats, numbers("weights"), T.get<int>());

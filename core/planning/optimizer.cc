@@ -131,8 +131,8 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
       options_.max_iterations > options_.iterations_per_waypoint * T) {
     long_solve = true;
     Trajectory last;
-    const SolveResult rs = PlanOnce(cost, start, goal, T, duration, what, &last, initial,
-                                    options_.mu_init, 0.0, true);
+    const SolveResult rs =
+        PlanOnce(cost, start, goal, T, duration, what, &last, initial, options_.mu_init, 0.0, true);
     iterations += rs.iterations;
     eval += rs.eval_time_s;
     check += rs.check_time_s;
@@ -150,7 +150,8 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   res.fcl_queries = checker_.fcl_queries() - q0;
   if (res.restarts > 0 || continued || long_solve) {
     std::string how = std::to_string(res.restarts) + " restart" + (res.restarts != 1 ? "s" : "");
-    if (continued) how += std::string(long_solve ? ", " : " and ") + "a continuation from SSD's optimum";
+    if (continued)
+      how += std::string(long_solve ? ", " : " and ") + "a continuation from SSD's optimum";
     if (long_solve)
       how += " and a solve of up to " + std::to_string(options_.max_iterations) + " iterations";
     res.message += " (after " + how + ")";
@@ -395,8 +396,7 @@ RowSelection Planner::SelectRows(const Eigen::MatrixXd& x, const Eigen::VectorXd
   return s;
 }
 
-int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error,
-                      bool full_budget) {
+int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error, bool full_budget) {
   if (Ipopt::IsNull(ipopt_->app)) {
     ipopt_->app = IpoptApplicationFactory();
     ipopt_->app->RethrowNonIpoptException(true);
@@ -483,9 +483,8 @@ SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd
     Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, world_.robot, x,
                                                            options_.constraint_hessian, damping);
     std::string error;
-    st =
-        static_cast<Ipopt::ApplicationReturnStatus>(
-            RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error, full_budget));
+    st = static_cast<Ipopt::ApplicationReturnStatus>(
+        RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error, full_budget));
     if (!error.empty()) return fail(SolveStatus::kSolverError, what + ": " + error);
     auto stats = ipopt_->app->Statistics();
     if (IsValid(stats)) res.iterations += stats->IterationCount();

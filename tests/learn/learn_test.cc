@@ -478,6 +478,10 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
   CHECK_THROWS_WITH(LoadStyleCost(write("names.json", j), robot),
                     Catch::Contains("names.json: joint_names: this cost was learned for joints"));
   j = good;
+  j["features"][1] = "speed";
+  CHECK_THROWS_WITH(LoadStyleCost(write("feat.json", j), robot),
+                    Catch::Contains("feat.json: features[1]: unknown feature 'speed'"));
+  j = good;
   j["kind"] = "quadratic";
   CHECK_THROWS_WITH(
       LoadStyleCost(write("kind.json", j), robot),

@@ -197,7 +197,8 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   CHECK(r0.status == SolveStatus::kIterationLimit);
   Planner planner(model->world(), PlannerOptions{});
   Trajectory traj;
-  const SolveResult r = planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, &traj);
+  const SolveResult r =
+      planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, &traj);
   INFO("with it: " << r.message);
   CHECK(r.ok());
   CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));

@@ -43,9 +43,10 @@ TEST_CASE("Numbers that overflow and documents nested too deep are bad input nam
   const std::string scene = test::ScenePath("carry");
   ExpectBadInput(
       "plan carry --instance left_to_right --cost " + kRepro + "number_overflow_cost.json",
-      {"number_overflow_cost.json: not valid JSON", "number overflow"});
+      {"number_overflow_cost.json: not valid JSON", "number overflow parsing '1e999' at line 23"});
   ExpectBadInput("simulate " + kRepro + "number_overflow_traj.json --model " + scene,
-                 {"number_overflow_traj.json: not valid JSON", "number overflow"});
+                 {"number_overflow_traj.json: not valid JSON",
+                  "number overflow parsing '-1e999' at line 24, column 17"});
   // A cost file whose training record nests 100,000 deep (../shared/repro/deep_json.py): refused
   // at parse time instead of overflowing the stack when copied.
   const fs::path dir = fs::temp_directory_path() / "stylecost_bad_input_test";
