@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -220,15 +221,27 @@ TrackedMotion Simulate(const PyTask& t, const py::handle& wp, double duration, d
   return Execute(*t.model, traj, o);
 }
 
+// Sets a Python exception from a C++ message that may quote invalid UTF-8 from the input (a
+// bad byte becomes U+FFFD; PyErr_SetString would lose the whole message).
+void SetError(PyObject* type, const char* what) {
+  PyObject* msg = PyUnicode_DecodeUTF8(what, static_cast<Py_ssize_t>(std::strlen(what)), "replace");
+  if (!msg) {
+    PyErr_Clear();
+    msg = PyUnicode_FromString("(the message could not be decoded)");
+  }
+  PyErr_SetObject(type, msg);
+  Py_XDECREF(msg);
+}
+
 void Register(py::module_& m) {
   static py::exception<RaterError> rater_error(m, "RaterError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      SetError(PyExc_ValueError, e.what());
     } catch (const RaterError& e) {
-      PyErr_SetString(rater_error.ptr(), e.what());
+      SetError(rater_error.ptr(), e.what());
     }
   });
 

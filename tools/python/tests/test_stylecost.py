@@ -220,6 +220,11 @@ def test_bad_inputs(carry, tmp_path):
         sc.run_experiment(str(bad_yaml), str(tmp_path / "out"))
     with pytest.raises(TypeError):
         sc.train("sad", rater=42)
+    # A message quoting invalid UTF-8 from the input keeps its text (the bad bytes replaced).
+    bad_key = tmp_path / "utf8.yaml"
+    bad_key.write_bytes(b"scene: carry\nT: 10\n\xff\xfe: 1\n")
+    with pytest.raises(ValueError, match=r"utf8.yaml:3: \ufffd\ufffd: unknown key"):
+        sc.load_task(str(bad_key))
 
 
 def test_run_experiment_and_metrics(tmp_path):
