@@ -194,14 +194,22 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   const SolveResult r0 =
       short_planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, nullptr);
   INFO("without the long solve: " << r0.message);
-  CHECK(r0.status == SolveStatus::kIterationLimit);
+#if STYLECOST_CONDENSED_KKT
+  // What tests/data/learned_costs/README.md records is the condensed KKT solver's. MUMPS's
+  // iterates differ (a STYLECOST_FORCE_MUMPS build plans this instance at its first attempt),
+  // so there only the plan itself is checked.
+  const bool recorded = PlannerOptions{}.linear_solver == "condensed";
+#else
+  const bool recorded = false;
+#endif
+  if (recorded) CHECK(r0.status == SolveStatus::kIterationLimit);
   Planner planner(model->world(), PlannerOptions{});
   Trajectory traj;
   const SolveResult r =
       planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, &traj);
   INFO("with it: " << r.message);
   CHECK(r.ok());
-  CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
+  if (recorded) CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
   CHECK(r.cost == Approx(cost.Eval(traj.waypoints, nullptr)).epsilon(1e-12));
   CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
 }
