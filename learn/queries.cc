@@ -50,14 +50,15 @@ Eigen::MatrixXd Retime(const Eigen::MatrixXd& x, double strength, std::mt19937_6
 
 std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Planner* checker,
                                         const QueryOptions& o, std::mt19937_64* rng, int* redraws,
-                                        bool retime) {
+                                        bool active) {
   std::vector<Eigen::MatrixXd> out;
   int bad = 0;
   std::uniform_real_distribution<double> u(0, 1);
   for (int k = 0; k < count; ++k) {
     for (int draw = 0; draw < o.max_draws; ++draw) {
-      Eigen::MatrixXd x = x0 + SmoothPerturbation(x0.rows(), x0.cols(), o.norm, rng);
-      if (retime && o.retime > 0 && u(*rng) < o.retime) x = Retime(x, 0.2 + 0.6 * u(*rng), rng);
+      Eigen::MatrixXd x =
+          x0 + SmoothPerturbation(x0.rows(), x0.cols(), active ? o.pool_norm : o.norm, rng);
+      if (active && o.retime > 0 && u(*rng) < o.retime) x = Retime(x, 0.2 + 0.6 * u(*rng), rng);
       const PathCheck c = checker->CheckPath(x, checker->options().dense_check_spacing, nullptr,
                                              nullptr, 0.3, o.clearance);
       if (c.max_limit_violation <= 0 && c.min_clearance >= o.clearance) {

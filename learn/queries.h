@@ -27,7 +27,10 @@ Eigen::MatrixXd SmoothPerturbation(int D, int T, double norm, std::mt19937_64* r
 Eigen::MatrixXd Retime(const Eigen::MatrixXd& x, double strength, std::mt19937_64* rng);
 
 struct QueryOptions {
-  double norm = 0.6;        // rad, size of each perturbation
+  double norm = 0.6;  // rad, size of each perturbation (the paper's batches, held-out pools)
+  // rad, the size of the active pools' variations (information_gain, disagreement): larger
+  // differences get answers that say more per label (learn/README.md, measured).
+  double pool_norm = 1.2;
   double clearance = 0.01;  // m, required along the whole path of a variation
   int max_draws = 40;       // draws per variation before giving up
   // random: the paper's pairs of x0 and its variations. information_gain / disagreement: a pool
@@ -51,6 +54,7 @@ struct QueryOptions {
     v("candidates", candidates, Rule::AtLeast(2));
     v("instances", instances, Rule::AtLeast(1));
     v("norm", norm, Rule::Positive());
+    v("pool_norm", pool_norm, Rule::Positive());
     v("clearance", clearance, Rule::NonNegative());
     v("max_draws", max_draws, Rule::AtLeast(1));
     v("retime", retime, Rule::Probability());
@@ -59,10 +63,11 @@ struct QueryOptions {
 
 // `count` variations of x0, each within the joint limits and at least `clearance` from every
 // obstacle along its dense path (re-drawn otherwise). Returns fewer when draws run out. With
-// `retime` (active pools), a fraction o.retime of them are also retimed.
+// `active` (active pools), they are o.pool_norm in size (o.norm otherwise) and a fraction
+// o.retime of them are also retimed.
 std::vector<Eigen::MatrixXd> Variations(const Eigen::MatrixXd& x0, int count, Planner* checker,
                                         const QueryOptions& o, std::mt19937_64* rng,
-                                        int* redraws = nullptr, bool retime = false);
+                                        int* redraws = nullptr, bool active = false);
 
 // The queries over the motions {x0, x'_1, ..., x'_n} (index 0 is x0, k is x'_k), as the paper
 // pairs them: (x0, x'_1), (x'_1, x'_2), (x0, x'_3), (x'_3, x'_4), ...; n pairs for n variations.

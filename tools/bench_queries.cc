@@ -123,6 +123,7 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   o.queries.instances = a.instances;
   o.queries.norm = a.norm;
   o.queries.retime = a.retime;
+  o.queries.pool_norm = a.pool_norm;
   o.posterior.prior_norm = a.prior_norm;
   o.posterior.lapse = a.model_lapse;
   json last;
@@ -199,6 +200,7 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   o.queries.candidates = a.candidates;
   o.queries.instances = a.instances;
   o.queries.retime = a.retime;
+  o.queries.pool_norm = a.pool_norm;
   double acc = 0;
   o.evaluate = [&](const StyleCost& c) {
     int right = 0, n = 0;
@@ -271,6 +273,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"instances", a.instances},
                  {"norm_rad", a.norm},
                  {"retime", a.retime},
+                 {"pool_norm_rad", a.pool_norm},
                  {"prior_norm", a.prior_norm},
                  {"model_lapse", a.model_lapse},
                  {"neural",

@@ -325,7 +325,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2, 10000));
   bqs->add_option("--instances", bq.instances, "Active pool: instances per batch")
       ->check(CLI::Range(1, 100));
-  bqs->add_option("--norm", bq.norm, "Perturbation norm of the variations (rad)")
+  bqs->add_option("--norm", bq.norm, "Perturbation norm of the paper's variations (rad)")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--pool-norm", bq.pool_norm, "Active pools: perturbation norm (rad)")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--retime", bq.retime, "Active pools: fraction of variations also retimed")
       ->check(CLI::Range(0.0, 1.0));

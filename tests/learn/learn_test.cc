@@ -213,10 +213,17 @@ TEST_CASE("Retimed variations keep the path and its ends and vary the speed step
   Trajectory x0;
   REQUIRE(
       planner.Plan(PlanningCost(nullptr, 1), inst[0].start, inst[0].goal, 10, 3, "x0", &x0).ok());
+  // The paper's variations are `norm` in size, an active pool's `pool_norm`; the same draws
+  // otherwise (the direction and waypoint come first from the stream).
   QueryOptions qo;
-  std::mt19937_64 r1(3), r2(3), r3(3);
+  REQUIRE(qo.pool_norm != qo.norm);
+  std::mt19937_64 r1(3), r2(3), r3(3), r4(3);
   const auto plain = Variations(x0.waypoints, 4, &planner, qo, &r1);
+  for (const auto& v : plain) CHECK(std::abs((v - x0.waypoints).norm() - qo.norm) < 1e-9);
   qo.retime = 0;
+  const auto wide = Variations(x0.waypoints, 4, &planner, qo, &r4, nullptr, true);
+  for (const auto& v : wide) CHECK(std::abs((v - x0.waypoints).norm() - qo.pool_norm) < 1e-9);
+  qo.pool_norm = qo.norm;
   const auto none = Variations(x0.waypoints, 4, &planner, qo, &r2, nullptr, true);
   REQUIRE(plain.size() == none.size());
   for (size_t i = 0; i < plain.size(); ++i) CHECK((plain[i] - none[i]).norm() == 0);
