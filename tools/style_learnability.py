@@ -11,8 +11,10 @@ the train pairs, and reports the held-out accuracy against the rater's noise-fre
 median over repetitions for each budget, and a ceiling (every train pair with noise-free
 labels, the best of four L2 weights chosen on the held-out pairs themselves: optimistic).
 It also scores a fixed statistic (the sum of squared second differences of the hand's waypoint
-positions). A quadratic on every input (31 of them) is a rich per-step cost; when even its
-ceiling is low, a per-step sum does not express the rater well, whatever learns it.
+positions), the featurized cost's 12 features (linear), and a whole-motion model that is not
+a per-step sum: linear in the tracked hand speed profile over its peak (30 times, and sorted).
+A quadratic on every input (31 of them) is a rich per-step cost; when even its ceiling is low,
+a per-step sum does not express the rater well, whatever learns it.
 
 Usage: PYTHONPATH=build/python /usr/bin/python3 tools/style_learnability.py
            [--styles hesitant happy sad] [--variations 12] [--reps 20] [--seed 0]
@@ -89,6 +91,17 @@ def featurized(x, sim):
                                                           "velocity"]])
 
 
+def speed_profile(x, sim, n=30):
+    """Whole-motion model: the tracked hand speed over the motion's duration at n times, over
+    its peak, and sorted (the share of time below each fraction of the peak)."""
+    times, v = sim["times"], np.linalg.norm(sim["ee_velocity"], axis=1)
+    keep = times <= sim["duration"] + 1e-9
+    times, v = times[keep], v[keep]
+    v = v / max(v.max(), 1e-9)
+    u = np.linspace(0, times[-1], n)
+    return np.concatenate([np.interp(u, times, v), np.sort(np.interp(u, times, v))])
+
+
 def quadratic_features(z):
     z1 = np.hstack([z, np.ones((len(z), 1))])
     M = z1.T @ z1
@@ -138,6 +151,7 @@ def main():
         models = [(name, lambda x, sim, names=names: quadratic_features(step_inputs(x, sim, names)))
                   for name, names in INPUTS.items()]
         models.append(("featurized (linear, 12 weights)", featurized))
+        models.append(("whole motion: speed profile (linear)", speed_profile))
         for name, phi in models:
             F = np.array([phi(x, sim) for x, sim in train])
             Fh = np.array([phi(x, sim) for x, sim in held])
@@ -169,10 +183,10 @@ def main():
         print("\n%s: held-out accuracy (noise-free truth); %.0f%% of the pairs clear; fixed "
               "sum ||d2p||^2: %.3f" % (style, 100 * row["clear_heldout_pairs"],
                                        row["fixed_d2p_statistic"]))
-        print("  %-34s %s  ceiling" % ("model (per-step quadratic on)", "  ".join(
+        print("  %-38s %s  ceiling" % ("model (per-step quadratic on)", "  ".join(
             "%5s" % ("@%d" % n) for n in a.budgets)))
         for name, out in row["inputs"].items():
-            print("  %-34s %s  %.3f" % (name, "  ".join("%.3f" % out[str(n)] for n in a.budgets),
+            print("  %-38s %s  %.3f" % (name, "  ".join("%.3f" % out[str(n)] for n in a.budgets),
                                          out["ceiling"]), flush=True)
         for n, v in row["neural_noise_free"].items():
             print("  neural cost (the paper's network) from %s noise-free answers: %.3f" % (n, v))
