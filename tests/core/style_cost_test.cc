@@ -192,7 +192,6 @@ TEST_CASE("Neural cost: gradient matches finite differences, Gauss-Newton Hessia
         // 2 J^T J. Context 2 is exactly that; context 3 is the banded PSD bound above it
         // (core/neural_cost.h): it matches inside the band except on the diagonal, and
         // H - GN is PSD.
-        const WaypointStates s0 = KinematicStates(*robot, x);
         auto outputs = [&](const Eigen::MatrixXd& xx) {
           const Eigen::MatrixXd y =
               cost.mlp().Forward(cost.Normalized(KinematicStates(*robot, xx)), nullptr);
@@ -219,7 +218,6 @@ TEST_CASE("Neural cost: gradient matches finite differences, Gauss-Newton Hessia
           CHECK(ed.eigenvalues().minCoeff() > -tol);
           if (T > 3) CHECK((Hd - GN).cwiseAbs().maxCoeff() > 1e-3 * GN.cwiseAbs().maxCoeff());
         }
-        (void)s0;
       }
     }
   }

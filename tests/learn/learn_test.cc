@@ -23,6 +23,16 @@ std::shared_ptr<const RobotModel> Robot() {
   return std::make_shared<RobotModel>(Model()->world().robot);
 }
 
+// SSD's plan (T = 10, 3 s) of carry's first instance: the x0 that variations perturb.
+Trajectory CarrySsdPlan(const MujocoModel& model, Planner* planner) {
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto inst = ResolveInstances(task, model.world());
+  Trajectory x0;
+  REQUIRE(
+      planner->Plan(PlanningCost(nullptr, 1), inst[0].start, inst[0].goal, 10, 3, "x0", &x0).ok());
+  return x0;
+}
+
 // Random smooth trajectories near home: states by forward kinematics.
 WaypointStates RandomStates(const RobotModel& r, int T, std::mt19937_64* rng) {
   std::normal_distribution<double> n(0, 0.5);
@@ -159,11 +169,7 @@ TEST_CASE("Perturbations are smooth, keep the endpoints, have the norm, variatio
   }
   const auto model = Model();
   Planner planner(model->world(), PlannerOptions{});
-  const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto inst = ResolveInstances(task, model->world());
-  Trajectory x0;
-  REQUIRE(
-      planner.Plan(PlanningCost(nullptr, 1), inst[0].start, inst[0].goal, 10, 3, "x0", &x0).ok());
+  const Trajectory x0 = CarrySsdPlan(*model, &planner);
   QueryOptions qo;
   int redraws = 0;
   const auto vars = Variations(x0.waypoints, 6, &planner, qo, &rng, &redraws);
@@ -208,11 +214,7 @@ TEST_CASE("Retimed variations keep the path and its ends and vary the speed step
   // retime 1 every variation is retimed and still valid.
   const auto model = Model();
   Planner planner(model->world(), PlannerOptions{});
-  const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto inst = ResolveInstances(task, model->world());
-  Trajectory x0;
-  REQUIRE(
-      planner.Plan(PlanningCost(nullptr, 1), inst[0].start, inst[0].goal, 10, 3, "x0", &x0).ok());
+  const Trajectory x0 = CarrySsdPlan(*model, &planner);
   // The paper's variations are `norm` in size, an active pool's `pool_norm`; the same draws
   // otherwise (the direction and waypoint come first from the stream).
   QueryOptions qo;
