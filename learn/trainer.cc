@@ -306,7 +306,8 @@ void AddInstanceMotions(const TrainOptions& o, const Item& it, const StyleCost* 
   const std::vector<Eigen::MatrixXd> vars =
       Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng, nullptr, active);
   if (vars.empty())
-    throw InputError(name + ": no collision-free variation found; lower the perturbation norm");
+    throw InputError(name + ": no collision-free variation found; lower queries." +
+                     (active ? "pool_norm" : "norm") + " (the perturbation size, rad)");
   t0 = std::chrono::steady_clock::now();
   pool->push_back({&it, x0.waypoints, Execute(*sc.model, x0)});
   for (const auto& v : vars)
