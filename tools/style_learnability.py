@@ -23,7 +23,9 @@ Usage: PYTHONPATH=build/python /usr/bin/python3 tools/style_learnability.py
 that many noise-free answers of the rater and scores it on the same held-out pairs.
 """
 import argparse
+import functools
 import json
+import os
 import sys
 
 import numpy as np
@@ -59,6 +61,8 @@ def build(split, variations, rng):
         task = s.load_task(name)
         for inst in [i for i in task.instances if i.split == split]:
             x0, result = s.plan(task, inst)
+            if result["status"] != "success":
+                raise RuntimeError("%s/%s: SSD plan failed: %s" % (name, inst.name, result))
             xs = [x0] + [x0 + smooth_perturbation(rng, x0.shape[1], x0.shape[0], 0.6)
                          for _ in range(variations)]
             base = len(motions)
@@ -79,14 +83,14 @@ def step_inputs(x, sim, names):
     return np.hstack([cols[c] for c in names])
 
 
-FEATURE_TASK = None
+@functools.lru_cache(maxsize=None)
+def feature_task():
+    return s.load_task("carry")  # every task has the same arm
 
 
 def featurized(x, sim):
     """The featurized cost's features (radius, height, orientation, 9 velocities) of x."""
-    global FEATURE_TASK
-    FEATURE_TASK = FEATURE_TASK or s.load_task("carry")
-    f = s.features(FEATURE_TASK, x, ["radius", "height", "orientation", "velocity"])
+    f = s.features(feature_task(), x, ["radius", "height", "orientation", "velocity"])
     return np.concatenate([np.atleast_1d(f[k]) for k in ["radius", "height", "orientation",
                                                           "velocity"]])
 
@@ -193,7 +197,6 @@ def main():
     if a.out:
         with open(a.out + ".tmp", "w") as f:
             json.dump(report, f, indent=1)
-        import os
         os.replace(a.out + ".tmp", a.out)
 
 
