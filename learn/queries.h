@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/planning/optimizer.h"
-#include "learn/query_selection.h"
+#include "core/config_rule.h"
 
 namespace stylecost {
 
@@ -37,11 +37,8 @@ struct QueryOptions {
   // of `candidates` executed motions per batch (x0 and variations on `instances` training
   // instances), every pair within an instance a candidate, the batch picked by joint information
   // over the learner's members (learn/query_selection.h).
-  // `strategy` is the featurized cost's (information_gain: the benchmark's better one, see
-  // learn/README.md), `neural_strategy` the neural cost's (active ones need an ensemble >= 2).
-  // The learning loop (TrainOptions) reads `strategy` for whichever cost it trains.
-  QueryStrategy strategy = QueryStrategy::kInformationGain;
-  QueryStrategy neural_strategy = QueryStrategy::kRandom;
+  // The strategy itself is TrainConfig::strategy (learn/train_config.h); an experiment file
+  // names one per cost kind here (queries.strategy, queries.neural_strategy).
   int candidates = 48;  // motions in a batch's pool
   int instances = 4;    // training instances a pool spans (the batch's and the next ones)
   // Active pools: the fraction of variations that are also retimed (Retime, sum |a_k| drawn
@@ -49,8 +46,6 @@ struct QueryOptions {
   double retime = 0.5;
   template <class V>
   void Visit(V& v) {
-    v("strategy", strategy);
-    v("neural_strategy", neural_strategy);
     v("candidates", candidates, Rule::AtLeast(2));
     v("instances", instances, Rule::AtLeast(1));
     v("norm", norm, Rule::Positive());

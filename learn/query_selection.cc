@@ -38,23 +38,6 @@ double MeanEntropy(const Eigen::Ref<const Eigen::VectorXd>& p) {
 
 }  // namespace
 
-const char* ToString(QueryStrategy s) {
-  switch (s) {
-    case QueryStrategy::kRandom:
-      return "random";
-    case QueryStrategy::kInformationGain:
-      return "information_gain";
-    default:
-      return "disagreement";
-  }
-}
-
-std::optional<QueryStrategy> QueryStrategyFromString(const std::string& s) {
-  for (QueryStrategy q : EnumValues(QueryStrategy{}))
-    if (s == ToString(q)) return q;
-  return std::nullopt;
-}
-
 double Disagreement(const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (p.size() == 0) return 0;
   return std::max(0.0, H2(p.mean()) - MeanEntropy(p));

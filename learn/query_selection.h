@@ -12,19 +12,9 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <optional>
-#include <string>
 #include <vector>
 
 namespace stylecost {
-
-// How the learning loop chooses its queries (learn/trainer.h).
-enum class QueryStrategy { kRandom, kInformationGain, kDisagreement };
-const char* ToString(QueryStrategy s);  // "random", "information_gain", "disagreement"
-std::optional<QueryStrategy> QueryStrategyFromString(const std::string& s);
-inline std::vector<QueryStrategy> EnumValues(QueryStrategy) {
-  return {QueryStrategy::kRandom, QueryStrategy::kInformationGain, QueryStrategy::kDisagreement};
-}
 
 // I(y_Q; s) in nats for the candidates `chosen` (rows of P). At most 20 pairs.
 double JointInformation(const Eigen::MatrixXd& P, const std::vector<int>& chosen);

@@ -1,5 +1,7 @@
 #include "learn/raters.h"
 
+#include "learn/styles.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -103,27 +105,15 @@ double& TraitWeights::operator[](size_t i) {
 
 double TraitWeights::operator[](size_t i) const { return const_cast<TraitWeights&>(*this)[i]; }
 
-bool HasBuiltinRater(const std::string& style) {
-  return style == "happy" || style == "sad" || style == "hesitant";
-}
+bool HasBuiltinRater(const std::string& style) { return FindBuiltinStyle(style) != nullptr; }
 
 TraitWeights BuiltinTraitWeights(const std::string& style) {
-  TraitWeights w;
-  if (style == "happy" || style == "sad") {
-    const double sign = style == "happy" ? 1 : -1;
-    w.lift = sign / 0.05;
-    w.pointing_up = sign / 0.5;
-    w.peak_speed = sign / 0.8;
-  } else if (style == "hesitant") {
-    w.pause_fraction = 1 / 0.15;
-    w.speed_peaks = 1;
-    w.jerk = 1.0 / 40;
-  } else {
-    throw InputError("simulated rater: no definition for style '" + style +
-                     "' (simulated raters know happy, sad, hesitant; give trait weights or use "
-                     "an external rater)");
-  }
-  return w;
+  if (const BuiltinStyle* s = FindBuiltinStyle(style)) return s->traits;
+  std::string list;
+  for (const auto& n : BuiltinStyleNames()) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("simulated rater: no definition for style '" + style +
+                   "' (simulated raters know " + list +
+                   "; give trait weights or use an external rater)");
 }
 
 double StyleScore(const std::string& style, const MotionTraits& t) {

@@ -16,6 +16,7 @@
 #include "learn/trainer.h"
 #include "tasks/task.h"
 #include "tools/command_util.h"
+#include "learn/styles.h"
 #include "tools/commands.h"
 
 namespace fs = std::filesystem;
@@ -311,25 +312,24 @@ int RunBenchLearn(const BenchLearnArgs& a) {
     const auto scenes =
         LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
     for (const std::string& style : a.styles)
-      for (const CostKind kind : EnumValues(CostKind{}))
+      for (const std::string& kind : CostKindNames())
         for (int k = 0; k < a.learn_seeds; ++k) {
           TrainOptions o;
-          o.style = style;
-          o.kind = kind;
-          o.labels = a.labels;
-          o.seed = a.seed + k;
-          SimulatedRater rater(style, 5, 0.05, o.seed);
+          o.config.style = style;
+          o.config.kind = kind;
+          o.config.labels = a.labels;
+          o.config.seed = a.seed + k;
+          SimulatedRater rater(style, 5, 0.05, o.config.seed);
           std::fprintf(stderr, "training a %s %s cost (%d simulated labels, seed %llu)...\n",
-                       ToString(kind), style.c_str(), a.labels,
-                       static_cast<unsigned long long>(o.seed));
-          costs.push_back({std::string(ToString(kind)) + " " + style + " (" +
-                               std::to_string(a.labels) + " labels, seed " +
-                               std::to_string(o.seed) + ")",
+                       kind.c_str(), style.c_str(), a.labels,
+                       static_cast<unsigned long long>(o.config.seed));
+          costs.push_back({kind + " " + style + " (" + std::to_string(a.labels) +
+                               " labels, seed " + std::to_string(o.config.seed) + ")",
                            TrainStyleCost(o, scenes, &rater).cost});
           if (!a.save_costs.empty()) {
             std::filesystem::create_directories(a.save_costs);
-            SaveStyleCost(a.save_costs + "/" + ToString(kind) + "_" + style + "_seed" +
-                              std::to_string(o.seed) + ".json",
+            SaveStyleCost(a.save_costs + "/" + kind + "_" + style + "_seed" +
+                              std::to_string(o.config.seed) + ".json",
                           costs.back().second, robot->joint_names);
           }
         }

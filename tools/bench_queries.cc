@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/fnv.h"
+#include "learn/kinds/featurized.h"
 #include "learn/linear_rater.h"
 #include "learn/runner/job_pool.h"
 #include "learn/trainer.h"
@@ -114,27 +115,29 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   LinearRater rater(std::make_shared<FeaturizedCost>(robot, f, truth, 10), robot->base_position,
                     beta, a.lapse, s ^ 0x5eedULL);
   TrainOptions o;
-  o.style = "bench";
-  o.features = f;
-  o.labels = *std::max_element(a.budgets.begin(), a.budgets.end());
-  o.seed = s;
-  o.queries.strategy = *QueryStrategyFromString(run.strategy);
-  o.queries.candidates = a.candidates;
-  o.queries.instances = a.instances;
-  o.queries.norm = a.norm;
-  o.queries.retime = a.retime;
-  o.queries.pool_norm = a.pool_norm;
-  o.posterior.prior_norm = a.prior_norm;
-  o.posterior.lapse = a.model_lapse;
+  TrainConfig& c = o.config;
+  c.style = "bench";
+  c.features = f;
+  c.labels = *std::max_element(a.budgets.begin(), a.budgets.end());
+  c.seed = s;
+  c.strategy = run.strategy;
+  c.queries.candidates = a.candidates;
+  c.queries.instances = a.instances;
+  c.queries.norm = a.norm;
+  c.queries.retime = a.retime;
+  c.queries.pool_norm = a.pool_norm;
+  c.featurized.posterior.prior_norm = a.prior_norm;
+  c.featurized.posterior.lapse = a.model_lapse;
   json last;
-  o.evaluate = [&](const StyleCost& c) {
-    const auto& p = c.training["posterior"];
+  o.evaluate = [&](const StyleCost& sc) {
+    const FeaturizedModel& m = *AsFeaturized(sc);
+    const auto& p = sc.training["posterior"];
     const Eigen::VectorXd map =
         Eigen::Map<const Eigen::VectorXd>(p["map"].get<std::vector<double>>().data(), k);
     double mean_cos = 0;
-    for (int i = 0; i < c.weight_samples.cols(); ++i)
-      mean_cos += Cosine(c.weight_samples.col(i), truth) / c.weight_samples.cols();
-    last = {{"alignment", Cosine(c.featurized->weights(), truth)},
+    for (int i = 0; i < m.samples().cols(); ++i)
+      mean_cos += Cosine(m.samples().col(i), truth) / m.samples().cols();
+    last = {{"alignment", Cosine(m.featurized().weights(), truth)},
             {"alignment_map", Cosine(map, truth)},
             {"mean_cosine", mean_cos}};
     return std::nan("");
@@ -189,18 +192,19 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
   SimulatedRater rater(style, 5, 0.05, s ^ 0x5eedULL);
   TrainOptions o;
-  o.style = style;
-  o.kind = CostKind::kNeural;
-  o.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
-  o.seed = s;
-  o.nn = a.nn;
-  o.nn.seed = s ^ 0x9e37ULL;
-  o.ensemble = a.ensemble;
-  o.queries.neural_strategy = *QueryStrategyFromString(run.strategy);
-  o.queries.candidates = a.candidates;
-  o.queries.instances = a.instances;
-  o.queries.retime = a.retime;
-  o.queries.pool_norm = a.pool_norm;
+  TrainConfig& c = o.config;
+  c.style = style;
+  c.kind = "neural";
+  c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
+  c.seed = s;
+  c.neural = a.nn;
+  c.neural.seed = s ^ 0x9e37ULL;
+  c.ensemble = a.ensemble;
+  c.strategy = run.strategy;
+  c.queries.candidates = a.candidates;
+  c.queries.instances = a.instances;
+  c.queries.retime = a.retime;
+  c.queries.pool_norm = a.pool_norm;
   double acc = 0;
   o.evaluate = [&](const StyleCost& c) {
     int right = 0, n = 0;
@@ -253,15 +257,13 @@ double At(const json& curve, int labels, const char* key) {
 int RunBenchQueries(const BenchQueriesArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
   for (const std::string& s : a.strategies)
-    if (!QueryStrategyFromString(s))
-      throw InputError("--strategies: expected random, information_gain or disagreement, got '" +
-                       s + "'");
+    if (!FindQueryStrategy(s))
+      throw InputError("--strategies: expected one of " + QueryStrategyList() + ", got '" + s +
+                       "'");
   for (const std::string& s : a.neural_strategies)
-    if (!QueryStrategyFromString(s))
-      throw InputError(
-          "--neural-strategies: expected random, information_gain or disagreement, "
-          "got '" +
-          s + "'");
+    if (!FindQueryStrategy(s))
+      throw InputError("--neural-strategies: expected one of " + QueryStrategyList() + ", got '" +
+                       s + "'");
   fs::create_directories(a.out + "/runs");
   json report = {{"benchmark", "queries"},
                  {"seed", a.seed},

@@ -22,7 +22,7 @@ if [ ! -x "$WT/build/tools/stylecost" ]; then
   cmake -S "$WT" -B "$WT/build" -DBUILD_TESTING=OFF >/dev/null
   cmake --build "$WT/build" -j"$(nproc)" --target stylecost >/dev/null
 fi
-"$ROOT/tools/bootstrap.sh" >/dev/null
+[ -n "${STYLECOST_NO_BOOTSTRAP:-}" ] || "$ROOT/tools/bootstrap.sh" >/dev/null
 OUT="$(mktemp -d)"
 trap 'rm -rf "$OUT"' EXIT
 status=0

@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "learn/style_cost.h"
-#include "learn/trainer.h"
+#include "learn/query_pool.h"
 
 namespace stylecost {
 
@@ -14,10 +14,11 @@ WeightedSumCost MakeCost(const std::string& name, const RobotModel& robot, doubl
   if (name == "ssd") return PlanningCost(nullptr, 1.0);
   if (std::filesystem::path(name).extension() == ".json") {
     const StyleCost style = LoadStyleCost(name, std::make_shared<RobotModel>(robot));
-    if (T > 0 && style.featurized && style.featurized->T() != T)
-      throw InputError(name + ": T: the featurized cost was learned for T = " +
-                       std::to_string(style.featurized->T()) + " waypoints, but the plan has " +
-                       std::to_string(T) + " (give --T " + std::to_string(style.featurized->T()) +
+    const int learned_T = style.model->T();  // 0: any
+    if (T > 0 && learned_T > 0 && learned_T != T)
+      throw InputError(name + ": T: the " + style.kind_name() + " cost was learned for T = " +
+                       std::to_string(learned_T) + " waypoints, but the plan has " +
+                       std::to_string(T) + " (give --T " + std::to_string(learned_T) +
                        ", or learn the cost with --T " + std::to_string(T) + ")");
     return PlanningCost(&style, lambda);
   }

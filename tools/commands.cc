@@ -193,20 +193,39 @@ int RunRender(const RenderArgs& a) {
   return 0;
 }
 
+const CliFlags::Names& TrainFlagNames() {
+  static const CliFlags::Names names{
+      {{"kind", "--cost"},
+       {"strategy", "--queries"},
+       {"neural.steps", "--steps,--neural-steps"},
+       {"neural.rotations", "--rotations,--neural-rotations"},
+       {"queries.candidates", "--candidates,--queries-candidates"}},
+      {{"style", "Style (happy, sad, hesitant, or your own)"},
+       {"kind", "Learned cost kind (nn: neural)"},
+       {"features", "Featurized: features (radius, height, orientation, velocity)"},
+       {"labels", "Label budget"},
+       {"strategy", "Query strategy (default: the kind's)"},
+       {"seed", "Random seed"},
+       {"batch", "Queries per batch"},
+       {"lambda", "Weight of SSD"},
+       {"T", "Waypoints"},
+       {"duration", "Seconds"},
+       {"ensemble", "Neural: networks per update"},
+       {"neural.steps", "Neural: Adam steps per update"},
+       {"neural.rotations", "Neural: augmented copies per pair"},
+       {"queries.candidates", "Active strategies: executed motions in each batch's pool"}},
+      {"style"}};
+  return names;
+}
+
 int RunTrain(const TrainArgs& a) {
-  TrainOptions o = a.options;
-  const auto cost_kind = CostKindFromString(a.cost == "nn" ? "neural" : a.cost);
-  if (!cost_kind)
-    throw InputError("--cost: expected featurized or neural (nn), got '" + a.cost + "'");
-  o.kind = *cost_kind;
-  const std::string q = !a.queries.empty()
-                            ? a.queries
-                            : (o.kind == CostKind::kNeural ? "random" : "information_gain");
-  const auto strategy = QueryStrategyFromString(q);
-  if (!strategy)
-    throw InputError("--queries: expected random, information_gain or disagreement, got '" + q +
-                     "'");
-  (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *strategy;
+  TrainOptions o;
+  o.config = a.config;
+  if (const LearnedCostKind* k = FindCostKind(o.config.kind)) o.config.kind = k->name();
+  if (const std::string err = o.config.Validate(); !err.empty())
+    throw InputError(CliFlags::Rename(TrainFlagNames(), err));
+  const TrainConfig& c = o.config;
+  o.label_log = a.label_log;
   if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
   if (!o.label_log.empty() && PathExists(o.label_log))
     throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
@@ -222,28 +241,27 @@ int RunTrain(const TrainArgs& a) {
   rc.command = a.command;
   rc.protocol = a.protocol;
   RaterSetup rs;
-  rs.style = o.style;
-  rs.seed = o.seed;
-  if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(o.style);
-  const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, o.seed);
+  rs.style = c.style;
+  rs.seed = c.seed;
+  if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(c.style);
+  const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, c.seed);
   std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
-              ToString(o.kind), o.style.c_str(), o.labels, o.batch, rater->Describe().c_str());
+              c.kind.c_str(), c.style.c_str(), c.labels, c.batch, rater->Describe().c_str());
   const TrainResult r = TrainStyleCost(o, scenes, rater.get(), [&](const BatchLog& b) {
     std::printf(
         "  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
         "fit %s\n",
-        b.batch, b.labels, o.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
+        b.batch, b.labels, c.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
         b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
     std::fflush(stdout);
   });
   SaveStyleCost(a.out, r.cost, scenes.front().model->world().robot.joint_names);
-  if (r.cost.featurized) {
-    const auto labels = r.cost.featurized->WeightLabels();
-    std::printf("w_%s:", o.style.c_str());
-    for (size_t i = 0; i < labels.size(); ++i)
-      std::printf(" %s %.3g%s", labels[i].c_str(), r.cost.featurized->weights()[i],
-                  i + 1 < labels.size() ? "," : "");
+  if (const auto w = r.cost.model->Weights()) {
+    std::printf("w_%s:", c.style.c_str());
+    for (size_t i = 0; i < w->labels.size(); ++i)
+      std::printf(" %s %.3g%s", w->labels[i].c_str(), w->values[i],
+                  i + 1 < w->labels.size() ? "," : "");
     std::printf("\n");
   }
   std::printf("wrote %s (%zu labels, %.1f s); labels in %s\n", a.out.c_str(), r.pairs.size(),

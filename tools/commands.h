@@ -11,6 +11,7 @@
 #include "learn/trainer.h"
 #include "sim/executor.h"
 #include "sim/video.h"
+#include "tools/cli_flags.h"
 
 namespace stylecost {
 
@@ -85,10 +86,8 @@ struct BenchSimArgs {
 int RunBenchSim(const BenchSimArgs& a);
 
 struct TrainArgs {
-  TrainOptions options;
-  std::string cost = "featurized";  // --cost: featurized, or neural (nn)
-  std::string
-      queries;  // --queries: a QueryStrategy; default featurized information_gain, neural random
+  TrainConfig config;     // its flags come from TrainConfig::Visit (TrainFlagNames)
+  std::string label_log;  // default: OUT.labels.jsonl
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances
   PlannerOptions planner;
   std::string out;
@@ -98,6 +97,9 @@ struct TrainArgs {
   double beta = 5, lapse = 0.05;    // simulated rater
 };
 int RunTrain(const TrainArgs& a);
+// The train subcommand's names for TrainConfig's fields (--cost for kind, --queries for
+// strategy, --steps for neural.steps, ...): the flags themselves are made by CliFlags.
+const CliFlags::Names& TrainFlagNames();
 
 struct RunArgs {
   std::string file;

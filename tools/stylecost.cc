@@ -167,13 +167,11 @@ int main(int argc, char** argv) {
   TrainArgs tr;
   auto* t = app.add_subcommand(
       "train", "Learn a style cost from pairwise preferences of a (simulated or external) rater");
-  t->add_option("--style", tr.options.style, "Style (happy, sad, hesitant, or your own)")
-      ->required();
-  t->add_option("--cost", tr.cost, "featurized or nn")
-      ->check(CLI::IsMember({"featurized", "nn", "neural"}));
-  t->add_option("--features", tr.options.features,
-                "Featurized: features (radius, height, orientation, velocity)")
-      ->delimiter(',');
+  {
+    CliFlags flags(t, &TrainFlagNames());
+    tr.config.Visit(flags);
+  }
+  t->add_option("--tasks", tr.tasks, "Tasks whose train instances are used")->delimiter(',');
   t->add_option("--rater", tr.rater, "simulated or external")
       ->check(CLI::IsMember({"simulated", "external"}));
   t->add_option("--rater-command", tr.command, "External rater program (run by /bin/sh)");
@@ -182,24 +180,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 2));
   t->add_option("--beta", tr.beta, "Simulated rater rationality")->check(CLI::NonNegativeNumber);
   t->add_option("--lapse", tr.lapse, "Simulated rater lapse rate")->check(CLI::Range(0.0, 1.0));
-  t->add_option("--labels", tr.options.labels, "Label budget")->check(CLI::Range(1, 100000));
-  t->add_option("--batch", tr.options.batch, "Queries per batch")->check(CLI::Range(1, 1000));
-  t->add_option("--lambda", tr.options.lambda, "Weight of SSD")->check(CLI::NonNegativeNumber);
-  t->add_option("--tasks", tr.tasks, "Tasks whose train instances are used")->delimiter(',');
-  t->add_option("--T", tr.options.T, "Waypoints")->check(CLI::Range(3, 1000));
-  t->add_option("--seed", tr.options.seed, "Random seed");
-  t->add_option("--rotations", tr.options.nn.rotations, "Neural: augmented copies per pair")
-      ->check(CLI::Range(0, 100));
-  t->add_option("--steps", tr.options.nn.steps, "Neural: Adam steps per update")
-      ->check(CLI::Range(0, 1000000));
-  t->add_option("--queries", tr.queries, "Query strategy: random, information_gain, disagreement")
-      ->check(CLI::IsMember({"random", "information_gain", "disagreement"}));
-  t->add_option("--candidates", tr.options.queries.candidates,
-                "Active strategies: executed motions in each batch's pool")
-      ->check(CLI::Range(2, 10000));
-  t->add_option("--ensemble", tr.options.ensemble, "Neural: networks per update")
-      ->check(CLI::Range(1, 100));
-  t->add_option("--label-log", tr.options.label_log, "Label log (default: OUT.labels.jsonl)");
+  t->add_option("--label-log", tr.label_log, "Label log (default: OUT.labels.jsonl)");
   t->add_option("-o,--out", tr.out, "Output cost file (.json)")->required();
 
   RunArgs run;

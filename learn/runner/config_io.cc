@@ -120,6 +120,28 @@ void YamlIn::OneOf(const char* key, std::string& v, std::initializer_list<const 
   FailOneOf(key, s, std::vector<const char*>(allowed));
 }
 
+void YamlIn::OneOf(const char* key, std::string& v, const std::vector<std::string>& allowed) {
+  std::string s;
+  if (!Scalar(key, &s)) return;
+  for (const std::string& a : allowed)
+    if (s == a) {
+      v = s;
+      return;
+    }
+  std::vector<const char*> names;
+  for (const std::string& a : allowed) names.push_back(a.c_str());
+  FailOneOf(key, s, names);
+}
+
+void YamlIn::operator()(const char* key, std::vector<std::string>& v) {
+  if (!Declare(key)) return;
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) Fail(key, "expected a list of strings");
+  v.clear();
+  for (size_t i = 0; i < n.size(); ++i)
+    v.push_back(r_.String(n[i], Key(key) + "[" + std::to_string(i) + "]"));
+}
+
 void YamlIn::Custom(const char* key, const CustomRead& read,
                     const std::function<nlohmann::json()>&) {
   if (Declare(key)) read(r_, node_[key], Key(key));

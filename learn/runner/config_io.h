@@ -31,7 +31,9 @@ class YamlIn {
   void operator()(const char* key, bool& v);
   void operator()(const char* key, std::string& v);
   void operator()(const char* key, std::vector<int>& v, Rule rule = {});
+  void operator()(const char* key, std::vector<std::string>& v);  // a list of strings
   void OneOf(const char* key, std::string& v, std::initializer_list<const char*> allowed);
+  void OneOf(const char* key, std::string& v, const std::vector<std::string>& allowed);
   template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
   void operator()(const char* key, E& v) {
     std::vector<const char*> names;
@@ -87,6 +89,9 @@ class JsonOut {
       j_[key] = v;
   }
   void OneOf(const char* key, const std::string& v, std::initializer_list<const char*>) {
+    j_[key] = v;
+  }
+  void OneOf(const char* key, const std::string& v, const std::vector<std::string>&) {
     j_[key] = v;
   }
   template <class T>

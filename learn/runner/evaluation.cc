@@ -21,7 +21,7 @@ Motion PlanLearned(const ExperimentConfig& c, const RunScene& s, const Instance&
   m.style = style;
   m.cost = cost;
   const auto tp = std::chrono::steady_clock::now();
-  m.result = s.planner->Plan(PlanningCost(&sc, c.lambda), inst.start, inst.goal, c.T, c.duration,
+  m.result = s.planner->Plan(PlanningCost(&sc, c.train.lambda), inst.start, inst.goal, c.train.T, c.train.duration,
                              m.task + "/" + m.instance + " " + m.Key(), &m.traj);
   ev->timing["plans_ms"][m.task + "/" + m.instance + "/" + m.Key()] = 1e3 * Since(tp);
   m.planned_ok = m.result.ok();
@@ -58,7 +58,7 @@ void WriteMotion(const ExperimentConfig& c, VideoMode video, const RunScene& s,
                     {"split", "held_out"},
                     {"style", m->style.empty() ? json(nullptr) : json(m->style)},
                     {"cost", m->cost},
-                    {"lambda", c.lambda},
+                    {"lambda", c.train.lambda},
                     {"planned_ok", m->planned_ok},
                     {"result", ToJson(m->result)}};
     run->MakeDir("trajectories/" + m->task + "/" + m->instance);

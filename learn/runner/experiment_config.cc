@@ -12,7 +12,9 @@
 #include "core/style_features.h"
 #include "core/trajectory.h"
 #include "learn/runner/config_io.h"
+#include "learn/fnv.h"
 #include "learn/style_cost.h"
+#include "learn/styles.h"
 #include "tasks/task.h"
 
 namespace stylecost {
@@ -115,9 +117,7 @@ StyleConfig ReadStyle(const YamlReader& r, const YAML::Node& s, const std::strin
   in("name", sc.name);
   if (!std::regex_match(sc.name, std::regex("[a-z][a-z0-9_]*")))
     in.Fail("name", "expected lower-case letters, digits and '_' (it names files)");
-  in("labels", sc.labels);
-  if (sc.labels < 1)
-    in.Fail("labels", "expected a positive label budget, got " + std::to_string(sc.labels));
+  in("labels", sc.labels, TrainConfig::LabelsRule());
   sc.features = DefaultFeatures(sc.name);
   in.Custom("features", [&](const YamlReader& rr, const YAML::Node& f, const std::string& key) {
     sc.features = Strings(rr, f, key);
@@ -246,14 +246,15 @@ void ReadCosts(const YamlReader& r, const YAML::Node& n, const std::string& key,
   std::set<std::string> seen;
   for (size_t i = 0; i < c->costs.size(); ++i) {
     const std::string k = key + "[" + std::to_string(i) + "]";
-    if (c->costs[i] != "ssd" && !CostKindFromString(c->costs[i]))
-      r.Fail(n[i], k, "expected one of featurized, neural, ssd, got '" + c->costs[i] + "'");
+    const LearnedCostKind* kind = FindCostKind(c->costs[i]);
+    if (c->costs[i] != "ssd" && (!kind || kind->name() != c->costs[i]))
+      r.Fail(n[i], k, "expected one of " + CostKindList() + ", ssd, got '" + c->costs[i] + "'");
     if (!seen.insert(c->costs[i]).second) r.Fail(n[i], k, "listed twice");
   }
   if (!seen.count("ssd"))
     r.Fail(n, key, "expected the ssd baseline in the list (the studies compare against it)");
   if (c->LearnedCosts().empty())
-    r.Fail(n, key, "expected at least one learned cost (featurized, neural)");
+    r.Fail(n, key, "expected at least one learned cost (" + CostKindList() + ")");
 }
 
 std::vector<StyleConfig> ReadStyles(const YamlReader& r, const YAML::Node& n,
@@ -302,6 +303,21 @@ json TasksJson(const std::vector<TaskConfig>& tasks) {
   return j;
 }
 
+// The file's queries: section: QueryOptions and each cost kind's strategy.
+struct ExperimentQueries {
+  QueryOptions& queries;
+  std::map<std::string, std::string>& strategies;
+  template <class V>
+  void Visit(V& v) {
+    for (const LearnedCostKind* k : CostKinds()) {
+      auto& s = strategies[k->name()];
+      if (s.empty()) s = k->default_strategy();
+      v.OneOf(k->strategy_key().c_str(), s, QueryStrategyNames());
+    }
+    queries.Visit(v);
+  }
+};
+
 // Every key of an experiment file, once. Order matters for reading: the robot and the
 // experiment's rater before the tasks and styles that use them.
 template <class V>
@@ -311,10 +327,7 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
   v.Custom("description", [](const YamlReader&, const YAML::Node&, const std::string&) {});
   v("seed", c.seed);
   v("robot", c.robot);
-  v("batch", c.batch, Rule::AtLeast(1));
-  v("lambda", c.lambda, Rule::NonNegative());
-  v("T", c.T, Rule::Range(3, kMaxWaypoints));
-  v("duration", c.duration, Rule::PositiveAtMost(kMaxDuration));
+  c.train.VisitShared(v);
   v("video", c.video);
   v("jobs", c.jobs, Rule::AtLeast(0));
   v.Custom(
@@ -324,10 +337,8 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
       },
       [&] { return json(c.costs); });
   v.Map("planner", c.planner);
-  v.Map("queries", c.queries);
-  v.Map("neural", c.neural);
-  v("ensemble", c.ensemble, Rule::AtLeast(1));
-  v.Map("featurized", c.featurized);
+  ExperimentQueries queries{c.train.queries, c.strategies};
+  v.Map("queries", queries);
   v.Map("evaluation", c.evaluation);
   v.Map("output", c.output);
   v.Custom(
@@ -379,6 +390,26 @@ void ValidatePlanner(const YamlReader& r, const YAML::Node& root, const PlannerO
 
 }  // namespace
 
+std::string ExperimentConfig::StrategyOf(const std::string& kind) const {
+  const auto it = strategies.find(kind);
+  if (it != strategies.end() && !it->second.empty()) return it->second;
+  return FindCostKind(kind)->default_strategy();
+}
+
+TrainConfig TrainConfigFor(const ExperimentConfig& c, size_t style, const std::string& kind) {
+  const StyleConfig& s = c.styles.at(style);
+  const std::string key = s.name + "_" + kind;  // the job's files: labels/KEY.jsonl, ...
+  TrainConfig t = c.train;
+  t.style = s.name;
+  t.kind = kind;
+  t.labels = s.labels;
+  t.features = s.features;
+  t.strategy = c.StrategyOf(kind);
+  t.seed = Fnv1a(c.seed, "queries/" + key);
+  t.neural.seed = Fnv1a(c.seed, "nn/" + key);
+  return t;
+}
+
 std::vector<std::string> ExperimentConfig::LearnedCosts() const {
   std::vector<std::string> out;
   for (const auto& c : costs)
@@ -399,22 +430,19 @@ ExperimentConfig LoadExperiment(const YamlReader& r) {
   if (!std::regex_match(c.name, std::regex("[A-Za-z0-9_.-]+")))
     in.Fail("name", "expected letters, digits, '_', '-' or '.' (it names the output directory)");
   ValidatePlanner(r, r.root(), c.planner);
-  const auto learned = c.LearnedCosts();
-  const auto uses = [&](const char* kind) {
-    return std::find(learned.begin(), learned.end(), kind) != learned.end();
-  };
-  const bool active_f = uses("featurized") && c.queries.strategy != QueryStrategy::kRandom;
-  const bool active_n = uses("neural") && c.queries.neural_strategy != QueryStrategy::kRandom;
-  if (active_n && c.ensemble < 2)
-    in.Fail("ensemble", std::string("queries.neural_strategy ") +
-                            ToString(c.queries.neural_strategy) +
-                            " needs an ensemble of at least 2 networks for the neural cost");
-  if ((active_f || active_n) && c.queries.candidates < 2 * c.queries.instances)
-    in.Fail("queries", "candidates: expected at least 2 motions per pool instance (" +
-                           std::to_string(c.queries.instances) + " instances), got " +
-                           std::to_string(c.queries.candidates));
-  if ((active_f || active_n) && c.batch > 10)
-    in.Fail("batch", "active query strategies choose at most 10 queries per batch");
+  // What each job's kind and strategy need (an ensemble for active neural queries, pools of
+  // at least 2 motions per instance, at most 10 queries per active batch).
+  for (const std::string& kind : c.LearnedCosts()) {
+    const std::string err = TrainConfigFor(c, 0, kind).Validate();
+    if (err.empty()) continue;
+    const std::string key = err.substr(0, err.find(':'));
+    const std::string what = err.substr(err.find(':') + 2);
+    if (key == "ensemble" || key == "batch")
+      in.Fail(key.c_str(), what + " (queries." + FindCostKind(kind)->strategy_key() + ": " +
+                               c.StrategyOf(kind) + ")");
+    if (key.rfind("queries.", 0) == 0) in.Fail("queries", key.substr(8) + ": " + what);
+    in.Fail("costs", kind + ": " + err);
+  }
   if (c.output.dir.empty()) c.output.dir = "out/runs/" + c.name;
   return c;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "learn/queries.h"
 #include "learn/raters.h"
 #include "learn/style_cost.h"
+#include "learn/train_config.h"
 #include "tasks/yaml_util.h"
 
 namespace stylecost {
@@ -77,17 +79,6 @@ struct OutputConfig {
   }
 };
 
-// The featurized learner: a posterior over the weights (learn/posterior.h).
-struct FeaturizedConfig {
-  PosteriorOptions posterior;
-  std::string estimate = "mean";  // the cost that plans: "mean" (direction) or "map"
-  template <class V>
-  void Visit(V& v) {
-    posterior.Visit(v);
-    v.OneOf("estimate", estimate, {"mean", "map"});
-  }
-};
-
 struct ExperimentConfig {
   std::string file, name;
   uint64_t seed = 1;
@@ -95,15 +86,14 @@ struct ExperimentConfig {
   std::vector<TaskConfig> tasks;
   std::vector<StyleConfig> styles;
   std::vector<std::string> costs{"featurized", "neural", "ssd"};  // as listed; ssd required
-  int batch = 4;
-  double lambda = 1;
-  int T = 10;
-  double duration = 3;  // s
+  // What the learning jobs share: batch, lambda, T, duration, queries, neural, ensemble,
+  // featurized at the file's top level; each job overlays its style's labels and features, its
+  // kind, strategy and seed (TrainConfigFor).
+  TrainConfig train;
+  // The query strategy of each cost kind (queries.strategy for featurized,
+  // queries.neural_strategy, queries.KIND_strategy for others; default: the kind's own).
+  std::map<std::string, std::string> strategies;
   PlannerOptions planner;
-  QueryOptions queries;
-  NeuralTrainOptions neural;
-  int ensemble = 1;  // neural: networks per update (disagreement queries need at least 2)
-  FeaturizedConfig featurized;
   RaterConfig rater;  // every style's, unless its own rater overrides keys
   VideoMode video = VideoMode::kOff;
   EvaluationConfig evaluation;
@@ -111,7 +101,12 @@ struct ExperimentConfig {
   int jobs = 0;  // parallel learning jobs; 0: one per core
 
   std::vector<std::string> LearnedCosts() const;  // costs without "ssd", as listed
+  std::string StrategyOf(const std::string& kind) const;
 };
+
+// The learning job's configuration: the shared one with the style's labels and features, the
+// kind, its strategy and the job's seeds (derived from the experiment's seed and the job).
+TrainConfig TrainConfigFor(const ExperimentConfig& c, size_t style, const std::string& kind);
 
 // Parses and validates everything before any work: unknown keys, wrong types, impossible
 // values, a held-out instance also used for training, a style without a rater, unknown tasks,

@@ -26,33 +26,6 @@ struct Job {
   std::string key;  // "sad_featurized"
 };
 
-TrainOptions JobTrainOptions(const ExperimentConfig& c, size_t st, const Job& j,
-                             const RunDir& run) {
-  const StyleConfig& s = c.styles[st];
-  const std::string field = "styles[" + std::to_string(st) + "]";
-  TrainOptions t;
-  t.style = s.name;
-  t.kind = *CostKindFromString(j.cost);
-  t.features = s.features;
-  t.labels = s.labels;
-  t.batch = c.batch;
-  t.lambda = c.lambda;
-  t.T = c.T;
-  t.duration = c.duration;
-  t.posterior = c.featurized.posterior;
-  t.map_estimate = c.featurized.estimate == "map";
-  t.nn = c.neural;
-  t.ensemble = c.ensemble;
-  t.nn.seed = Fnv1a(c.seed, "nn/" + j.key);
-  t.queries = c.queries;
-  t.seed = Fnv1a(c.seed, "queries/" + j.key);
-  t.label_log = run.Path("labels/" + j.key + ".jsonl");
-  t.replay = ReadLabelLog(t.label_log);
-  t.fields = {field + ".labels",    "batch",   "T", field + ".features", "tasks",
-              "queries.candidates", "ensemble"};
-  return t;
-}
-
 json BatchRow(const BatchLog& b) {
   return {{"batch", b.batch},
           {"labels", b.labels},
@@ -71,7 +44,10 @@ json BatchRow(const BatchLog& b) {
 void RunJob(const ExperimentConfig& c, const RunOptions& o, const RunScenes& scenes,
             const HeldOutPool& pool, const RunDir& run, const Progress& progress, const Job& j) {
   const StyleConfig& s = c.styles[j.style];
-  TrainOptions t = JobTrainOptions(c, j.style, j, run);
+  TrainOptions t;
+  t.config = TrainConfigFor(c, j.style, j.cost);
+  t.label_log = run.Path("labels/" + j.key + ".jsonl");
+  t.replay = ReadLabelLog(t.label_log);
   const auto& pairs = pool.pairs[j.style];
   t.evaluate = [&pairs](const StyleCost& sc) {
     return pairs.empty()

@@ -49,28 +49,36 @@ json LearningMetrics(const ExperimentConfig& c, const RunResults& r, std::string
   return out;
 }
 
-json FeaturizedWeights(const RunResults& r) {
+// The named weights of each style's cost of one kind (metrics["KIND_weights"]), and their
+// posterior spread (metrics["KIND_posterior_sd"]).
+json KindWeights(const RunResults& r, const std::string& kind, bool spread) {
   json w = json::object();
-  for (const auto& [key, sc] : r.learned->costs)
-    if (sc.featurized) {
-      const auto labels = sc.featurized->WeightLabels();
-      for (size_t i = 0; i < labels.size(); ++i)
-        w[sc.style][labels[i]] = sc.featurized->weights()[i];
+  for (const auto& [key, sc] : r.learned->costs) {
+    if (sc.kind_name() != kind) continue;
+    const auto nw = sc.model->Weights();
+    if (!nw) continue;
+    const Eigen::VectorXd sd = sc.model->WeightSpread();
+    if (spread && sd.size() == 0) continue;
+    for (size_t i = 0; i < nw->labels.size(); ++i) {
+      if (!spread) w[sc.style][nw->labels[i]] = nw->values[i];
+      else if (static_cast<int>(i) < sd.size()) w[sc.style][nw->labels[i]] = sd[i];
     }
+  }
   return w;
 }
 
-// The featurized posterior's spread: sd of each unit-norm weight over the samples.
-json FeaturizedSpread(const RunResults& r) {
-  json w = json::object();
-  for (const auto& [key, sc] : r.learned->costs)
-    if (sc.featurized && sc.training.contains("posterior")) {
-      const auto& p = sc.training["posterior"];
-      const auto labels = p["weight_labels"].get<std::vector<std::string>>();
-      const auto sd = p["direction_sd"].get<std::vector<double>>();
-      for (size_t i = 0; i < labels.size() && i < sd.size(); ++i) w[sc.style][labels[i]] = sd[i];
+// The learned kinds whose costs have named weights.
+std::vector<std::string> WeightedKinds(const ExperimentConfig& c, const RunResults& r) {
+  std::vector<std::string> out;
+  for (const std::string& kind : c.LearnedCosts())
+    for (const StyleConfig& s : c.styles) {
+      auto it = r.learned->costs.find(s.name + "_" + kind);
+      if (it != r.learned->costs.end() && it->second.model->Weights()) {
+        out.push_back(kind);
+        break;
+      }
     }
-  return w;
+  return out;
 }
 
 std::vector<double> TraitValues(const MotionTraits& t) {
@@ -155,14 +163,21 @@ json Participants(const StudyResult& s) {
   return part;
 }
 
+// weights.csv and weights.md: a row per style and kind with named weights (the style's name
+// for the first such kind, STYLE/KIND for others), their BT scale and spread.
 void WriteWeights(const ExperimentConfig& c, const RunResults& r, RunDir* run) {
+  const std::vector<std::string> kinds = WeightedKinds(c, r);
+  std::vector<std::pair<std::string, const StyleCost*>> rows;
   std::vector<std::string> cols;
-  for (const StyleConfig& s : c.styles) {
-    auto it = r.learned->costs.find(s.name + "_featurized");
-    if (it == r.learned->costs.end()) continue;
-    for (const auto& l : it->second.featurized->WeightLabels())
-      if (std::find(cols.begin(), cols.end(), l) == cols.end()) cols.push_back(l);
-  }
+  for (size_t k = 0; k < kinds.size(); ++k)
+    for (const StyleConfig& s : c.styles) {
+      auto it = r.learned->costs.find(s.name + "_" + kinds[k]);
+      if (it == r.learned->costs.end() || !it->second.model->Weights()) continue;
+      rows.push_back({k == 0 ? s.name : s.name + "/" + kinds[k], &it->second});
+      const auto w = it->second.model->Weights();
+      for (const auto& l : w->labels)
+        if (std::find(cols.begin(), cols.end(), l) == cols.end()) cols.push_back(l);
+    }
   if (cols.empty()) return;
   std::string csv = "style", md = "| style |";
   for (const auto& l : cols) {
@@ -173,28 +188,26 @@ void WriteWeights(const ExperimentConfig& c, const RunResults& r, RunDir* run) {
   md += " bt_scale |\n|---|";
   for (size_t i = 0; i <= cols.size(); ++i) md += "---|";
   md += "\n";
-  for (const StyleConfig& s : c.styles) {
-    auto it = r.learned->costs.find(s.name + "_featurized");
-    if (it == r.learned->costs.end()) continue;
-    const auto labels = it->second.featurized->WeightLabels();
-    const Eigen::VectorXd& w = it->second.featurized->weights();
-    csv += s.name;
-    md += "| w_" + s.name + " |";
+  for (const auto& [name, sc] : rows) {
+    const NamedWeights nw = *sc->model->Weights();
+    const auto& labels = nw.labels;
+    csv += name;
+    md += "| w_" + name + " |";
     for (const auto& l : cols) {
       const auto p = std::find(labels.begin(), labels.end(), l);
-      const std::string v = p == labels.end() ? "" : Num(w[p - labels.begin()]);
+      const std::string v = p == labels.end() ? "" : Num(nw.values[p - labels.begin()]);
       csv += "," + v;
       md += " " + v + " |";
     }
-    const double bt = it->second.training.value("bt_scale", 0.0);
+    const double bt = sc->training.value("bt_scale", 0.0);
     csv += "," + Num(bt) + "\n";
     md += " " + Num(bt) + " |\n";
-    if (it->second.training.contains("posterior")) {  // how sure the learner is, per weight
-      const auto sd = it->second.training["posterior"]["direction_sd"].get<std::vector<double>>();
+    const Eigen::VectorXd sd = sc->model->WeightSpread();
+    if (sd.size() > 0) {  // how sure the learner is, per weight
       md += "| posterior sd |";
       for (const auto& l : cols) {
         const auto p = std::find(labels.begin(), labels.end(), l);
-        md += " " + (p == labels.end() ? std::string() : Num(sd.at(p - labels.begin()))) + " |";
+        md += " " + (p == labels.end() ? std::string() : Num(sd[p - labels.begin()])) + " |";
       }
       md += " |\n";
     }
@@ -248,8 +261,10 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   std::string csv;
   metrics["learning"] = LearningMetrics(c, r, &csv);
   run->Write("learning_curve.csv", csv);
-  metrics["featurized_weights"] = FeaturizedWeights(r);
-  metrics["featurized_posterior_sd"] = FeaturizedSpread(r);
+  for (const std::string& kind : WeightedKinds(c, r)) {
+    metrics[kind + "_weights"] = KindWeights(r, kind, false);
+    metrics[kind + "_posterior_sd"] = KindWeights(r, kind, true);
+  }
   metrics["motions"] = MotionMetrics(c, r, &csv);
   run->Write("motions.csv", csv);
   WriteStudyRows(*r.study, run);

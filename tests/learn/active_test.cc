@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "learn/kinds/featurized.h"
 #include "learn/linear_rater.h"
 #include "learn/posterior.h"
 #include "learn/query_selection.h"
@@ -131,10 +132,15 @@ TEST_CASE("Ensemble disagreement is zero for identical members and positive othe
   CHECK(JointInformation(P, {0}) == Approx(Disagreement(split)));
 }
 
-TEST_CASE("Query strategies are named and strictly parsed") {
-  for (QueryStrategy s : EnumValues(QueryStrategy{}))
-    CHECK(QueryStrategyFromString(ToString(s)) == s);
-  CHECK_FALSE(QueryStrategyFromString("magic"));
+TEST_CASE("Query strategies are found by name in their registry") {
+  const std::vector<std::string> names = QueryStrategyNames();
+  CHECK(names == std::vector<std::string>{"random", "information_gain", "disagreement"});
+  for (const std::string& n : names) CHECK(FindQueryStrategy(n)->name() == n);
+  CHECK_FALSE(FindQueryStrategy("magic"));
+  CHECK_FALSE(FindQueryStrategy("random")->needs_pool());
+  CHECK(FindQueryStrategy("information_gain")->needs_pool());
+  CHECK(FindQueryStrategy("disagreement")->committee());
+  CHECK_FALSE(FindQueryStrategy("information_gain")->committee());
 }
 
 TEST_CASE("Information-gain training against a linear rater learns its weights and resumes") {
@@ -151,17 +157,17 @@ TEST_CASE("Information-gain training against a linear rater learns its weights a
   fs::remove_all(dir);
   fs::create_directories(dir);
   TrainOptions o;
-  o.style = "bench";
-  o.features = f;
-  o.labels = 24;
-  o.queries.strategy = QueryStrategy::kInformationGain;
-  o.queries.candidates = 12;
+  o.config.style = "bench";
+  o.config.features = f;
+  o.config.labels = 24;
+  o.config.strategy = "information_gain";
+  o.config.queries.candidates = 12;
   o.label_log = (dir / "labels.jsonl").string();
   const TrainResult r = TrainStyleCost(o, scenes, &rater);
   REQUIRE(r.batches.size() == 6);
   CHECK(r.batches[0].candidates >= 6);
   CHECK(r.batches[1].information > 0);
-  CHECK(Cosine(r.cost.featurized->weights(), truth) > 0.9);
+  CHECK(Cosine(AsFeaturized(r.cost)->featurized().weights(), truth) > 0.9);
   CHECK(r.cost.training["queries"] == "information_gain");
   CHECK(r.cost.training["posterior"]["direction_sd"].size() == 3);
   // A replay of the log asks nothing and gives the same cost.
@@ -171,9 +177,10 @@ TEST_CASE("Information-gain training against a linear rater learns its weights a
   LinearRater second = make_rater();
   const TrainResult r2 = TrainStyleCost(again, scenes, &second);
   CHECK(second.answered() == 0);
-  CHECK(r2.cost.featurized->weights() == r.cost.featurized->weights());
+  CHECK(AsFeaturized(r2.cost)->featurized().weights() ==
+        AsFeaturized(r.cost)->featurized().weights());
   // A changed strategy is refused, naming it.
-  again.queries.strategy = QueryStrategy::kRandom;  // the featurized cost's strategy
+  again.config.strategy = "random";
   try {
     TrainStyleCost(again, scenes, &second);
     FAIL("a changed strategy replayed");

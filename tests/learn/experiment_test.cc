@@ -66,8 +66,8 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   const ExperimentConfig c = LoadExperiment(test::WriteText(d, "small.yaml", kSmall));
   CHECK(c.name == "small");
   CHECK(c.seed == 3);
-  CHECK(c.T == 10);
-  CHECK(c.batch == 4);
+  CHECK(c.train.T == 10);
+  CHECK(c.train.batch == 4);
   REQUIRE(c.styles.size() == 1);
   CHECK(c.styles[0].features == std::vector<std::string>{"radius", "height", "orientation"});
   CHECK(c.styles[0].rater.kind == RaterKind::kSimulated);
@@ -98,7 +98,7 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nbatch: four")),
              Catch::Contains("bad.yaml:3: batch: expected an integer, got 'four'"));
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
-             Catch::Contains("bad.yaml:7: styles[0].labels: expected a positive label budget"));
+             Catch::Contains("bad.yaml:7: styles[0].labels: expected an integer in [1, 100000], got -3"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nT: 2")),
              Catch::Contains("bad.yaml:3: T: expected an integer in [3, 1000], got 2"));
   CHECK_THAT(ConfigError(Replace(kSmall, "  - task: handover",
@@ -148,8 +148,8 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
              Catch::Contains("bad.yaml:3: queries.candidates: expected an integer >= 2, got 0"));
   CHECK_THAT(
       ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {neural_strategy: disagreement}")),
-      Catch::Contains("ensemble: queries.neural_strategy disagreement needs an ensemble of at "
-                      "least 2 networks"));
+      Catch::Contains("ensemble: disagreement queries for the neural cost need an ensemble of "
+                      "at least 2 networks, got 1 (queries.neural_strategy: disagreement)"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
                                  "seed: 3\nensemble: 3\nqueries: {neural_strategy: disagreement}")),
              Catch::Equals("(no error)"));
@@ -373,7 +373,7 @@ TEST_CASE("stylecost run: a bad experiment file exits 2 with its message and wri
   const int rc = std::system(cmd.c_str());
   CHECK(WEXITSTATUS(rc) == 2);
   CHECK_THAT(ReadFile((d / "log.txt").string()),
-             Catch::Contains("bad.yaml:7: styles[0].labels: expected a positive label budget"));
+             Catch::Contains("bad.yaml:7: styles[0].labels: expected an integer in [1, 100000]"));
   CHECK_FALSE(fs::exists(d / "run"));
   // --check validates a good file without running it.
   const std::string good = test::WriteText(d, "good.yaml", kSmall);

@@ -7,6 +7,8 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "learn/kinds/featurized.h"
+#include "learn/kinds/neural.h"
 #include "learn/trainer.h"
 #include "tests/test_util.h"
 
@@ -247,24 +249,21 @@ TEST_CASE("Retimed variations keep the path and its ends and vary the speed step
 TEST_CASE("The optimizer with each style cost returns collision-free trajectories") {
   const auto robot = Robot();
   std::vector<StyleCost> costs;
-  StyleCost sad;
-  sad.kind = CostKind::kFeaturized;
-  sad.featurized = std::make_shared<FeaturizedCost>(
-      robot, std::vector<std::string>{"radius", "height", "orientation"},
-      Eigen::Vector3d(0.97, 0.42, -0.50), 10);
-  costs.push_back(sad);
-  StyleCost hes;
-  hes.kind = CostKind::kFeaturized;
+  costs.push_back(MakeFeaturizedStyleCost(
+      "sad", std::make_shared<FeaturizedCost>(
+                 robot, std::vector<std::string>{"radius", "height", "orientation"},
+                 Eigen::Vector3d(0.97, 0.42, -0.50), 10)));
   Eigen::VectorXd wh(12);
   wh << 0.5, 0.4, -0.3, -0.2, -0.2, -0.2, -0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
-  hes.featurized = std::make_shared<FeaturizedCost>(
-      robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh, 10);
-  costs.push_back(hes);
-  StyleCost nn;
-  nn.kind = CostKind::kNeural;
+  costs.push_back(MakeFeaturizedStyleCost(
+      "hesitant",
+      std::make_shared<FeaturizedCost>(
+          robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh,
+          10)));
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(21), scale = Eigen::VectorXd::Ones(21);
-  nn.neural = std::make_shared<NeuralCost>(robot, Mlp({21, 42, 21, 21}, 3), mean, scale);
-  costs.push_back(nn);
+  costs.push_back(FindCostKind("neural")->Make(
+      "happy", std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
+                   robot, Mlp({21, 42, 21, 21}, 3), mean, scale))));
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);
@@ -419,11 +418,11 @@ TEST_CASE("The external-rater timeout holds when the rater closes its output and
 TEST_CASE("A rater crashing mid-batch stops training and loses no label given before") {
   const fs::path dir = test::TempDir("stylecost_train_crash_test");
   TrainOptions o;
-  o.style = "sad";
-  o.labels = 8;
-  o.batch = 4;
+  o.config.style = "sad";
+  o.config.labels = 8;
+  o.config.batch = 4;
   o.label_log = (dir / "labels.jsonl").string();
-  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.seed);
+  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.config.seed);
   // Answers five queries, then crashes inside the second batch.
   ExternalRater rater(
       R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)",
@@ -444,25 +443,25 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
 TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones are rejected") {
   const fs::path dir = test::TempDir("stylecost_train_test");
   const auto robot = Robot();
-  for (const CostKind kind : {CostKind::kFeaturized, CostKind::kNeural}) {
+  for (const std::string kind : {"featurized", "neural"}) {
     TrainOptions o;
-    o.style = "happy";
-    o.kind = kind;
-    o.labels = 8;
-    o.nn.steps = 100;
-    const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.seed);
+    o.config.style = "happy";
+    o.config.kind = kind;
+    o.config.labels = 8;
+    o.config.neural.steps = 100;
+    const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.config.seed);
     SimulatedRater rater("happy", 5, 0.05, 1);
     int batches = 0;
     const TrainResult r = TrainStyleCost(o, scenes, &rater, [&](const BatchLog&) { ++batches; });
     CHECK(batches == 2);
     CHECK(r.pairs.size() == 8);
-    const std::string path = (dir / (std::string(ToString(kind)) + ".json")).string();
+    const std::string path = (dir / (kind + ".json")).string();
     SaveStyleCost(path, r.cost, robot->joint_names);
     const StyleCost back = LoadStyleCost(path, robot);
-    CHECK(back.kind == kind);
+    CHECK(back.kind_name() == kind);
     CHECK(back.style == "happy");
     for (const LabeledPair& p : r.pairs) CHECK(back.Score(p.a) == Approx(r.cost.Score(p.a)));
-    if (back.featurized) CHECK(back.featurized->weights().norm() == Approx(1));
+    if (const auto w = back.model->Weights()) CHECK(w->values.norm() == Approx(1));
     // Deterministic from the seed: the same run again gives the same labels and cost.
     SimulatedRater rater2("happy", 5, 0.05, 1);
     const TrainResult again = TrainStyleCost(o, scenes, &rater2);
@@ -501,21 +500,24 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
                     Catch::Contains("p.json: params: expected 2289 parameters"));
 }
 
-TEST_CASE("Training errors name the field or the flag the caller used") {
+TEST_CASE("Training errors name the configuration's field") {
   const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, 1);
   SimulatedRater rater("sad", 5, 0.05, 1);
   TrainOptions o;
-  o.labels = 0;
+  o.config.labels = 0;
   CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
-                    Catch::StartsWith("--labels: expected a positive label budget"));
-  o.fields.labels = "styles[1].labels";
+                    Catch::StartsWith("labels: expected an integer in [1, 100000], got 0"));
+  o.config.labels = 4;
+  o.config.features = {"height", "wiggle"};
+  CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater), Catch::StartsWith("features[1]: "));
+  o.config.features = {};
+  o.config.kind = "neural";
+  o.config.strategy = "disagreement";
   CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
-                    Catch::StartsWith("styles[1].labels: expected a positive label budget"));
-  o.labels = 4;
-  o.features = {"height", "wiggle"};
-  o.fields.features = "styles[1].features";
+                    Catch::StartsWith("ensemble: disagreement queries for the neural cost need"));
+  o.config.kind = "quadratic";
   CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
-                    Catch::StartsWith("styles[1].features[1]: "));
+                    Catch::StartsWith("kind: expected one of featurized, neural"));
   CHECK_THROWS_WITH(LoadTrainingScenes({"carry", "juggle"}, {}, PlannerOptions{}, 1),
                     Catch::StartsWith("--tasks[1]: "));
 }

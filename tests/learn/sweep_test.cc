@@ -68,12 +68,12 @@ TEST_CASE("A sweep expands grid x list in order, with overrides into lists") {
                                              "styles[0].labels", "styles[0].rater.beta"});
   // The first grid key varies slowest, the list outermost.
   CHECK(s.points[0].config.seed == 1);
-  CHECK(s.points[0].config.queries.strategy == QueryStrategy::kRandom);
-  CHECK(s.points[1].config.queries.strategy == QueryStrategy::kInformationGain);
+  CHECK(s.points[0].config.StrategyOf("featurized") == "random");
+  CHECK(s.points[1].config.StrategyOf("featurized") == "information_gain");
   CHECK(s.points[2].config.seed == 2);
-  CHECK(s.points[0].config.lambda == 0.5);
+  CHECK(s.points[0].config.train.lambda == 0.5);
   CHECK(s.points[0].config.styles[0].labels == 8);  // the base's
-  CHECK(s.points[6].config.lambda == 1.0);
+  CHECK(s.points[6].config.train.lambda == 1.0);
   CHECK(s.points[6].config.styles[0].labels == 12);
   CHECK(s.points[6].config.styles[0].rater.beta == 3.0);
   CHECK(s.points[5].name == "p0005-s3-information_gain");
@@ -101,7 +101,7 @@ TEST_CASE("Sweep file errors name the sweep file, its line and the key") {
   check("grid:\n  seed: [1, abc]\n", ":3: seed: expected an integer");
   check("grid:\n  seed: [1]\n  styles[3].labels: [4]\n", ":4: styles[3].labels: ");
   check("grid:\n  seed: [1]\n  styles[0].labels: [4, -1]\n",
-        ":4: styles[0].labels: expected a positive");
+        ":4: styles[0].labels: expected an integer in [1, 100000], got -1");
   check("grid:\n  seed: 3\n", ":3: grid.seed: expected a non-empty list");
   check("grid:\n  foo..bar: [1]\n", ":3: foo..bar: expected a dotted key path");
   check("grid:\n  lambda: [1, 2]\nname_pattern: x\n", ":4: name_pattern: points 0 and 1");

@@ -15,6 +15,7 @@
 #include "learn/runner/manifest.h"
 #include "learn/trainer.h"
 #include "tools/python/bindings.h"
+#include "tools/python/py_config.h"
 #include "tools/report_script.h"
 
 namespace stylecost::bindings {
@@ -105,32 +106,18 @@ void RegisterLearning(py::module_& m) {
 
   m.def(
       "train",
-      [](const std::string& style, const std::string& kind, const py::object& rater, int labels,
-         int batch, const std::vector<std::string>& tasks, uint64_t seed,
-         const std::string& label_log, bool resume, const std::string& queries,
-         const std::vector<std::string>& features, int T, double duration, double lambda,
-         const std::string& out, const py::object& progress) {
+      [](const std::string& style, const std::string& kind, const py::object& rater,
+         const std::vector<std::string>& tasks, const std::string& label_log, bool resume,
+         const std::string& out, const py::object& progress, const py::kwargs& config) {
         TrainOptions o;
-        o.style = style;
-        const auto k = CostKindFromString(kind == "nn" ? "neural" : kind);
-        if (!k) throw py::value_error("kind: expected featurized or neural, got '" + kind + "'");
-        o.kind = *k;
-        o.labels = labels;
-        o.batch = batch;
-        o.seed = seed;
-        o.features = features;
-        o.T = T;
-        o.duration = duration;
-        o.lambda = lambda;
-        o.fields = {"labels", "batch", "T", "features", "tasks", "candidates", "ensemble"};
-        if (!queries.empty()) {
-          const auto s = QueryStrategyFromString(queries);
-          if (!s)
-            throw py::value_error(
-                "queries: expected random, information_gain or disagreement, got '" + queries +
-                "'");
-          (o.kind == CostKind::kNeural ? o.queries.neural_strategy : o.queries.strategy) = *s;
-        }
+        TrainConfig& c = o.config;
+        c.style = style;
+        c.kind = kind;
+        PyKwargsIn in(py::dict(config), {{"lam", "lambda"}});
+        c.Visit(in);
+        in.Finish();
+        if (const LearnedCostKind* k = FindCostKind(c.kind)) c.kind = k->name();
+        if (const std::string err = c.Validate(); !err.empty()) throw py::value_error(err);
         o.label_log = label_log;
         if (!label_log.empty() && PathExists(label_log)) {
           if (!resume)
@@ -141,15 +128,26 @@ void RegisterLearning(py::module_& m) {
         std::unique_ptr<Rater> owned;
         std::unique_ptr<PyRater> py_rater;
         Rater* r = nullptr;
+        RaterConfig rc;  // simulated raters come from the one factory, as in experiment files
+        RaterSetup rs;
+        rs.style = style;
+        rs.seed = c.seed;
         if (py::isinstance<PySimulatedRater>(rater)) {
-          const auto& s = rater.cast<const PySimulatedRater&>();
-          owned = std::make_unique<SimulatedRater>(s.style, s.beta, s.lapse, s.seed, s.tie_band);
+          const auto& sr = rater.cast<const PySimulatedRater&>();
+          rc.beta = sr.beta;
+          rc.lapse = sr.lapse;
+          rc.tie_band = sr.tie_band;
+          rs.style = sr.style;
+          rs.seed = sr.seed;
+          rs.traits = BuiltinTraitWeights(sr.style);
+          owned = MakeRater(rc, rs, "rater");
           r = owned.get();
         } else if (py::isinstance<py::str>(rater) && rater.cast<std::string>() == "simulated") {
           if (!HasBuiltinRater(style))
             throw py::value_error("rater: no built-in simulated rater for style '" + style +
                                   "'; give a Python callable");
-          owned = std::make_unique<SimulatedRater>(style, 5.0, 0.05, seed);
+          rs.traits = BuiltinTraitWeights(style);
+          owned = MakeRater(rc, rs, "rater");
           r = owned.get();
         } else if (PyCallable_Check(rater.ptr())) {
           py_rater = std::make_unique<PyRater>(rater);
@@ -160,7 +158,7 @@ void RegisterLearning(py::module_& m) {
               "\"A\" | \"B\" | \"tie\"");
         }
         std::vector<TrainingScene> scenes =
-            LoadTrainingScenes(tasks, {}, PlannerOptions(), seed, "tasks");
+            LoadTrainingScenes(tasks, {}, PlannerOptions(), c.seed, "tasks");
         TrainResult res;
         try {
           py::gil_scoped_release release;
@@ -182,14 +180,14 @@ void RegisterLearning(py::module_& m) {
           if (py_rater && py_rater->error()) std::rethrow_exception(py_rater->error());
           throw;
         }
-        PyCost c;
-        c.robot = std::make_shared<RobotModel>(scenes.front().model->world().robot);
-        c.cost = res.cost.cost();
-        c.kind = ToString(res.cost.kind);
-        c.style = res.cost;
-        if (!out.empty()) SaveStyleCost(out, res.cost, c.robot->joint_names);
+        PyCost pc;
+        pc.robot = std::make_shared<RobotModel>(scenes.front().model->world().robot);
+        pc.cost = res.cost.cost();
+        pc.kind = res.cost.kind_name();
+        pc.style = res.cost;
+        if (!out.empty()) SaveStyleCost(out, res.cost, pc.robot->joint_names);
         py::dict d;
-        d["cost"] = c;
+        d["cost"] = pc;
         d["labels"] = res.pairs.size();
         d["seconds"] = res.seconds;
         d["batches"] = res.batches.size();
@@ -197,18 +195,19 @@ void RegisterLearning(py::module_& m) {
         return d;
       },
       py::arg("style"), py::arg("kind") = "featurized", py::arg("rater") = "simulated",
-      py::arg("labels") = 16, py::arg("batch") = 4,
       py::arg("tasks") = std::vector<std::string>{"carry", "place", "handover"},
-      py::arg("seed") = 1, py::arg("label_log") = "", py::arg("resume") = false,
-      py::arg("queries") = "", py::arg("features") = std::vector<std::string>{}, py::arg("T") = 10,
-      py::arg("duration") = 3.0, py::arg("lam") = 1.0, py::arg("out") = "",
+      py::arg("label_log") = "", py::arg("resume") = false, py::arg("out") = "",
       py::arg("progress") = py::none(),
       "Learns a style cost from pairwise answers, as `stylecost train`. rater: \"simulated\" "
       "(the style's built-in rater), a SimulatedRater, or a callable taking a query dict (id, "
       "style, question, task, instance, batch, and a and b: the motions as simulate returns "
       "them plus waypoints[T, D] and video) and returning \"A\", \"B\" or \"tie\". Every answer "
-      "goes to label_log as it arrives (resume=True continues an existing log). A rater that "
-      "raises stops training with its exception. Returns {cost, labels, seconds, batches}.");
+      "goes to label_log as it arrives (resume=True continues an existing log). The other "
+      "keyword arguments are the training configuration, with the keys and bounds of an "
+      "experiment file: labels=16, batch=4, seed=1, features=[...], T=10, duration=3, lam=1 "
+      "(or lambda), strategy=\"\" (the kind's), ensemble=1, neural={...}, queries={...}, "
+      "featurized={...}. A rater that raises stops training with its exception. Returns "
+      "{cost, labels, seconds, batches}.");
 
   // Experiments.
   m.def(

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/planning/optimizer.h"
 #include "core/style_features.h"
+#include "learn/kinds/featurized.h"
 #include "learn/raters.h"
 #include "learn/trainer.h"
 #include "sim/render.h"
@@ -142,13 +143,11 @@ PyCost MakeFeaturized(const PyTask& task, const std::vector<std::string>& featur
   const Eigen::VectorXd w = Vector(weights, "weights", n);
   PyCost c;
   c.robot = task.robot();
-  StyleCost s;
-  s.kind = CostKind::kFeaturized;
-  s.style = "custom";
-  s.featurized = std::make_shared<FeaturizedCost>(c.robot, features, w, T);
-  c.cost = s.featurized;
+  StyleCost s =
+      MakeFeaturizedStyleCost("custom", std::make_shared<FeaturizedCost>(c.robot, features, w, T));
+  c.cost = s.cost();
+  c.kind = s.kind_name();
   c.style = s;
-  c.kind = "featurized";
   return c;
 }
 
@@ -157,7 +156,7 @@ PyCost LoadCost(const std::string& path, const PyTask& task) {
   c.robot = task.robot();
   StyleCost s = LoadStyleCost(path, c.robot);
   c.cost = s.cost();
-  c.kind = ToString(s.kind);
+  c.kind = s.kind_name();
   c.style = std::move(s);
   return c;
 }
@@ -307,34 +306,35 @@ void Register(py::module_& m) {
   py::class_<PyCost>(m, "Cost",
                      "A cost on waypoints ndarray[T, D] (rad): ssd(), FeaturizedCost, load_cost.")
       .def_property_readonly(
-          "kind", [](const PyCost& c) { return c.kind; }, "\"ssd\", \"featurized\" or \"neural\"")
+          "kind", [](const PyCost& c) { return c.kind; },
+          "\"ssd\" or a learned cost kind (\"featurized\", \"neural\", ...)")
       .def_property_readonly(
           "style", [](const PyCost& c) { return c.style ? c.style->style : std::string(); })
       .def_property_readonly(
           "T",
           [](const PyCost& c) -> py::object {
-            if (c.style && c.style->featurized) return py::int_(c.style->featurized->T());
+            if (c.style && c.style->model->T() > 0) return py::int_(c.style->model->T());
             return py::none();
           },
           "waypoints a featurized cost expects (None: any)")
       .def_property_readonly("features",
                              [](const PyCost& c) {
-                               return c.style && c.style->featurized
-                                          ? c.style->featurized->feature_names()
-                                          : std::vector<std::string>{};
+                               const auto w = c.style ? c.style->model->Weights() : std::nullopt;
+                               return w ? w->features : std::vector<std::string>{};
                              })
       .def_property_readonly(
           "weights",
           [](const PyCost& c) -> py::object {
-            if (c.style && c.style->featurized) return ToArray(c.style->featurized->weights());
+            const auto w = c.style ? c.style->model->Weights() : std::nullopt;
+            if (w) return ToArray(w->values);
             return py::none();
           },
           "featurized: ndarray[k]")
       .def_property_readonly(
           "weight_labels",
           [](const PyCost& c) {
-            return c.style && c.style->featurized ? c.style->featurized->WeightLabels()
-                                                  : std::vector<std::string>{};
+            const auto w = c.style ? c.style->model->Weights() : std::nullopt;
+            return w ? w->labels : std::vector<std::string>{};
           },
           "featurized: \"radius\", ..., \"velocity[3]\"")
       .def_property_readonly("training",

@@ -1,0 +1,107 @@
+#include "learn/kinds/neural.h"
+
+#include <random>
+
+#include "learn/train_config.h"
+
+namespace stylecost {
+namespace {
+
+std::vector<double> Vec(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+class NeuralKind final : public LearnedCostKind {
+ public:
+  std::string name() const override { return "neural"; }
+  std::vector<std::string> aliases() const override { return {"nn"}; }
+
+  std::string Validate(const TrainConfig& o, bool active) const override {
+    if (active && o.ensemble < 2)
+      return "ensemble: " + o.StrategyName() +
+             " queries for the neural cost need an ensemble of at least 2 networks, got " +
+             std::to_string(o.ensemble);
+    return "";
+  }
+
+  // Members after the first learn from bootstrap resamples of the pairs.
+  StyleCost Fit(const FitInput& in, FitReport* report) const override {
+    const TrainConfig& o = in.config;
+    const int members = std::max(1, o.ensemble);
+    std::mt19937_64 boot(in.seed);
+    FitReport first;
+    std::vector<std::shared_ptr<const NeuralCost>> nets;
+    for (int m = 0; m < members; ++m) {
+      NeuralTrainOptions nn = o.neural;
+      nn.seed = o.neural.seed + 7919ULL * m;
+      std::vector<LabeledPair> sample = in.pairs;
+      if (m > 0) {
+        std::uniform_int_distribution<size_t> pick(0, in.pairs.size() - 1);
+        for (auto& p : sample) p = in.pairs[pick(boot)];
+      }
+      FitReport r;
+      nets.push_back(std::make_shared<NeuralCost>(FitNeural(in.robot, sample, nn, &r)));
+      if (m == 0) first = r;
+    }
+    if (report) *report = first;
+    StyleCost c = Make(o.style, std::make_shared<NeuralModel>(nets.front(), nets));
+    if (members > 1) c.training["ensemble"] = members;
+    return c;
+  }
+
+  void Save(const StyleCost& c, nlohmann::json* j) const override {
+    const NeuralCost& n = static_cast<const NeuralModel&>(*c.model).neural();
+    const Mlp& m = n.mlp();
+    (*j)["layers"] = m.sizes();
+    (*j)["activation"] = "tanh";
+    (*j)["params"] = Vec(m.params());
+    (*j)["input_mean"] = Vec(n.input_mean());
+    (*j)["input_scale"] = Vec(n.input_scale());
+    (*j)["output_scale"] = n.output_scale();
+    (*j)["inputs"] = "x[t], x[t-1], t/(T-1), ee position (m), ee pointing direction";
+  }
+
+  std::shared_ptr<const LearnedModel> Load(const CostFileFields& in,
+                                           std::shared_ptr<const RobotModel> robot) const override {
+    const auto& l = in.Get("layers");
+    if (!l.is_array()) in.Fail("layers", "expected an array of layer sizes");
+    std::vector<int> sizes;
+    for (const auto& n : l) {
+      if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 10000)
+        in.Fail("layers", "expected an array of layer sizes from 1 to 10000");
+      sizes.push_back(n.get<int>());
+    }
+    Mlp mlp(sizes, 0);
+    const Eigen::VectorXd p = in.Numbers("params");
+    if (p.size() != mlp.num_params())
+      in.Fail("params", "expected " + std::to_string(mlp.num_params()) +
+                            " parameters for layers " + l.dump() + ", got " +
+                            std::to_string(p.size()));
+    mlp.set_params(p);
+    const auto& os = in.Get("output_scale");
+    if (!os.is_number()) in.Fail("output_scale", "expected a positive number");
+    return std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
+        robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"), os.get<double>()));
+  }
+};
+
+}  // namespace
+
+NeuralModel::NeuralModel(std::shared_ptr<const NeuralCost> cost,
+                         std::vector<std::shared_ptr<const NeuralCost>> members)
+    : cost_(std::move(cost)), members_(std::move(members)) {}
+
+Eigen::MatrixXd NeuralModel::MemberCosts(const std::vector<WaypointStates>& motions) const {
+  std::vector<std::shared_ptr<const NeuralCost>> members = members_;
+  if (members.empty()) members.push_back(cost_);
+  const int n = static_cast<int>(motions.size());
+  Eigen::MatrixXd out(n, members.size());
+  for (size_t m = 0; m < members.size(); ++m)
+    for (int i = 0; i < n; ++i)
+      out(i, m) = members[m]->Value(motions[i]) / members[m]->output_scale();
+  return out;
+}
+
+std::shared_ptr<const LearnedCostKind> MakeNeuralKind() { return std::make_shared<NeuralKind>(); }
+
+}  // namespace stylecost
