@@ -12,7 +12,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-# Fuzzing build (tools/fuzz.sh): clang, coverage and AddressSanitizer everywhere.
+# Fuzzing build (tools/fuzz/fuzz.sh): clang, coverage and AddressSanitizer everywhere.
 option(STYLECOST_FUZZ "Build the libFuzzer harnesses in tools/fuzz (needs clang)" OFF)
 if(STYLECOST_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -23,7 +23,7 @@ ProgramRun RunProgram(const std::vector<std::string>& argv, bool merge_stderr) {
     return r;
   }
   if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // ends with us (tools/report.py after a kill of stylecost)
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // ends with us (tools/cli/report.py after a kill of stylecost)
     dup2(fds[1], 1);
     if (merge_stderr) {
       dup2(fds[1], 2);

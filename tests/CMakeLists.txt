@@ -34,7 +34,7 @@ add_dependencies(stylecost_tests stylecost)
 catch_discover_tests(stylecost_tests EXTRA_ARGS -w NoTests)
 
 # The labeling and study pages in headless Chromium (Debian's chromium, chromium-driver and
-# python3-selenium; tools/test.sh installs them). The study test uses the labeling test's run.
+# python3-selenium; tools/scripts/test.sh installs them). The study test uses the labeling test's run.
 set(WEB_WORK "${CMAKE_CURRENT_BINARY_DIR}/web_runs")
 foreach(t labeling study bad_requests)
   add_test(NAME web.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_test.py
@@ -44,7 +44,7 @@ endforeach()
 set_tests_properties(web.labeling PROPERTIES FIXTURES_SETUP web_run)
 set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
 
-# Sweeps under a real one-node Slurm (tools/test.sh installs slurm-wlm and munge); skipped (77)
+# Sweeps under a real one-node Slurm (tools/scripts/test.sh installs slurm-wlm and munge); skipped (77)
 # where it cannot run as root. Also: a sweep killed mid-point finishes on the next run.
 add_test(NAME sweep.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/slurm_test.sh
   $<TARGET_FILE:stylecost> ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep)

@@ -1,12 +1,15 @@
-# tools: the stylecost command-line program. Its subcommands are a library so that the tests
-# can call them; the report script (tools/report.py) is run from here, never from a library.
-add_library(stylecost_commands commands.cc bench_commands.cc bench_queries.cc command_util.cc report_script.cc
-  sweep_commands.cc)
+# tools: the stylecost program (cli/) and its benchmark subcommands (bench/). The subcommands are
+# a library so that the tests can call them; the report script (tools/cli/report.py) is run from
+# here, never from a library below. Map of the rooms: tools/README.md.
+add_library(stylecost_commands cli/commands.cc cli/train_command.cc cli/run_commands.cc
+  cli/plan_commands.cc cli/subcommands.cc cli/command_util.cc cli/report_script.cc cli/sweep_commands.cc
+  bench/bench_commands.cc bench/bench_queries.cc)
 target_include_directories(stylecost_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stylecost_commands PUBLIC stylecost_runner PRIVATE stylecost_sim)
+target_link_libraries(stylecost_commands PUBLIC stylecost_runner CLI11::CLI11 PRIVATE stylecost_sim)
 target_compile_definitions(stylecost_commands PRIVATE STYLECOST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(stylecost stylecost.cc)
-target_link_libraries(stylecost PRIVATE stylecost_commands CLI11::CLI11)
+# The program stays at build/tools/stylecost.
+add_executable(stylecost cli/main.cc)
+target_link_libraries(stylecost PRIVATE stylecost_commands)
 
 # The Python module `stylecost` (tools/python/README.md).
 add_subdirectory(python)

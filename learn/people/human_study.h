@@ -1,6 +1,6 @@
 // The paper's user studies with people (Section III), served by `stylecost study RUN_DIR`:
 // the pages each participant sees, checks of their answers, and the export of the answers to
-// the CSV files tools/report.py analyses like the simulated study's.
+// the CSV files tools/cli/report.py analyses like the simulated study's.
 //
 // Study 1 (task between subjects: participant n sees task (n - 1) mod #tasks): one page per
 // style and held-out instance with the motions of every learned cost and SSD; for each motion

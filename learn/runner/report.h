@@ -1,7 +1,7 @@
 // The run's data files from its results: metrics.json (learning curves, learned weights,
 // motions, study summaries, participants), learning_curve.csv, motions.csv, the studies' raw
 // rows (study1_ratings.csv, study1_choices.csv, study2_ranks.csv), weights.csv and .md,
-// plot_data.json and stats.json (the tests). Plots and report.html are tools/report.py's.
+// plot_data.json and stats.json (the tests). Plots and report.html are tools/cli/report.py's.
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 // Sweeps: many experiments from one file. A sweep file names a base experiment and overrides of
 // its keys by dotted path (a grid, a list, or both); `Expand` resolves every point into a full
 // experiment file (DIR/points/NNNN.yaml) and a manifest (DIR/sweep.json). Each point then runs
-// on its own (`stylecost run --sweep DIR --index I`, tools/sweep_commands.cc), driven by a
+// on its own (`stylecost run --sweep DIR --index I`, tools/cli/sweep_commands.cc), driven by a
 // local pool or a Slurm array; it records its status in
 // DIR/status/NNNN.json, so that many processes never write one file. The file format is in
 // experiments/sweeps/README.md.
@@ -59,7 +59,7 @@ void WriteSweepPointStatus(const std::string& dir, int index, const std::string&
                            nlohmann::json extra = nlohmann::json::object());
 
 // Aggregates every complete point's metrics.json: DIR/sweep_metrics.csv (a row per point: its
-// swept keys, status and key metrics) and DIR/sweep_data.json (for tools/report.py --sweep).
+// swept keys, status and key metrics) and DIR/sweep_data.json (for tools/cli/report.py --sweep).
 // Returns the number of complete points.
 int AggregateSweep(const std::string& dir);
 

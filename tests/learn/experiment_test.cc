@@ -15,7 +15,7 @@
 #include "core/file_util.h"
 #include "learn/trainer.h"
 #include "tests/test_util.h"
-#include "tools/commands.h"
+#include "tools/cli/commands.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -219,7 +219,7 @@ TEST_CASE(
   const fs::path d = test::TempDir("stylecost_experiment_quickstart");
   ExperimentConfig c =
       LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/quickstart.yaml");
-  RunArgs a;  // `stylecost run`: the run, then the plots and report of tools/report.py
+  RunArgs a;  // `stylecost run`: the run, then the plots and report of tools/cli/report.py
   a.file = c.file;
   a.options.out = (d / "run").string();
   a.options.quiet = true;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A sweep under a real one-node Slurm (slurm-wlm and munge from Debian, installed by
-# tools/test.sh): starts munged, slurmctld and slurmd through tools/slurm_local.sh (a
+# tools/scripts/test.sh): starts munged, slurmctld and slurmd through tools/scripts/slurm_local.sh (a
 # configuration of its own: ports, sockets and spool folders; nothing in /etc changed), runs the
 # same sweep locally and with `--slurm --submit`, and checks that every point ran as an array task with byte-identical
 # metrics.json, and that the aggregation job ran after the array. The daemons are stopped by
@@ -13,7 +13,7 @@ if [ "$(id -u)" -ne 0 ]; then
   echo "SKIPPED: starting munged, slurmctld and slurmd needs root (this is uid $(id -u))"
   exit 77
 fi
-SLURM_LOCAL="$(dirname "$0")/../../tools/slurm_local.sh"
+SLURM_LOCAL="$(dirname "$0")/../../tools/scripts/slurm_local.sh"
 W="$(mktemp -d /tmp/stylecost_slurm_test.XXXXXX)"
 stop() {
   bash "$SLURM_LOCAL" stop "$W/slurm_daemons"

@@ -47,7 +47,7 @@ TEST_CASE("Task file errors name the file, the line and the field") {
   const auto m2 = MujocoModel::Load(far.scene_path);
   CHECK_THROWS_WITH(ResolveInstances(far, m2->world()),
                     Catch::Contains("unreachable.yaml:6: instances.train[0].goal.ee: unreachable"));
-  // The document itself (found by tools/fuzz.sh's message audit: it was "FILE:1: : ...").
+  // The document itself (found by tools/fuzz/fuzz.sh's message audit: it was "FILE:1: : ...").
   const std::string dir = (std::filesystem::temp_directory_path() / "stylecost_task_doc").string();
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/list.yaml") << "- 1\n- 2\n";

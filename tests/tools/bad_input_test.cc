@@ -157,7 +157,7 @@ TEST_CASE("SIGTERM to stylecost alone says how to resume and leaves no job behin
         std::string::npos);
 }
 
-TEST_CASE("Inputs that tools/fuzz.sh found (directories and over-long names) are bad input") {
+TEST_CASE("Inputs that tools/fuzz/fuzz.sh found (directories and over-long names) are bad input") {
   const std::string seeds = std::string(STYLECOST_SOURCE_DIR) + "/tests/fuzz/seeds/";
   // A sweep whose base is a directory was exit 3 (an ios_base::failure reading it).
   ExpectBadInput("sweep " + seeds + "sweep/regression_base_is_a_directory.yaml -o " +

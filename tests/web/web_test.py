@@ -519,7 +519,7 @@ def test_other_pages():
         st, _, _ = raw(port, "GET /api/label/next?labeler=alice&token=%s HTTP/1.1\r\nHost: evil.example:%d\r\n"
                        "Connection: close\r\n\r\n" % (tok, port))
         check(st == 403, "foreign Host: %s" % st)
-        # Invalid UTF-8 in the Host (quoted in the error): 403, not a 500 (found by tools/fuzz.sh).
+        # Invalid UTF-8 in the Host (quoted in the error): 403, not a 500 (found by tools/fuzz/fuzz.sh).
         st, _, _ = raw(port, b"GET /api/label/next?labeler=alice&token=" + tok.encode() +
                        b" HTTP/1.1\r\nHost: 127.0.0.\xcf\xc5\xbf\r\nConnection: close\r\n\r\n")
         check(st == 403, "Host with invalid UTF-8: %s" % st)

@@ -1,5 +1,5 @@
 # libFuzzer harnesses (tools/fuzz/README.md): only with -DSTYLECOST_FUZZ=ON and clang, as
-# tools/fuzz.sh configures build-fuzz/. Every library is then built with
+# tools/fuzz/fuzz.sh configures build-fuzz/. Every library is then built with
 # -fsanitize=fuzzer-no-link,address (coverage and AddressSanitizer), the harnesses with
 # -fsanitize=fuzzer,address.
 set(_fuzz_targets task=1 experiment=2 trajectory=3 cost=4 mjcf=5 label_log=6 http=7 sweep=8)

@@ -16,7 +16,7 @@
 #include "learn/trainer.h"
 #include "tools/python/bindings.h"
 #include "tools/python/py_config.h"
-#include "tools/report_script.h"
+#include "tools/cli/report_script.h"
 
 namespace stylecost::bindings {
 namespace fs = std::filesystem;

@@ -161,7 +161,7 @@ PyCost LoadCost(const std::string& path, const PyTask& task) {
   return c;
 }
 
-// The planning cost of the CLI (tools/command_util.cc MakeCost): style + lambda SSD.
+// The planning cost of the CLI (tools/cli/command_util.cc MakeCost): style + lambda SSD.
 WeightedSumCost PlanCost(const py::object& cost, double lambda) {
   if (cost.is_none()) return PlanningCost(nullptr, 1.0);
   const PyCost& c = cost.cast<const PyCost&>();

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Benchmark of `stylecost run`: runs an experiment N times (fresh, into a scratch directory)
 # and prints the median wall time of the whole run and of each phase (from manifest.json).
-# Usage: tools/bench_experiment.sh EXPERIMENT.yaml [N=3] [extra stylecost run flags, e.g. --video fast]
+# Usage: tools/bench/bench_experiment.sh EXPERIMENT.yaml [N=3] [extra stylecost run flags, e.g. --video fast]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BIN="${STYLECOST_BUILD_DIR:-$ROOT/build}/tools/stylecost"
 FILE="$1"; N="${2:-3}"; shift; shift || true
 SCRATCH="$(mktemp -d)"

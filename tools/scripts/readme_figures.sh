@@ -3,8 +3,8 @@
 # experiment (learning curves, Study 1 ratings), a stimulus frame of its learned happy motion,
 # the paper_seeds sweep's learning curves and the Python example's hand-height plot.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$ROOT/tools/bootstrap.sh"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+"$ROOT/tools/scripts/bootstrap.sh"
 BIN="${STYLECOST_BUILD_DIR:-$ROOT/build}/tools/stylecost"
 RUN="$ROOT/out/runs/paper"
 "$BIN" run "$ROOT/experiments/paper.yaml" -o "$RUN" --fresh --quiet

@@ -1,4 +1,4 @@
-#include "tools/commands.h"
+#include "tools/cli/commands.h"
 
 #include <unistd.h>
 
@@ -20,8 +20,8 @@
 #include "learn/runner/manifest.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
-#include "tools/command_util.h"
-#include "tools/report_script.h"
+#include "tools/cli/command_util.h"
+#include "tools/cli/report_script.h"
 
 namespace fs = std::filesystem;
 
@@ -193,82 +193,6 @@ int RunRender(const RenderArgs& a) {
   return 0;
 }
 
-const CliFlags::Names& TrainFlagNames() {
-  static const CliFlags::Names names{
-      {{"kind", "--cost"},
-       {"strategy", "--queries"},
-       {"neural.steps", "--steps,--neural-steps"},
-       {"neural.rotations", "--rotations,--neural-rotations"},
-       {"queries.candidates", "--candidates,--queries-candidates"}},
-      {{"style", "Style (happy, sad, hesitant, or your own)"},
-       {"kind", "Learned cost kind (nn: neural)"},
-       {"features", "Featurized: features (radius, height, orientation, velocity)"},
-       {"labels", "Label budget"},
-       {"strategy", "Query strategy (default: the kind's)"},
-       {"seed", "Random seed"},
-       {"batch", "Queries per batch"},
-       {"lambda", "Weight of SSD"},
-       {"T", "Waypoints"},
-       {"duration", "Seconds"},
-       {"ensemble", "Neural: networks per update"},
-       {"neural.steps", "Neural: Adam steps per update"},
-       {"neural.rotations", "Neural: augmented copies per pair"},
-       {"queries.candidates", "Active strategies: executed motions in each batch's pool"}},
-      {"style"}};
-  return names;
-}
-
-int RunTrain(const TrainArgs& a) {
-  TrainOptions o;
-  o.config = a.config;
-  if (const LearnedCostKind* k = FindCostKind(o.config.kind)) o.config.kind = k->name();
-  if (const std::string err = o.config.Validate(); !err.empty())
-    throw InputError(CliFlags::Rename(TrainFlagNames(), err));
-  const TrainConfig& c = o.config;
-  o.label_log = a.label_log;
-  if (o.label_log.empty() && !a.out.empty()) o.label_log = a.out + ".labels.jsonl";
-  if (!o.label_log.empty() && PathExists(o.label_log))
-    throw InputError(o.label_log + ": the label log exists; move it away or give --label-log");
-  if (a.out.empty()) throw InputError("-o: give the output cost file (.json)");
-  RaterConfig rc;
-  const auto kind = RaterKindFromString(a.rater);
-  if (!kind || *kind == RaterKind::kHuman)
-    throw InputError("--rater: expected simulated or external, got '" + a.rater +
-                     "' (people label in an experiment run: stylecost label)");
-  rc.kind = *kind;
-  rc.beta = a.beta;
-  rc.lapse = a.lapse;
-  rc.command = a.command;
-  rc.protocol = a.protocol;
-  RaterSetup rs;
-  rs.style = c.style;
-  rs.seed = c.seed;
-  if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(c.style);
-  const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, c.seed);
-  std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
-  std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
-              c.kind.c_str(), c.style.c_str(), c.labels, c.batch, rater->Describe().c_str());
-  const TrainResult r = TrainStyleCost(o, scenes, rater.get(), [&](const BatchLog& b) {
-    std::printf(
-        "  batch %2d: %3d/%d labels  %-9s %-26s plan %7.1f ms (%s)  execute %6.1f ms  "
-        "fit %s\n",
-        b.batch, b.labels, c.labels, b.task.c_str(), b.instance.c_str(), b.plan_ms,
-        b.plan_status.c_str(), b.execute_ms, b.fit.Describe().c_str());
-    std::fflush(stdout);
-  });
-  SaveStyleCost(a.out, r.cost, scenes.front().model->world().robot.joint_names);
-  if (const auto w = r.cost.model->Weights()) {
-    std::printf("w_%s:", c.style.c_str());
-    for (size_t i = 0; i < w->labels.size(); ++i)
-      std::printf(" %s %.3g%s", w->labels[i].c_str(), w->values[i],
-                  i + 1 < w->labels.size() ? "," : "");
-    std::printf("\n");
-  }
-  std::printf("wrote %s (%zu labels, %.1f s); labels in %s\n", a.out.c_str(), r.pairs.size(),
-              r.seconds, o.label_log.c_str());
-  return 0;
-}
-
 int RunPlan(const PlanArgs& a) {
   return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,
                   a.lambda, a.planner, !a.quiet, true);
@@ -337,13 +261,13 @@ int RunExperimentCommand(const RunArgs& a) {
     if (!ro.video) throw InputError("--video: expected off, fast or study, got '" + a.video + "'");
   }
   const RunSummary s = RunExperiment(c, ro);
-  if (c.output.plots || c.output.report) {  // plots and report.html: tools/report.py (matplotlib)
+  if (c.output.plots || c.output.report) {  // plots and report.html: tools/cli/report.py (matplotlib)
     std::string out;
     const auto files = RunReportScript(s.out_dir, c.output.plots, c.output.report, &out);
     if (files)
       AddToManifest(s.out_dir, *files);
     else
-      std::fprintf(stderr, "warning: plots and report failed (tools/report.py): %s\n", out.c_str());
+      std::fprintf(stderr, "warning: plots and report failed (tools/cli/report.py): %s\n", out.c_str());
   }
   std::printf(
       "experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "
@@ -368,7 +292,7 @@ int RunStudyCommand(const StudyArgs& a) {
     std::string out;
     const auto files = RunReportScript(a.run_dir, true, true, &out);
     if (!files) {
-      std::fprintf(stderr, "error: tools/report.py failed:\n%s\n", out.c_str());
+      std::fprintf(stderr, "error: tools/cli/report.py failed:\n%s\n", out.c_str());
       return 3;
     }
     std::vector<std::string> all = e.files;

@@ -1,4 +1,4 @@
-// Helpers shared by the subcommands (tools/commands.cc, tools/bench_commands.cc).
+// Helpers shared by the subcommands (tools/cli/commands.cc, tools/bench/bench_commands.cc).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "tools/report_script.h"
+#include "tools/cli/report_script.h"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -11,10 +11,10 @@ namespace stylecost {
 
 namespace {
 
-// Runs tools/report.py with `args`; the files it wrote (its last stdout line), or nullopt.
+// Runs tools/cli/report.py with `args`; the files it wrote (its last stdout line), or nullopt.
 std::optional<std::vector<std::string>> ReportPy(const std::vector<std::string>& args,
                                                  std::string* output) {
-  const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/report.py";
+  const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/cli/report.py";
   // Debian's interpreter, where python3-matplotlib is installed.
   const std::string python =
       PathExists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";

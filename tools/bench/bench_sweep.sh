@@ -3,9 +3,9 @@
 # as processes, status files, the aggregation: table, plots, page) against running the same
 # point files one after another with `stylecost run`. Repeats both R times and prints the
 # medians; writes DIR/bench_sweep.json.
-# Usage: tools/bench_sweep.sh [SWEEP (experiments/sweeps/paper_seeds.yaml)] [R (3)] [DIR]
+# Usage: tools/bench/bench_sweep.sh [SWEEP (experiments/sweeps/paper_seeds.yaml)] [R (3)] [DIR]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BIN="${STYLECOST_BUILD_DIR:-$ROOT/build}/tools/stylecost"
 SWEEP="${1:-$ROOT/experiments/sweeps/paper_seeds.yaml}"
 R="${2:-3}"

@@ -9,7 +9,7 @@ tabulates, per seed, what the paper reports:
   - held-out preference accuracy of every learned cost.
 Writes OUT/paper_seeds.json and OUT/paper_seeds.md; each seed's run is OUT/seedK/.
 
-Usage: tools/paper_seeds.py [--seeds 5] [--first 1] [--experiment FILE] [-o DIR] [--bin PATH]
+Usage: tools/analyses/paper_seeds.py [--seeds 5] [--first 1] [--experiment FILE] [-o DIR] [--bin PATH]
 """
 import argparse
 import json
@@ -20,7 +20,7 @@ import sys
 import tempfile
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER_SIGNS = {"happy": {"height": -1, "orientation": 1}, "sad": {"height": 1, "orientation": -1}}
 
 

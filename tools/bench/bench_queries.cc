@@ -24,9 +24,10 @@
 #include "learn/runner/job_pool.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
-#include "tools/command_util.h"
-#include "tools/commands.h"
-#include "tools/report_script.h"
+#include "tools/cli/command_util.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/subcommand.h"
+#include "tools/cli/report_script.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -420,12 +421,78 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     std::string out;
     const auto files = RunBenchQueriesPlots(a.out, &out);
     if (!files) {
-      std::fprintf(stderr, "warning: the plots failed (tools/report.py):\n%s\n", out.c_str());
+      std::fprintf(stderr, "warning: the plots failed (tools/cli/report.py):\n%s\n", out.c_str());
     } else {
       for (const auto& f : *files) std::printf("wrote %s/%s\n", a.out.c_str(), f.c_str());
     }
   }
   return 0;
+}
+
+Subcommand AddBenchQueries(CLI::App* app) {
+  auto bq = std::make_shared<BenchQueriesArgs>();
+  auto* bqs = app->add_subcommand(
+      "bench-queries",
+      "Benchmark label efficiency: query strategies against known true weights, and the neural "
+      "cost's held-out accuracy");
+  bqs->add_option("--settings", bq->settings, "happy_sad (3 features), hesitant (12)")
+      ->delimiter(',');
+  bqs->add_option("--strategies", bq->strategies, "random, information_gain, disagreement")
+      ->delimiter(',');
+  bqs->add_option("--seeds", bq->seeds, "True weight vectors per setting")
+      ->check(CLI::Range(0, 100000));
+  bqs->add_option("--budgets", bq->budgets, "Label counts reported")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
+  bqs->add_option("--beta-scale", bq->beta_scale,
+                  "Rater beta = this / median true cost difference of the paper's pairs")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--lapse", bq->lapse, "Rater lapse rate")->check(CLI::Range(0.0, 1.0));
+  bqs->add_option("--candidates", bq->candidates, "Active pool: motions per batch")
+      ->check(CLI::Range(2, 10000));
+  bqs->add_option("--instances", bq->instances, "Active pool: instances per batch")
+      ->check(CLI::Range(1, 100));
+  bqs->add_option("--norm", bq->norm, "Perturbation norm of the paper's variations (rad)")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--pool-norm", bq->pool_norm, "Active pools: perturbation norm (rad)")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--retime", bq->retime, "Active pools: fraction of variations also retimed")
+      ->check(CLI::Range(0.0, 1.0));
+  bqs->add_option("--model-lapse", bq->model_lapse, "Featurized likelihood's lapse")
+      ->check(CLI::Range(0.0, 0.99));
+  bqs->add_option("--prior-norm", bq->prior_norm, "Featurized prior: rms norm of the weights")
+      ->check(CLI::PositiveNumber);
+  bqs->add_option("--neural-seeds", bq->neural_seeds, "Neural runs per style (0: none)")
+      ->check(CLI::Range(0, 100000));
+  bqs->add_option("--neural-budgets", bq->neural_budgets, "Neural label counts reported")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100000));
+  bqs->add_option("--neural-strategies", bq->neural_strategies, "Neural query strategies")
+      ->delimiter(',');
+  bqs->add_option("--ensemble", bq->ensemble, "Neural: networks per update")
+      ->check(CLI::Range(1, 100));
+  // The networks' options, made from NeuralTrainOptions::Visit (the bounds of experiment files).
+  static const CliFlags::Names nn_names{{{"steps", "--nn-steps"},
+                                         {"l2", "--nn-l2"},
+                                         {"learning_rate", "--nn-lr"},
+                                         {"batch", "--nn-batch"}},
+                                        {{"hidden", "Neural: hidden layer sizes"},
+                                         {"outputs", "Neural: outputs"},
+                                         {"steps", "Neural: Adam steps per update"},
+                                         {"dropout", "Neural: dropout"},
+                                         {"rotations", "Neural: rotated copies per pair"}},
+                                        {}};
+  CliFlags nn_flags(bqs, &nn_names);
+  bq->nn.Visit(nn_flags);
+  bqs->add_option("--heldout-pairs", bq->heldout_pairs, "Neural: held-out pairs")
+      ->check(CLI::Range(12, 100000));
+  bqs->add_option("-j,--jobs", bq->jobs, "Processes at once (0: one per core)")
+      ->check(CLI::Range(0, 1000));
+  bqs->add_option("--seed", bq->seed, "Random seed");
+  bqs->add_flag("!--no-plots", bq->plots, "No plots (tools/cli/report.py)");
+  bqs->add_option("-o,--out", bq->out, "Output directory (runs/, bench_queries.json)");
+
+  return {bqs, [bq] { return RunBenchQueries(*bq); }};
 }
 
 }  // namespace stylecost

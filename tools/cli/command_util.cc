@@ -1,4 +1,4 @@
-#include "tools/command_util.h"
+#include "tools/cli/command_util.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// Runs tools/report.py (Debian's python3, matplotlib) on a run directory: plots/*.png and
+// Runs tools/cli/report.py (Debian's python3, matplotlib) on a run directory: plots/*.png and
 // report.html from the run's data files (it computes no statistic: stats.json and metrics.json
 // hold them). Arguments go as an argv vector, no shell.
 #pragma once

@@ -11,7 +11,7 @@
 #include "learn/trainer.h"
 #include "sim/executor.h"
 #include "sim/video.h"
-#include "tools/cli_flags.h"
+#include "tools/cli/cli_flags.h"
 
 namespace stylecost {
 
@@ -107,7 +107,7 @@ struct RunArgs {
   std::string video;  // --video: off, fast or study (empty: the file's)
   bool check_only = false;
 };
-// `stylecost run`: the run, then tools/report.py's plots and report. 0 when every plan
+// `stylecost run`: the run, then tools/cli/report.py's plots and report. 0 when every plan
 // succeeded, 1 when some failed (the run is complete).
 int RunExperimentCommand(const RunArgs& a);
 

@@ -16,7 +16,7 @@ a per-step sum: linear in the tracked hand speed profile over its peak (30 times
 A quadratic on every input (31 of them) is a rich per-step cost; when even its ceiling is low,
 a per-step sum does not express the rater well, whatever learns it.
 
-Usage: PYTHONPATH=build/python /usr/bin/python3 tools/style_learnability.py
+Usage: PYTHONPATH=build/python /usr/bin/python3 tools/analyses/style_learnability.py
            [--styles hesitant happy sad] [--variations 12] [--reps 20] [--seed 0]
            [--neural-labels 64 256] [-o FILE.json]
 --neural-labels trains the real neural cost (stylecost's loop, the paper's random queries) from

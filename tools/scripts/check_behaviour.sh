@@ -4,9 +4,9 @@
 # experiments/paper.yaml with both builds and compares every data file byte for byte
 # (metrics.json, the CSVs, plot_data.json; manifest.json holds timings and is left out), and
 # stats.json's tests to 1e-12. Exit 0 when all match, 1 otherwise.
-#   tools/check_behaviour.sh [REF] [EXPERIMENT.yaml ...]
+#   tools/scripts/check_behaviour.sh [REF] [EXPERIMENT.yaml ...]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 REF="${1:-HEAD}"
 shift || true
 EXPERIMENTS=("$@")
@@ -22,7 +22,7 @@ if [ ! -x "$WT/build/tools/stylecost" ]; then
   cmake -S "$WT" -B "$WT/build" -DBUILD_TESTING=OFF >/dev/null
   cmake --build "$WT/build" -j"$(nproc)" --target stylecost >/dev/null
 fi
-[ -n "${STYLECOST_NO_BOOTSTRAP:-}" ] || "$ROOT/tools/bootstrap.sh" >/dev/null
+[ -n "${STYLECOST_NO_BOOTSTRAP:-}" ] || "$ROOT/tools/scripts/bootstrap.sh" >/dev/null
 OUT="$(mktemp -d)"
 trap 'rm -rf "$OUT"' EXIT
 status=0

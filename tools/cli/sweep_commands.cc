@@ -1,4 +1,4 @@
-#include "tools/sweep_commands.h"
+#include "tools/cli/sweep_commands.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -21,8 +21,8 @@
 #include "learn/runner/manifest.h"
 #include "learn/runner/run_dir.h"
 #include "learn/runner/sweep.h"
-#include "tools/commands.h"
-#include "tools/report_script.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/report_script.h"
 
 namespace stylecost {
 
@@ -357,7 +357,7 @@ int RunSweepReportCommand(const std::string& dir) {
   std::string out;
   const auto files = RunSweepPlots(dir, &out);
   if (!files)
-    std::fprintf(stderr, "warning: sweep plots failed (tools/report.py): %s\n", out.c_str());
+    std::fprintf(stderr, "warning: sweep plots failed (tools/cli/report.py): %s\n", out.c_str());
   std::printf("sweep %s: %d of %d points complete; table %s/sweep_metrics.csv%s\n", dir.c_str(),
               complete, n, dir.c_str(), files ? (", report " + dir + "/sweep.html").c_str() : "");
   return complete == n ? 0 : 1;

@@ -15,9 +15,10 @@
 #include "core/trajectory_io.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
-#include "tools/command_util.h"
+#include "tools/cli/command_util.h"
 #include "learn/styles.h"
-#include "tools/commands.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/subcommand.h"
 
 namespace fs = std::filesystem;
 
@@ -420,6 +421,63 @@ int RunBenchLearn(const BenchLearnArgs& a) {
                 f["message"].get<std::string>().c_str());
   if (!a.json.empty()) WriteFileAtomic(a.json, report.dump(2) + "\n");
   return 0;
+}
+
+Subcommand AddBenchPlan(CLI::App* app) {
+  auto bench = std::make_shared<BenchArgs>();
+  auto* b = app->add_subcommand(
+      "bench-plan", "Benchmark planning: median solve time and success rate on random instances");
+  b->add_option("--tasks", bench->tasks, "Tasks")->delimiter(',');
+  b->add_option("--T", bench->T, "Waypoint counts")->delimiter(',')->check(CLI::Range(3, 1000));
+  b->add_option("-n,--count", bench->count, "Instances per task")->check(CLI::Range(1, 100000));
+  b->add_option("--seed", bench->seed, "Random seed");
+  b->add_option("--json", bench->json, "Write the figures to this JSON file");
+  b->add_option("--cost", bench->cost, "ssd, or a learned cost file (.json)");
+  b->add_option("--lambda", bench->lambda, "Weight of SSD beside a style cost")
+      ->check(CLI::NonNegativeNumber);
+  AddPlannerOptions(b, &bench->planner);
+
+  return {b, [bench] { return RunBench(*bench); }};
+}
+
+Subcommand AddBenchSim(CLI::App* app) {
+  auto bsim = std::make_shared<BenchSimArgs>();
+  auto* bs = app->add_subcommand(
+      "bench-sim", "Benchmark execution (us per control step) and rendering/encoding (frames/s)");
+  bs->add_option("--tasks", bsim->tasks, "Tasks")->delimiter(',');
+  bs->add_option("--repeats", bsim->repeats, "Executions per trajectory")
+      ->check(CLI::Range(1, 10000));
+  bs->add_option("--render-repeats", bsim->render_repeats, "Clips per rendering case")
+      ->check(CLI::Range(1, 100));
+  bs->add_option("--json", bsim->json, "Write the figures to this JSON file");
+  bs->add_option("--scratch", bsim->scratch, "Keep the benchmark clips in this directory");
+
+  return {bs, [bsim] { return RunBenchSim(*bsim); }};
+}
+
+Subcommand AddBenchLearn(CLI::App* app) {
+  auto bl = std::make_shared<BenchLearnArgs>();
+  auto* bls = app->add_subcommand(
+      "bench-learn", "Benchmark fitting style costs and planning with them against SSD alone");
+  bls->add_option("-n,--count", bl->count, "Planning instances per task")
+      ->check(CLI::Range(1, 10000));
+  bls->add_option("--costs", bl->costs,
+                  "Cost files (default: learn each of --styles, featurized and neural)")
+      ->delimiter(',');
+  bls->add_option("--styles", bl->styles, "Simulated raters to learn costs from")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"happy", "sad", "hesitant"}));
+  bls->add_option("--learn-seeds", bl->learn_seeds, "Costs learned per style and kind")
+      ->check(CLI::Range(1, 1000));
+  bls->add_option("--labels", bl->labels, "Labels per learned cost")->check(CLI::Range(1, 10000));
+  bls->add_option("--save-costs", bl->save_costs,
+                  "Write the learned costs to this directory (KIND_STYLE_seedK.json)");
+  bls->add_option("--nn-pairs", bl->nn_pairs, "Pairs for the neural fit")
+      ->check(CLI::Range(16, 1000000));
+  bls->add_option("--seed", bl->seed, "Random seed");
+  bls->add_option("--json", bl->json, "Write the figures to this JSON file");
+
+  return {bls, [bl] { return RunBenchLearn(*bl); }};
 }
 
 }  // namespace stylecost

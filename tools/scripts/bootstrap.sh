@@ -2,7 +2,7 @@
 # Installs missing Debian packages (apt, as root or through sudo), then configures and builds.
 # Idempotent: quiet and fast when nothing is missing and nothing changed.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev liblapack-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
@@ -12,7 +12,7 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
   )
 # The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver),
 # runs a sweep under a real one-node Slurm (slurm-wlm, munge; tests/sweep/slurm_test.sh) and
-# tests the Python module with pytest; .ci/run fuzzes with clang-14 and libFuzzer (tools/fuzz.sh).
+# tests the Python module with pytest; .ci/run fuzzes with clang-14 and libFuzzer (tools/fuzz/fuzz.sh).
 if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium slurm-wlm munge
   python3-pytest clang-14 libfuzzer-14-dev); fi
 

@@ -2,9 +2,9 @@
 # A one-node Slurm on this machine, for trying sweeps with --slurm and for the Slurm test
 # (Debian's slurm-wlm and munge; as root). Everything lives in DIR: the configuration, munge's
 # socket, the spool and state folders, the logs and the pids; nothing in /etc changes.
-#   tools/slurm_local.sh start DIR   starts munged, slurmctld and slurmd; waits for the node to be
+#   tools/scripts/slurm_local.sh start DIR   starts munged, slurmctld and slurmd; waits for the node to be
 #                                    idle; prints `export SLURM_CONF=DIR/slurm.conf`
-#   tools/slurm_local.sh stop DIR    stops them by their pids
+#   tools/scripts/slurm_local.sh stop DIR    stops them by their pids
 set -euo pipefail
 cmd="${1:-}"
 W="${2:-}"

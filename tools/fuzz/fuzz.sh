@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Fuzzes every input format with libFuzzer (tools/fuzz/README.md).
-#   tools/fuzz.sh [--runs N | --seconds S] [TARGET...]
-# --runs N: N inputs per target (the benchmark: tools/fuzz.sh --runs 125000 gives 1,000,000 over
+#   tools/fuzz/fuzz.sh [--runs N | --seconds S] [TARGET...]
+# --runs N: N inputs per target (the benchmark: tools/fuzz/fuzz.sh --runs 125000 gives 1,000,000 over
 # the 8 targets); --seconds S: S seconds per target (.ci/run: 8). Builds build-fuzz/ with clang
 # (-fsanitize=fuzzer,address) first. The seed corpus is the shipped files, tests/fuzz/seeds/ and
 # tests/data/repro/; what libFuzzer adds goes to build-fuzz/corpus/ (kept between runs). Writes
 # build-fuzz/fuzz_summary.json and prints one line per target. Exit 1 if any target found a
 # defect (its input is saved as build-fuzz/findings/TARGET/crash-*, with the log beside it).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="${STYLECOST_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 MODE=runs
 AMOUNT=2000
@@ -18,32 +18,32 @@ while [ $# -gt 0 ]; do
     --runs) MODE=runs; AMOUNT="${2:?--runs needs a number}"; shift 2 ;;
     --seconds) MODE=seconds; AMOUNT="${2:?--seconds needs a number}"; shift 2 ;;
     -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    -*) echo "tools/fuzz.sh: unknown option $1 (expected --runs N or --seconds S)" >&2; exit 2 ;;
+    -*) echo "tools/fuzz/fuzz.sh: unknown option $1 (expected --runs N or --seconds S)" >&2; exit 2 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
 done
-case "$AMOUNT" in ''|*[!0-9]*) echo "tools/fuzz.sh: --$MODE: expected a positive integer, got '$AMOUNT'" >&2; exit 2 ;; esac
+case "$AMOUNT" in ''|*[!0-9]*) echo "tools/fuzz/fuzz.sh: --$MODE: expected a positive integer, got '$AMOUNT'" >&2; exit 2 ;; esac
 ALL=(task experiment trajectory cost mjcf label_log http sweep)
 if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=("${ALL[@]}"); fi
 for t in "${TARGETS[@]}"; do
-  case " ${ALL[*]} " in *" $t "*) ;; *) echo "tools/fuzz.sh: unknown target $t (expected: ${ALL[*]})" >&2; exit 2 ;; esac
+  case " ${ALL[*]} " in *" $t "*) ;; *) echo "tools/fuzz/fuzz.sh: unknown target $t (expected: ${ALL[*]})" >&2; exit 2 ;; esac
 done
 
-# Debian's clang-14 and libFuzzer (tools/bootstrap.sh --tests installs them).
+# Debian's clang-14 and libFuzzer (tools/scripts/bootstrap.sh --tests installs them).
 need=()
 for p in clang-14 libfuzzer-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if [ ${#need[@]} -gt 0 ]; then
   SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-  echo "tools/fuzz.sh: installing ${need[*]}" >&2
+  echo "tools/fuzz/fuzz.sh: installing ${need[*]}" >&2
   $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
 fi
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
     -DSTYLECOST_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
 fi
-echo "tools/fuzz.sh: building the harnesses in $BUILD" >&2
+echo "tools/fuzz/fuzz.sh: building the harnesses in $BUILD" >&2
 cmake --build "$BUILD" -j"$(nproc)" --target fuzz_all -- --no-print-directory 2>&1 |
   { grep -v -E '^\[|^Consolidate|^Built target|Scanning|Building|Linking' || true; }
 test "${PIPESTATUS[0]}" -eq 0

@@ -1,0 +1,58 @@
+#include <iostream>
+
+#include "core/error.h"
+#include "learn/raters.h"
+#include "tools/cli/subcommand.h"
+
+namespace stylecost {
+
+const std::vector<AddSubcommand>& Subcommands() {
+  static const std::vector<AddSubcommand> table{
+      AddPlan,       AddDemo,         AddGenerate,  AddBenchPlan,   AddCheckModel, AddSimulate,
+      AddRender,     AddBenchSim,     AddTrain,     AddRun,         AddSweep,      AddSweepReport,
+      AddLabel,      AddStudy,        AddBenchLearn, AddBenchQueries};
+  return table;
+}
+
+int RunChosen(const std::vector<Subcommand>& subs) {
+  try {
+    for (const Subcommand& s : subs)
+      if (*s.app) return s.run();
+  } catch (const RaterError& e) {
+    std::cerr << "error: " << e.what() << " (the labels given so far are in the label log)\n";
+    return 4;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
+  c->add_option("--margin", p->path.margin, "Required clearance to obstacles and links (m)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--samples", p->path.samples_per_segment, "Collision samples per segment")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--max-iterations", p->max_iterations, "Ipopt iteration limit")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--mu-init", p->mu_init, "Ipopt's initial barrier parameter")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
+      ->check(CLI::Range(0, 12));
+  c->add_option("--linear-solver", p->linear_solver,
+                "KKT solver: condensed (banded Cholesky) or mumps")
+      ->check(CLI::IsMember({"condensed", "mumps"}));
+}
+
+void AddServerOptions(CLI::App* c, ServerOptions* o) {
+  c->add_option("--bind", o->bind, "Address to listen on (non-loopback needs the token)");
+  c->add_option("--port", o->port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
+  c->add_option("--token", o->token,
+                "Access token (default: random when the address is not loopback)");
+  c->add_flag("--log-requests", o->log_requests, "Print each request");
+}
+
+}  // namespace stylecost
