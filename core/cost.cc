@@ -74,13 +74,21 @@ void SsdCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double we
 }
 
 void WeightedSumCost::AddCost(const std::string& name, std::shared_ptr<const Cost> cost,
-                              double weight) {
+                              double weight, bool base) {
   if (!cost) throw std::invalid_argument("cost term '" + name + "' is null");
   if (!std::isfinite(weight))
     throw std::invalid_argument("cost term '" + name + "' has a non-finite weight");
   for (const auto& t : terms_)
     if (t.name == name) throw std::invalid_argument("duplicate cost term name '" + name + "'");
-  terms_.push_back({name, std::move(cost), weight});
+  if (base && this->base())
+    throw std::invalid_argument("cost term '" + name + "': a second base term");
+  terms_.push_back({name, std::move(cost), weight, base});
+}
+
+const WeightedSumCost::Term* WeightedSumCost::base() const {
+  for (const auto& t : terms_)
+    if (t.base) return &t;
+  return nullptr;
 }
 
 std::vector<double> WeightedSumCost::TermValues(const Eigen::Ref<const Eigen::MatrixXd>& x) const {

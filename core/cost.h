@@ -67,10 +67,15 @@ class WeightedSumCost final : public Cost {
     std::string name;
     std::shared_ptr<const Cost> cost;
     double weight;
+    bool base = false;
   };
-  // Throws std::invalid_argument on a duplicate name, a null cost or a non-finite weight.
-  void AddCost(const std::string& name, std::shared_ptr<const Cost> cost, double weight);
+  // Throws std::invalid_argument on a duplicate name, a null cost, a non-finite weight or a
+  // second base term. The base term (SSD beside a style cost) is the well-posed one that the
+  // planner's continuation starts from (core/planning/optimizer.h).
+  void AddCost(const std::string& name, std::shared_ptr<const Cost> cost, double weight,
+               bool base = false);
   const std::vector<Term>& terms() const { return terms_; }
+  const Term* base() const;  // null when no term is the base
   // Unweighted value of each term at x, in the order they were added.
   std::vector<double> TermValues(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
   bool HessianIsExact() const override;

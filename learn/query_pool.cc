@@ -124,7 +124,7 @@ BatchPlan ActiveBatch(const BatchInput& in, const QueryStrategy& s, std::mt19937
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
   WeightedSumCost c;
   if (style) c.AddCost("style", style->cost(), 1.0);
-  c.AddCost("ssd", std::make_shared<SsdCost>(), lambda);
+  c.AddCost("ssd", std::make_shared<SsdCost>(), lambda, /*base=*/true);
   return c;
 }
 

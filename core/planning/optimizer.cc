@@ -58,91 +58,97 @@ std::vector<std::string> Planner::Contacts(const Eigen::VectorXd& q, double thre
   return checker_.PairsCloserThan(threshold);
 }
 
+std::vector<Planner::Attempt> Planner::Ladder(const Problem& p) const {
+  using A = Attempt;
+  const double damp = options_.restart_damping;
+  std::vector<A> out{{A::Phase::kFirst, A::Guess::kGiven, options_.mu_init, 0.0}};
+  // Restarts: the same start damped, then also with the conservative barrier parameter, then
+  // from perturbed guesses.
+  for (int r = 0; r < options_.restarts; ++r)
+    out.push_back({A::Phase::kRestart, r > 1 ? A::Guess::kPerturbed : A::Guess::kGiven,
+                   r == 0 ? options_.mu_init : options_.restart_mu_init, damp});
+  // A continuation from the base term's optimum (SSD's), the other terms ramped up (damped).
+  if (options_.continuation && p.cost->base() && p.cost->terms().size() > 1)
+    for (const double scale : {0.0, 0.25, 0.5, 1.0})
+      out.push_back({A::Phase::kContinuation, A::Guess::kChained, options_.mu_init, damp, false,
+                     scale, scale == 1.0});
+  // Last of all: the first attempt again (undamped, the same guess) with the whole budget.
+  if (options_.long_solve && options_.max_iterations > options_.iterations_per_waypoint * p.T)
+    out.push_back({A::Phase::kLongSolve, A::Guess::kGiven, options_.mu_init, 0.0, true});
+  return out;
+}
+
 SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& start,
                           const Eigen::VectorXd& goal, int T, double duration,
                           const std::string& what, Trajectory* out,
                           const Eigen::MatrixXd* initial) {
+  using A = Attempt;
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t q0 = checker_.fcl_queries();
-  SolveResult res =
-      PlanOnce(cost, start, goal, T, duration, what, out, initial, options_.mu_init, 0.0);
+  const Problem problem{&cost, &start, &goal, T, duration, &what};
   std::mt19937_64 rng(options_.restart_seed);
-  int iterations = res.iterations;
-  double eval = res.eval_time_s, check = res.check_time_s;
-  const double damp = options_.restart_damping;
-  for (int r = 0; r < options_.restarts; ++r) {
-    if (res.ok() || res.status == SolveStatus::kInvalidInput) break;
-    Eigen::MatrixXd x0;
-    const Eigen::MatrixXd* guess = initial;  // null: the planner's own initial guess
-    double mu = options_.restart_mu_init;
-    if (r == 0) {
-      mu = options_.mu_init;  // the same start, damped
-    } else if (r > 1) {
+  SolveResult res;
+  int iterations = 0, restarts = 0;  // the totals over every attempt
+  double eval = 0, check = 0;
+  bool continued = false, long_solve = false;
+  Eigen::MatrixXd perturbed, chained;  // the guesses attempts make
+  bool have_chained = false;
+  for (const A& a : Ladder(problem)) {
+    if (a.phase != A::Phase::kFirst && (res.ok() || res.status == SolveStatus::kInvalidInput))
+      break;
+    const Eigen::MatrixXd* guess = initial;
+    if (a.guess == A::Guess::kPerturbed) {
       Eigen::VectorXd dir(start.size());
       for (int j = 0; j < dir.size(); ++j) dir[j] = std::normal_distribution<double>()(rng);
       dir *= options_.restart_size / dir.norm();
-      x0 = initial ? *initial : StraightLine(start, goal, T);
-      for (int t = 1; t + 1 < T; ++t) x0.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
-      x0 = x0.cwiseMax(world_.robot.lower.replicate(1, T))
-               .cwiseMin(world_.robot.upper.replicate(1, T));
-      guess = &x0;
-    }  // r == 1: the same start, damped, with the more conservative barrier parameter
-    res = PlanOnce(cost, start, goal, T, duration, what, out, guess, mu, damp);
-    iterations += res.iterations;
-    eval += res.eval_time_s;
-    check += res.check_time_s;
-    res.restarts = r + 1;
-  }
-  // Last: a continuation from SSD's optimum, the other terms' weights ramped up (damped).
-  bool continued = false;
-  const auto& terms = cost.terms();
-  const bool has_ssd = std::any_of(terms.begin(), terms.end(),
-                                   [](const WeightedSumCost::Term& t) { return t.name == "ssd"; });
-  if (!res.ok() && res.status != SolveStatus::kInvalidInput && options_.continuation && has_ssd &&
-      terms.size() > 1) {
-    continued = true;
-    Trajectory stage;
-    Eigen::MatrixXd x;
-    bool have = false;
-    for (const double scale : {0.0, 0.25, 0.5, 1.0}) {
-      WeightedSumCost c;
-      for (const auto& t : terms)
-        c.AddCost(t.name, t.cost, t.name == "ssd" ? t.weight : scale * t.weight);
-      const SolveResult rs = PlanOnce(c, start, goal, T, duration, what, &stage,
-                                      have ? &x : initial, options_.mu_init, damp);
-      iterations += rs.iterations;
-      eval += rs.eval_time_s;
-      check += rs.check_time_s;
-      if (!rs.ok()) continue;  // the next stage starts from the last one that succeeded
-      x = stage.waypoints;
-      have = true;
-      if (scale == 1.0) {
-        const int restarts = res.restarts;
-        res = rs;
-        res.restarts = restarts;
-        if (out) *out = stage;
-      }
+      perturbed = initial ? *initial : StraightLine(start, goal, T);
+      for (int t = 1; t + 1 < T; ++t) perturbed.col(t) += std::sin(M_PI * t / (T - 1)) * dir;
+      perturbed = perturbed.cwiseMax(world_.robot.lower.replicate(1, T))
+                      .cwiseMin(world_.robot.upper.replicate(1, T));
+      guess = &perturbed;
+    } else if (a.guess == A::Guess::kChained && have_chained) {
+      guess = &chained;
     }
-  }
-  // Last of all: the first attempt again (undamped, the same guess) with the whole
-  // max_iterations budget.
-  bool long_solve = false;
-  if (!res.ok() && res.status != SolveStatus::kInvalidInput && options_.long_solve &&
-      options_.max_iterations > options_.iterations_per_waypoint * T) {
-    long_solve = true;
-    Trajectory last;
-    const SolveResult rs =
-        PlanOnce(cost, start, goal, T, duration, what, &last, initial, options_.mu_init, 0.0, true);
+    WeightedSumCost scaled;  // the continuation's stage: the other terms' weights scaled
+    Problem p = problem;
+    if (a.phase == A::Phase::kContinuation) {
+      for (const auto& t : cost.terms())
+        scaled.AddCost(t.name, t.cost, &t == cost.base() ? t.weight : a.style_scale * t.weight,
+                       &t == cost.base());
+      p.cost = &scaled;
+    }
+    // The first attempt and the restarts write the result; the others only when they plan.
+    Trajectory trial;
+    const bool direct = a.phase == A::Phase::kFirst || a.phase == A::Phase::kRestart;
+    const SolveResult rs = PlanOnce(p, a, guess, direct ? out : &trial);
     iterations += rs.iterations;
     eval += rs.eval_time_s;
     check += rs.check_time_s;
-    if (rs.ok()) {
-      const int restarts = res.restarts;
+    switch (a.phase) {
+      case A::Phase::kFirst:
+        res = rs;
+        break;
+      case A::Phase::kRestart:
+        res = rs;
+        restarts += 1;
+        break;
+      case A::Phase::kContinuation:
+        continued = true;
+        if (rs.ok()) {  // the next stage starts from the last one that planned
+          chained = trial.waypoints;
+          have_chained = true;
+        }
+        break;
+      case A::Phase::kLongSolve:
+        long_solve = true;
+        break;
+    }
+    if (rs.ok() && (a.phase == A::Phase::kLongSolve || a.last_stage)) {
       res = rs;
-      res.restarts = restarts;
-      if (out) *out = last;
+      if (out) *out = trial;
     }
   }
+  res.restarts = restarts;
   res.iterations = iterations;
   res.eval_time_s = eval;
   res.check_time_s = check;
@@ -447,11 +453,15 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error, 
 
 // Solves, then checks the path densely; adds rows for pairs or joints that came close without
 // them and resumes, or re-solves with denser samples where the path dips between samples.
-SolveResult Planner::PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
-                              const Eigen::VectorXd& goal, int T, double duration,
-                              const std::string& what, Trajectory* out,
-                              const Eigen::MatrixXd* initial, double mu, double damping,
-                              bool full_budget) {
+SolveResult Planner::PlanOnce(const Problem& p, const Attempt& a, const Eigen::MatrixXd* initial,
+                              Trajectory* out) {
+  const WeightedSumCost& cost = *p.cost;
+  const Eigen::VectorXd& start = *p.start;
+  const Eigen::VectorXd& goal = *p.goal;
+  const int T = p.T;
+  const double duration = p.duration, mu = a.mu, damping = a.damping;
+  const std::string& what = *p.what;
+  const bool full_budget = a.full_budget;
   const auto t0 = std::chrono::steady_clock::now();
   SolveResult res;
   auto fail = [&](SolveStatus status, const std::string& msg) {

@@ -38,9 +38,9 @@ struct PlannerOptions {
   // changes the steps, not the problem: a damped solve converges to a KKT point of the same
   // cost. In units of the cost per rad^2, like lambda (SSD's weight). 0: no damping.
   double restart_damping = 1.0;
-  // When every restart failed and the cost has an "ssd" term beside others: plan SSD alone,
-  // then the other terms at 1/4, 1/2 and their full weight, each from the last solution
-  // (damped). The result is that of the full cost; intermediate stages only give its start.
+  // When every restart failed and the cost has a base term (SSD, WeightedSumCost::AddCost)
+  // beside others: plan the base alone, then the other terms at 1/4, 1/2 and their full
+  // weight, each from the last solution (damped). The result is that of the full cost; intermediate stages only give its start.
   bool continuation = true;
   // When that failed too: the first attempt again (undamped, the same guess) with the whole
   // max_iterations. Some learned costs (a neural style term ~16x SSD) zigzag at a feasible
@@ -207,13 +207,34 @@ class Planner {
   // check of the returned guess (for row selection).
   Eigen::MatrixXd InitialGuess(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                                Eigen::VectorXd* per_pair, Eigen::VectorXd* per_joint);
-  // One attempt from one initial guess with Ipopt's initial barrier parameter mu and
-  // Hessian damping (see restart_damping).
-  // full_budget: max_iterations, not min(max_iterations, iterations_per_waypoint * T).
-  SolveResult PlanOnce(const WeightedSumCost& cost, const Eigen::VectorXd& start,
-                       const Eigen::VectorXd& goal, int T, double duration, const std::string& what,
-                       Trajectory* out, const Eigen::MatrixXd* initial, double mu, double damping,
-                       bool full_budget = false);
+  // What Plan plans: the cost and the endpoints.
+  struct Problem {
+    const WeightedSumCost* cost;
+    const Eigen::VectorXd* start;
+    const Eigen::VectorXd* goal;
+    int T;
+    double duration;  // s
+    const std::string* what;
+  };
+  // One rung of Plan's fallback ladder: where the attempt starts and how Ipopt runs.
+  struct Attempt {
+    enum class Phase { kFirst, kRestart, kContinuation, kLongSolve } phase = Phase::kFirst;
+    // kGiven: the caller's guess (or the planner's own); kPerturbed: the straight line (or the
+    // caller's guess) bent by a random offset; kChained: the last continuation stage that
+    // planned (else the given guess).
+    enum class Guess { kGiven, kPerturbed, kChained } guess = Guess::kGiven;
+    double mu = 0;               // Ipopt's initial barrier parameter
+    double damping = 0;          // times SSD's Hessian, added to the Lagrangian's
+    bool full_budget = false;    // max_iterations, not min(max_iterations, ipw * T)
+    double style_scale = 1;      // continuation: weight of the terms beside the base term
+    bool last_stage = false;     // continuation: the stage whose plan replaces the result
+  };
+  // The ladder for a problem from the options: the first attempt, the restarts, the
+  // continuation's stages (when the cost has a base term beside others), the long solve.
+  std::vector<Attempt> Ladder(const Problem& p) const;
+  // One attempt from one initial guess (null: the planner's own).
+  SolveResult PlanOnce(const Problem& p, const Attempt& a, const Eigen::MatrixXd* guess,
+                       Trajectory* out);
   // Why start, goal, T or duration cannot be planned ("" when they can).
   std::string CheckEndpoints(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int T,
                              double duration, const std::string& what);

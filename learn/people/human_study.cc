@@ -10,6 +10,7 @@
 #include "core/file_util.h"
 #include "learn/fnv.h"
 #include "learn/people/label_db.h"
+#include "learn/styles.h"
 
 namespace stylecost {
 namespace fs = std::filesystem;
@@ -154,7 +155,9 @@ json StudyPlan(const StudyDesign& d, int study, int number) {
 json PublicPage(const StudyDesign& d, const json& page) {
   json videos = json::array();
   for (const auto& m : page["motions"]) videos.push_back(d.PublicName(m["video"]));
-  json p = {{"kind", page["kind"]}, {"videos", videos}, {"styles", d.styles}};
+  json nouns = json::object();  // what people rate: "the happiness of robot 1"
+  for (const std::string& s : d.styles) nouns[s] = StyleNoun(s);
+  json p = {{"kind", page["kind"]}, {"videos", videos}, {"styles", d.styles}, {"nouns", nouns}};
   if (page["kind"] == "study1") {
     p["style"] = page["style"];
     p["free_question"] = "What style or emotion would you attribute to this robot?";

@@ -33,6 +33,17 @@ inline std::shared_ptr<const SceneWorld> World(const std::string& name) {
   return w;
 }
 
+// A rows x cols matrix uniform in [-1, 1] from a seed (Eigen's Random is unseeded).
+inline Eigen::MatrixXd UniformMatrix(int rows, int cols, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd m(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) m(i, j) = u(rng);
+  return m;
+}
+inline Eigen::VectorXd UniformVector(int n, uint64_t seed) { return UniformMatrix(n, 1, seed); }
+
 // SSD alone, as the planner's cost.
 inline WeightedSumCost Ssd() {
   WeightedSumCost c;

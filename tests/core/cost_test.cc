@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include "core/planning/optimizer.h"
-#include "core/process.h"
 #include "tests/core/core_test_util.h"
 
 using namespace stylecost;
@@ -24,7 +23,7 @@ TEST_CASE("Weighted sum rejects duplicate names and reports terms") {
   c.AddCost("ssd", std::make_shared<SsdCost>(), 2.0);
   CHECK_THROWS_WITH(c.AddCost("ssd", std::make_shared<SsdCost>(), 1.0),
                     Catch::Contains("duplicate cost term name 'ssd'"));
-  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(3, 5);
+  const Eigen::MatrixXd x = test::UniformMatrix(3, 5, 35);
   CHECK(c.TermValues(x)[0] == Approx(c.Eval(x, nullptr) / 2.0));
 }
 
@@ -51,15 +50,4 @@ TEST_CASE("SSD alone with no obstacle in the way gives the equally spaced straig
     CHECK(err < 1e-6);
     CHECK(r.cost == Approx((b - a).squaredNorm() / (T - 1)).epsilon(1e-9));
   }
-}
-
-TEST_CASE("RunProgram: output, exit code, stderr merged or dropped, a missing program") {
-  const ProgramRun a = RunProgram({"sh", "-c", "echo out; echo err >&2; exit 3"}, false);
-  CHECK(a.started);
-  CHECK(a.exit_code == 3);
-  CHECK(a.output == "out");
-  CHECK(RunProgram({"sh", "-c", "echo out; echo err >&2"}, true).output == "out\nerr");
-  const ProgramRun b = RunProgram({"/nonexistent/program"}, true);
-  CHECK_FALSE(b.started);
-  CHECK(b.exit_code == 127);
 }

@@ -11,7 +11,7 @@ using namespace stylecost;
 TEST_CASE("SSD and weighted sums: gradient and exact Hessian match finite differences") {
   std::mt19937_64 rng(3);
   for (int T : {3, 10, 25}) {
-    const Eigen::MatrixXd x = Eigen::MatrixXd::Random(7, T);
+    const Eigen::MatrixXd x = test::UniformMatrix(7, T, T);
     SsdCost ssd;
     const GradientCheck g = CheckCostGradient(ssd, x);
     INFO("T = " << T << ": " << g.Describe());
@@ -89,7 +89,7 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
       const Eigen::VectorXd a = test::RandomConfiguration(w.robot, &rng);
       const Eigen::VectorXd b = test::RandomConfiguration(w.robot, &rng);
       x = StraightLine(a, b, T);
-      for (int t = 1; t + 1 < T; ++t) x.col(t) += 0.1 * Eigen::VectorXd::Random(w.robot.dof());
+      for (int t = 1; t + 1 < T; ++t) x.col(t) += 0.1 * test::UniformVector(w.robot.dof(), 100 * T + t);
       const int D = w.robot.dof();
       VectorFunction f = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* J) {
         Eigen::MatrixXd xx = x;

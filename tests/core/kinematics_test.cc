@@ -41,7 +41,7 @@ TEST_CASE("Point Jacobian of the end effector matches finite differences") {
 }
 
 TEST_CASE("Path interpolation passes through the waypoints with zero end velocity") {
-  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(3, 6);
+  const Eigen::MatrixXd x = test::UniformMatrix(3, 6, 36);
   for (int t = 0; t < 6; ++t) CHECK((PathPoint(x, t) - x.col(t)).norm() < 1e-12);
   for (double a : {0.0, 1.0}) {
     const SplineWeights w = PathVelocityWeights(6, a == 0 ? 0 : 4, a);

@@ -33,7 +33,7 @@ TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences"
   std::mt19937_64 rng(11);
   for (int T : {3, 10}) {
     const std::vector<std::string> names = FeatureNames();
-    Eigen::VectorXd w = Eigen::VectorXd::Random(FeatureDimension(names, T));
+    Eigen::VectorXd w = test::UniformVector(FeatureDimension(names, T), T);
     const FeaturizedCost cost(robot, names, w, T, FeaturizedCost::HessianMode::kExact);
     const FeaturizedCost convex(robot, names, w, T);
     for (int k = 0; k < 5; ++k) {
@@ -129,7 +129,7 @@ TEST_CASE("Rotation about the base: features unchanged, neural inputs rotate con
 
 TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs, with dropout)") {
   Mlp net({5, 7, 4, 3}, 3);
-  const Eigen::MatrixXd Z = Eigen::MatrixXd::Random(5, 6);
+  const Eigen::MatrixXd Z = test::UniformMatrix(5, 6, 5);
   for (double dropout : {0.0, 0.3}) {
     std::mt19937_64 rng(9);
     Mlp::Cache cache;
@@ -171,7 +171,7 @@ TEST_CASE("Neural cost: gradient matches finite differences, Gauss-Newton Hessia
   for (int context : {2, 3}) {
     const int n = NeuralInputSize(7, context);
     Mlp net({n, 42, 21, 21}, 4);
-    Eigen::VectorXd mean = Eigen::VectorXd::Random(n) * 0.1,
+    Eigen::VectorXd mean = test::UniformVector(n, context) * 0.1,
                     scale = Eigen::VectorXd::Constant(n, 0.8);
     const NeuralCost cost(robot, net, mean, scale);
     REQUIRE(cost.context() == context);

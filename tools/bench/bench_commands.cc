@@ -466,7 +466,7 @@ Subcommand AddBenchLearn(CLI::App* app) {
       ->delimiter(',');
   bls->add_option("--styles", bl->styles, "Simulated raters to learn costs from")
       ->delimiter(',')
-      ->check(CLI::IsMember({"happy", "sad", "hesitant"}));
+      ->check(CLI::IsMember(BuiltinStyleNames()));
   bls->add_option("--learn-seeds", bl->learn_seeds, "Costs learned per style and kind")
       ->check(CLI::Range(1, 1000));
   bls->add_option("--labels", bl->labels, "Labels per learned cost")->check(CLI::Range(1, 10000));

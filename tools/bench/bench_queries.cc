@@ -21,6 +21,7 @@
 #include "learn/fnv.h"
 #include "learn/kinds/featurized.h"
 #include "learn/linear_rater.h"
+#include "learn/styles.h"
 #include "learn/runner/job_pool.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
@@ -314,11 +315,11 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     for (const std::string& q : a.strategies)
       for (int i = 0; i < a.seeds; ++i)
         runs.push_back({s + "-" + q + "-" + std::to_string(i), s, q, i});
-  for (const char* style : {"happy", "sad", "hesitant"})
+  for (const std::string& style : BuiltinStyleNames())
     for (const std::string& q : a.neural_strategies)
       for (int i = 0; i < a.neural_seeds; ++i)
-        runs.push_back({std::string("neural-") + style + "-" + q + "-" + std::to_string(i),
-                        std::string("neural/") + style, q, i});
+        runs.push_back(
+            {"neural-" + style + "-" + q + "-" + std::to_string(i), "neural/" + style, q, i});
   std::vector<PoolJob> jobs;
   std::vector<size_t> todo;
   for (size_t i = 0; i < runs.size(); ++i)
