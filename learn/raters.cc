@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/process.h"
 
 namespace stylecost {
 
@@ -213,20 +214,16 @@ ExternalRater::~ExternalRater() { Stop(); }
 void ExternalRater::Start() {
   int in[2], out[2];
   if (pipe(in) != 0 || pipe(out) != 0) throw RaterError("external rater: pipe failed");
-  pid_ = fork();
-  if (pid_ < 0) throw RaterError("external rater: fork failed");
-  if (pid_ == 0) {
-    setpgid(0, 0);  // its own process group: Stop() ends the program and everything it started
-    dup2(in[0], 0);
-    dup2(out[1], 1);
-    close(in[0]);
-    close(in[1]);
-    close(out[0]);
-    close(out[1]);
-    execl("/bin/sh", "sh", "-c", command_.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+  ChildOptions co;
+  co.own_group = true;  // Stop() ends the program and everything it started
+  co.in = in[0];
+  co.out = out[1];
+  co.close = {in[0], in[1], out[0], out[1]};
+  try {
+    pid_ = SpawnProgram({"/bin/sh", "-c", command_}, co);
+  } catch (const std::runtime_error&) {
+    throw RaterError("external rater: fork failed");
   }
-  setpgid(pid_, pid_);  // also here: no race with the child's own call
   close(in[0]);
   close(out[1]);
   to_child_ = in[1];
@@ -254,25 +251,59 @@ void ExternalRater::Stop() {
   }
 }
 
-Choice ExternalRater::Answer(const RaterQuery& q) {
-  const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
-  if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
-  const std::string line = QueryLine(q, protocol_);
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s_);
-  auto left_ms = [&] {
-    return static_cast<int>(std::ceil(
-        1e3 * std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count()));
-  };
+namespace {
+
+int MsLeft(std::chrono::steady_clock::time_point deadline) {
+  return static_cast<int>(std::ceil(
+      1e3 * std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count()));
+}
+
+// The choice in an answer line, or why it is not one ("" in *error when it is).
+std::optional<Choice> ParseAnswer(const std::string& ans, int protocol, int id,
+                                  std::string* error) {
+  const std::optional<nlohmann::json> parsed = TryParseJson(ans, nullptr);
+  if (!parsed) {
+    *error = "malformed answer '" + ans.substr(0, 200) +
+             "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})";
+    return std::nullopt;
+  }
+  const nlohmann::json& j = *parsed;
+  const std::string c = j.is_object() && j.contains("choice") && j["choice"].is_string()
+                            ? j["choice"].get<std::string>()
+                            : "";
+  const auto choice = ChoiceFromString(c);
+  if (!choice) {
+    *error = "malformed answer '" + ans.substr(0, 200) + "' (expected {" +
+             (protocol == 2 ? "\"id\": " + std::to_string(id) + ", " : "") +
+             "\"choice\": \"A\" | \"B\" | \"tie\"})";
+    return std::nullopt;
+  }
+  if (protocol == 2) {
+    const bool has_id = j.contains("id") && j["id"].is_number_integer();
+    if (!has_id || j["id"].get<long long>() != id) {
+      *error = "the answer '" + ans.substr(0, 200) + "' " +
+               (has_id ? "is for query " + std::to_string(j["id"].get<long long>())
+                       : std::string("carries no \"id\"")) +
+               " (protocol 2: every answer echoes its query's id; give the rater protocol: 1 "
+               "for answers without ids)";
+      return std::nullopt;
+    }
+  }
+  return choice;
+}
+
+}  // namespace
+
+void ExternalRater::Send(const std::string& line, Deadline deadline, const std::string& ctx) {
   size_t sent = 0;
   while (sent < line.size()) {
-    if (left_ms() <= 0) {
+    if (MsLeft(deadline) <= 0) {
       Stop();
       throw RaterError(ctx + ": the rater did not read the query within " +
                        std::to_string(timeout_s_) + " s (no answer within the timeout)");
     }
     pollfd p{to_child_, POLLOUT, 0};
-    const int r = poll(&p, 1, left_ms());
+    const int r = poll(&p, 1, MsLeft(deadline));
     if (r < 0 && errno == EINTR) continue;
     if (r == 0) continue;
     if (p.revents & (POLLERR | POLLHUP)) {
@@ -287,72 +318,66 @@ Choice ExternalRater::Answer(const RaterQuery& q) {
     }
     sent += w;
   }
+}
+
+std::string ExternalRater::ReadLine(Deadline deadline, const std::string& ctx) {
   for (;;) {
     const size_t nl = buffer_.find('\n');
     if (nl != std::string::npos) {
       const std::string ans = buffer_.substr(0, nl);
       buffer_.erase(0, nl + 1);
-      const std::optional<nlohmann::json> parsed = TryParseJson(ans, nullptr);
-      const nlohmann::json j = parsed ? *parsed : nlohmann::json();
-      if (!parsed) {
-        Stop();
-        throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) +
-                         "' (expected {\"choice\": \"A\" | \"B\" | \"tie\"})");
-      }
-      const std::string c = j.is_object() && j.contains("choice") && j["choice"].is_string()
-                                ? j["choice"].get<std::string>()
-                                : "";
-      const auto choice = ChoiceFromString(c);
-      if (!choice) {
-        Stop();
-        throw RaterError(ctx + ": malformed answer '" + ans.substr(0, 200) + "' (expected {" +
-                         (protocol_ == 2 ? "\"id\": " + std::to_string(q.id) + ", " : "") +
-                         "\"choice\": \"A\" | \"B\" | \"tie\"})");
-      }
-      if (protocol_ == 2) {
-        const bool has_id = j.contains("id") && j["id"].is_number_integer();
-        if (!has_id || j["id"].get<long long>() != q.id) {
-          Stop();
-          throw RaterError(ctx + ": the answer '" + ans.substr(0, 200) + "' " +
-                           (has_id ? "is for query " + std::to_string(j["id"].get<long long>())
-                                   : std::string("carries no \"id\"")) +
-                           " (protocol 2: every answer echoes its query's id; give the rater "
-                           "protocol: 1 for answers without ids)");
-        }
-      }
-      return *choice;
+      return ans;
     }
-    if (left_ms() <= 0) {
+    if (MsLeft(deadline) <= 0) {
       Stop();
       throw RaterError(ctx + ": no answer within " + std::to_string(timeout_s_) + " s");
     }
     pollfd p{from_child_, POLLIN, 0};
-    const int r = poll(&p, 1, left_ms());
+    const int r = poll(&p, 1, MsLeft(deadline));
     if (r < 0 && errno == EINTR) continue;
     if (r == 0) continue;  // deadline check above
     char buf[65536];
     const ssize_t n = read(from_child_, buf, sizeof buf);
-    if (n <= 0) {
-      // Its output is closed: wait for its exit status, but never past the deadline (a program
-      // that closed its output may keep running; Stop() then ends its process group).
-      int status = 0;
-      std::string how = "closed its output (and kept running)";
-      for (;;) {
-        if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
-          kill(-pid_, SIGKILL);  // anything it left behind
-          pid_ = -1;
-          how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                                  : "was killed by signal " + std::to_string(WTERMSIG(status));
-          break;
-        }
-        if (left_ms() <= 0 || pid_ <= 0) break;
-        usleep(std::min(10000, 1000 * std::max(1, left_ms())));
-      }
-      Stop();
-      throw RaterError(ctx + ": the rater " + how + " before answering");
+    if (n > 0) {
+      buffer_.append(buf, n);
+      continue;
     }
-    buffer_.append(buf, n);
+    // Its output is closed: wait for its exit status, but never past the deadline (a program
+    // that closed its output may keep running; Stop() then ends its process group).
+    int status = 0;
+    std::string how = "closed its output (and kept running)";
+    for (;;) {
+      if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
+        kill(-pid_, SIGKILL);  // anything it left behind
+        pid_ = -1;
+        how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                : "was killed by signal " + std::to_string(WTERMSIG(status));
+        break;
+      }
+      if (MsLeft(deadline) <= 0 || pid_ <= 0) break;
+      usleep(std::min(10000, 1000 * std::max(1, MsLeft(deadline))));
+    }
+    Stop();
+    throw RaterError(ctx + ": the rater " + how + " before answering");
   }
+}
+
+Choice ExternalRater::Answer(const RaterQuery& q) {
+  const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
+  if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
+  const Deadline deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(timeout_s_));
+  Send(QueryLine(q, protocol_), deadline, ctx);
+  const std::string ans = ReadLine(deadline, ctx);
+  std::string error;
+  const std::optional<Choice> choice = ParseAnswer(ans, protocol_, q.id, &error);
+  if (!choice) {
+    Stop();
+    throw RaterError(ctx + ": " + error);
+  }
+  return *choice;
 }
 
 const char* ToString(RaterKind k) {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 #include <cstdio>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -136,6 +137,11 @@ class ExternalRater final : public Rater {
  private:
   void Start();
   void Stop();
+  using Deadline = std::chrono::steady_clock::time_point;
+  // Writes the query line before the deadline; RaterError (the rater stopped) otherwise.
+  void Send(const std::string& line, Deadline deadline, const std::string& ctx);
+  // The next answer line before the deadline; RaterError (the rater stopped) otherwise.
+  std::string ReadLine(Deadline deadline, const std::string& ctx);
   std::string command_;
   double timeout_s_;
   int protocol_;

@@ -1,10 +1,10 @@
 #include "learn/runner/job_pool.h"
 
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -13,16 +13,15 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/process.h"
 #include "learn/raters.h"
 
 namespace stylecost {
 namespace {
 
-// In the child: runs the job and exits with its code.
-[[noreturn]] void RunChild(size_t i, const PoolJob& j, const std::function<void(size_t)>& work,
-                           const JobPoolOptions& o) {
-  prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed run leaves no job behind
-  if (getppid() == 1) _exit(3);
+// In the child: runs the job; its exit code.
+int RunChild(size_t i, const PoolJob& j, const std::function<void(size_t)>& work,
+             const JobPoolOptions& o) {
   int code = 0;
   std::string msg;
   try {
@@ -43,9 +42,7 @@ namespace {
     } catch (...) {
     }
   }
-  std::fflush(stdout);
-  std::fflush(stderr);
-  _exit(code);
+  return code;
 }
 
 std::string FailureMessage(const PoolJob& j, int code, const JobPoolOptions& o) {
@@ -67,20 +64,18 @@ void RunJobPool(const std::vector<PoolJob>& jobs, const std::function<void(size_
   std::string first_error;
   int first_code = 0;
   while (!todo.empty() || !running.empty()) {
-    while (first_error.empty() && !todo.empty() &&
+    while ((first_error.empty() || o.keep_going) && !todo.empty() &&
            static_cast<int>(running.size()) < std::max(1, o.parallel)) {
       const size_t i = todo.front();
       todo.pop_front();
-      std::fflush(stdout);
-      std::fflush(stderr);
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) RunChild(i, jobs[i], work, o);
+      // A killed run leaves no job behind (the child dies with us).
+      const pid_t pid = ForkChild([&] { return RunChild(i, jobs[i], work, o); });
       if (o.on_start) o.on_start(jobs[i], pid);
       running[pid] = i;
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) break;
     if (pid == o.watched) {
       for (const auto& r : running) kill(r.first, SIGKILL);
@@ -94,7 +89,9 @@ void RunJobPool(const std::vector<PoolJob>& jobs, const std::function<void(size_
     if (it == running.end()) continue;
     const size_t i = it->second;
     running.erase(it);
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const int code = ExitCode(status);
+    if (o.on_exit) o.on_exit(jobs[i], code);
+    if (o.keep_going) continue;
     if (code != 0 && first_error.empty()) {
       first_error = FailureMessage(jobs[i], code, o);
       first_code = code;

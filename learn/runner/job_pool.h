@@ -27,9 +27,13 @@ struct JobPoolOptions {
   pid_t watched = -1;
   std::function<void()> on_watched_exit;  // called (the process is reaped) before the throw
   std::function<void(const PoolJob&, pid_t)> on_start;  // progress
+  std::function<void(const PoolJob&, int code)> on_exit;  // each job's exit code as it ends
+  // Run every job whatever the others' exit codes, and throw none (the caller reads on_exit).
+  bool keep_going = false;
 };
 
-// Runs work(i) for every job i in a child process; returns when all have ended. Throws the first
+// Runs work(i) for every job i in a child process (core/process.h: it dies with us); returns
+// when all have ended. Throws the first
 // failure (naming the job's label) after the running jobs ended, or std::runtime_error at once
 // (running jobs killed) when the watched process exits.
 void RunJobPool(const std::vector<PoolJob>& jobs, const std::function<void(size_t)>& work,

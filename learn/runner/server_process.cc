@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/process.h"
 
 namespace stylecost {
 
@@ -16,30 +17,28 @@ namespace stylecost {
 std::string ServerProcess::Start(ServerOptions so, const std::string& run_dir) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    close(fds[0]);
-    std::string msg;
-    try {
-      so.run_dir = run_dir;
-      so.label = true;
-      WebServer ws(so);
-      ws.Bind();
-      msg = "OK " + ws.Url("/label") + "\n";
-      if (::write(fds[1], msg.data(), msg.size()) < 0) _exit(1);
-      close(fds[1]);
-      ws.Serve();
-      _exit(0);
-    } catch (const std::exception& e) {
-      msg = std::string("ERR ") + e.what() + "\n";
-      if (::write(fds[1], msg.data(), msg.size()) < 0) _exit(1);
-      _exit(2);
-    }
-  }
+  ChildOptions co;
+  co.close = {fds[0]};
+  const pid_t pid = ForkChild(
+      [&] {
+        std::string msg;
+        try {
+          so.run_dir = run_dir;
+          so.label = true;
+          WebServer ws(so);
+          ws.Bind();
+          msg = "OK " + ws.Url("/label") + "\n";
+          if (::write(fds[1], msg.data(), msg.size()) < 0) return 1;
+          close(fds[1]);
+          ws.Serve();
+          return 0;
+        } catch (const std::exception& e) {
+          msg = std::string("ERR ") + e.what() + "\n";
+          if (::write(fds[1], msg.data(), msg.size()) < 0) return 1;
+          return 2;
+        }
+      },
+      co);
   close(fds[1]);
   std::string line;
   char buf[512];

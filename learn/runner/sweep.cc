@@ -244,6 +244,63 @@ std::string SweepFingerprint(const ExperimentConfig& c) { return Hex(Fnv1a(0, Fi
 
 std::string SweepRunDir(const json& point) { return "runs/" + point.at("name").get<std::string>(); }
 
+namespace {
+
+// A sweep file's grid (each key with its values; their order is the point order, the first key
+// varying slowest) and list entries; the swept keys go to s->keys.
+struct SweepAxes {
+  std::vector<std::pair<Override, std::vector<YAML::Node>>> grid;
+  std::vector<std::vector<Override>> list;
+};
+
+SweepAxes ReadAxes(const YamlReader& r, const YAML::Node& root, Sweep* s) {
+  SweepAxes ax;
+  if (root["grid"]) {
+    for (const Override& o : ReadOverrides(r, root["grid"], "grid")) {
+      if (!o.value.IsSequence() || o.value.size() == 0)
+        throw InputError(o.where + ": grid." + o.path + ": expected a non-empty list of values");
+      std::vector<YAML::Node> values(o.value.begin(), o.value.end());
+      ax.grid.push_back({o, values});
+      s->keys.push_back(o.path);
+    }
+  }
+  if (root["list"]) {
+    const YAML::Node l = root["list"];
+    if (!l.IsSequence() || l.size() == 0)
+      r.Fail(l, "list", "expected a non-empty list of mappings (dotted key path: value)");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const std::string k = "list[" + std::to_string(i) + "]";
+      ax.list.push_back(ReadOverrides(r, l[i], k));
+      for (const auto& o : ax.list.back()) {
+        for (const auto& g : ax.grid)
+          if (g.first.path == o.path)
+            throw InputError(o.where + ": " + k + "." + o.path + ": also swept in grid");
+        if (std::find(s->keys.begin(), s->keys.end(), o.path) == s->keys.end())
+          s->keys.push_back(o.path);
+      }
+    }
+  }
+  if (ax.grid.empty() && ax.list.empty()) r.Fail(root, "sweep", "expected grid, list or both");
+  if (ax.list.empty()) ax.list.push_back({});
+  return ax;
+}
+
+// The overrides of grid combination c (mixed radix, the last key fastest).
+std::vector<Override> GridOverrides(const YamlReader& r, const SweepAxes& ax, size_t c) {
+  std::vector<Override> out(ax.grid.size());
+  for (size_t g = ax.grid.size(); g-- > 0;) {
+    const auto& values = ax.grid[g].second;
+    Override o = ax.grid[g].first;
+    o.value = values[c % values.size()];
+    o.where = Where(r, o.value);
+    c /= values.size();
+    out[g] = o;
+  }
+  return out;
+}
+
+}  // namespace
+
 Sweep LoadSweep(const std::string& path) {
   const YamlReader r(path);
   const YAML::Node root = r.root();
@@ -260,55 +317,16 @@ Sweep LoadSweep(const std::string& path) {
   const std::string pattern =
       root["name_pattern"] ? r.String(root["name_pattern"], "name_pattern") : "{name}-{index}";
   const std::string pattern_where = root["name_pattern"] ? Where(r, root["name_pattern"]) : path;
-
-  // The grid: every combination, the first key varying slowest.
-  std::vector<std::pair<Override, std::vector<YAML::Node>>> grid;
-  if (root["grid"]) {
-    for (const Override& o : ReadOverrides(r, root["grid"], "grid")) {
-      if (!o.value.IsSequence() || o.value.size() == 0)
-        throw InputError(o.where + ": grid." + o.path + ": expected a non-empty list of values");
-      std::vector<YAML::Node> values(o.value.begin(), o.value.end());
-      grid.push_back({o, values});
-      s.keys.push_back(o.path);
-    }
-  }
-  std::vector<std::vector<Override>> list;
-  if (root["list"]) {
-    const YAML::Node l = root["list"];
-    if (!l.IsSequence() || l.size() == 0)
-      r.Fail(l, "list", "expected a non-empty list of mappings (dotted key path: value)");
-    for (size_t i = 0; i < l.size(); ++i) {
-      const std::string k = "list[" + std::to_string(i) + "]";
-      list.push_back(ReadOverrides(r, l[i], k));
-      for (const auto& o : list.back()) {
-        for (const auto& g : grid)
-          if (g.first.path == o.path)
-            throw InputError(o.where + ": " + k + "." + o.path + ": also swept in grid");
-        if (std::find(s.keys.begin(), s.keys.end(), o.path) == s.keys.end())
-          s.keys.push_back(o.path);
-      }
-    }
-  }
-  if (grid.empty() && list.empty()) r.Fail(root, "sweep", "expected grid, list or both");
-  if (list.empty()) list.push_back({});
-
+  const SweepAxes ax = ReadAxes(r, root, &s);
   size_t combos = 1;
-  for (const auto& g : grid) combos *= g.second.size();
-  if (combos * list.size() > 100000) r.Fail(root, "sweep", "expands to more than 100000 points");
+  for (const auto& g : ax.grid) combos *= g.second.size();
+  if (combos * ax.list.size() > 100000)
+    r.Fail(root, "sweep", "expands to more than 100000 points");
   std::map<std::string, int> names;
-  for (const auto& entry : list) {
+  for (const auto& entry : ax.list)
     for (size_t c = 0; c < combos; ++c) {
       std::vector<Override> ov = entry;
-      size_t rem = c;
-      std::vector<Override> g_ov(grid.size());
-      for (size_t g = grid.size(); g-- > 0;) {
-        const auto& values = grid[g].second;
-        Override o = grid[g].first;
-        o.value = values[rem % values.size()];
-        o.where = Where(r, o.value);
-        rem /= values.size();
-        g_ov[g] = o;
-      }
+      const std::vector<Override> g_ov = GridOverrides(r, ax, c);
       ov.insert(ov.begin(), g_ov.begin(), g_ov.end());
       SweepPoint p;
       p.index = static_cast<int>(s.points.size());
@@ -336,7 +354,6 @@ Sweep LoadSweep(const std::string& path) {
       }
       s.points.push_back(std::move(p));
     }
-  }
   return s;
 }
 
@@ -466,91 +483,6 @@ json ReadSweepManifest(const std::string& dir, bool write) {
   }
   if (write) WriteFileAtomic(path, m.dump(1) + "\n");
   return m;
-}
-
-namespace {
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string Text(const json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v.get<double>());
-    return b;
-  }
-  return v.dump();
-}
-
-// The key metrics of one run's metrics.json, as (column, value) in a stable order.
-std::vector<std::pair<std::string, json>> KeyMetrics(const json& m) {
-  std::vector<std::pair<std::string, json>> out;
-  out.push_back({"plans_total", m["plans"].value("total", 0)});
-  out.push_back({"plans_failed", m["plans"].value("failed", 0)});
-  for (const auto& l : m.value("learning", json::array())) {
-    const std::string k = l.value("style", "") + "." + l.value("cost", "");
-    out.push_back({k + ".labels", l.value("labels", 0)});
-    out.push_back({k + ".heldout_accuracy", l.value("heldout_accuracy", json())});
-  }
-  const json s1 = m.value("study1", json::object());
-  for (const auto& f : s1.value("forced_choice", json::array()))
-    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study1_chosen",
-                   f.value("fraction", json())});
-  for (const auto& f : s1.value("style_rating", json::array()))
-    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study1_rating",
-                   f.value("mean", json())});
-  const json s2 = m.value("study2", json::object());
-  for (const auto& f : s2.value("ranking_score", json::array()))
-    out.push_back({f.value("style", "") + "." + f.value("cost", "") + ".study2_score",
-                   f.value("mean", json())});
-  return out;
-}
-
-}  // namespace
-
-int AggregateSweep(const std::string& dir) {
-  const json m = ReadSweepManifest(dir, true);
-  std::vector<std::string> keys = m.value("keys", std::vector<std::string>{});
-  std::vector<std::string> cols;
-  std::set<std::string> seen;
-  std::vector<std::map<std::string, json>> rows;
-  int complete = 0;
-  for (const auto& p : m["points"]) {
-    std::map<std::string, json> row;
-    if (p["status"] == "complete") {
-      const json metrics =
-          ReadJsonFile(dir + "/" + SweepRunDir(p) + "/metrics.json", "a sweep point's metrics");
-      for (auto& [k, v] : KeyMetrics(metrics)) {
-        if (seen.insert(k).second) cols.push_back(k);
-        row[k] = v;
-      }
-      ++complete;
-    }
-    rows.push_back(row);
-  }
-  std::string csv = "index,name,status";
-  for (const auto& k : keys) csv += "," + CsvField(k);
-  for (const auto& c : cols) csv += "," + CsvField(c);
-  csv += "\n";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const json& p = m["points"][i];
-    csv += std::to_string(p.value("index", 0)) + "," + CsvField(p.value("name", "")) + "," +
-           p.value("status", "");
-    for (const auto& k : keys)
-      csv += "," + (p["overrides"].contains(k) ? CsvField(Text(p["overrides"][k])) : "");
-    for (const auto& c : cols) {
-      const auto it = rows[i].find(c);
-      csv += "," + (it == rows[i].end() || it->second.is_null() ? "" : CsvField(Text(it->second)));
-    }
-    csv += "\n";
-  }
-  WriteFileAtomic(dir + "/sweep_metrics.csv", csv);
-  return complete;
 }
 
 }  // namespace stylecost

@@ -3,6 +3,8 @@
 // configurations, temporary files.
 #pragma once
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
@@ -61,9 +63,11 @@ inline Eigen::VectorXd RandomConfiguration(const RobotModel& r, std::mt19937_64*
   return q;
 }
 
-// A fresh, empty directory under the system's temporary directory.
+// A fresh directory of this process: CTest runs test cases in parallel processes, so two cases
+// that name the same directory do not share it.
 inline std::filesystem::path TempDir(const std::string& name) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / name;
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -18,6 +18,7 @@
 #include "core/file_util.h"
 #include "core/process.h"
 #include "learn/raters.h"
+#include "learn/runner/job_pool.h"
 #include "learn/runner/manifest.h"
 #include "learn/runner/run_dir.h"
 #include "learn/runner/sweep.h"
@@ -58,34 +59,9 @@ std::string ProgramPath(const std::string& given) {
   return fs::read_symlink("/proc/self/exe").string();
 }
 
-// Starts `program run --sweep dir --index i --jobs j`, output appended to the point's log.
-pid_t StartPoint(const std::string& program, const std::string& dir, int index, int jobs) {
-  const std::string log = LogFile(dir, index);
-  const std::vector<std::string> args{program,   "run",
-                                      "--sweep", dir,
-                                      "--index", std::to_string(index),
-                                      "--jobs",  std::to_string(jobs)};
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed driver leaves no point running (they resume)
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    std::vector<char*> argv;
-    for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    std::fprintf(stderr, "cannot run %s\n", program.c_str());
-    _exit(3);
-  }
-  return pid;
-}
-
-// Runs the unfinished points, `parallel` at a time; returns the number that failed.
+// Runs the unfinished points, `parallel` at a time (the job pool; each point is `program run
+// --sweep dir --index i --jobs j`, its output appended to the point's log); returns the number
+// that failed.
 int RunLocal(const SweepArgs& a, const std::string& dir, const json& m) {
   std::vector<int> todo;
   for (const auto& p : m["points"])
@@ -102,36 +78,51 @@ int RunLocal(const SweepArgs& a, const std::string& dir, const json& m) {
       "%d); "
       "logs in %s/logs/",
       dir.c_str(), n, already, static_cast<int>(todo.size()), a.parallel, jobs, dir.c_str());
-  std::map<pid_t, std::pair<int, std::chrono::steady_clock::time_point>> running;
-  size_t next = 0;
-  int done = 0, failed = 0;
+  std::vector<PoolJob> pool;
+  for (int i : todo) pool.push_back({std::to_string(i), "point " + std::to_string(i)});
+  std::map<std::string, std::chrono::steady_clock::time_point> started;
+  int done = 0, failed = 0, running = 0;
   double busy_s = 0;  // summed wall time of the points finished here
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < a.parallel) {
-      const int i = todo[next++];
-      running[StartPoint(program, dir, i, jobs)] = {i, std::chrono::steady_clock::now()};
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const int i = it->second.first;
-    const double s = Since(it->second.second);
-    running.erase(it);
+  JobPoolOptions po;
+  po.parallel = a.parallel;
+  po.keep_going = true;  // a failed point does not stop the others
+  po.on_start = [&](const PoolJob& j, pid_t) {
+    started[j.key] = std::chrono::steady_clock::now();
+    ++running;
+  };
+  po.on_exit = [&](const PoolJob& j, int code) {
+    const int i = std::stoi(j.key);
+    const double s = Since(started[j.key]);
     busy_s += s;
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    --running;
     const bool ok = code == 0 || code == 1;  // 1: complete, some plans failed
     ++(ok ? done : failed);
     const int left = static_cast<int>(todo.size()) - done - failed;
     const double eta = done + failed > 0 ? busy_s / (done + failed) * left / a.parallel : 0;
-    progress("point %d %s in %.1f s (exit %d)%s; %d/%zu done, %d failed, %zu running, ETA %s", i,
+    progress("point %d %s in %.1f s (exit %d)%s; %d/%zu done, %d failed, %d running, ETA %s", i,
              ok ? "finished" : "FAILED", s, code, ok ? "" : (" - see " + LogFile(dir, i)).c_str(),
-             done, todo.size(), failed, running.size(), Duration(eta).c_str());
-  }
+             done, todo.size(), failed, running, Duration(eta).c_str());
+  };
+  RunJobPool(
+      pool,
+      [&](size_t k) {
+        const int i = todo[k];
+        const int fd = open(LogFile(dir, i).c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (fd >= 0) {
+          dup2(fd, 1);
+          dup2(fd, 2);
+          close(fd);
+        }
+        const std::vector<std::string> args{program, "run", "--sweep", dir, "--index",
+                                            std::to_string(i), "--jobs", std::to_string(jobs)};
+        std::vector<char*> argv;
+        for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+        argv.push_back(nullptr);
+        execv(program.c_str(), argv.data());
+        std::fprintf(stderr, "cannot run %s\n", program.c_str());
+        _exit(3);
+      },
+      po);
   return failed;
 }
 

@@ -220,6 +220,21 @@ def test_bad_inputs(carry, tmp_path):
         sc.run_experiment(str(bad_yaml), str(tmp_path / "out"))
     with pytest.raises(TypeError):
         sc.train("sad", rater=42)
+    # train's configuration keywords take the experiment files' keys and bounds.
+    with pytest.raises(ValueError, match=r"^T: expected an integer in \[3, 1000\], got 1000000"):
+        sc.train("sad", T=10**6)
+    with pytest.raises(ValueError, match=r"^lambda: expected a number >= 0, got -1"):
+        sc.train("sad", lam=-1)
+    with pytest.raises(ValueError, match=r"^neural.steps: expected an integer >= 1, got 0"):
+        sc.train("sad", kind="neural", neural={"steps": 0})
+    with pytest.raises(ValueError, match=r"^strategy: expected one of random, information_gain"):
+        sc.train("sad", strategy="magic")
+    with pytest.raises(ValueError, match=r"^kind: expected one of featurized, neural"):
+        sc.train("sad", kind="quadratic")
+    with pytest.raises(TypeError, match=r"unexpected argument 'labelz'"):
+        sc.train("sad", labelz=4)
+    with pytest.raises(TypeError, match=r"^labels: expected an integer"):
+        sc.train("sad", labels="8")
     # A message quoting invalid UTF-8 from the input keeps its text (the bad bytes replaced).
     bad_key = tmp_path / "utf8.yaml"
     bad_key.write_bytes(b"scene: carry\nT: 10\n\xff\xfe: 1\n")
