@@ -2,8 +2,8 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 # core's tests: no MuJoCo, no task files (the shipped scenes' worlds come from tests/data/worlds).
 add_executable(stylecost_core_tests
-  core/cost_test.cc core/style_cost_test.cc core/kinematics_test.cc core/gradient_test.cc
-  core/collision_test.cc core/planner_test.cc core/process_test.cc)
+  core/cost_test.cc core/style_features_test.cc core/neural_cost_test.cc core/kinematics_test.cc
+  core/gradient_test.cc core/collision_test.cc core/optimizer_test.cc core/process_test.cc)
 if(TARGET stylecost_planning)
   get_target_property(_kkt stylecost_planning INTERFACE_COMPILE_DEFINITIONS)
   if("${_kkt}" MATCHES "STYLECOST_CONDENSED_KKT")
@@ -21,8 +21,10 @@ add_executable(stylecost_tests
   learn/preferences_test.cc learn/queries_test.cc learn/kinds_test.cc learn/raters_test.cc
   learn/trainer_test.cc learn/posterior_test.cc learn/query_selection_test.cc
   learn/registry_test.cc learn/toys/toy_cost_kind.cc learn/toys/toy_strategy.cc
-  learn/runner/experiment_test.cc learn/runner/runner_test.cc learn/runner/sweep_test.cc
-  learn/runner/study_stats_test.cc learn/people/people_test.cc
+  learn/runner/experiment_config_test.cc learn/runner/experiment_test.cc
+  learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
+  learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc
+  learn/people/human_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)

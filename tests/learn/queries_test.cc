@@ -111,3 +111,11 @@ TEST_CASE("Retimed variations keep the path and its ends and vary the speed step
   }
   CHECK(off_norm >= 5);  // a retimed perturbation no longer has exactly the norm
 }
+
+TEST_CASE("Query pairs: (x0, x'1), (x'1, x'2), (x0, x'3), (x'3, x'4), ...") {
+  const auto p = QueryPairs(5);
+  REQUIRE(p.size() == 5);
+  const std::vector<std::pair<int, int>> want{{0, 1}, {1, 2}, {0, 3}, {3, 4}, {0, 5}};
+  CHECK(p == want);
+  CHECK(QueryPairs(0).empty());
+}

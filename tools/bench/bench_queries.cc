@@ -118,18 +118,12 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
                     beta, a.lapse, s ^ 0x5eedULL);
   TrainOptions o;
   TrainConfig& c = o.config;
+  c = a.base;  // the shared options; then this run's
   c.style = "bench";
   c.features = f;
   c.labels = *std::max_element(a.budgets.begin(), a.budgets.end());
   c.seed = s;
   c.strategy = run.strategy;
-  c.queries.candidates = a.candidates;
-  c.queries.instances = a.instances;
-  c.queries.norm = a.norm;
-  c.queries.retime = a.retime;
-  c.queries.pool_norm = a.pool_norm;
-  c.featurized.posterior.prior_norm = a.prior_norm;
-  c.featurized.posterior.lapse = a.model_lapse;
   json last;
   o.evaluate = [&](const StyleCost& sc) {
     const FeaturizedModel& m = *AsFeaturized(sc);
@@ -195,18 +189,13 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   SimulatedRater rater(style, 5, 0.05, s ^ 0x5eedULL);
   TrainOptions o;
   TrainConfig& c = o.config;
+  c = a.base;  // the shared options; then this run's
   c.style = style;
   c.kind = "neural";
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
-  c.neural = a.nn;
   c.neural.seed = s ^ 0x9e37ULL;
-  c.ensemble = a.ensemble;
   c.strategy = run.strategy;
-  c.queries.candidates = a.candidates;
-  c.queries.instances = a.instances;
-  c.queries.retime = a.retime;
-  c.queries.pool_norm = a.pool_norm;
   double acc = 0;
   o.evaluate = [&](const StyleCost& c) {
     int right = 0, n = 0;
@@ -273,26 +262,26 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"budgets", a.budgets},
                  {"lapse", a.lapse},
                  {"beta_scale", a.beta_scale},
-                 {"candidates", a.candidates},
-                 {"instances", a.instances},
-                 {"norm_rad", a.norm},
-                 {"retime", a.retime},
-                 {"pool_norm_rad", a.pool_norm},
-                 {"prior_norm", a.prior_norm},
-                 {"model_lapse", a.model_lapse},
+                 {"candidates", a.base.queries.candidates},
+                 {"instances", a.base.queries.instances},
+                 {"norm_rad", a.base.queries.norm},
+                 {"retime", a.base.queries.retime},
+                 {"pool_norm_rad", a.base.queries.pool_norm},
+                 {"prior_norm", a.base.featurized.posterior.prior_norm},
+                 {"model_lapse", a.base.featurized.posterior.lapse},
                  {"neural",
-                  {{"hidden", a.nn.hidden},
-                   {"outputs", a.nn.outputs},
-                   {"dropout", a.nn.dropout},
-                   {"steps", a.nn.steps},
-                   {"l2", a.nn.l2},
-                   {"rotations", a.nn.rotations},
-                   {"learning_rate", a.nn.learning_rate},
-                   {"ensemble", a.ensemble},
-                   {"output_init", a.nn.output_init},
-                   {"output_bias", a.nn.output_bias},
-                   {"context", a.nn.context},
-                   {"differences", a.nn.differences}}},
+                  {{"hidden", a.base.neural.hidden},
+                   {"outputs", a.base.neural.outputs},
+                   {"dropout", a.base.neural.dropout},
+                   {"steps", a.base.neural.steps},
+                   {"l2", a.base.neural.l2},
+                   {"rotations", a.base.neural.rotations},
+                   {"learning_rate", a.base.neural.learning_rate},
+                   {"ensemble", a.base.ensemble},
+                   {"output_init", a.base.neural.output_init},
+                   {"output_bias", a.base.neural.output_bias},
+                   {"context", a.base.neural.context},
+                   {"differences", a.base.neural.differences}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {
@@ -449,20 +438,6 @@ Subcommand AddBenchQueries(CLI::App* app) {
                   "Rater beta = this / median true cost difference of the paper's pairs")
       ->check(CLI::PositiveNumber);
   bqs->add_option("--lapse", bq->lapse, "Rater lapse rate")->check(CLI::Range(0.0, 1.0));
-  bqs->add_option("--candidates", bq->candidates, "Active pool: motions per batch")
-      ->check(CLI::Range(2, 10000));
-  bqs->add_option("--instances", bq->instances, "Active pool: instances per batch")
-      ->check(CLI::Range(1, 100));
-  bqs->add_option("--norm", bq->norm, "Perturbation norm of the paper's variations (rad)")
-      ->check(CLI::PositiveNumber);
-  bqs->add_option("--pool-norm", bq->pool_norm, "Active pools: perturbation norm (rad)")
-      ->check(CLI::PositiveNumber);
-  bqs->add_option("--retime", bq->retime, "Active pools: fraction of variations also retimed")
-      ->check(CLI::Range(0.0, 1.0));
-  bqs->add_option("--model-lapse", bq->model_lapse, "Featurized likelihood's lapse")
-      ->check(CLI::Range(0.0, 0.99));
-  bqs->add_option("--prior-norm", bq->prior_norm, "Featurized prior: rms norm of the weights")
-      ->check(CLI::PositiveNumber);
   bqs->add_option("--neural-seeds", bq->neural_seeds, "Neural runs per style (0: none)")
       ->check(CLI::Range(0, 100000));
   bqs->add_option("--neural-budgets", bq->neural_budgets, "Neural label counts reported")
@@ -470,21 +445,55 @@ Subcommand AddBenchQueries(CLI::App* app) {
       ->check(CLI::Range(1, 100000));
   bqs->add_option("--neural-strategies", bq->neural_strategies, "Neural query strategies")
       ->delimiter(',');
-  bqs->add_option("--ensemble", bq->ensemble, "Neural: networks per update")
-      ->check(CLI::Range(1, 100));
-  // The networks' options, made from NeuralTrainOptions::Visit (the bounds of experiment files).
-  static const CliFlags::Names nn_names{{{"steps", "--nn-steps"},
-                                         {"l2", "--nn-l2"},
-                                         {"learning_rate", "--nn-lr"},
-                                         {"batch", "--nn-batch"}},
-                                        {{"hidden", "Neural: hidden layer sizes"},
-                                         {"outputs", "Neural: outputs"},
-                                         {"steps", "Neural: Adam steps per update"},
-                                         {"dropout", "Neural: dropout"},
-                                         {"rotations", "Neural: rotated copies per pair"}},
-                                        {}};
-  CliFlags nn_flags(bqs, &nn_names);
-  bq->nn.Visit(nn_flags);
+  // The training options every run shares, made from TrainConfig's fields and rules (the bounds
+  // of experiment files), under the benchmark's own flag names.
+  static const CliFlags::Names names{
+      {{"queries.candidates", "--candidates"},
+       {"queries.instances", "--instances"},
+       {"queries.norm", "--norm"},
+       {"queries.pool_norm", "--pool-norm"},
+       {"queries.retime", "--retime"},
+       {"queries.clearance", "--clearance"},
+       {"queries.max_draws", "--max-draws"},
+       {"featurized.prior_norm", "--prior-norm"},
+       {"featurized.lapse", "--model-lapse"},
+       {"featurized.samples", "--posterior-samples"},
+       {"featurized.burn_in", "--posterior-burn-in"},
+       {"featurized.thin", "--posterior-thin"},
+       {"featurized.estimate", "--estimate"},
+       {"ensemble", "--ensemble"},
+       {"neural.steps", "--nn-steps"},
+       {"neural.l2", "--nn-l2"},
+       {"neural.learning_rate", "--nn-lr"},
+       {"neural.batch", "--nn-batch"},
+       {"neural.hidden", "--hidden"},
+       {"neural.outputs", "--outputs"},
+       {"neural.dropout", "--dropout"},
+       {"neural.rotations", "--rotations"},
+       {"neural.max_rotation", "--max-rotation"},
+       {"neural.output_init", "--output-init"},
+       {"neural.output_bias", "--output-bias"},
+       {"neural.context", "--context"},
+       {"neural.differences", "--differences"}},
+      {{"queries.candidates", "Active pool: motions per batch"},
+       {"queries.instances", "Active pool: instances per batch"},
+       {"queries.norm", "Perturbation norm of the paper's variations (rad)"},
+       {"queries.pool_norm", "Active pools: perturbation norm (rad)"},
+       {"queries.retime", "Active pools: fraction of variations also retimed"},
+       {"featurized.prior_norm", "Featurized prior: rms norm of the weights"},
+       {"featurized.lapse", "Featurized likelihood's lapse"},
+       {"ensemble", "Neural: networks per update"},
+       {"neural.steps", "Neural: Adam steps per update"},
+       {"neural.hidden", "Neural: hidden layer sizes"}},
+      {}};
+  CliFlags queries(bqs, &names, "queries");
+  bq->base.queries.Visit(queries);
+  CliFlags featurized(bqs, &names, "featurized");
+  bq->base.featurized.Visit(featurized);
+  CliFlags neural(bqs, &names, "neural");
+  bq->base.neural.Visit(neural);
+  CliFlags top(bqs, &names);
+  top("ensemble", bq->base.ensemble, Rule::Range(1, 100));
   bqs->add_option("--heldout-pairs", bq->heldout_pairs, "Neural: held-out pairs")
       ->check(CLI::Range(12, 100000));
   bqs->add_option("-j,--jobs", bq->jobs, "Processes at once (0: one per core)")

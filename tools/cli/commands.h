@@ -142,18 +142,13 @@ struct BenchQueriesArgs {
   std::vector<int> budgets{4, 8, 16, 32, 40, 64};
   double beta_scale = 2;  // rater beta = beta_scale / median |true cost difference| of paper pairs
   double lapse = 0.05;
-  int candidates = 48, instances = 4;           // active pool
-  double norm = 0.6;                            // perturbation norm of the variations, rad
-  double retime = QueryOptions{}.retime;        // active pools: fraction of variations retimed
-  double pool_norm = QueryOptions{}.pool_norm;  // rad, active pools' variations
-  double prior_norm = 150;
-  double model_lapse = 0;  // featurized likelihood's lapse
   // Neural: held-out accuracy against the built-in simulated raters (0 seeds: skipped).
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};
   std::vector<std::string> neural_strategies{"random"};
-  int ensemble = 1;
-  NeuralTrainOptions nn;  // the networks' training (seed: per run)
+  // What every run trains with (active pools, the featurized prior, the networks; flags from
+  // TrainConfig's fields); each run sets its style, kind, features, labels, strategy and seeds.
+  TrainConfig base;
   int heldout_pairs = 60;
   int jobs = 0;  // processes at once; 0: one per core
   uint64_t seed = 1;

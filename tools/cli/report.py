@@ -96,7 +96,16 @@ def study_plots(run, summ, styles, learned, prefix, who):
     return out
 
 
-def plots(run, metrics, data, styles, learned):
+def pace_styles(manifest, styles):
+    """The styles whose rater judges pace (pauses, surges, jerk; the run's resolved traits)."""
+    cfg = (manifest or {}).get("config", {})
+    pace = [st.get("name") for st in cfg.get("styles", [])
+            if any(st.get("rater", {}).get("traits", {}).get(k, 0)
+                   for k in ("pause_fraction", "speed_peaks", "jerk"))]
+    return [s for s in styles if s in pace] or styles[-1:]
+
+
+def plots(run, metrics, data, styles, learned, manifest=None):
     motions = data["motions"]
     tasks = list(dict.fromkeys(m["task"] for m in motions))
     out = []
@@ -149,8 +158,8 @@ def plots(run, metrics, data, styles, learned):
         rel = "plots/paths_%s.png" % task
         save_fig(run, fig, rel)
         out.append(("End-effector paths in %s (%s), top (x-y) and side (x-z) views, world frame; the dot is the start (the paper's Fig. 5 and 7 analogues)." % (task, inst), rel))
-    # Velocity profiles: hesitant (or every style whose rater looks at pauses or peaks).
-    vel_styles = [s for s in styles if s == "hesitant"] or styles[-1:]
+    # Velocity profiles: every style whose rater looks at pauses, surges or jerk (else the last).
+    vel_styles = pace_styles(manifest, styles)
     for s in vel_styles:
         fig, axes = plt.subplots(1, len(tasks), figsize=(4.2 * len(tasks), 3.2), squeeze=False)
         for ax, task in zip(axes[0], tasks):
@@ -282,13 +291,15 @@ def report(run, manifest, metrics, st, figures, data, human=None):
     parts += means_tables(metrics, styles)
     if human:
         parts += human_section(human, styles)
-    # Weights.
-    w = metrics.get("featurized_weights", {})
-    if w:
+    # Weights: every learned cost kind with readable weights (metrics KIND_weights).
+    for key in sorted(k for k in metrics if k.endswith("_weights")):
+        kind, w = key[:-len("_weights")], metrics[key]
+        if not w:
+            continue
         feats = list(dict.fromkeys(f for s in w for f in w[s]))
-        parts.append("<h2>Learned featurized weights</h2><p>Unit norm, as the paper's w_happy, w_sad (lower cost = more of the style).</p>")
+        parts.append("<h2>Learned %s weights</h2><p>Unit norm, as the paper's w_happy, w_sad (lower cost = more of the style).</p>" % html.escape(kind))
         parts.append(table(["cost"] + feats, [["w_" + s] + [w[s].get(f) for f in feats] for s in w]))
-        sd = metrics.get("featurized_posterior_sd", {})
+        sd = metrics.get(kind + "_posterior_sd", {})
         if sd:
             parts.append("<p>Posterior spread: the standard deviation of each unit-norm weight over the posterior samples (how sure the learner is, per feature).</p>")
             parts.append(table(["cost"] + feats, [["sd w_" + s] + [sd[s].get(f) for f in feats] for s in sd]))
@@ -553,7 +564,7 @@ def main():
             return 2
         human = {"stats": st["human"], "summary": st["human"]["summary"],
                  "free": h["study1_free"], "participants": h["participants"]}
-    figures = [] if a.no_plots else plots(run, metrics, data, styles, learned)
+    figures = [] if a.no_plots else plots(run, metrics, data, styles, learned, manifest)
     if human and not a.no_plots:
         human["figures"] = study_plots(run, human["summary"], styles, learned, "plots/human_", "people")
     if not a.no_report:

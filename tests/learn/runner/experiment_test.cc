@@ -1,5 +1,5 @@
-// The experiment runner: configuration errors, the end-to-end regression, determinism and
-// resuming an interrupted run.
+// learn/runner/experiment: the end-to-end regression, determinism, resuming an interrupted run,
+// and a bad file through the program.
 #include "learn/runner/experiment.h"
 
 #include <sys/wait.h>
@@ -39,10 +39,10 @@ output:
   report: false
 )";
 
-std::string Slurp(const fs::path& p) { return ReadFile(p.string()); }
+[[maybe_unused]] std::string Slurp(const fs::path& p) { return ReadFile(p.string()); }
 
 // The message LoadExperiment gives for a file with this text.
-std::string ConfigError(const std::string& text) {
+[[maybe_unused]] std::string ConfigError(const std::string& text) {
   const fs::path d = test::TempDir("stylecost_experiment_config");
   const std::string path = test::WriteText(d, "bad.yaml", text);
   try {
@@ -53,165 +53,13 @@ std::string ConfigError(const std::string& text) {
   return "(no error)";
 }
 
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
+[[maybe_unused]] std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const size_t p = s.find(from);
   REQUIRE(p != std::string::npos);
   return s.replace(p, from.size(), to);
 }
 
 }  // namespace
-
-TEST_CASE("experiment files: defaults and the shipped experiments load") {
-  const fs::path d = test::TempDir("stylecost_experiment_ok");
-  const ExperimentConfig c = LoadExperiment(test::WriteText(d, "small.yaml", kSmall));
-  CHECK(c.name == "small");
-  CHECK(c.seed == 3);
-  CHECK(c.train.T == 10);
-  CHECK(c.train.batch == 4);
-  REQUIRE(c.styles.size() == 1);
-  CHECK(c.styles[0].features == std::vector<std::string>{"radius", "height", "orientation"});
-  CHECK(c.styles[0].rater.kind == RaterKind::kSimulated);
-  CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
-  CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
-  CHECK(c.output.dir == "out/runs/small");
-  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
-    INFO(f);
-    const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
-    CHECK_NOTHROW(LoadExperiment(path));
-  }
-  const ExperimentConfig paper =
-      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/paper.yaml");
-  CHECK(paper.styles.size() == 3);
-  CHECK(paper.styles[0].labels == 16);
-  CHECK(paper.styles[2].labels == 15);
-  CHECK(paper.tasks.size() == 3);
-  const ExperimentConfig human =
-      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/human_labels.yaml");
-  CHECK(human.styles[0].rater.kind == RaterKind::kHuman);
-  CHECK(human.styles[0].rater.timeout_s == 0);  // a person: no timeout unless given
-}
-
-TEST_CASE("experiment files: bad configurations fail before any work, naming file, line and key") {
-  // Each case: the edit and a piece of the message.
-  CHECK_THAT(ConfigError(std::string(kSmall) + "colour: blue\n"),
-             Catch::Contains("bad.yaml:16: colour: unknown key"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nbatch: four")),
-             Catch::Contains("bad.yaml:3: batch: expected an integer, got 'four'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
-             Catch::Contains("bad.yaml:7: styles[0].labels: expected an integer in [1, 100000], got -3"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nT: 2")),
-             Catch::Contains("bad.yaml:3: T: expected an integer in [3, 1000], got 2"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "  - task: handover",
-                                 "  - task: handover\n    train: [table_left_to_person]\n"
-                                 "    held_out: [held_out_table_to_person, table_left_to_person]")),
-             Catch::Contains("bad.yaml:6: tasks[0].held_out[1]: instance 'table_left_to_person' "
-                             "is also a training instance"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "name: sad", "name: proud")),
-             Catch::Contains("styles[0].rater: style 'proud' has no rater"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: ~")),
-             Catch::Contains("styles[0].rater: style 'sad' has no rater"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    features: [height, wiggle]")),
-             Catch::Contains("bad.yaml:8: styles[0].features[1]: unknown feature 'wiggle'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: robot}")),
-             Catch::Contains("styles[0].rater.kind: expected one of simulated, external, human"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: human}")),
-             Catch::Equals("(no error)"));  // a person on the labeling page
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8",
-                                 "labels: 8\n    rater: {kind: human, timeout_s: -1}")),
-             Catch::Contains("styles[0].rater.timeout_s"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n    rater: {kind: external}")),
-             Catch::Contains("styles[0].rater.command: an external rater needs a command"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, neural]")),
-             Catch::Contains("bad.yaml:8: costs: expected the ssd baseline"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, nn, ssd]")),
-             Catch::Contains("costs[1]: expected one of featurized, neural, ssd, got 'nn'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "task: handover", "task: juggle")),
-             Catch::Contains("tasks[0].task:"));
-  CHECK_THAT(
-      ConfigError(Replace(kSmall, "  - task: handover", "  - task: handover\n    train: [nope]")),
-      Catch::Contains("tasks[0].train[0]: task 'handover' has no instance 'nope'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "heldout_pairs: 10",
-                                 "heldout_pairs: 10\n  participants: {beta: [5, 1]}")),
-             Catch::Contains("evaluation.participants.beta: expected [min, max]"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nvideo: hd")),
-             Catch::Contains("bad.yaml:2: video: expected one of off, fast, study, got 'hd'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nrobot: ur5")),
-             Catch::Contains("robot: the scene of task 'handover'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n  - name: sad")),
-             Catch::Contains("styles[1].name: style 'sad' is listed twice"));
-  CHECK_THAT(ConfigError("name: [1, 2\n"), Catch::Contains("bad.yaml:"));
-  // Query strategies and the learners' options.
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {strategy: magic}")),
-             Catch::Contains("bad.yaml:3: queries.strategy: expected one of random, "
-                             "information_gain, disagreement, got 'magic'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {candidates: 0}")),
-             Catch::Contains("bad.yaml:3: queries.candidates: expected an integer >= 2, got 0"));
-  CHECK_THAT(
-      ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {neural_strategy: disagreement}")),
-      Catch::Contains("ensemble: disagreement queries for the neural cost need an ensemble of "
-                      "at least 2 networks, got 1 (queries.neural_strategy: disagreement)"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
-                                 "seed: 3\nensemble: 3\nqueries: {neural_strategy: disagreement}")),
-             Catch::Equals("(no error)"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nqueries: {strategy: disagreement}")),
-             Catch::Equals("(no error)"));  // the featurized committee needs no ensemble
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
-                                 "seed: 3\nqueries: {strategy: information_gain, candidates: 5}")),
-             Catch::Contains("queries: candidates: expected at least 2 motions per pool instance"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {estimate: median}")),
-             Catch::Contains("featurized.estimate: expected one of mean, map, got 'median'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {prior_norm: 0}")),
-             Catch::Contains("featurized.prior_norm: expected a positive number"));
-}
-
-TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checked with file:line") {
-  const fs::path d = test::TempDir("stylecost_experiment_planner");
-  const ExperimentConfig c = LoadExperiment(test::WriteText(
-      d, "p.yaml",
-      Replace(kSmall, "seed: 3",
-              "seed: 18446744073709551615\nplanner:\n  max_iterations: 50\n  linear_solver: mumps\n"
-              "  check_skipping: false\n  restart_seed: 9\n"
-              "  path: {margin: 0.03, samples_per_segment: 4, group_by_shape: true}")));
-  CHECK(c.seed == UINT64_MAX);
-  CHECK(c.planner.max_iterations == 50);
-  CHECK(c.planner.linear_solver == "mumps");
-  CHECK_FALSE(c.planner.check_skipping);
-  CHECK(c.planner.restart_seed == 9);
-  CHECK(c.planner.path.margin == 0.03);
-  CHECK(c.planner.path.samples_per_segment == 4);
-  CHECK(c.planner.path.group_by_shape);
-  CHECK(c.planner.tolerance == PlannerOptions().tolerance);  // untouched: the default
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: -1")),
-             Catch::Contains("bad.yaml:2: seed: expected an integer in [0, 2^64 - 1], got '-1'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3",
-                                 "seed: 3\nplanner:\n  path:\n    samples_per_segment: 1")),
-             Catch::Contains("bad.yaml:5: planner.path.samples_per_segment: expected an integer "
-                             ">= 2, got 1"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner:\n  path: {margin: 0.5}")),
-             Catch::Contains("bad.yaml:4: planner.path.cap_distance: must exceed path.margin"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner:\n  wobble: 1")),
-             Catch::Contains("bad.yaml:4: planner.wobble: unknown key (expected one of: path, "
-                             "max_iterations"));
-  CHECK_THAT(
-      ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nplanner: {linear_solver: ma27}")),
-      Catch::Contains("planner.linear_solver: expected one of condensed, mumps, got 'ma27'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nneural: {dropout: 1}")),
-             Catch::Contains("bad.yaml:3: neural.dropout: expected a number in [0, 1), got 1"));
-}
-
-TEST_CASE("experiment files: the resolved configuration is itself an experiment file") {
-  // ToJson lists every key once through the same Visit that reads them: reading it back gives
-  // the same configuration (JSON is YAML).
-  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
-    INFO(f);
-    const ExperimentConfig c =
-        LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml");
-    const fs::path d = test::TempDir("stylecost_experiment_roundtrip");
-    const ExperimentConfig back = LoadExperiment(test::WriteText(d, "r.yaml", ToJson(c).dump(1)));
-    CHECK(ToJson(back) == ToJson(c));
-    CHECK(Fingerprint(back) == Fingerprint(c));
-  }
-}
 
 TEST_CASE(
     "a small experiment: both learned costs beat SSD in the simulated Study 1, and the manifest "

@@ -1,10 +1,11 @@
-// The runner's parts on their own: the job pool, the run directory, the query pairing.
+// learn/runner/job_pool: jobs in their own processes, typed failures, the watched process.
 #include <signal.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -18,14 +19,6 @@ namespace stylecost {
 namespace {
 
 namespace fs = std::filesystem;
-
-TEST_CASE("Query pairs: (x0, x'1), (x'1, x'2), (x0, x'3), (x'3, x'4), ...") {
-  const auto p = QueryPairs(5);
-  REQUIRE(p.size() == 5);
-  const std::vector<std::pair<int, int>> want{{0, 1}, {1, 2}, {0, 3}, {3, 4}, {0, 5}};
-  CHECK(p == want);
-  CHECK(QueryPairs(0).empty());
-}
 
 TEST_CASE("Job pool: every job runs in its own process, and the first failure comes back typed") {
   const fs::path d = test::TempDir("stylecost_job_pool");
@@ -81,28 +74,21 @@ TEST_CASE("Job pool: the watched process ending stops the jobs at once") {
   CHECK(told);
 }
 
-TEST_CASE("Run directory: new, resumed by fingerprint, refused for another configuration") {
-  const fs::path d = test::TempDir("stylecost_run_dir");
-  bool resumed = true;
-  RunDir r = RunDir::Open((d / "run").string(), "fp1", false, &resumed);
-  CHECK_FALSE(resumed);
-  r.Write("sub/a.txt", "hello");
-  CHECK(ReadFile(r.Path("sub/a.txt")) == "hello");
-  CHECK(r.files().count("sub/a.txt") == 1);
-  // Not a run (no manifest): refused, also with --fresh.
-  CHECK_THROWS_WITH(RunDir::Open((d / "run").string(), "fp1", false, &resumed),
-                    Catch::Contains("holds no stylecost run"));
-  CHECK_THROWS_WITH(RunDir::Open((d / "run").string(), "fp1", true, &resumed),
-                    Catch::Contains("refusing to delete it with --fresh"));
-  WriteFileAtomic(r.Path("manifest.json"),
-                  R"({"fingerprint": "fp1", "experiment_file": "x.yaml"})");
-  RunDir again = RunDir::Open((d / "run").string(), "fp1", false, &resumed);
-  CHECK(resumed);
-  CHECK_THROWS_WITH(RunDir::Open((d / "run").string(), "fp2", false, &resumed),
-                    Catch::Contains("holds a run of a different configuration (x.yaml)"));
-  RunDir fresh = RunDir::Open((d / "run").string(), "fp2", true, &resumed);
-  CHECK_FALSE(resumed);
-  CHECK_FALSE(fs::exists(fresh.Path("sub/a.txt")));
+TEST_CASE("Job pool: keep_going runs every job and reports each exit code") {
+  std::vector<PoolJob> jobs{{"a", "a"}, {"b", "b"}, {"c", "c"}};
+  std::map<std::string, int> codes;
+  JobPoolOptions o;
+  o.parallel = 2;
+  o.keep_going = true;
+  o.on_exit = [&](const PoolJob& j, int code) { codes[j.key] = code; };
+  RunJobPool(
+      jobs,
+      [](size_t i) {
+        if (i == 0) throw InputError("bad input");
+        if (i == 1) _exit(7);
+      },
+      o);
+  CHECK(codes == std::map<std::string, int>{{"a", 2}, {"b", 7}, {"c", 0}});
 }
 
 }  // namespace
