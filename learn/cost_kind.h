@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config_visitor.h"
 #include "core/cost.h"
 #include "core/kinematics.h"
 #include "core/style_features.h"
@@ -80,6 +81,25 @@ class CostFileFields {
   std::string path_;
 };
 
+// A kind's options: the section of an experiment file named after the kind ("featurized:",
+// "neural:"), the CLI's --KIND-... flags and Python's KIND={...}, visited through FieldVisitor.
+class KindOptions {
+ public:
+  virtual ~KindOptions() = default;
+  virtual std::unique_ptr<KindOptions> Clone() const = 0;
+  virtual void Visit(FieldVisitor& v) = 0;
+};
+// The options of a kind as a struct T with a template Visit (PosteriorOptions, NeuralTrainOptions).
+template <class T>
+class KindOptionsOf final : public KindOptions {
+ public:
+  T value;
+  std::unique_ptr<KindOptions> Clone() const override {
+    return std::make_unique<KindOptionsOf>(*this);
+  }
+  void Visit(FieldVisitor& v) override { value.Visit(v); }
+};
+
 // The options a kind reads (learn/train_config.h), the pairs and a seed.
 struct FitInput {
   const TrainConfig& config;
@@ -98,6 +118,8 @@ class LearnedCostKind {
   virtual std::string default_strategy() const { return "random"; }
   // The key of an experiment file's queries: section that names this kind's strategy.
   virtual std::string strategy_key() const { return name() + "_strategy"; }
+  // Its options with their defaults (nullptr: it has none).
+  virtual std::unique_ptr<KindOptions> MakeOptions() const { return nullptr; }
   // What a kind needs of the options beyond their own rules: "field: what was expected" (field
   // a TrainConfig key), or empty. `active`: the strategy scores a pool by members.
   virtual std::string Validate(const TrainConfig& o, bool active) const;

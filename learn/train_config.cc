@@ -5,6 +5,26 @@
 
 namespace stylecost {
 
+KindOptionSet::KindOptionSet() {
+  for (const LearnedCostKind* k : CostKinds())
+    if (auto o = k->MakeOptions()) all_.emplace_back(k->name(), std::move(o));
+}
+
+KindOptionSet::KindOptionSet(const KindOptionSet& o) { *this = o; }
+
+KindOptionSet& KindOptionSet::operator=(const KindOptionSet& o) {
+  if (this == &o) return *this;
+  all_.clear();
+  for (const auto& [name, opts] : o.all_) all_.emplace_back(name, opts->Clone());
+  return *this;
+}
+
+KindOptions* KindOptionSet::Find(const std::string& kind) const {
+  for (const auto& [name, opts] : all_)
+    if (name == kind) return opts.get();
+  throw std::logic_error("cost kind '" + kind + "' has no options");
+}
+
 const LearnedCostKind& TrainConfig::Kind() const {
   const LearnedCostKind* k = FindCostKind(kind);
   if (!k) throw InputError("kind: expected one of " + CostKindList() + ", got '" + kind + "'");

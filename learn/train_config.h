@@ -6,28 +6,50 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "core/config_rule.h"
+#include "core/config_visitor.h"
 #include "core/trajectory.h"
 #include "learn/cost_kind.h"
-#include "learn/posterior.h"
-#include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/query_strategy.h"
 
 namespace stylecost {
 
-// The featurized learner: a posterior over the weights (learn/posterior.h).
-struct FeaturizedConfig {
-  PosteriorOptions posterior;
-  std::string estimate = "mean";  // the cost that plans: "mean" (direction) or "map"
+// Every registered kind's options (LearnedCostKind::MakeOptions), copied deeply with the
+// configuration; visited as one section per kind, named after it.
+class KindOptionSet {
+ public:
+  KindOptionSet();  // the registry's kinds, with their defaults
+  KindOptionSet(const KindOptionSet& o);
+  KindOptionSet& operator=(const KindOptionSet& o);
+  KindOptionSet(KindOptionSet&&) = default;
+  KindOptionSet& operator=(KindOptionSet&&) = default;
+  // The options of `kind` as the type its MakeOptions made (KindOptionsOf<T>).
+  template <class T>
+  T& Get(const std::string& kind) {
+    return static_cast<KindOptionsOf<T>&>(*Find(kind)).value;
+  }
+  template <class T>
+  const T& Get(const std::string& kind) const {
+    return static_cast<const KindOptionsOf<T>&>(*Find(kind)).value;
+  }
   template <class V>
   void Visit(V& v) {
-    posterior.Visit(v);
-    v.OneOf("estimate", estimate, {"mean", "map"});
+    for (auto& [name, o] : all_) {
+      KindOptions* opts = o.get();
+      Erased section{[opts](FieldVisitor& f) { opts->Visit(f); }};
+      v.Map(name.c_str(), section);
+    }
   }
+
+ private:
+  KindOptions* Find(const std::string& kind) const;  // std::logic_error when it has none
+  std::vector<std::pair<std::string, std::unique_ptr<KindOptions>>> all_;
 };
 
 struct TrainConfig {
@@ -42,9 +64,11 @@ struct TrainConfig {
   int T = 10;
   double duration = 3.0;  // s
   QueryOptions queries;
-  NeuralTrainOptions neural;  // neural.seed is not a field: callers derive it per job
-  int ensemble = 1;  // neural: networks per update (different seeds, bootstrap resamples)
-  FeaturizedConfig featurized;
+  int ensemble = 1;  // neural: networks per update; featurized disagreement: committee size
+  KindOptionSet options;  // featurized: the posterior; neural: the networks
+  // Seeds the kind's model (the networks' initialization); not a file field: the runner
+  // derives it per job.
+  uint64_t model_seed = 1;
 
   static Rule LabelsRule() { return Rule::Range(1, 100000); }
 
@@ -56,9 +80,8 @@ struct TrainConfig {
     v("lambda", lambda, Rule::NonNegative());
     v("T", T, Rule::Range(3, kMaxWaypoints));
     v("duration", duration, Rule::PositiveAtMost(kMaxDuration));
-    v.Map("neural", neural);
     v("ensemble", ensemble, Rule::Range(1, 100));
-    v.Map("featurized", featurized);
+    options.Visit(v);
   }
   // Every field (the CLI's flags, Python's keyword arguments).
   template <class V>

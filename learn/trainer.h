@@ -44,7 +44,7 @@ TrainResult TrainStyleCost(const TrainOptions& o, const std::vector<TrainingScen
 
 // Refits a cost of the configuration's kind on some pairs (used by the loop and by tests);
 // `seed` drives the posterior sampler (featurized) or the bootstrap (neural, whose networks
-// take o.neural.seed).
+// take o.model_seed).
 StyleCost FitStyleCost(const TrainConfig& o, std::shared_ptr<const RobotModel> robot,
                        const std::vector<LabeledPair>& pairs, FitReport* report, uint64_t seed = 1);
 

@@ -20,6 +20,9 @@ class FeaturizedKind final : public LearnedCostKind {
   // The label-efficiency benchmark's better one (learn/README.md).
   std::string default_strategy() const override { return "information_gain"; }
   std::string strategy_key() const override { return "strategy"; }  // queries.strategy
+  std::unique_ptr<KindOptions> MakeOptions() const override {
+    return std::make_unique<KindOptionsOf<FeaturizedConfig>>();
+  }
 
   std::string Validate(const TrainConfig& o, bool) const override {
     for (size_t i = 0; i < o.features.size(); ++i) {
@@ -45,8 +48,8 @@ class FeaturizedKind final : public LearnedCostKind {
       dphi.push_back(pb.back() - pa.back());
       ch.push_back(p.choice);
     }
-    const PosteriorOptions& po = o.featurized.posterior;
-    const bool map_estimate = o.featurized.estimate == "map";
+    const PosteriorOptions& po = FeaturizedOptions(o).posterior;
+    const bool map_estimate = FeaturizedOptions(o).estimate == "map";
     const double prior = PriorSigma(po, n);
     const Eigen::VectorXd map =
         FitLinear(pa, pb, ch, 1 / (static_cast<double>(in.pairs.size()) * prior * prior), report);
@@ -81,7 +84,7 @@ class FeaturizedKind final : public LearnedCostKind {
     const int k = FeatureDimension(feats, o.T);
     auto zero = std::make_shared<FeaturizedCost>(robot, feats, Eigen::VectorXd::Zero(k), o.T);
     return std::make_shared<FeaturizedModel>(
-        zero, SampleLinearPosterior({}, {}, k, o.featurized.posterior, seed).samples);
+        zero, SampleLinearPosterior({}, {}, k, FeaturizedOptions(o).posterior, seed).samples);
   }
 
   // MAP fits on bootstrap resamples of the labels (at least 8 members), in the place of the
@@ -96,7 +99,7 @@ class FeaturizedKind final : public LearnedCostKind {
       pa.push_back(f.Features(p.a));
       pb.push_back(f.Features(p.b));
     }
-    const double sigma = PriorSigma(in.config.featurized.posterior, f.num_weights());
+    const double sigma = PriorSigma(FeaturizedOptions(in.config).posterior, f.num_weights());
     std::mt19937_64 rng(in.seed);
     std::uniform_int_distribution<size_t> pick(0, in.pairs.size() - 1);
     Eigen::MatrixXd samples(f.num_weights(), members);
@@ -116,7 +119,9 @@ class FeaturizedKind final : public LearnedCostKind {
         model.WeightSpread());
   }
 
-  double Lapse(const TrainConfig& o) const override { return o.featurized.posterior.lapse; }
+  double Lapse(const TrainConfig& o) const override {
+    return FeaturizedOptions(o).posterior.lapse;
+  }
 
   void Save(const StyleCost& c, nlohmann::json* j) const override {
     const FeaturizedCost& f = static_cast<const FeaturizedModel&>(*c.model).featurized();
@@ -180,6 +185,14 @@ Eigen::MatrixXd FeaturizedModel::MemberCosts(const std::vector<WaypointStates>& 
 
 std::optional<NamedWeights> FeaturizedModel::Weights() const {
   return NamedWeights{cost_->feature_names(), cost_->WeightLabels(), cost_->weights()};
+}
+
+FeaturizedConfig& FeaturizedOptions(TrainConfig& c) {
+  return c.options.Get<FeaturizedConfig>("featurized");
+}
+
+const FeaturizedConfig& FeaturizedOptions(const TrainConfig& c) {
+  return c.options.Get<FeaturizedConfig>("featurized");
 }
 
 std::shared_ptr<const LearnedCostKind> MakeFeaturizedKind() {

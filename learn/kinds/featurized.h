@@ -7,8 +7,25 @@
 #include <memory>
 
 #include "learn/cost_kind.h"
+#include "learn/posterior.h"
 
 namespace stylecost {
+
+struct TrainConfig;
+
+// The featurized learner's options (experiment files: featurized:): the posterior over the
+// weights (learn/posterior.h) and which estimate plans.
+struct FeaturizedConfig {
+  PosteriorOptions posterior;
+  std::string estimate = "mean";  // the cost that plans: "mean" (direction) or "map"
+  template <class V>
+  void Visit(V& v) {
+    posterior.Visit(v);
+    v.OneOf("estimate", estimate, {"mean", "map"});
+  }
+};
+FeaturizedConfig& FeaturizedOptions(TrainConfig& c);
+const FeaturizedConfig& FeaturizedOptions(const TrainConfig& c);
 
 class FeaturizedModel final : public LearnedModel {
  public:

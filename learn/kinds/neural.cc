@@ -15,6 +15,9 @@ class NeuralKind final : public LearnedCostKind {
  public:
   std::string name() const override { return "neural"; }
   std::vector<std::string> aliases() const override { return {"nn"}; }
+  std::unique_ptr<KindOptions> MakeOptions() const override {
+    return std::make_unique<KindOptionsOf<NeuralTrainOptions>>();
+  }
 
   std::string Validate(const TrainConfig& o, bool active) const override {
     if (active && o.ensemble < 2)
@@ -32,8 +35,8 @@ class NeuralKind final : public LearnedCostKind {
     FitReport first;
     std::vector<std::shared_ptr<const NeuralCost>> nets;
     for (int m = 0; m < members; ++m) {
-      NeuralTrainOptions nn = o.neural;
-      nn.seed = o.neural.seed + 7919ULL * m;
+      NeuralTrainOptions nn = NeuralOptions(o);
+      nn.seed = o.model_seed + 7919ULL * m;
       std::vector<LabeledPair> sample = in.pairs;
       if (m > 0) {
         std::uniform_int_distribution<size_t> pick(0, in.pairs.size() - 1);
@@ -100,6 +103,14 @@ Eigen::MatrixXd NeuralModel::MemberCosts(const std::vector<WaypointStates>& moti
     for (int i = 0; i < n; ++i)
       out(i, m) = members[m]->Value(motions[i]) / members[m]->output_scale();
   return out;
+}
+
+NeuralTrainOptions& NeuralOptions(TrainConfig& c) {
+  return c.options.Get<NeuralTrainOptions>("neural");
+}
+
+const NeuralTrainOptions& NeuralOptions(const TrainConfig& c) {
+  return c.options.Get<NeuralTrainOptions>("neural");
 }
 
 std::shared_ptr<const LearnedCostKind> MakeNeuralKind() { return std::make_shared<NeuralKind>(); }

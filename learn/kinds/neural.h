@@ -9,8 +9,14 @@
 
 #include "core/neural_cost.h"
 #include "learn/cost_kind.h"
+#include "learn/preferences.h"
 
 namespace stylecost {
+
+struct TrainConfig;
+// The networks' options (experiment files: neural:; learn/preferences.h).
+NeuralTrainOptions& NeuralOptions(TrainConfig& c);
+const NeuralTrainOptions& NeuralOptions(const TrainConfig& c);
 
 class NeuralModel final : public LearnedModel {
  public:

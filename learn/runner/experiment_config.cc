@@ -406,7 +406,7 @@ TrainConfig TrainConfigFor(const ExperimentConfig& c, size_t style, const std::s
   t.features = s.features;
   t.strategy = c.StrategyOf(kind);
   t.seed = Fnv1a(c.seed, "queries/" + key);
-  t.neural.seed = Fnv1a(c.seed, "nn/" + key);
+  t.model_seed = Fnv1a(c.seed, "nn/" + key);
   return t;
 }
 

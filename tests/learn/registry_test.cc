@@ -72,6 +72,8 @@ costs: [toy_height, featurized, ssd]
 queries:
   toy_height_strategy: uncertainty
   candidates: 12
+toy_height:
+  magnitude: 2
 evaluation:
   heldout_pairs: 8
   study1_participants: 6
@@ -94,7 +96,8 @@ output:
   CHECK(cost.kind_name() == "toy_height");
   // The simulated sad rater prefers the lower hand: the vote makes height costly.
   CHECK(cost.training["vote"].get<int>() < 0);
-  CHECK(ReadJsonFile((d / "run/costs/sad_toy_height.cost.json").string())["toy_weight"] == 1.0);
+  // Its option came from the file's toy_height: section.
+  CHECK(ReadJsonFile((d / "run/costs/sad_toy_height.cost.json").string())["toy_weight"] == 2.0);
   CHECK(cost.training["queries"] == "uncertainty");
   const auto lines = Lines(d / "run/labels/sad_toy_height.jsonl");
   REQUIRE(lines.size() == 8);
@@ -108,6 +111,11 @@ output:
   const std::string bad = test::WriteText(
       d, "bad.yaml",
       ReadFile(yaml).replace(ReadFile(yaml).find("uncertainty"), 11, "certainty"));
+  CHECK_THROWS_WITH(LoadExperiment(test::WriteText(
+                        d, "neg.yaml",
+                        ReadFile(yaml).replace(ReadFile(yaml).find("magnitude: 2"), 12,
+                                               "magnitude: -2"))),
+                    Catch::Contains("neg.yaml:13: toy_height.magnitude: expected a positive"));
   CHECK_THROWS_WITH(LoadExperiment(bad),
                     Catch::Contains("bad.yaml:10: queries.toy_height_strategy: expected one of "
                                     "random, information_gain, disagreement, uncertainty"));
@@ -118,13 +126,13 @@ TEST_CASE("A toy cost kind and query strategy train through stylecost train") {
   const fs::path d = test::TempDir("stylecost_registry_cli");
   const std::string out = (d / "toy.json").string();
   REQUIRE(RunCli({"train", "--style", "happy", "--cost", "toy_height", "--queries", "uncertainty",
-                  "--labels", "8", "--candidates", "12", "--tasks", "handover", "-o", out}) ==
-          0);
+                  "--labels", "8", "--candidates", "12", "--toy-height-magnitude", "0.5",
+                  "--tasks", "handover", "-o", out}) == 0);
   const nlohmann::json j = ReadJsonFile(out);
   CHECK(j["kind"] == "toy_height");
   CHECK(j["training"]["queries"] == "uncertainty");
   CHECK(j["training"]["vote"].get<int>() > 0);  // happy: the preferred hand is higher
-  CHECK(j["toy_weight"] == -1.0);
+  CHECK(j["toy_weight"] == -0.5);
   for (const auto& l : Lines(out + ".labels.jsonl")) CHECK(l["strategy"] == "uncertainty");
   // The choices the CLI offers come from the registries.
   CHECK(RunCli({"train", "--style", "happy", "--cost", "toy_heights", "-o", out}) != 0);

@@ -52,7 +52,7 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
     o.config.style = "happy";
     o.config.kind = kind;
     o.config.labels = 8;
-    o.config.neural.steps = 100;
+    NeuralOptions(o.config).steps = 100;
     const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.config.seed);
     SimulatedRater rater("happy", 5, 0.05, 1);
     int batches = 0;

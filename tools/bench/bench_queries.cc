@@ -20,6 +20,7 @@
 #include "core/file_util.h"
 #include "learn/fnv.h"
 #include "learn/kinds/featurized.h"
+#include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
 #include "learn/styles.h"
 #include "learn/runner/job_pool.h"
@@ -194,7 +195,7 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   c.kind = "neural";
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
-  c.neural.seed = s ^ 0x9e37ULL;
+  c.model_seed = s ^ 0x9e37ULL;
   c.strategy = run.strategy;
   double acc = 0;
   o.evaluate = [&](const StyleCost& c) {
@@ -267,21 +268,21 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"norm_rad", a.base.queries.norm},
                  {"retime", a.base.queries.retime},
                  {"pool_norm_rad", a.base.queries.pool_norm},
-                 {"prior_norm", a.base.featurized.posterior.prior_norm},
-                 {"model_lapse", a.base.featurized.posterior.lapse},
+                 {"prior_norm", FeaturizedOptions(a.base).posterior.prior_norm},
+                 {"model_lapse", FeaturizedOptions(a.base).posterior.lapse},
                  {"neural",
-                  {{"hidden", a.base.neural.hidden},
-                   {"outputs", a.base.neural.outputs},
-                   {"dropout", a.base.neural.dropout},
-                   {"steps", a.base.neural.steps},
-                   {"l2", a.base.neural.l2},
-                   {"rotations", a.base.neural.rotations},
-                   {"learning_rate", a.base.neural.learning_rate},
+                  {{"hidden", NeuralOptions(a.base).hidden},
+                   {"outputs", NeuralOptions(a.base).outputs},
+                   {"dropout", NeuralOptions(a.base).dropout},
+                   {"steps", NeuralOptions(a.base).steps},
+                   {"l2", NeuralOptions(a.base).l2},
+                   {"rotations", NeuralOptions(a.base).rotations},
+                   {"learning_rate", NeuralOptions(a.base).learning_rate},
                    {"ensemble", a.base.ensemble},
-                   {"output_init", a.base.neural.output_init},
-                   {"output_bias", a.base.neural.output_bias},
-                   {"context", a.base.neural.context},
-                   {"differences", a.base.neural.differences}}},
+                   {"output_init", NeuralOptions(a.base).output_init},
+                   {"output_bias", NeuralOptions(a.base).output_bias},
+                   {"context", NeuralOptions(a.base).context},
+                   {"differences", NeuralOptions(a.base).differences}}},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {
@@ -488,11 +489,8 @@ Subcommand AddBenchQueries(CLI::App* app) {
       {}};
   CliFlags queries(bqs, &names, "queries");
   bq->base.queries.Visit(queries);
-  CliFlags featurized(bqs, &names, "featurized");
-  bq->base.featurized.Visit(featurized);
-  CliFlags neural(bqs, &names, "neural");
-  bq->base.neural.Visit(neural);
   CliFlags top(bqs, &names);
+  bq->base.options.Visit(top);  // --prior-norm, ..., --nn-steps, ...: featurized and neural
   top("ensemble", bq->base.ensemble, Rule::Range(1, 100));
   bqs->add_option("--heldout-pairs", bq->heldout_pairs, "Neural: held-out pairs")
       ->check(CLI::Range(12, 100000));

@@ -1,5 +1,7 @@
 // A toy cost kind, to show that a kind is one file plus one registry line: C = w * mean hand
-// height with w = +1 or -1 by a vote of the labels (the preferred motion higher or lower).
+// height with w = +magnitude or -magnitude by a vote of the labels (the preferred motion higher
+// or lower). Its one option, magnitude, is read from experiment files (toy_height:
+// {magnitude: 2}), flags (--toy-height-magnitude) and Python like the shipped kinds' options.
 #include "tests/learn/toys/toys.h"
 
 #include "core/style_features.h"
@@ -27,9 +29,20 @@ class ToyModel final : public LearnedModel {
   std::shared_ptr<const FeaturizedCost> cost_;
 };
 
+struct ToyOptions {
+  double magnitude = 1;  // |w|, per m of mean height
+  template <class V>
+  void Visit(V& v) {
+    v("magnitude", magnitude, Rule::Positive());
+  }
+};
+
 class ToyHeightKind final : public LearnedCostKind {
  public:
   std::string name() const override { return "toy_height"; }
+  std::unique_ptr<KindOptions> MakeOptions() const override {
+    return std::make_unique<KindOptionsOf<ToyOptions>>();
+  }
   StyleCost Fit(const FitInput& in, FitReport* report) const override {
     FeaturizedCost height(in.robot, {"height"}, Eigen::VectorXd::Ones(1), in.config.T);
     int vote = 0;  // > 0: the preferred motions are the higher ones
@@ -39,7 +52,8 @@ class ToyHeightKind final : public LearnedCostKind {
       if (p.choice == Choice::kB) vote += d < 0 ? 1 : -1;
     }
     if (report) report->iterations = 1;
-    StyleCost c = Make(in.config.style, Model(in.robot, vote > 0 ? -1 : 1, in.config.T));
+    const double w = in.config.options.Get<ToyOptions>(name()).magnitude;
+    StyleCost c = Make(in.config.style, Model(in.robot, vote > 0 ? -w : w, in.config.T));
     c.training["vote"] = vote;
     return c;
   }
