@@ -7,26 +7,13 @@
 #include "core/neural_cost.h"
 #include "core/style_features.h"
 #include "tests/core/core_test_util.h"
+#include "tests/core/style_test_util.h"
 
 using namespace stylecost;
 
-namespace {
+using stylecost::test::Robot;
+using stylecost::test::RandomTrajectory;
 
-[[maybe_unused]] std::shared_ptr<const RobotModel> Robot() {
-  static const auto model = test::World("carry");
-  return std::make_shared<RobotModel>(model->world().robot);
-}
-
-// A random trajectory near home (away from the pointing-straight-up singularity of acos).
-[[maybe_unused]] Eigen::MatrixXd RandomTrajectory(const RobotModel& r, int T, std::mt19937_64* rng) {
-  Eigen::MatrixXd x(r.dof(), T);
-  std::normal_distribution<double> n(0, 0.4);
-  for (int t = 0; t < T; ++t)
-    for (int j = 0; j < r.dof(); ++j) x(j, t) = r.home[j] + n(*rng);
-  return x;
-}
-
-}  // namespace
 
 TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences") {
   const auto robot = Robot();

@@ -11,51 +11,16 @@
 #include "core/error.h"
 #include "learn/people/human_study.h"
 #include "learn/people/label_db.h"
+#include "tests/learn/people/people_test_util.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-[[maybe_unused]] DbQuery Q(int n, const std::string& digest = "d") {
-  DbQuery q;
-  q.id = "sad_featurized/" + std::to_string(n);
-  q.job = "sad_featurized";
-  q.number = n;
-  q.batch = (n - 1) / 4 + 1;
-  q.style = "sad";
-  q.question = "Which robot looks more sad?";
-  q.task = "carry";
-  q.instance = "i";
-  q.video_a = "label_videos/sad_featurized/q" + std::to_string(n) + "_a.mp4";
-  q.video_b = "label_videos/sad_featurized/q" + std::to_string(n) + "_b.mp4";
-  q.digest = digest + std::to_string(n);
-  return q;
-}
-
-[[maybe_unused]] StudyDesign Design() {
-  StudyDesign d;
-  d.seed = 7;
-  d.styles = {"happy", "sad", "hesitant"};
-  d.learned_costs = {"featurized", "neural"};
-  d.tasks = {"carry", "place"};
-  for (const std::string& t : d.tasks)
-    for (const std::string i : {"i1", "i2"}) {
-      d.motions.push_back({t, i, "", "ssd", "videos/" + t + "/" + i + "/ssd.mp4"});
-      for (const auto& s : d.styles)
-        for (const auto& c : d.learned_costs)
-          d.motions.push_back({t, i, s, c, "videos/" + t + "/" + i + "/" + s + "_" + c + ".mp4"});
-    }
-  for (const auto& m : d.motions) d.videos.insert(m.video);
-  return d;
-}
-
-}  // namespace
 
 TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
-  const StudyDesign d = Design();
+  const StudyDesign d = test::Design();
   // Study 1: participant n sees task (n - 1) mod 2; one page per style and instance, with the
   // learned costs and SSD.
   std::map<std::pair<std::string, int>, int> position;  // (cost, position) -> count
@@ -127,7 +92,7 @@ TEST_CASE("study design: an unfinished run or one without videos is refused with
 }
 
 TEST_CASE("study answers: malformed answers are refused with the field that is wrong") {
-  const StudyDesign d = Design();
+  const StudyDesign d = test::Design();
   const json p1 = StudyPlan(d, 1, 1)[0];
   json good = {{"free", {"a", "b", ""}},
                {"ratings",

@@ -11,48 +11,13 @@
 #include "core/error.h"
 #include "learn/people/human_study.h"
 #include "learn/people/label_db.h"
+#include "tests/learn/people/people_test_util.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-[[maybe_unused]] DbQuery Q(int n, const std::string& digest = "d") {
-  DbQuery q;
-  q.id = "sad_featurized/" + std::to_string(n);
-  q.job = "sad_featurized";
-  q.number = n;
-  q.batch = (n - 1) / 4 + 1;
-  q.style = "sad";
-  q.question = "Which robot looks more sad?";
-  q.task = "carry";
-  q.instance = "i";
-  q.video_a = "label_videos/sad_featurized/q" + std::to_string(n) + "_a.mp4";
-  q.video_b = "label_videos/sad_featurized/q" + std::to_string(n) + "_b.mp4";
-  q.digest = digest + std::to_string(n);
-  return q;
-}
-
-[[maybe_unused]] StudyDesign Design() {
-  StudyDesign d;
-  d.seed = 7;
-  d.styles = {"happy", "sad", "hesitant"};
-  d.learned_costs = {"featurized", "neural"};
-  d.tasks = {"carry", "place"};
-  for (const std::string& t : d.tasks)
-    for (const std::string i : {"i1", "i2"}) {
-      d.motions.push_back({t, i, "", "ssd", "videos/" + t + "/" + i + "/ssd.mp4"});
-      for (const auto& s : d.styles)
-        for (const auto& c : d.learned_costs)
-          d.motions.push_back({t, i, s, c, "videos/" + t + "/" + i + "/" + s + "_" + c + ".mp4"});
-    }
-  for (const auto& m : d.motions) d.videos.insert(m.video);
-  return d;
-}
-
-}  // namespace
 
 TEST_CASE("label database: leases, answers, undo and use for learning") {
   const fs::path dir = test::TempDir("stylecost_label_db");
@@ -63,7 +28,7 @@ TEST_CASE("label database: leases, answers, undo and use for learning") {
     db.RegisterJob("sad_featurized", "sad", 8);
     std::vector<DbQuery> qs;
     for (int n = 1; n <= 4; ++n) {
-      qs.push_back(Q(n));
+      qs.push_back(test::Q(n));
       ids.push_back(qs.back().id);
     }
     db.Publish(qs);
@@ -115,7 +80,7 @@ TEST_CASE("label database: leases, answers, undo and use for learning") {
     CHECK(db.UndoLast("nobody") == UndoStatus::kNothing);
     CHECK_FALSE(db.Next("alice", 60));
     // A regenerated query that differs from the published one is refused.
-    CHECK_THROWS_WITH(db.Publish({Q(2, "other")}),
+    CHECK_THROWS_WITH(db.Publish({test::Q(2, "other")}),
                       Catch::Contains("differs from the one this setup asks"));
   }
   {  // Everything committed is there after reopening.

@@ -14,52 +14,15 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/trainer.h"
+#include "tests/learn/runner/experiment_test_util.h"
 #include "tests/test_util.h"
 #include "tools/cli/commands.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
 
-namespace {
+using namespace stylecost::test;
 
-const char* kSmall = R"(name: small
-seed: 3
-tasks:
-  - task: handover
-styles:
-  - name: sad
-    labels: 8
-costs: [featurized, neural, ssd]
-evaluation:
-  heldout_pairs: 10
-  study1_participants: 10
-  study2_participants: 5
-output:
-  plots: false
-  report: false
-)";
-
-[[maybe_unused]] std::string Slurp(const fs::path& p) { return ReadFile(p.string()); }
-
-// The message LoadExperiment gives for a file with this text.
-[[maybe_unused]] std::string ConfigError(const std::string& text) {
-  const fs::path d = test::TempDir("stylecost_experiment_config");
-  const std::string path = test::WriteText(d, "bad.yaml", text);
-  try {
-    LoadExperiment(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-[[maybe_unused]] std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const size_t p = s.find(from);
-  REQUIRE(p != std::string::npos);
-  return s.replace(p, from.size(), to);
-}
-
-}  // namespace
 
 TEST_CASE("experiment files: defaults and the shipped experiments load") {
   const fs::path d = test::TempDir("stylecost_experiment_ok");
