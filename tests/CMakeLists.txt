@@ -3,7 +3,8 @@ include(Catch)
 # core's tests: no MuJoCo, no task files (the shipped scenes' worlds come from tests/data/worlds).
 add_executable(stylecost_core_tests
   core/cost_test.cc core/style_features_test.cc core/neural_cost_test.cc core/kinematics_test.cc
-  core/gradient_test.cc core/collision_test.cc core/optimizer_test.cc core/process_test.cc)
+  core/gradient_test.cc core/collision_test.cc core/optimizer_test.cc core/process_test.cc
+  core/interpolation_test.cc)
 if(TARGET stylecost_planning)
   get_target_property(_kkt stylecost_planning INTERFACE_COMPILE_DEFINITIONS)
   if("${_kkt}" MATCHES "STYLECOST_CONDENSED_KKT")
@@ -21,6 +22,7 @@ add_executable(stylecost_tests
   learn/preferences_test.cc learn/queries_test.cc learn/kinds_test.cc learn/raters_test.cc
   learn/trainer_test.cc learn/posterior_test.cc learn/query_selection_test.cc
   learn/registry_test.cc learn/toys/toy_cost_kind.cc learn/toys/toy_strategy.cc
+  learn/styles_test.cc learn/train_config_test.cc learn/cost_kind_test.cc learn/label_log_test.cc
   learn/runner/experiment_config_test.cc learn/runner/experiment_test.cc
   learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
   learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc
