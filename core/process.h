@@ -12,8 +12,8 @@
 namespace stylecost {
 
 struct ChildOptions {
-  bool die_with_parent = true;  // PR_SET_PDEATHSIG SIGKILL: a killed stylecost leaves no child
-  bool own_group = false;       // its own process group, so that killing -pid ends its children
+  bool die_with_parent = true;      // PR_SET_PDEATHSIG SIGKILL: a killed stylecost leaves no child
+  bool own_group = false;           // its own process group, so that killing -pid ends its children
   int in = -1, out = -1, err = -1;  // descriptors that become its 0, 1, 2 (-1: inherited)
   std::vector<int> close;           // descriptors the child closes (the parent's pipe ends)
 };

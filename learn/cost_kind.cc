@@ -50,7 +50,8 @@ Eigen::VectorXd CostFileFields::Numbers(const char* key) const {
   if (!v.is_array()) Fail(key, "expected an array of numbers");
   Eigen::VectorXd out(v.size());
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].is_number()) Fail(std::string(key) + "[" + std::to_string(i) + "]", "expected a number");
+    if (!v[i].is_number())
+      Fail(std::string(key) + "[" + std::to_string(i) + "]", "expected a number");
     out[i] = v[i].get<double>();
   }
   return out;
@@ -62,8 +63,9 @@ void CostFileFields::Fail(const std::string& field, const std::string& what) con
 
 std::string LearnedCostKind::Validate(const TrainConfig&, bool) const { return ""; }
 
-std::shared_ptr<const LearnedModel> LearnedCostKind::PriorMembers(
-    const TrainConfig&, std::shared_ptr<const RobotModel>, uint64_t) const {
+std::shared_ptr<const LearnedModel> LearnedCostKind::PriorMembers(const TrainConfig&,
+                                                                  std::shared_ptr<const RobotModel>,
+                                                                  uint64_t) const {
   return nullptr;
 }
 
@@ -74,7 +76,8 @@ std::shared_ptr<const LearnedModel> LearnedCostKind::Committee(const FitInput&,
 
 double LearnedCostKind::Lapse(const TrainConfig&) const { return 0; }
 
-StyleCost LearnedCostKind::Make(std::string style, std::shared_ptr<const LearnedModel> model) const {
+StyleCost LearnedCostKind::Make(std::string style,
+                                std::shared_ptr<const LearnedModel> model) const {
   StyleCost c;
   c.style = std::move(style);
   c.kind = this;

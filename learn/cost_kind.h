@@ -140,18 +140,18 @@ class LearnedCostKind {
   // The kind's fields of a cost file (beside format, version, kind, style, joint_names and
   // training).
   virtual void Save(const StyleCost& c, nlohmann::json* j) const = 0;
-  virtual std::shared_ptr<const LearnedModel> Load(const CostFileFields& f,
-                                                   std::shared_ptr<const RobotModel> robot) const = 0;
+  virtual std::shared_ptr<const LearnedModel> Load(
+      const CostFileFields& f, std::shared_ptr<const RobotModel> robot) const = 0;
 
   StyleCost Make(std::string style, std::shared_ptr<const LearnedModel> model) const;
 };
 
 // The registry. Names are unique; "ssd" is the baseline, never a kind.
 const LearnedCostKind* FindCostKind(const std::string& name);  // or an alias; nullptr: unknown
-std::vector<const LearnedCostKind*> CostKinds();                // in registration order
+std::vector<const LearnedCostKind*> CostKinds();               // in registration order
 std::vector<std::string> CostKindNames();
 std::vector<std::string> CostKindChoices();  // names and aliases, what a user may type
-std::string CostKindList();  // "featurized, neural"
+std::string CostKindList();                  // "featurized, neural"
 // Adds a kind (a plugin, a test's toy kind). Throws std::invalid_argument for a taken name.
 void RegisterCostKind(std::shared_ptr<const LearnedCostKind> kind);
 

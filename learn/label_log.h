@@ -35,7 +35,7 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path);
 
 // Who asks: for the log's lines and for checking logged answers against this setup's queries.
 struct AnswerSetup {
-  std::string log_path;                       // for messages
+  std::string log_path;                         // for messages
   const std::map<int, nlohmann::json>* replay;  // logged answers by query id
   std::string style, strategy;
   double duration = 0;  // s

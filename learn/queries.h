@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/planning/optimizer.h"
 #include "core/config_rule.h"
+#include "core/planning/optimizer.h"
 
 namespace stylecost {
 

@@ -60,8 +60,7 @@ BatchPlan PaperBatch(const BatchInput& in, std::mt19937_64* rng, BatchLog* bl) {
 std::shared_ptr<const LearnedModel> Members(const BatchInput& in, const QueryStrategy& s) {
   const TrainConfig& o = in.config;
   const LearnedCostKind& kind = o.Kind();
-  if (!in.current)
-    return kind.PriorMembers(o, in.robot, Fnv1a(o.seed, "prior"));
+  if (!in.current) return kind.PriorMembers(o, in.robot, Fnv1a(o.seed, "prior"));
   if (s.committee()) {
     const FitInput fit{o, in.robot, in.labelled,
                        Fnv1a(o.seed, "committee/" + std::to_string(in.batch))};
@@ -79,8 +78,8 @@ BatchPlan ActiveBatch(const BatchInput& in, const QueryStrategy& s, std::mt19937
   std::vector<std::pair<int, int>> ranges;  // each instance's [begin, end) in the pool
   for (int k = 0; k < ni; ++k) {
     const int begin = static_cast<int>(p.pool.size());
-    AddInstanceMotions(o, in.items[(in.batch + k) % in.items.size()], in.current, per - 1, rng,
-                       bl, &p.pool, true);
+    AddInstanceMotions(o, in.items[(in.batch + k) % in.items.size()], in.current, per - 1, rng, bl,
+                       &p.pool, true);
     ranges.push_back({begin, static_cast<int>(p.pool.size())});
   }
   bl->candidates = static_cast<int>(p.pool.size());

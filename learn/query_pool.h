@@ -53,9 +53,9 @@ struct BatchPlan {
 struct BatchInput {
   const TrainConfig& config;
   const std::vector<TrainItem>& items;
-  int batch = 0;                              // 0-based; batch b starts at items[b % size]
-  const StyleCost* current = nullptr;         // nullptr before the first labels: SSD alone
-  const std::vector<LabeledPair>& labelled;   // the answers so far
+  int batch = 0;                             // 0-based; batch b starts at items[b % size]
+  const StyleCost* current = nullptr;        // nullptr before the first labels: SSD alone
+  const std::vector<LabeledPair>& labelled;  // the answers so far
   std::shared_ptr<const RobotModel> robot;
   int want = 0;  // queries to ask
 };

@@ -1,7 +1,5 @@
 #include "learn/raters.h"
 
-#include "learn/styles.h"
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -17,6 +15,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/process.h"
+#include "learn/styles.h"
 
 namespace stylecost {
 
@@ -365,10 +364,9 @@ std::string ExternalRater::ReadLine(Deadline deadline, const std::string& ctx) {
 Choice ExternalRater::Answer(const RaterQuery& q) {
   const std::string ctx = "external rater '" + command_ + "', query " + std::to_string(q.id);
   if (to_child_ < 0) throw RaterError(ctx + ": the rater is not running");
-  const Deadline deadline =
-      std::chrono::steady_clock::now() +
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(timeout_s_));
+  const Deadline deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(timeout_s_));
   Send(QueryLine(q, protocol_), deadline, ctx);
   const std::string ans = ReadLine(deadline, ctx);
   std::string error;

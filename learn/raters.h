@@ -10,8 +10,8 @@
 #include <sys/types.h>
 
 #include <Eigen/Dense>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <optional>

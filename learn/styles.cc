@@ -21,11 +21,17 @@ const std::vector<BuiltinStyle>& BuiltinStyles() {
   // Trait weights: per m of lift, per unit of pointing up, per m/s of peak speed, per unit of
   // pause fraction, per speed peak, per m/s^3 of jerk (learn/raters.h).
   static const std::vector<BuiltinStyle> styles{
-      {"happy", "happiness", Traits(1 / 0.05, 1 / 0.5, 1 / 0.8, 0, 0, 0),
+      {"happy",
+       "happiness",
+       Traits(1 / 0.05, 1 / 0.5, 1 / 0.8, 0, 0, 0),
        {"radius", "height", "orientation"}},
-      {"sad", "sadness", Traits(-1 / 0.05, -1 / 0.5, -1 / 0.8, 0, 0, 0),
+      {"sad",
+       "sadness",
+       Traits(-1 / 0.05, -1 / 0.5, -1 / 0.8, 0, 0, 0),
        {"radius", "height", "orientation"}},
-      {"hesitant", "hesitation", Traits(0, 0, 0, 1 / 0.15, 1, 1.0 / 40),
+      {"hesitant",
+       "hesitation",
+       Traits(0, 0, 0, 1 / 0.15, 1, 1.0 / 40),
        {"radius", "height", "orientation", "velocity"}},
   };
   return styles;

@@ -48,7 +48,8 @@ std::vector<std::string> TrainConfig::Features() const {
 }
 
 std::string TrainConfig::Validate() const {
-  if (!FindCostKind(kind)) return "kind: expected one of " + CostKindList() + ", got '" + kind + "'";
+  if (!FindCostKind(kind))
+    return "kind: expected one of " + CostKindList() + ", got '" + kind + "'";
   if (!FindQueryStrategy(StrategyName()))
     return "strategy: expected one of " + QueryStrategyList() + ", got '" + StrategyName() + "'";
   if (!LabelsRule().Accepts(labels))

@@ -7,8 +7,8 @@
 
 #include <cstdint>
 #include <memory>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config_rule.h"
@@ -64,7 +64,7 @@ struct TrainConfig {
   int T = 10;
   double duration = 3.0;  // s
   QueryOptions queries;
-  int ensemble = 1;  // neural: networks per update; featurized disagreement: committee size
+  int ensemble = 1;       // neural: networks per update; featurized disagreement: committee size
   KindOptionSet options;  // featurized: the posterior; neural: the networks
   // Seeds the kind's model (the networks' initialization); not a file field: the runner
   // derives it per job.
@@ -100,9 +100,9 @@ struct TrainConfig {
   // strategy exist, what the kind needs (features it knows, an ensemble for active queries),
   // what active strategies need (at most 10 queries per batch, 2 motions per pool instance).
   std::string Validate() const;
-  const LearnedCostKind& Kind() const;      // throws InputError("kind: ...") when unknown
-  const QueryStrategy& Strategy() const;    // the named one or the kind's default
-  std::string StrategyName() const;         // Strategy().name()
+  const LearnedCostKind& Kind() const;        // throws InputError("kind: ...") when unknown
+  const QueryStrategy& Strategy() const;      // the named one or the kind's default
+  std::string StrategyName() const;           // Strategy().name()
   std::vector<std::string> Features() const;  // features, or the style's defaults
 };
 

@@ -40,7 +40,8 @@ struct PlannerOptions {
   double restart_damping = 1.0;
   // When every restart failed and the cost has a base term (SSD, WeightedSumCost::AddCost)
   // beside others: plan the base alone, then the other terms at 1/4, 1/2 and their full
-  // weight, each from the last solution (damped). The result is that of the full cost; intermediate stages only give its start.
+  // weight, each from the last solution (damped). The result is that of the full cost; intermediate
+  // stages only give its start.
   bool continuation = true;
   // When that failed too: the first attempt again (undamped, the same guess) with the whole
   // max_iterations. Some learned costs (a neural style term ~16x SSD) zigzag at a feasible
@@ -223,11 +224,11 @@ class Planner {
     // caller's guess) bent by a random offset; kChained: the last continuation stage that
     // planned (else the given guess).
     enum class Guess { kGiven, kPerturbed, kChained } guess = Guess::kGiven;
-    double mu = 0;               // Ipopt's initial barrier parameter
-    double damping = 0;          // times SSD's Hessian, added to the Lagrangian's
-    bool full_budget = false;    // max_iterations, not min(max_iterations, ipw * T)
-    double style_scale = 1;      // continuation: weight of the terms beside the base term
-    bool last_stage = false;     // continuation: the stage whose plan replaces the result
+    double mu = 0;             // Ipopt's initial barrier parameter
+    double damping = 0;        // times SSD's Hessian, added to the Lagrangian's
+    bool full_budget = false;  // max_iterations, not min(max_iterations, ipw * T)
+    double style_scale = 1;    // continuation: weight of the terms beside the base term
+    bool last_stage = false;   // continuation: the stage whose plan replaces the result
   };
   // The ladder for a problem from the options: the first attempt, the restarts, the
   // continuation's stages (when the cost has a base term beside others), the long solve.

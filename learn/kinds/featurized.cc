@@ -61,8 +61,8 @@ class FeaturizedKind final : public LearnedCostKind {
     const Eigen::VectorXd w =
         map_estimate ? (norm > 0 ? Eigen::VectorXd(map / norm) : map) : post.MeanDirection();
     auto cost = std::make_shared<FeaturizedCost>(in.robot, feats, w, o.T);
-    StyleCost c = Make(o.style, std::make_shared<FeaturizedModel>(cost, post.samples,
-                                                                  post.DirectionSpread()));
+    StyleCost c = Make(
+        o.style, std::make_shared<FeaturizedModel>(cost, post.samples, post.DirectionSpread()));
     c.training["bt_scale"] = norm;
     c.training["posterior"] = {{"estimate", map_estimate ? "map" : "mean"},
                                {"prior_norm", po.prior_norm},
@@ -119,9 +119,7 @@ class FeaturizedKind final : public LearnedCostKind {
         model.WeightSpread());
   }
 
-  double Lapse(const TrainConfig& o) const override {
-    return FeaturizedOptions(o).posterior.lapse;
-  }
+  double Lapse(const TrainConfig& o) const override { return FeaturizedOptions(o).posterior.lapse; }
 
   void Save(const StyleCost& c, nlohmann::json* j) const override {
     const FeaturizedCost& f = static_cast<const FeaturizedModel&>(*c.model).featurized();

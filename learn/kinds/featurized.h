@@ -31,8 +31,8 @@ class FeaturizedModel final : public LearnedModel {
  public:
   // samples: k x S weight samples (unnormalized; not in the file); spread: sd of each unit-norm
   // weight over them (from the file's training.posterior.direction_sd once loaded).
-  explicit FeaturizedModel(std::shared_ptr<const FeaturizedCost> cost,
-                           Eigen::MatrixXd samples = {}, Eigen::VectorXd spread = {});
+  explicit FeaturizedModel(std::shared_ptr<const FeaturizedCost> cost, Eigen::MatrixXd samples = {},
+                           Eigen::VectorXd spread = {});
   std::shared_ptr<const Cost> cost() const override { return cost_; }
   double Score(const WaypointStates& s) const override;
   Eigen::MatrixXd MemberCosts(const std::vector<WaypointStates>& motions) const override;

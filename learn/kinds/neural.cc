@@ -77,9 +77,8 @@ class NeuralKind final : public LearnedCostKind {
     Mlp mlp(sizes, 0);
     const Eigen::VectorXd p = in.Numbers("params");
     if (p.size() != mlp.num_params())
-      in.Fail("params", "expected " + std::to_string(mlp.num_params()) +
-                            " parameters for layers " + l.dump() + ", got " +
-                            std::to_string(p.size()));
+      in.Fail("params", "expected " + std::to_string(mlp.num_params()) + " parameters for layers " +
+                            l.dump() + ", got " + std::to_string(p.size()));
     mlp.set_params(p);
     const auto& os = in.Get("output_scale");
     if (!os.is_number()) in.Fail("output_scale", "expected a positive number");

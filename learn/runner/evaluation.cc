@@ -21,8 +21,8 @@ Motion PlanLearned(const ExperimentConfig& c, const RunScene& s, const Instance&
   m.style = style;
   m.cost = cost;
   const auto tp = std::chrono::steady_clock::now();
-  m.result = s.planner->Plan(PlanningCost(&sc, c.train.lambda), inst.start, inst.goal, c.train.T, c.train.duration,
-                             m.task + "/" + m.instance + " " + m.Key(), &m.traj);
+  m.result = s.planner->Plan(PlanningCost(&sc, c.train.lambda), inst.start, inst.goal, c.train.T,
+                             c.train.duration, m.task + "/" + m.instance + " " + m.Key(), &m.traj);
   ev->timing["plans_ms"][m.task + "/" + m.instance + "/" + m.Key()] = 1e3 * Since(tp);
   m.planned_ok = m.result.ok();
   ++ev->plans;

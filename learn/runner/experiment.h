@@ -40,8 +40,9 @@ struct RunSummary {
 
 // Runs the experiment; resumes an earlier, interrupted run of the same configuration in the
 // output directory. Writes every data file, metrics.json and stats.json; the plots and the
-// HTML report are tools/cli/report.py's (tools/cli/report_script.h runs it). Throws InputError for bad
-// input and RaterError when a rater fails (every answer given before is in the run's label logs).
+// HTML report are tools/cli/report.py's (tools/cli/report_script.h runs it). Throws InputError for
+// bad input and RaterError when a rater fails (every answer given before is in the run's label
+// logs).
 RunSummary RunExperiment(const ExperimentConfig& c, const RunOptions& o);
 
 }  // namespace stylecost

@@ -27,8 +27,8 @@ HeldOutPool BuildHeldOutPool(const ExperimentConfig& c, const RunScenes& scenes)
       m.task = s.task.name;
       m.instance = inst.name;
       m.cost = "ssd";
-      m.result = s.planner->Plan(PlanningCost(nullptr, c.train.lambda), inst.start, inst.goal, c.train.T,
-                                 c.train.duration, m.task + "/" + m.instance, &m.traj);
+      m.result = s.planner->Plan(PlanningCost(nullptr, c.train.lambda), inst.start, inst.goal,
+                                 c.train.T, c.train.duration, m.task + "/" + m.instance, &m.traj);
       m.planned_ok = m.result.ok();
       if (!m.planned_ok)
         throw InputError(m.task + "/" + m.instance +
@@ -38,7 +38,8 @@ HeldOutPool BuildHeldOutPool(const ExperimentConfig& c, const RunScenes& scenes)
       out.ssd.push_back(m);
       if (per == 0) continue;
       std::mt19937_64 rng(Fnv1a(c.seed, "heldout/" + m.task + "/" + m.instance));
-      const auto vars = Variations(m.traj.waypoints, per + 1, s.planner.get(), c.train.queries, &rng);
+      const auto vars =
+          Variations(m.traj.waypoints, per + 1, s.planner.get(), c.train.queries, &rng);
       const size_t first = traits.size();
       auto add = [&](const TrackedMotion& tm) {
         traits.push_back(Traits(tm));

@@ -26,7 +26,7 @@ struct JobPoolOptions {
   // A process (the labeling server) whose exit stops the pool: nobody can answer the jobs then.
   pid_t watched = -1;
   std::function<void()> on_watched_exit;  // called (the process is reaped) before the throw
-  std::function<void(const PoolJob&, pid_t)> on_start;  // progress
+  std::function<void(const PoolJob&, pid_t)> on_start;    // progress
   std::function<void(const PoolJob&, int code)> on_exit;  // each job's exit code as it ends
   // Run every job whatever the others' exit codes, and throw none (the caller reads on_exit).
   bool keep_going = false;

@@ -60,8 +60,10 @@ json KindWeights(const RunResults& r, const std::string& kind, bool spread) {
     const Eigen::VectorXd sd = sc.model->WeightSpread();
     if (spread && sd.size() == 0) continue;
     for (size_t i = 0; i < nw->labels.size(); ++i) {
-      if (!spread) w[sc.style][nw->labels[i]] = nw->values[i];
-      else if (static_cast<int>(i) < sd.size()) w[sc.style][nw->labels[i]] = sd[i];
+      if (!spread)
+        w[sc.style][nw->labels[i]] = nw->values[i];
+      else if (static_cast<int>(i) < sd.size())
+        w[sc.style][nw->labels[i]] = sd[i];
     }
   }
   return w;

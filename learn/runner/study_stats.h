@@ -1,8 +1,8 @@
 // The one owner of the studies' statistics (simulated participants, and people's answers from
 // `stylecost study --export`): the summaries in metrics.json's layout (means with standard
 // errors, forced-choice fractions) and the tests of stats.json (one-sided Wilcoxon signed-rank
-// tests per participant, binomial tests of the forced choice, Holm's correction). tools/cli/report.py
-// only plots them.
+// tests per participant, binomial tests of the forced choice, Holm's correction).
+// tools/cli/report.py only plots them.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -320,8 +320,7 @@ Sweep LoadSweep(const std::string& path) {
   const SweepAxes ax = ReadAxes(r, root, &s);
   size_t combos = 1;
   for (const auto& g : ax.grid) combos *= g.second.size();
-  if (combos * ax.list.size() > 100000)
-    r.Fail(root, "sweep", "expands to more than 100000 points");
+  if (combos * ax.list.size() > 100000) r.Fail(root, "sweep", "expands to more than 100000 points");
   std::map<std::string, int> names;
   for (const auto& entry : ax.list)
     for (size_t c = 0; c < combos; ++c) {

@@ -1,7 +1,5 @@
 // A sweep's aggregation: sweep_metrics.csv over its complete points (the plots and sweep.html
 // are tools/cli/report.py's).
-#include "learn/runner/sweep.h"
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +16,7 @@
 #include "core/file_util.h"
 #include "learn/fnv.h"
 #include "learn/runner/manifest.h"
+#include "learn/runner/sweep.h"
 #include "tasks/yaml_util.h"
 
 namespace stylecost {

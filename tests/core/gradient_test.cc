@@ -89,7 +89,8 @@ TEST_CASE("Path constraints: Jacobian matches finite differences") {
       const Eigen::VectorXd a = test::RandomConfiguration(w.robot, &rng);
       const Eigen::VectorXd b = test::RandomConfiguration(w.robot, &rng);
       x = StraightLine(a, b, T);
-      for (int t = 1; t + 1 < T; ++t) x.col(t) += 0.1 * test::UniformVector(w.robot.dof(), 100 * T + t);
+      for (int t = 1; t + 1 < T; ++t)
+        x.col(t) += 0.1 * test::UniformVector(w.robot.dof(), 100 * T + t);
       const int D = w.robot.dof();
       VectorFunction f = [&](const Eigen::VectorXd& z, Eigen::MatrixXd* J) {
         Eigen::MatrixXd xx = x;

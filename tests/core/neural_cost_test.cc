@@ -1,19 +1,19 @@
 // core/neural_cost: the MLP's backpropagation and the neural cost's gradient and Gauss-Newton
 // Hessian against finite differences.
+#include "core/neural_cost.h"
+
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include "core/gradient_check.h"
-#include "core/neural_cost.h"
 #include "core/style_features.h"
 #include "tests/core/core_test_util.h"
 #include "tests/core/style_test_util.h"
 
 using namespace stylecost;
 
-using stylecost::test::Robot;
 using stylecost::test::RandomTrajectory;
-
+using stylecost::test::Robot;
 
 TEST_CASE("MLP backpropagation matches finite differences (parameters and inputs, with dropout)") {
   Mlp net({5, 7, 4, 3}, 3);

@@ -1,7 +1,8 @@
 // The planner on a shipped scene's world file (no MuJoCo, no task files).
+#include "core/planning/optimizer.h"
+
 #include <catch2/catch.hpp>
 
-#include "core/planning/optimizer.h"
 #include "tests/core/core_test_util.h"
 
 using namespace stylecost;

@@ -1,19 +1,19 @@
 // core/style_features: the featurized cost's exact gradients and Hessians (the shared
 // finite-difference checker), what the features measure, invariance to rotation about the base.
+#include "core/style_features.h"
+
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include "core/gradient_check.h"
 #include "core/neural_cost.h"
-#include "core/style_features.h"
 #include "tests/core/core_test_util.h"
 #include "tests/core/style_test_util.h"
 
 using namespace stylecost;
 
-using stylecost::test::Robot;
 using stylecost::test::RandomTrajectory;
-
+using stylecost::test::Robot;
 
 TEST_CASE("Featurized cost: gradient and exact Hessian match finite differences") {
   const auto robot = Robot();

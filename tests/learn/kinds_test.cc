@@ -31,12 +31,11 @@ TEST_CASE("The optimizer with each style cost returns collision-free trajectorie
   costs.push_back(MakeFeaturizedStyleCost(
       "hesitant",
       std::make_shared<FeaturizedCost>(
-          robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh,
-          10)));
+          robot, std::vector<std::string>{"radius", "height", "orientation", "velocity"}, wh, 10)));
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(21), scale = Eigen::VectorXd::Ones(21);
   costs.push_back(FindCostKind("neural")->Make(
-      "happy", std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
-                   robot, Mlp({21, 42, 21, 21}, 3), mean, scale))));
+      "happy", std::make_shared<NeuralModel>(
+                   std::make_shared<NeuralCost>(robot, Mlp({21, 42, 21, 21}, 3), mean, scale))));
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = MujocoModel::Load(task.scene_path);

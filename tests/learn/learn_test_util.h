@@ -49,7 +49,8 @@ inline WaypointStates RandomStates(const RobotModel& r, int T, std::mt19937_64* 
 
 // Labels drawn from a Bradley-Terry model of `cost` (lower preferred) with temperature beta.
 inline std::vector<LabeledPair> DrawPairs(const std::function<double(const WaypointStates&)>& cost,
-                                   double beta, int n, const RobotModel& r, std::mt19937_64* rng) {
+                                          double beta, int n, const RobotModel& r,
+                                          std::mt19937_64* rng) {
   std::vector<LabeledPair> out;
   std::uniform_real_distribution<double> u(0, 1);
   for (int i = 0; i < n; ++i) {

@@ -1,4 +1,6 @@
 // learn/posterior: the featurized posterior sampler.
+#include "learn/posterior.h"
+
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
@@ -10,7 +12,6 @@
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
-#include "learn/posterior.h"
 #include "learn/query_selection.h"
 #include "learn/trainer.h"
 #include "tests/learn/learn_test_util.h"

@@ -1,4 +1,6 @@
 // learn/query_selection and the strategies' registry: information gain, disagreement.
+#include "learn/query_selection.h"
+
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
@@ -11,7 +13,6 @@
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
 #include "learn/posterior.h"
-#include "learn/query_selection.h"
 #include "learn/trainer.h"
 #include "tests/learn/learn_test_util.h"
 

@@ -25,7 +25,7 @@ namespace {
 
 void RegisterToys() {
   static const bool once = [] {
-    RegisterCostKind(test::MakeToyHeightKind());          // the kind's registry line
+    RegisterCostKind(test::MakeToyHeightKind());             // the kind's registry line
     RegisterQueryStrategy(test::MakeUncertaintyStrategy());  // the strategy's registry line
     return true;
   }();
@@ -90,8 +90,8 @@ output:
   o.out = (d / "run").string();
   const RunSummary s = RunExperiment(c, o);
   CHECK(s.plans_failed == 0);
-  const auto robot = std::make_shared<RobotModel>(
-      MujocoModel::Load(test::ScenePath("handover"))->world().robot);
+  const auto robot =
+      std::make_shared<RobotModel>(MujocoModel::Load(test::ScenePath("handover"))->world().robot);
   const StyleCost cost = LoadStyleCost((d / "run/costs/sad_toy_height.cost.json").string(), robot);
   CHECK(cost.kind_name() == "toy_height");
   // The simulated sad rater prefers the lower hand: the vote makes height costly.
@@ -109,13 +109,12 @@ output:
   CHECK(m.contains("featurized_weights"));
   // A file naming a kind or strategy nobody registered fails at its line.
   const std::string bad = test::WriteText(
-      d, "bad.yaml",
-      ReadFile(yaml).replace(ReadFile(yaml).find("uncertainty"), 11, "certainty"));
-  CHECK_THROWS_WITH(LoadExperiment(test::WriteText(
-                        d, "neg.yaml",
-                        ReadFile(yaml).replace(ReadFile(yaml).find("magnitude: 2"), 12,
-                                               "magnitude: -2"))),
-                    Catch::Contains("neg.yaml:13: toy_height.magnitude: expected a positive"));
+      d, "bad.yaml", ReadFile(yaml).replace(ReadFile(yaml).find("uncertainty"), 11, "certainty"));
+  CHECK_THROWS_WITH(
+      LoadExperiment(test::WriteText(
+          d, "neg.yaml",
+          ReadFile(yaml).replace(ReadFile(yaml).find("magnitude: 2"), 12, "magnitude: -2"))),
+      Catch::Contains("neg.yaml:13: toy_height.magnitude: expected a positive"));
   CHECK_THROWS_WITH(LoadExperiment(bad),
                     Catch::Contains("bad.yaml:10: queries.toy_height_strategy: expected one of "
                                     "random, information_gain, disagreement, uncertainty"));
@@ -126,8 +125,8 @@ TEST_CASE("A toy cost kind and query strategy train through stylecost train") {
   const fs::path d = test::TempDir("stylecost_registry_cli");
   const std::string out = (d / "toy.json").string();
   REQUIRE(RunCli({"train", "--style", "happy", "--cost", "toy_height", "--queries", "uncertainty",
-                  "--labels", "8", "--candidates", "12", "--toy-height-magnitude", "0.5",
-                  "--tasks", "handover", "-o", out}) == 0);
+                  "--labels", "8", "--candidates", "12", "--toy-height-magnitude", "0.5", "--tasks",
+                  "handover", "-o", out}) == 0);
   const nlohmann::json j = ReadJsonFile(out);
   CHECK(j["kind"] == "toy_height");
   CHECK(j["training"]["queries"] == "uncertainty");

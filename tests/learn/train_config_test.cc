@@ -13,7 +13,7 @@ TEST_CASE("TrainConfig: defaults valid, and every cross-field rule names its key
   TrainConfig c;
   CHECK(c.Validate().empty());
   CHECK(c.StrategyName() == "information_gain");  // the featurized kind's default
-  c.kind = "nn";                                    // an alias
+  c.kind = "nn";                                  // an alias
   CHECK(c.Kind().name() == "neural");
   CHECK(c.StrategyName() == "random");
   CHECK(c.Validate().empty());
@@ -27,8 +27,8 @@ TEST_CASE("TrainConfig: defaults valid, and every cross-field rule names its key
   CHECK(c.Validate().empty());
   c = TrainConfig();
   c.queries.candidates = 7;  // 4 instances need 8
-  CHECK(c.Validate().rfind("queries.candidates: expected at least 2 motions per pool instance", 0) ==
-        0);
+  CHECK(c.Validate().rfind("queries.candidates: expected at least 2 motions per pool instance",
+                           0) == 0);
   c = TrainConfig();
   c.features = {"height", "elegance"};
   CHECK(c.Validate().rfind("features[1]: ", 0) == 0);

@@ -1,4 +1,6 @@
 // learn/trainer: the learning loop, its label log, cost files and errors.
+#include "learn/trainer.h"
+
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
@@ -12,7 +14,6 @@
 #include "learn/linear_rater.h"
 #include "learn/posterior.h"
 #include "learn/query_selection.h"
-#include "learn/trainer.h"
 #include "tests/learn/learn_test_util.h"
 
 using namespace stylecost;

@@ -13,10 +13,10 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
+#include "learn/styles.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
 #include "tools/cli/command_util.h"
-#include "learn/styles.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/subcommand.h"
 
@@ -324,8 +324,8 @@ int RunBenchLearn(const BenchLearnArgs& a) {
           std::fprintf(stderr, "training a %s %s cost (%d simulated labels, seed %llu)...\n",
                        kind.c_str(), style.c_str(), a.labels,
                        static_cast<unsigned long long>(o.config.seed));
-          costs.push_back({kind + " " + style + " (" + std::to_string(a.labels) +
-                               " labels, seed " + std::to_string(o.config.seed) + ")",
+          costs.push_back({kind + " " + style + " (" + std::to_string(a.labels) + " labels, seed " +
+                               std::to_string(o.config.seed) + ")",
                            TrainStyleCost(o, scenes, &rater).cost});
           if (!a.save_costs.empty()) {
             std::filesystem::create_directories(a.save_costs);

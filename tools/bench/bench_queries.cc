@@ -22,14 +22,14 @@
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
-#include "learn/styles.h"
 #include "learn/runner/job_pool.h"
+#include "learn/styles.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
 #include "tools/cli/command_util.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/subcommand.h"
 #include "tools/cli/report_script.h"
+#include "tools/cli/subcommand.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

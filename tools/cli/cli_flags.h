@@ -73,8 +73,8 @@ class CliFlags {
     sub.Visit(in);
   }
   // Fields a file reads by hand have no flag.
-  void Custom(const char*, const std::function<void(const YamlReader&, const YAML::Node&,
-                                                    const std::string&)>&,
+  void Custom(const char*,
+              const std::function<void(const YamlReader&, const YAML::Node&, const std::string&)>&,
               const std::function<nlohmann::json()>& = nullptr) {}
   void Require(const char*) const {}
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "learn/style_cost.h"
 #include "learn/query_pool.h"
+#include "learn/style_cost.h"
 
 namespace stylecost {
 

@@ -261,13 +261,15 @@ int RunExperimentCommand(const RunArgs& a) {
     if (!ro.video) throw InputError("--video: expected off, fast or study, got '" + a.video + "'");
   }
   const RunSummary s = RunExperiment(c, ro);
-  if (c.output.plots || c.output.report) {  // plots and report.html: tools/cli/report.py (matplotlib)
+  if (c.output.plots ||
+      c.output.report) {  // plots and report.html: tools/cli/report.py (matplotlib)
     std::string out;
     const auto files = RunReportScript(s.out_dir, c.output.plots, c.output.report, &out);
     if (files)
       AddToManifest(s.out_dir, *files);
     else
-      std::fprintf(stderr, "warning: plots and report failed (tools/cli/report.py): %s\n", out.c_str());
+      std::fprintf(stderr, "warning: plots and report failed (tools/cli/report.py): %s\n",
+                   out.c_str());
   }
   std::printf(
       "experiment %s: done in %.1f s; %d labels asked, %d taken from earlier label logs; "

@@ -16,8 +16,7 @@ std::optional<std::vector<std::string>> ReportPy(const std::vector<std::string>&
                                                  std::string* output) {
   const std::string script = std::string(STYLECOST_SOURCE_DIR) + "/tools/cli/report.py";
   // Debian's interpreter, where python3-matplotlib is installed.
-  const std::string python =
-      PathExists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python = PathExists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::vector<std::string> argv{python, script};
   argv.insert(argv.end(), args.begin(), args.end());
   const ProgramRun run = RunProgram(argv, true);

@@ -91,8 +91,7 @@ Subcommand AddSweep(CLI::App* app) {
       "per point in DIR, then run them locally or as a Slurm array");
   c->add_option("sweep_file", sweep->file, "Sweep YAML (experiments/sweeps/paper_seeds.yaml)")
       ->required();
-  c->add_option("-o,--out", sweep->out, "Sweep directory (points/, runs/, sweep.json)")
-      ->required();
+  c->add_option("-o,--out", sweep->out, "Sweep directory (points/, runs/, sweep.json)")->required();
   c->add_flag("--local", sweep->local, "Run the unfinished points here, then aggregate");
   c->add_option("-j,--parallel", sweep->parallel, "--local: points at once")
       ->check(CLI::Range(1, 256));

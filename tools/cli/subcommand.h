@@ -13,8 +13,8 @@
 namespace stylecost {
 
 struct Subcommand {
-  CLI::App* app = nullptr;    // parsed options
-  std::function<int()> run;   // the exit code
+  CLI::App* app = nullptr;   // parsed options
+  std::function<int()> run;  // the exit code
 };
 using AddSubcommand = Subcommand (*)(CLI::App* program);
 

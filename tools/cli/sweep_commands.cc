@@ -113,8 +113,9 @@ int RunLocal(const SweepArgs& a, const std::string& dir, const json& m) {
           dup2(fd, 2);
           close(fd);
         }
-        const std::vector<std::string> args{program, "run", "--sweep", dir, "--index",
-                                            std::to_string(i), "--jobs", std::to_string(jobs)};
+        const std::vector<std::string> args{
+            program,           "run",    "--sweep",           dir, "--index",
+            std::to_string(i), "--jobs", std::to_string(jobs)};
         std::vector<char*> argv;
         for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
         argv.push_back(nullptr);

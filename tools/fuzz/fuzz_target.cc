@@ -1,5 +1,5 @@
-// libFuzzer harnesses, one per input format (tools/fuzz/README.md). Built by tools/fuzz/fuzz.sh with
-// clang and -fsanitize=fuzzer,address; STYLECOST_FUZZ_TARGET selects the format:
+// libFuzzer harnesses, one per input format (tools/fuzz/README.md). Built by tools/fuzz/fuzz.sh
+// with clang and -fsanitize=fuzzer,address; STYLECOST_FUZZ_TARGET selects the format:
 //   1 task YAML, 2 experiment YAML, 3 trajectory JSON, 4 cost JSON, 5 MJCF scene, 6 label log,
 //   7 HTTP request to the labeling server, 8 sweep YAML.
 // The input is written to a file (the loaders take paths, as the program does) and loaded. What

@@ -14,9 +14,9 @@
 #include "learn/runner/experiment.h"
 #include "learn/runner/manifest.h"
 #include "learn/trainer.h"
+#include "tools/cli/report_script.h"
 #include "tools/python/bindings.h"
 #include "tools/python/py_config.h"
-#include "tools/cli/report_script.h"
 
 namespace stylecost::bindings {
 namespace fs = std::filesystem;

@@ -55,7 +55,8 @@ class PyKwargsIn {
   void operator()(const char* key, uint64_t& v) {
     if (!Take(key)) return;
     const py::handle h = d_[key];
-    if (py::isinstance<py::bool_>(h) || !py::isinstance<py::int_>(h) || h.cast<py::int_>() < py::int_(0))
+    if (py::isinstance<py::bool_>(h) || !py::isinstance<py::int_>(h) ||
+        h.cast<py::int_>() < py::int_(0))
       throw py::type_error(Name(key) + ": expected an integer >= 0");
     v = h.cast<uint64_t>();
   }

@@ -1,5 +1,7 @@
 // learn/people/human_study: the study design (pages, counterbalancing, answer checks). The pages
 // themselves are tested in Chromium by tests/web/web_test.py.
+#include "learn/people/human_study.h"
+
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
@@ -9,7 +11,6 @@
 #include <set>
 
 #include "core/error.h"
-#include "learn/people/human_study.h"
 #include "learn/people/label_db.h"
 #include "tests/learn/people/people_test_util.h"
 #include "tests/test_util.h"
@@ -17,7 +18,6 @@
 using namespace stylecost;
 namespace fs = std::filesystem;
 using nlohmann::json;
-
 
 TEST_CASE("study plans: every page once, shuffled, positions counterbalanced") {
   const StudyDesign d = test::Design();

@@ -1,5 +1,7 @@
 // learn/people/label_db: the run's SQLite store (queries, leases, answers, undo, use for
 // learning, study participants' pages).
+#include "learn/people/label_db.h"
+
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
@@ -10,14 +12,12 @@
 
 #include "core/error.h"
 #include "learn/people/human_study.h"
-#include "learn/people/label_db.h"
 #include "tests/learn/people/people_test_util.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
 using nlohmann::json;
-
 
 TEST_CASE("label database: leases, answers, undo and use for learning") {
   const fs::path dir = test::TempDir("stylecost_label_db");

@@ -1,7 +1,5 @@
 // learn/runner/experiment_config: experiment files, their defaults, errors at file:line and key,
 // and the resolved configuration.
-#include "learn/runner/experiment.h"
-
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
@@ -13,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "learn/runner/experiment.h"
 #include "learn/trainer.h"
 #include "tests/learn/runner/experiment_test_util.h"
 #include "tests/test_util.h"
@@ -22,7 +21,6 @@ using namespace stylecost;
 namespace fs = std::filesystem;
 
 using namespace stylecost::test;
-
 
 TEST_CASE("experiment files: defaults and the shipped experiments load") {
   const fs::path d = test::TempDir("stylecost_experiment_ok");
@@ -60,8 +58,9 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
              Catch::Contains("bad.yaml:16: colour: unknown key"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nbatch: four")),
              Catch::Contains("bad.yaml:3: batch: expected an integer, got 'four'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
-             Catch::Contains("bad.yaml:7: styles[0].labels: expected an integer in [1, 100000], got -3"));
+  CHECK_THAT(
+      ConfigError(Replace(kSmall, "labels: 8", "labels: -3")),
+      Catch::Contains("bad.yaml:7: styles[0].labels: expected an integer in [1, 100000], got -3"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nT: 2")),
              Catch::Contains("bad.yaml:3: T: expected an integer in [3, 1000], got 2"));
   CHECK_THAT(ConfigError(Replace(kSmall, "  - task: handover",

@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 
 using namespace stylecost::test;
 
-
 TEST_CASE(
     "a small experiment: both learned costs beat SSD in the simulated Study 1, and the manifest "
     "lists every file") {

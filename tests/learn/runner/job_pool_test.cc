@@ -1,4 +1,6 @@
 // learn/runner/job_pool: jobs in their own processes, typed failures, the watched process.
+#include "learn/runner/job_pool.h"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -11,7 +13,6 @@
 #include "core/file_util.h"
 #include "learn/queries.h"
 #include "learn/raters.h"
-#include "learn/runner/job_pool.h"
 #include "learn/runner/run_dir.h"
 #include "tests/test_util.h"
 

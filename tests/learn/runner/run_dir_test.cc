@@ -1,4 +1,7 @@
-// learn/runner/run_dir: a run directory, new, resumed by fingerprint, refused for another configuration.
+// learn/runner/run_dir: a run directory, new, resumed by fingerprint, refused for another
+// configuration.
+#include "learn/runner/run_dir.h"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -11,7 +14,6 @@
 #include "learn/queries.h"
 #include "learn/raters.h"
 #include "learn/runner/job_pool.h"
-#include "learn/runner/run_dir.h"
 #include "tests/test_util.h"
 
 namespace stylecost {

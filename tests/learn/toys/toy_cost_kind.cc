@@ -2,10 +2,9 @@
 // height with w = +magnitude or -magnitude by a vote of the labels (the preferred motion higher
 // or lower). Its one option, magnitude, is read from experiment files (toy_height:
 // {magnitude: 2}), flags (--toy-height-magnitude) and Python like the shipped kinds' options.
-#include "tests/learn/toys/toys.h"
-
 #include "core/style_features.h"
 #include "learn/train_config.h"
+#include "tests/learn/toys/toys.h"
 
 namespace stylecost::test {
 namespace {

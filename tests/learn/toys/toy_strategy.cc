@@ -12,8 +12,7 @@ namespace {
 class UncertaintyStrategy final : public QueryStrategy {
  public:
   std::string name() const override { return "uncertainty"; }
-  std::vector<int> Select(const Eigen::MatrixXd& P, int want,
-                          std::vector<double>*) const override {
+  std::vector<int> Select(const Eigen::MatrixXd& P, int want, std::vector<double>*) const override {
     std::vector<int> rows(P.rows());
     std::iota(rows.begin(), rows.end(), 0);
     std::stable_sort(rows.begin(), rows.end(), [&](int a, int b) {

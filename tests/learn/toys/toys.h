@@ -9,7 +9,7 @@
 
 namespace stylecost::test {
 
-std::shared_ptr<const LearnedCostKind> MakeToyHeightKind();   // "toy_height"
+std::shared_ptr<const LearnedCostKind> MakeToyHeightKind();      // "toy_height"
 std::shared_ptr<const QueryStrategy> MakeUncertaintyStrategy();  // "uncertainty"
 
 }  // namespace stylecost::test
