@@ -12,7 +12,7 @@
 using namespace stylecost;
 namespace fs = std::filesystem;
 
-TEST_CASE("Label log: answers read back by query id; a torn last line is cut off the file") {
+TEST_CASE("Label log: answers read back by query id, a torn last line cut off the file") {
   const fs::path d = test::TempDir("stylecost_label_log");
   const std::string log = (d / "labels.jsonl").string();
   {
