@@ -151,11 +151,13 @@ Eigen::MatrixXd Mlp::InputJacobian(const Eigen::Ref<const Eigen::VectorXd>& z) c
   return J;
 }
 
-int NeuralInputSize(int D, int context) { return context * D + 7; }
+int NeuralInputSize(int D, int context, bool motion) {
+  return context * D + 7 + (motion ? kMotionContextSize : 0);
+}
 
-Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context) {
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context, bool motion) {
   const int D = s.D(), T = s.T();
-  Eigen::MatrixXd in(NeuralInputSize(D, context), T);
+  Eigen::MatrixXd in(NeuralInputSize(D, context, motion), T);
   const int c = context * D;
   for (int t = 0; t < T; ++t) {
     for (int k = 0; k < context; ++k) in.col(t).segment(k * D, D) = s.q.col(std::max(t - k, 0));
@@ -163,25 +165,31 @@ Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context) {
     in.col(t).segment(c + 1, 3) = s.position.col(t);
     in.col(t).segment(c + 4, 3) = s.direction.col(t);
   }
+  if (motion) in.bottomRows(kMotionContextSize) = MotionContextValues(s);
   return in;
 }
 
 NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
-                       Eigen::VectorXd input_scale, double output_scale)
+                       Eigen::VectorXd input_scale, double output_scale, bool motion)
     : robot_(std::move(robot)),
       mlp_(std::move(mlp)),
       mean_(std::move(input_mean)),
       scale_(std::move(input_scale)),
-      out_scale_(output_scale) {
+      out_scale_(output_scale),
+      motion_(motion) {
   if (!(out_scale_ > 0) || !std::isfinite(out_scale_))
     throw InputError("neural cost: the output scale must be positive and finite");
   const int D = robot_->dof();
-  if (mlp_.num_layers() >= 1 && mlp_.inputs() == NeuralInputSize(D, 3)) context_ = 3;
-  const int n = NeuralInputSize(D, context_);
-  if (mlp_.num_layers() < 1 || mlp_.inputs() != n)
+  if (mlp_.num_layers() >= 1 && mlp_.inputs() == NeuralInputSize(D, 3, motion_)) context_ = 3;
+  const int n = NeuralInputSize(D, context_, motion_);
+  if (mlp_.num_layers() < 1 || mlp_.inputs() != n) {
+    const std::string extra = motion_ ? " + " + std::to_string(kMotionContextSize) : "";
     throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
-                     " inputs; this arm needs 2 D + 7 = " + std::to_string(n) + " (or 3 D + 7 = " +
-                     std::to_string(NeuralInputSize(D, 3)) + " with context 3)");
+                     " inputs; this arm needs 2 D + 7" + extra + " = " +
+                     std::to_string(NeuralInputSize(D, 2, motion_)) + " (or 3 D + 7" + extra +
+                     " = " + std::to_string(NeuralInputSize(D, 3, motion_)) +
+                     " with context 3)" + (motion_ ? " with motion inputs" : ""));
+  }
   if (mean_.size() != n || scale_.size() != n)
     throw InputError("neural cost: input normalization must have " + std::to_string(n) +
                      " entries");
@@ -195,11 +203,12 @@ std::string NeuralCost::Describe() const {
   for (size_t i = 0; i < mlp_.sizes().size(); ++i) os << (i ? "-" : "") << mlp_.sizes()[i];
   os << ")";
   if (context_ != 2) os << " context " << context_;
+  if (motion_) os << " motion inputs";
   return os.str();
 }
 
 Eigen::MatrixXd NeuralCost::Normalized(const WaypointStates& s) const {
-  Eigen::MatrixXd z = NeuralInputs(s, context_);
+  Eigen::MatrixXd z = NeuralInputs(s, context_, motion_);
   z.colwise() -= mean_;
   z.array().colwise() /= scale_.array();
   return z;
@@ -219,9 +228,15 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
   Eigen::MatrixXd din = mlp_.Backward(cache, 2 * out_scale_ * y, nullptr);
   din.array().colwise() /= scale_.array();
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
-  const int D = s.D(), c = context_ * D;
-  for (int t = 0; t < s.T(); ++t) {
-    grad->col(t) += g.Jp[t].transpose() * din.col(t).segment(c + 1, 3) +
+  const int D = s.D(), T = s.T(), c = context_ * D;
+  Eigen::Matrix3Xd dpos = din.middleRows(c + 1, 3);
+  if (motion_) {  // through the motion context (dense: its normalizers see every step)
+    Eigen::MatrixXd dq = Eigen::MatrixXd::Zero(D, T);
+    MotionContextBackward(ComputeMotionContext(s), din.bottomRows(kMotionContextSize), &dpos, &dq);
+    *grad += dq;
+  }
+  for (int t = 0; t < T; ++t) {
+    grad->col(t) += g.Jp[t].transpose() * dpos.col(t) +
                     g.Jd[t].transpose() * din.col(t).segment(c + 4, 3);
     for (int k = 0; k < context_; ++k)
       grad->col(std::max(t - k, 0)) += din.col(t).segment(k * D, D);
@@ -229,10 +244,11 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
   return out_scale_ * y.squaredNorm();
 }
 
-void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, std::vector<Eigen::MatrixXd>* Dk,
+void NeuralCost::InputDerivatives(const FeatureGeometry& g, const MotionContext& mc, int t,
+                                  std::vector<Eigen::MatrixXd>* Dk,
                                   std::vector<int>* waypoints) const {
   const int D = robot_->dof();
-  const int n = NeuralInputSize(D, context_), c = context_ * D;
+  const int n = NeuralInputSize(D, context_, motion_), c = context_ * D;
   Dk->assign(context_, Eigen::MatrixXd::Zero(n, D));
   waypoints->resize(context_);
   for (int k = 0; k < context_; ++k) {
@@ -243,6 +259,11 @@ void NeuralCost::InputDerivatives(const FeatureGeometry& g, int t, std::vector<E
   }
   (*Dk)[0].middleRows(c + 1, 3) = g.Jp[t];
   (*Dk)[0].middleRows(c + 4, 3) = g.Jd[t];
+  if (motion_ && t >= 1) {  // normalizers held fixed (header)
+    const LocalMotionJacobian J = LocalMotionJacobians(mc, t);
+    for (int k = 0; k < 2; ++k)
+      (*Dk)[k].bottomRows(kMotionContextSize) += J.dp[k] * g.Jp[t - k] + J.dq[k];
+  }
 }
 
 void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
@@ -251,13 +272,14 @@ void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double
   const WaypointStates s = KinematicStates(*robot_, x, &kin);
   const Eigen::MatrixXd z = Normalized(s);
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
+  const MotionContext mc = motion_ ? ComputeMotionContext(s) : MotionContext{};
   std::vector<Eigen::MatrixXd> Dk, J(context_);
   std::vector<int> w;
   const Eigen::VectorXd inv_scale = scale_.cwiseInverse();
   const double c = 2 * weight * out_scale_;
   for (int t = 0; t < s.T(); ++t) {
     const Eigen::MatrixXd Jin = mlp_.InputJacobian(z.col(t)) * inv_scale.asDiagonal();
-    InputDerivatives(g, t, &Dk, &w);
+    InputDerivatives(g, mc, t, &Dk, &w);
     const int lags = std::min(context_, t + 1);  // distinct waypoints t, t-1, ... >= 0
     for (int k = 0; k < lags; ++k) J[k] = Jin * Dk[k];
     for (int k = 0; k < lags; ++k) {

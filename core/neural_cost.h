@@ -12,6 +12,12 @@
 // x[t] and x[t-2], outside the block-tridiagonal band; the band keeps the PSD upper bound
 // J^T J + (J_t - J_{t-2})^T (J_t - J_{t-2}) restricted to it: the (t, t-2) cross term
 // J_t^T J_{t-2} + J_{t-2}^T J_t is replaced by J_t^T J_t + J_{t-2}^T J_{t-2} on the diagonal.
+// Motion inputs (an extension, issue 25; `neural.inputs: motion`): in_t also holds the step's
+// motion context (core/motion_context.h: its hand and joint step, each over the motion's smooth
+// peak and its mean, the fraction of the path done, the previous step's peak ratio), 8 more
+// inputs after the paper's. They depend on the whole motion, so the gradient is dense (exact);
+// the Gauss-Newton Hessian holds the normalizers fixed (LocalMotionJacobians), which keeps it
+// PSD and block-tridiagonal ("frozen-context Gauss-Newton").
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +28,7 @@
 
 #include "core/cost.h"
 #include "core/kinematics.h"
+#include "core/motion_context.h"
 #include "core/style_features.h"
 
 namespace stylecost {
@@ -66,20 +73,22 @@ class Mlp {
   std::vector<Eigen::VectorXd> b_;
 };
 
-// Builds the raw network inputs in_t (context D + 7 rows, one column per waypoint) from states.
-// context: waypoints per input, 2 (the paper's: x[t], x[t-1]) or 3 (adds x[t-2]).
-Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context = 2);
-int NeuralInputSize(int D, int context = 2);
+// Builds the raw network inputs in_t (context D + 7 rows, + kMotionContextSize with motion; one
+// column per waypoint) from states. context: waypoints per input, 2 (the paper's: x[t], x[t-1])
+// or 3 (adds x[t-2]).
+Eigen::MatrixXd NeuralInputs(const WaypointStates& s, int context = 2, bool motion = false);
+int NeuralInputSize(int D, int context = 2, bool motion = false);
 
 class NeuralCost final : public Cost {
  public:
-  // Throws InputError when sizes do not fit (mlp inputs not 2 D + 7 or 3 D + 7, mean/scale
-  // sizes).
+  // Throws InputError when sizes do not fit (mlp inputs not 2 D + 7 or 3 D + 7, plus
+  // kMotionContextSize with motion inputs; mean/scale sizes).
   // C = output_scale * sum_t ||y_t||^2 (output_scale > 0 sets the trade-off with SSD).
   NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::VectorXd input_mean,
-             Eigen::VectorXd input_scale, double output_scale = 1.0);
+             Eigen::VectorXd input_scale, double output_scale = 1.0, bool motion = false);
   double output_scale() const { return out_scale_; }
   int context() const { return context_; }  // waypoints per input, 2 or 3
+  bool motion() const { return motion_; }    // the motion-context inputs follow the paper's
   const Mlp& mlp() const { return mlp_; }
   const Eigen::VectorXd& input_mean() const { return mean_; }
   const Eigen::VectorXd& input_scale() const { return scale_; }
@@ -98,13 +107,15 @@ class NeuralCost final : public Cost {
   // d in_t / d x[t - k] (inputs x D, unnormalized) for k = 0 .. context - 1, each lag that
   // clamps to the same waypoint (x[-1] = x[0]) summed into the first of them; *waypoints the
   // waypoint of each entry (Dk[k] is zero for a merged lag).
-  void InputDerivatives(const FeatureGeometry& g, int t, std::vector<Eigen::MatrixXd>* Dk,
-                        std::vector<int>* waypoints) const;
+  // mc: the motion context (motion inputs only), its normalizers held fixed.
+  void InputDerivatives(const FeatureGeometry& g, const MotionContext& mc, int t,
+                        std::vector<Eigen::MatrixXd>* Dk, std::vector<int>* waypoints) const;
   std::shared_ptr<const RobotModel> robot_;
   Mlp mlp_;
   Eigen::VectorXd mean_, scale_;
   double out_scale_ = 1.0;
   int context_ = 2;
+  bool motion_ = false;
 };
 
 }  // namespace stylecost

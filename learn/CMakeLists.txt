@@ -3,7 +3,7 @@
 # loop are learn/people, the experiment runner is learn/runner.
 # Cost kinds (kinds/) and query strategies (strategies/) are one file each plus a registry line
 # (cost_kind.cc, query_strategy.cc).
-add_library(stylecost_learn cost_kind.cc kinds/featurized.cc kinds/neural.cc
+add_library(stylecost_learn cost_kind.cc kinds/featurized.cc kinds/neural.cc kinds/trajectory.cc
                             query_strategy.cc strategies/random.cc
                             strategies/information_gain.cc strategies/disagreement.cc
                             style_cost.cc styles.cc train_config.cc linear_rater.cc

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
+#include "learn/kinds/trajectory.h"
 
 namespace stylecost {
 namespace {
@@ -21,6 +22,7 @@ Registry& Kinds() {
     // The built-in kinds, one line each.
     reg->kinds.push_back(MakeFeaturizedKind());
     reg->kinds.push_back(MakeNeuralKind());
+    reg->kinds.push_back(MakeTrajectoryKind());
     return reg;
   }();
   return *r;

@@ -134,12 +134,13 @@ std::vector<NeuralItem> AugmentedItems(const std::vector<LabeledPair>& pairs,
   std::vector<NeuralItem> items;
   std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
   for (const LabeledPair& p : pairs) {
-    items.push_back(
-        {NeuralInputs(p.a, o.context), NeuralInputs(p.b, o.context), LabelOf(p.choice)});
+    items.push_back({NeuralInputs(p.a, o.context, o.motion()),
+                     NeuralInputs(p.b, o.context, o.motion()), LabelOf(p.choice)});
     for (int r = 0; r < o.rotations; ++r) {
       const double th = angle(*rng);
-      items.push_back({NeuralInputs(RotateAboutBase(p.a, th), o.context),
-                       NeuralInputs(RotateAboutBase(p.b, th), o.context), LabelOf(p.choice)});
+      items.push_back({NeuralInputs(RotateAboutBase(p.a, th), o.context, o.motion()),
+                       NeuralInputs(RotateAboutBase(p.b, th), o.context, o.motion()),
+                       LabelOf(p.choice)});
     }
   }
   return items;
@@ -247,8 +248,8 @@ double OutputScale(const NeuralCost& raw, const std::vector<LabeledPair>& pairs)
 
 }  // namespace
 
-Eigen::MatrixXd DifferenceInputMap(int D, int context) {
-  const int n = NeuralInputSize(D, context);
+Eigen::MatrixXd DifferenceInputMap(int D, int context, bool motion) {
+  const int n = NeuralInputSize(D, context, motion);
   Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(D, D);
   M.block(D, 0, D, D) = I;  // x[t] - x[t-1]
@@ -279,9 +280,11 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
   std::mt19937_64 rng(o.seed);
   if (o.context != 2 && o.context != 3)
     throw InputError("neural training: context must be 2 (the paper's) or 3");
-  const int nin = NeuralInputSize(robot->dof(), o.context);
+  if (o.inputs != "paper" && o.inputs != "motion")
+    throw InputError("neural training: inputs must be paper or motion, got '" + o.inputs + "'");
+  const int nin = NeuralInputSize(robot->dof(), o.context, o.motion());
   std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
-  const Eigen::MatrixXd M = DifferenceInputMap(robot->dof(), o.context);
+  const Eigen::MatrixXd M = DifferenceInputMap(robot->dof(), o.context, o.motion());
   if (o.differences)
     for (NeuralItem& it : items) {
       it.a = M * it.a;
@@ -305,7 +308,9 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
     mean = Eigen::VectorXd::Zero(nin);
     scale = Eigen::VectorXd::Ones(nin);
   }
-  NeuralCost cost(robot, net, mean, scale, OutputScale(NeuralCost(robot, net, mean, scale), pairs));
+  const bool mo = o.motion();
+  NeuralCost cost(robot, net, mean, scale,
+                  OutputScale(NeuralCost(robot, net, mean, scale, 1.0, mo), pairs), mo);
   if (report) {
     report->iterations = o.steps;
     report->loss = last_loss;

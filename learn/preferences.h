@@ -70,6 +70,12 @@ struct NeuralTrainOptions {
   // file format. It changes what is easy to learn (and what weight decay shrinks): steps and
   // changes of speed get inputs of their own scale.
   bool differences = false;
+  // What each step's network reads: "paper" (x[t], x[t-1], t / (T - 1), the hand's position and
+  // pointing direction) or "motion" (those and the step's motion context: its hand and joint
+  // step over the motion's peak and mean, the fraction of the path done; core/motion_context.h),
+  // so that a sum over steps can judge pauses and surges relative to the motion's own pace.
+  std::string inputs = "paper";
+  bool motion() const { return inputs == "motion"; }
   uint64_t seed = 1;  // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
@@ -86,11 +92,13 @@ struct NeuralTrainOptions {
     v("output_bias", output_bias);
     v("context", context, Rule::Range(2, 3));
     v("differences", differences);
+    v.OneOf("inputs", inputs, {"paper", "motion"});
   }
 };
 
-// The linear map from the raw inputs (NeuralInputs) to the difference inputs (n x n).
-Eigen::MatrixXd DifferenceInputMap(int D, int context);
+// The linear map from the raw inputs (NeuralInputs) to the difference inputs (n x n; the motion
+// inputs, when there, pass through).
+Eigen::MatrixXd DifferenceInputMap(int D, int context, bool motion = false);
 // Folds z = (M in - mean) / scale into the first layer, so that the returned network on raw
 // inputs `in` (normalization mean 0, scale 1) computes what `net` computed on z.
 Mlp FoldInputMap(const Mlp& net, const Eigen::MatrixXd& M, const Eigen::VectorXd& mean,

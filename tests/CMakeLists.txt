@@ -4,7 +4,7 @@ include(Catch)
 add_executable(stylecost_core_tests
   core/cost_test.cc core/style_features_test.cc core/neural_cost_test.cc core/kinematics_test.cc
   core/gradient_test.cc core/collision_test.cc core/optimizer_test.cc core/process_test.cc
-  core/interpolation_test.cc)
+  core/interpolation_test.cc core/motion_context_test.cc)
 if(TARGET stylecost_planning)
   get_target_property(_kkt stylecost_planning INTERFACE_COMPILE_DEFINITIONS)
   if("${_kkt}" MATCHES "STYLECOST_CONDENSED_KKT")

@@ -61,7 +61,9 @@ class NeuralKind final : public LearnedCostKind {
     (*j)["input_mean"] = Vec(n.input_mean());
     (*j)["input_scale"] = Vec(n.input_scale());
     (*j)["output_scale"] = n.output_scale();
-    (*j)["inputs"] = "x[t], x[t-1], t/(T-1), ee position (m), ee pointing direction";
+    (*j)["inputs"] = std::string("x[t], x[t-1], t/(T-1), ee position (m), ee pointing direction") +
+                     (n.motion() ? ", motion context (core/motion_context.h)" : "");
+    (*j)["input_set"] = n.motion() ? "motion" : "paper";
   }
 
   std::shared_ptr<const LearnedModel> Load(const CostFileFields& in,
@@ -82,8 +84,17 @@ class NeuralKind final : public LearnedCostKind {
     mlp.set_params(p);
     const auto& os = in.Get("output_scale");
     if (!os.is_number()) in.Fail("output_scale", "expected a positive number");
-    return std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
-        robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"), os.get<double>()));
+    // Files written before the motion inputs have no input_set: the paper's.
+    bool motion = false;
+    if (in.Has("input_set")) {
+      const auto& is = in.Get("input_set");
+      if (!is.is_string() || (is != "paper" && is != "motion"))
+        in.Fail("input_set", "expected \"paper\" or \"motion\"");
+      motion = is == "motion";
+    }
+    return std::make_shared<NeuralModel>(
+        std::make_shared<NeuralCost>(robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"),
+                                     os.get<double>(), motion));
   }
 };
 

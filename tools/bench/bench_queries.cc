@@ -22,6 +22,7 @@
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
+#include "learn/raters.h"
 #include "learn/runner/job_pool.h"
 #include "learn/styles.h"
 #include "learn/trainer.h"
@@ -103,9 +104,30 @@ Calibration Calibrate(const std::vector<TrainingScene>& scenes, const std::vecto
 }
 
 struct Run {
-  std::string name, setting, strategy;  // setting: happy_sad, hesitant, or neural/STYLE
+  std::string name, setting, strategy;  // setting: happy_sad, hesitant, or LEARNER/STYLE
   int seed = 0;
 };
+
+bool IsLearnerSetting(const std::string& setting) {
+  return setting.find('/') != std::string::npos;
+}
+
+// A learner of --learners: the cost kind and, for "neural:INPUTS", the network's inputs.
+struct Learner {
+  std::string kind, inputs;
+};
+Learner ParseLearner(const std::string& s) {
+  const size_t colon = s.find(':');
+  Learner l{s.substr(0, colon), colon == std::string::npos ? "" : s.substr(colon + 1)};
+  if (!FindCostKind(l.kind))
+    throw InputError("--learners: expected a cost kind (" + CostKindList() +
+                     ") or neural:paper / neural:motion, got '" + s + "'");
+  if (colon != std::string::npos &&
+      (l.kind != "neural" || (l.inputs != "paper" && l.inputs != "motion")))
+    throw InputError("--learners: only the neural kind takes inputs (neural:paper, neural:motion), "
+                     "got '" + s + "'");
+  return l;
+}
 
 json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   const std::vector<std::string> f = SettingFeatures(run.setting);
@@ -164,8 +186,9 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
           {"curve", curve}};
 }
 
-json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
+json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
   const std::string style = run.setting.substr(run.setting.find('/') + 1);
+  const Learner learner = ParseLearner(run.setting.substr(0, run.setting.find('/')));
   const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
   // Held-out instances (the task files' held_out split, as the runner uses them), put in the
   // scenes' `train` lists for PaperPoolStates.
@@ -192,7 +215,8 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   TrainConfig& c = o.config;
   c = a.base;  // the shared options; then this run's
   c.style = style;
-  c.kind = "neural";
+  c.kind = learner.kind;
+  if (!learner.inputs.empty()) NeuralOptions(c).inputs = learner.inputs;
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
   c.model_seed = s ^ 0x9e37ULL;
@@ -221,6 +245,8 @@ json NeuralRun(const BenchQueriesArgs& a, const Run& run) {
   });
   return {{"name", run.name},
           {"setting", run.setting},
+          {"kind", learner.kind},
+          {"inputs", learner.kind == "neural" ? NeuralOptions(c).inputs : ""},
           {"strategy", run.strategy},
           {"seed", run.seed},
           {"heldout_pairs", hp.size()},
@@ -282,7 +308,9 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                    {"output_init", NeuralOptions(a.base).output_init},
                    {"output_bias", NeuralOptions(a.base).output_bias},
                    {"context", NeuralOptions(a.base).context},
-                   {"differences", NeuralOptions(a.base).differences}}},
+                   {"differences", NeuralOptions(a.base).differences},
+                   {"inputs", NeuralOptions(a.base).inputs}}},
+                 {"learners", a.learners},
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {
@@ -305,11 +333,21 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     for (const std::string& q : a.strategies)
       for (int i = 0; i < a.seeds; ++i)
         runs.push_back({s + "-" + q + "-" + std::to_string(i), s, q, i});
-  for (const std::string& style : BuiltinStyleNames())
-    for (const std::string& q : a.neural_strategies)
-      for (int i = 0; i < a.neural_seeds; ++i)
-        runs.push_back(
-            {"neural-" + style + "-" + q + "-" + std::to_string(i), "neural/" + style, q, i});
+  for (const std::string& s : a.neural_styles)
+    if (!HasBuiltinRater(s))
+      throw InputError("--neural-styles: expected built-in styles, got '" + s + "'");
+  for (const std::string& l : a.learners) ParseLearner(l);
+  const std::vector<std::string> styles =
+      a.neural_styles.empty() ? BuiltinStyleNames() : a.neural_styles;
+  for (const std::string& learner : a.learners)
+    for (const std::string& style : styles)
+      for (const std::string& q : a.neural_strategies)
+        for (int i = 0; i < a.neural_seeds; ++i) {
+          std::string tag = learner;  // file names: neural-happy-random-0, neural_motion-...
+          std::replace(tag.begin(), tag.end(), ':', '_');
+          runs.push_back({tag + "-" + style + "-" + q + "-" + std::to_string(i),
+                          learner + "/" + style, q, i});
+        }
   std::vector<PoolJob> jobs;
   std::vector<size_t> todo;
   for (size_t i = 0; i < runs.size(); ++i)
@@ -334,8 +372,8 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       jobs,
       [&](size_t i) {
         const Run& r = runs[todo[i]];
-        const json j = r.setting.rfind("neural/", 0) == 0 ? NeuralRun(a, r)
-                                                          : FeaturizedRun(a, r, beta[r.setting]);
+        const json j = IsLearnerSetting(r.setting) ? LearnerRun(a, r)
+                                                   : FeaturizedRun(a, r, beta[r.setting]);
         WriteFileAtomic(a.out + "/runs/" + r.name + ".json", j.dump(1) + "\n");
       },
       po);
@@ -348,7 +386,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
               "alignment med [p10,p90]", "map med [p10,p90]", "mean_cos med [p10,p90]",
               "select_ms");
   for (const auto& [key, rs] : by) {
-    const bool neural = key.first.rfind("neural/", 0) == 0;
+    const bool neural = IsLearnerSetting(key.first);
     json row = {{"setting", key.first},
                 {"strategy", key.second},
                 {"runs", rs.size()},
@@ -446,6 +484,12 @@ Subcommand AddBenchQueries(CLI::App* app) {
       ->check(CLI::Range(1, 100000));
   bqs->add_option("--neural-strategies", bq->neural_strategies, "Neural query strategies")
       ->delimiter(',');
+  bqs->add_option("--learners", bq->learners,
+                  "Held-out learners side by side: cost kinds, or neural:paper, neural:motion")
+      ->delimiter(',');
+  bqs->add_option("--neural-styles", bq->neural_styles,
+                  "Built-in styles the learners are held out on (default: all)")
+      ->delimiter(',');
   // The training options every run shares, made from TrainConfig's fields and rules (the bounds
   // of experiment files), under the benchmark's own flag names.
   static const CliFlags::Names names{
@@ -475,7 +519,8 @@ Subcommand AddBenchQueries(CLI::App* app) {
        {"neural.output_init", "--output-init"},
        {"neural.output_bias", "--output-bias"},
        {"neural.context", "--context"},
-       {"neural.differences", "--differences"}},
+       {"neural.differences", "--differences"},
+       {"neural.inputs", "--inputs"}},
       {{"queries.candidates", "Active pool: motions per batch"},
        {"queries.instances", "Active pool: instances per batch"},
        {"queries.norm", "Perturbation norm of the paper's variations (rad)"},

@@ -146,6 +146,10 @@ struct BenchQueriesArgs {
   int neural_seeds = 0;
   std::vector<int> neural_budgets{8, 16, 32, 64};
   std::vector<std::string> neural_strategies{"random"};
+  // Learned costs held out against the raters, side by side: a kind ("neural", "trajectory"), or
+  // "neural:paper" / "neural:motion" (the network with those inputs; plain "neural": --inputs).
+  std::vector<std::string> learners{"neural"};
+  std::vector<std::string> neural_styles;  // empty: every built-in style
   // What every run trains with (active pools, the featurized prior, the networks; flags from
   // TrainConfig's fields); each run sets its style, kind, features, labels, strategy and seeds.
   TrainConfig base;
