@@ -2,7 +2,7 @@
 # description and its JSON files. Eigen and nlohmann_json only: no MuJoCo, FCL or Ipopt.
 add_library(stylecost_core
   trajectory.cc cost.cc kinematics.cc interpolation.cc gradient_check.cc file_util.cc
-  trajectory_io.cc style_features.cc motion_context.cc motion_descriptors.cc neural_cost.cc
+  trajectory_io.cc style_features.cc hand_profile.cc motion_context.cc motion_descriptors.cc neural_cost.cc
   world.cc world_io.cc
   process.cc)
 target_include_directories(stylecost_core PUBLIC ${PROJECT_SOURCE_DIR})

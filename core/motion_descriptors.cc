@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/hand_profile.h"
 
 namespace stylecost {
 namespace {
 
-constexpr int kSamples = 8;  // per segment
-constexpr double kEps = 1e-4, kDelta = 1e-4, kPower = 16, kSharp = 0.02, kTvEps = 1e-3;
+constexpr double kEps = 1e-4, kSharp = 0.02, kTvEps = 1e-3;
 const double kSlow[] = {0.1, 0.2, 0.3, 0.5, 0.7};
 const double kSurge[] = {0.3, 0.5, 0.7};
 
@@ -18,61 +18,6 @@ double SmoothAbs(double d, double* dd) {
   const double r = std::sqrt(d * d + kTvEps * kTvEps);
   *dd = d / r;
   return r - kTvEps;
-}
-
-// Derivative weights of the cubic Hermite basis at fraction a: v = c[0] p_s + c[1] m_s + c[2]
-// p_{s+1} + c[3] m_{s+1} (per segment).
-void HermiteVelocity(double a, double c[4]) {
-  c[0] = 6 * a * a - 6 * a;
-  c[1] = 3 * a * a - 4 * a + 1;
-  c[2] = -6 * a * a + 6 * a;
-  c[3] = 3 * a * a - 2 * a;
-}
-
-struct Profile {
-  int T = 0, n = 0;  // waypoints, samples
-  Eigen::Matrix3Xd m;  // tangents
-  Eigen::Matrix3Xd v;  // sample velocities
-  Eigen::VectorXd u, r;
-  std::vector<bool> mid;
-  int n_mid = 0;
-  double peak = 0;
-  Eigen::Matrix3Xd jerk;  // per segment
-};
-
-Profile MakeProfile(const Eigen::Matrix3Xd& p) {
-  Profile f;
-  f.T = static_cast<int>(p.cols());
-  const int T = f.T;
-  f.m = Eigen::Matrix3Xd::Zero(3, T);
-  for (int t = 1; t + 1 < T; ++t) f.m.col(t) = (p.col(t + 1) - p.col(t - 1)) / 2;
-  f.n = T >= 2 ? (T - 1) * kSamples + 1 : 1;
-  f.v = Eigen::Matrix3Xd::Zero(3, f.n);
-  for (int s = 0; s + 1 < T; ++s)
-    for (int k = 0; k < kSamples; ++k) {
-      double c[4];
-      HermiteVelocity(k / static_cast<double>(kSamples), c);
-      f.v.col(s * kSamples + k) =
-          c[0] * p.col(s) + c[1] * f.m.col(s) + c[2] * p.col(s + 1) + c[3] * f.m.col(s + 1);
-    }
-  f.u.resize(f.n);
-  double sum = std::pow(kDelta, kPower);
-  for (int i = 0; i < f.n; ++i) {
-    f.u[i] = std::sqrt(f.v.col(i).squaredNorm() + kEps * kEps) - kEps;
-    sum += std::pow(f.u[i], kPower);
-  }
-  f.peak = std::pow(sum, 1 / kPower);
-  f.r = f.u / f.peak;
-  f.mid.resize(f.n);
-  for (int i = 0; i < f.n; ++i) {
-    const double tau = f.n > 1 ? i / static_cast<double>(f.n - 1) : 0;
-    f.mid[i] = tau >= 0.1 && tau <= 0.9;
-    f.n_mid += f.mid[i];
-  }
-  f.jerk = Eigen::Matrix3Xd::Zero(3, std::max(0, T - 1));
-  for (int s = 0; s + 1 < T; ++s)
-    f.jerk.col(s) = 12 * p.col(s) + 6 * f.m.col(s) - 12 * p.col(s + 1) + 6 * f.m.col(s + 1);
-  return f;
 }
 
 }  // namespace
@@ -88,7 +33,7 @@ Eigen::VectorXd MotionDescriptors(const WaypointStates& s) {
   Eigen::VectorXd psi = Eigen::VectorXd::Zero(kNumMotionDescriptors);
   const int T = s.T();
   if (T < 2) return psi;
-  const Profile f = MakeProfile(s.position);
+  const HandProfile f = MakeHandProfile(s.position);
   for (int k = 0; k < 5; ++k) {
     double a = 0;
     for (int i = 0; i < f.n; ++i)
@@ -122,7 +67,7 @@ void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const E
                                Eigen::Matrix3Xd* dpos, Eigen::Matrix3Xd* ddir) {
   const int T = s.T();
   if (T < 2) return;
-  const Profile f = MakeProfile(s.position);
+  const HandProfile f = MakeHandProfile(s.position);
   Eigen::VectorXd gr = Eigen::VectorXd::Zero(f.n);  // d / d r_i
   for (int k = 0; k < 5; ++k) {
     if (!f.n_mid) break;
@@ -149,37 +94,10 @@ void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const E
     gr[i] += g[8] * dd;
     gr[i - 1] -= g[8] * dd;
   }
-  // r = u / peak; peak = (sum u^p + delta^p)^(1/p).
-  double gpeak = g[12];
-  Eigen::VectorXd gu = gr / f.peak;
-  for (int i = 0; i < f.n; ++i) gpeak -= gr[i] * f.u[i] / (f.peak * f.peak);
-  for (int i = 0; i < f.n; ++i) gu[i] += gpeak * std::pow(f.u[i] / f.peak, kPower - 1);
-  // u_i -> v_i -> p, m.
-  Eigen::Matrix3Xd gp = Eigen::Matrix3Xd::Zero(3, T), gm = Eigen::Matrix3Xd::Zero(3, T);
-  for (int sgm = 0; sgm + 1 < T; ++sgm)
-    for (int k = 0; k < kSamples; ++k) {
-      const int i = sgm * kSamples + k;
-      const Eigen::Vector3d gv =
-          gu[i] * f.v.col(i) / std::sqrt(f.v.col(i).squaredNorm() + kEps * kEps);
-      double c[4];
-      HermiteVelocity(k / static_cast<double>(kSamples), c);
-      gp.col(sgm) += c[0] * gv;
-      gm.col(sgm) += c[1] * gv;
-      gp.col(sgm + 1) += c[2] * gv;
-      gm.col(sgm + 1) += c[3] * gv;
-    }
-  // Jerk: mean over segments of ||12 p_s + 6 m_s - 12 p_{s+1} + 6 m_{s+1}||^2.
-  for (int sgm = 0; sgm + 1 < T; ++sgm) {
-    const Eigen::Vector3d gj = g[9] * 2 * f.jerk.col(sgm) / (T - 1);
-    gp.col(sgm) += 12 * gj;
-    gm.col(sgm) += 6 * gj;
-    gp.col(sgm + 1) -= 12 * gj;
-    gm.col(sgm + 1) += 6 * gj;
-  }
-  for (int t = 1; t + 1 < T; ++t) {  // m_t = (p_{t+1} - p_{t-1}) / 2
-    gp.col(t + 1) += gm.col(t) / 2;
-    gp.col(t - 1) -= gm.col(t) / 2;
-  }
+  // Jerk: mean over segments of ||jerk_s||^2.
+  const Eigen::Matrix3Xd gjerk = g[9] * 2 * f.jerk / (T - 1);
+  Eigen::Matrix3Xd gp = Eigen::Matrix3Xd::Zero(3, T);
+  HandProfileBackward(f, gr, g[12], gjerk, &gp);
   // Lift and pointing up.
   for (int t = 0; t < T; ++t) {
     const double a = t / static_cast<double>(T - 1);

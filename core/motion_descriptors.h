@@ -2,14 +2,8 @@
 // (issue 25): what people judge over the whole motion (pace relative to its own peak, pauses,
 // surges, jerk) and its path's shape, each a smooth function of the waypoints' states.
 //
-// The hand's speed profile: execution tracks the Catmull-Rom spline through the waypoints
-// (core/interpolation.h); the descriptors read the same spline through the hand's positions
-// (tangents (p[t+1] - p[t-1]) / 2, zero at both ends), sampled 8 times per segment, so that a
-// pause or a surge between waypoints is seen (the spline of the joints mapped through forward
-// kinematics is close to it: the held-out pause fractions it gives correlate 0.998 with the
-// executed ones). Speeds are per segment (m / segment), u = sqrt(||v||^2 + eps^2) - eps with eps
-// = 1e-4; the peak is the p-norm (sum u^16 + delta^16)^(1/16), delta = 1e-4 (smooth at two equal
-// peaks); r = u / peak. Samples in the middle 80% of the time count for the slow fractions.
+// The hand's speed profile along the executed spline, its peak and its ratios r to the peak:
+// core/hand_profile.h. Samples in the middle 80% of the time count for the slow fractions.
 //   0-4  slow fraction below tau = 0.1, 0.2, 0.3, 0.5, 0.7 of the peak: mean of
 //        sigmoid((tau - r) / 0.02) (a smooth, peak-normalized speed distribution)
 //   5-7  surges through tau = 0.3, 0.5, 0.7: half the smoothed total variation of

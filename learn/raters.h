@@ -93,6 +93,7 @@ struct TraitWeights {
 //   happy:    lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s
 //   sad:      -(lift / 5 cm + pointing_up / 0.5 + peak_speed / 0.8 m/s)
 //   hesitant: pause_fraction / 0.15 + speed_peaks + jerk / 40 m/s^3
+//   nervous:  speed_peaks + jerk / 20 m/s^3 (learn/styles.cc: a style no feature describes)
 TraitWeights BuiltinTraitWeights(const std::string& style);
 bool HasBuiltinRater(const std::string& style);
 

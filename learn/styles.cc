@@ -33,6 +33,14 @@ const std::vector<BuiltinStyle>& BuiltinStyles() {
        "hesitation",
        Traits(0, 0, 0, 1 / 0.15, 1, 1.0 / 40),
        {"radius", "height", "orientation", "velocity"}},
+      // A style no feature of the featurized cost describes (issue 25): surges of speed and
+      // jerk (m/s^3) are what people see as nervous, and radius, height, orientation and
+      // per-step joint speed measure neither (a surge can come at any step; jerk is a third
+      // difference of the hand's path).
+      {"nervous",
+       "nervousness",
+       Traits(0, 0, 0, 0, 1, 1.0 / 20),
+       {"radius", "height", "orientation", "velocity"}},
   };
   return styles;
 }

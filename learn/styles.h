@@ -19,7 +19,7 @@ struct BuiltinStyle {
   std::vector<std::string> features;  // the featurized cost's defaults
 };
 
-const std::vector<BuiltinStyle>& BuiltinStyles();               // happy, sad, hesitant
+const std::vector<BuiltinStyle>& BuiltinStyles();  // happy, sad, hesitant, nervous
 const BuiltinStyle* FindBuiltinStyle(const std::string& name);  // nullptr: not built in
 std::vector<std::string> BuiltinStyleNames();
 // Default features of a style: the table's, and all four for a style of your own.

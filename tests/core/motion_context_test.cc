@@ -96,28 +96,30 @@ GradientCheck CheckDescriptors(const WaypointStates& s0) {
 }  // namespace
 
 TEST_CASE("Motion context: values at a pause and at two equal peaks") {
-  // Steps (m): a pause in the middle (two steps of 0), and two equal peaks of 0.2.
-  const WaypointStates s = LineStates({0.05, 0.2, 0.1, 0, 0, 0.1, 0.2, 0.05, 0.02});
+  // Steps (m): two equal surges around a pause (waypoints 3, 4 and 5 equal), mirror-symmetric.
+  const WaypointStates s = LineStates({0.05, 0.2, 0.1, 0, 0, 0.1, 0.2, 0.05});
   const MotionContext c = ComputeMotionContext(s);
-  // The smooth peak lies between the largest step and 9^(1/10) of it (hand step sqrt(1.01) x).
-  const double top = 0.2 * std::sqrt(1.01);
-  CHECK(c.hand_peak > top);
-  CHECK(c.hand_peak < std::pow(9, 0.1) * top);
-  // Both peaks get the same ratio; the pause steps ratio 0; the path done ends at 1.
-  CHECK(c.values(2, 2) == Approx(c.values(2, 7)));
-  CHECK(c.values(2, 4) == Approx(0).margin(1e-12));
-  CHECK(c.values(6, 9) == Approx(1).epsilon(1e-3));
-  CHECK(c.values(6, 4) == Approx(c.values(6, 3)));  // nothing is done during the pause
-  CHECK(c.values(7, 3) == Approx(c.values(2, 2)));  // the previous step's ratio
+  // The smooth peak lies between the fastest sample and 1.31 times it (73 samples, p = 16).
+  const double top = c.profile.u.maxCoeff();
+  CHECK(c.profile.peak >= top);
+  CHECK(c.profile.peak < 1.31 * top);
+  // Both surges get the same ratio (segment 1 mirrors segment 6); at waypoint 4 the spline
+  // stands still; the path done ends at 1 and does not move during the pause.
+  CHECK(c.values(4, 2) == Approx(c.values(4, 7)).epsilon(1e-9));
+  CHECK(c.values(4, 2) > 0.5);
+  CHECK(c.values(2, 5) == Approx(0).margin(1e-3));
+  CHECK(c.values(6, 8) == Approx(1).epsilon(1e-3));
+  CHECK(c.values(6, 5) == Approx(c.values(6, 4)));
+  CHECK(c.values.col(0).isZero());
+  CHECK(c.values(7, 4) > 0.1);  // the spline jerks into the pause (6 m_3 = 0.3 m / segment^3)
   // Scale-free: the same motion twice as large has the same ratios (up to the smoothing).
-  std::vector<double> big{0.1, 0.4, 0.2, 0, 0, 0.2, 0.4, 0.1, 0.04};
-  const MotionContext c2 = ComputeMotionContext(LineStates(big));
+  const MotionContext c2 = ComputeMotionContext(LineStates({0.1, 0.4, 0.2, 0, 0, 0.2, 0.4, 0.1}));
   CHECK((c2.values.middleRows(2, 5) - c.values.middleRows(2, 5)).cwiseAbs().maxCoeff() < 0.02);
 }
 
 TEST_CASE("Motion context and descriptors: exact derivatives at a pause, two equal peaks, random") {
   std::vector<WaypointStates> cases{
-      LineStates({0.05, 0.2, 0.1, 0, 0, 0.1, 0.2, 0.05, 0.02}),  // pause and two equal peaks
+      LineStates({0.05, 0.2, 0.1, 0, 0, 0.1, 0.2, 0.05}),  // pause and two equal peaks
       LineStates({0.1, 0.1, 0.1, 0.1}),                          // every step equal
   };
   std::mt19937_64 rng(3);

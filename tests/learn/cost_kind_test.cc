@@ -9,8 +9,9 @@
 using namespace stylecost;
 
 TEST_CASE("Cost kinds and strategies are found by name, and names are never taken twice") {
-  CHECK(CostKindNames() == std::vector<std::string>{"featurized", "neural"});
-  CHECK(CostKindChoices() == std::vector<std::string>{"featurized", "neural", "nn"});
+  CHECK(CostKindNames() == std::vector<std::string>{"featurized", "neural", "trajectory"});
+  CHECK(CostKindChoices() == std::vector<std::string>{"featurized", "neural", "nn", "trajectory"});
+  CHECK(FindCostKind("trajectory")->default_strategy() == "information_gain");
   CHECK(FindCostKind("nn") == FindCostKind("neural"));
   CHECK_FALSE(FindCostKind("ssd"));  // the baseline is not a learned kind
   CHECK(FindCostKind("featurized")->default_strategy() == "information_gain");

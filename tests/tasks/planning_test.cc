@@ -1,8 +1,11 @@
 #include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <catch2/catch.hpp>
 #include <random>
 #include <tuple>
 
+#include "core/neural_cost.h"
 #include "core/planning/optimizer.h"
 #include "learn/style_cost.h"
 #include "learn/trainer.h"
@@ -212,4 +215,39 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   if (recorded) CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
   CHECK(r.cost == Approx(cost.Eval(traj.waypoints, nullptr)).epsilon(1e-12));
   CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
+}
+
+TEST_CASE("A neural cost file from before the motion inputs loads as the paper's and plans the same") {
+  // tests/data/learned_costs/README.md: the plan 986b6c2 made with this file.
+  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+  const nlohmann::json ref =
+      nlohmann::json::parse(std::ifstream(dir + "sad_neural_seed2.carry_held_out_left_to_right.plan.json"));
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto robot = std::make_shared<RobotModel>(model->world().robot);
+  const StyleCost style = LoadStyleCost(dir + "sad_neural_seed2.cost.json", robot);
+  const auto* neural = dynamic_cast<const NeuralCost*>(style.cost().get());
+  REQUIRE(neural != nullptr);
+  CHECK_FALSE(neural->motion());
+  CHECK(neural->mlp().inputs() == NeuralInputSize(7, 2, false));
+  const auto instances = ResolveInstances(task, model->world());
+  const auto it = std::find_if(instances.begin(), instances.end(),
+                               [](const Instance& i) { return i.name == "held_out_left_to_right"; });
+  REQUIRE(it != instances.end());
+  Planner planner(model->world(), PlannerOptions{});
+  Trajectory traj;
+  const SolveResult r = planner.Plan(PlanningCost(&style, 1.0), it->start, it->goal, task.T,
+                                     task.duration, it->name, &traj);
+  REQUIRE(r.ok());
+  Eigen::MatrixXd old(traj.waypoints.rows(), traj.waypoints.cols());
+  const auto& w = ref["waypoints_rad"];
+  REQUIRE(w.size() == static_cast<size_t>(old.cols()));
+  for (int t = 0; t < old.cols(); ++t)
+    for (int j = 0; j < old.rows(); ++j) old(j, t) = w[t][j].get<double>();
+#if STYLECOST_CONDENSED_KKT
+  CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(r.cost == ref["cost_value"].get<double>());
+#else
+  CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() < 0.02);  // MUMPS's iterates differ
+#endif
 }

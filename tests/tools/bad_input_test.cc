@@ -91,6 +91,12 @@ TEST_CASE("A cost file for another T, and huge T or durations, are bad input wit
   std::ofstream(dir / "longd.yaml") << base << "duration: 1e9\n";
   ExpectBadInput("run " + (dir / "longd.yaml").string() + " --check",
                  {"longd.yaml:4: duration: expected a positive number <= 600"});
+  std::ofstream(dir / "inputs.yaml") << base << "neural:\n  inputs: magic\n";
+  ExpectBadInput("run " + (dir / "inputs.yaml").string() + " --check",
+                 {"inputs.yaml:5: neural.inputs: expected one of paper, motion, got 'magic'"});
+  std::ofstream(dir / "descr.yaml") << base << "trajectory:\n  estimate: median\n";
+  ExpectBadInput("run " + (dir / "descr.yaml").string() + " --check",
+                 {"descr.yaml:5: trajectory.estimate: expected one of mean, map, got 'median'"});
   std::ofstream(dir / "task.yaml") << "scene: carry\nT: 5000\n";
   ExpectBadInput("plan " + (dir / "task.yaml").string(),
                  {"task.yaml:2: T: expected an integer in [3, 1000]"});

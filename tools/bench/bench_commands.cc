@@ -312,12 +312,14 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   if (a.costs.empty()) {
     const auto scenes =
         LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
+    const std::vector<std::string> learners = a.learners.empty() ? CostKindNames() : a.learners;
+    for (const std::string& l : learners) ParseLearner(l, "--learners");
     for (const std::string& style : a.styles)
-      for (const std::string& kind : CostKindNames())
+      for (const std::string& kind : learners)
         for (int k = 0; k < a.learn_seeds; ++k) {
           TrainOptions o;
           o.config.style = style;
-          o.config.kind = kind;
+          ParseLearner(kind, "--learners").Apply(&o.config);
           o.config.labels = a.labels;
           o.config.seed = a.seed + k;
           SimulatedRater rater(style, 5, 0.05, o.config.seed);
@@ -398,17 +400,27 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   // Pooled over the three tasks: the median of every solve.
   const double ssd_all = Median(pooled[0]);
   if (wide) std::printf("%-10s %9.1f       ", "all", ssd_all);
-  nlohmann::json row = {{"task", "all"}, {"ssd_median_ms", ssd_all}};
+  const double ssd_p90 = Quantile(pooled[0], 0.9);
+  nlohmann::json row = {{"task", "all"}, {"ssd_median_ms", ssd_all}, {"ssd_p90_ms", ssd_p90}};
   for (size_t k = 0; k < costs.size(); ++k) {
     const double m = Median(pooled[k + 1]);
     if (wide)
       std::printf(" %15.1f       (%4.2fx)", m, m / ssd_all);
     else
       std::printf("%-10s %-40s %8.1f ms (%4.2fx)\n", "all", costs[k].first.c_str(), m, m / ssd_all);
-    row["costs"].push_back(
-        {{"cost", costs[k].first}, {"median_ms", m}, {"ratio_to_ssd", m / ssd_all}});
+    const double p90 = Quantile(pooled[k + 1], 0.9);
+    row["costs"].push_back({{"cost", costs[k].first},
+                            {"median_ms", m},
+                            {"ratio_to_ssd", m / ssd_all},
+                            {"p90_ms", p90},
+                            {"p90_ratio_to_ssd", p90 / ssd_p90}});
   }
   std::printf("\n");
+  std::printf("p90 over all tasks: ssd %.1f ms", ssd_p90);
+  for (size_t k = 0; k < costs.size(); ++k)
+    std::printf("; %s %.1f ms (%4.2fx)", costs[k].first.c_str(), Quantile(pooled[k + 1], 0.9),
+                Quantile(pooled[k + 1], 0.9) / ssd_p90);
+  std::printf("\n\n");
   report["planning"].push_back(row);
   report["style_solves"] = style_solves;
   report["style_success"] = style_solves ? style_ok / static_cast<double>(style_solves) : 1.0;
@@ -467,6 +479,9 @@ Subcommand AddBenchLearn(CLI::App* app) {
   bls->add_option("--styles", bl->styles, "Simulated raters to learn costs from")
       ->delimiter(',')
       ->check(CLI::IsMember(BuiltinStyleNames()));
+  bls->add_option("--learners", bl->learners,
+                  "What to learn: cost kinds, or neural:paper, neural:motion (default: every kind)")
+      ->delimiter(',');
   bls->add_option("--learn-seeds", bl->learn_seeds, "Costs learned per style and kind")
       ->check(CLI::Range(1, 1000));
   bls->add_option("--labels", bl->labels, "Labels per learned cost")->check(CLI::Range(1, 10000));

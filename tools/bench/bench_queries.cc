@@ -112,22 +112,7 @@ bool IsLearnerSetting(const std::string& setting) {
   return setting.find('/') != std::string::npos;
 }
 
-// A learner of --learners: the cost kind and, for "neural:INPUTS", the network's inputs.
-struct Learner {
-  std::string kind, inputs;
-};
-Learner ParseLearner(const std::string& s) {
-  const size_t colon = s.find(':');
-  Learner l{s.substr(0, colon), colon == std::string::npos ? "" : s.substr(colon + 1)};
-  if (!FindCostKind(l.kind))
-    throw InputError("--learners: expected a cost kind (" + CostKindList() +
-                     ") or neural:paper / neural:motion, got '" + s + "'");
-  if (colon != std::string::npos &&
-      (l.kind != "neural" || (l.inputs != "paper" && l.inputs != "motion")))
-    throw InputError("--learners: only the neural kind takes inputs (neural:paper, neural:motion), "
-                     "got '" + s + "'");
-  return l;
-}
+
 
 json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   const std::vector<std::string> f = SettingFeatures(run.setting);
@@ -188,7 +173,7 @@ json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
 
 json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
   const std::string style = run.setting.substr(run.setting.find('/') + 1);
-  const Learner learner = ParseLearner(run.setting.substr(0, run.setting.find('/')));
+  const Learner learner = ParseLearner(run.setting.substr(0, run.setting.find('/')), "--learners");
   const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
   // Held-out instances (the task files' held_out split, as the runner uses them), put in the
   // scenes' `train` lists for PaperPoolStates.
@@ -215,8 +200,7 @@ json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
   TrainConfig& c = o.config;
   c = a.base;  // the shared options; then this run's
   c.style = style;
-  c.kind = learner.kind;
-  if (!learner.inputs.empty()) NeuralOptions(c).inputs = learner.inputs;
+  learner.Apply(&c);
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
   c.model_seed = s ^ 0x9e37ULL;
@@ -271,6 +255,25 @@ double At(const json& curve, int labels, const char* key) {
 }
 
 }  // namespace
+
+Learner ParseLearner(const std::string& s, const char* flag) {
+  const size_t colon = s.find(':');
+  Learner l{s.substr(0, colon), colon == std::string::npos ? "" : s.substr(colon + 1)};
+  if (!FindCostKind(l.kind))
+    throw InputError(std::string(flag) + ": expected a cost kind (" + CostKindList() +
+                     ") or neural:paper / neural:motion, got '" + s + "'");
+  if (colon != std::string::npos &&
+      (l.kind != "neural" || (l.inputs != "paper" && l.inputs != "motion")))
+    throw InputError(std::string(flag) +
+                     ": only the neural kind takes inputs (neural:paper, neural:motion), got '" +
+                     s + "'");
+  return l;
+}
+
+void Learner::Apply(TrainConfig* c) const {
+  c->kind = kind;
+  if (!inputs.empty()) NeuralOptions(*c).inputs = inputs;
+}
 
 int RunBenchQueries(const BenchQueriesArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -336,7 +339,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
   for (const std::string& s : a.neural_styles)
     if (!HasBuiltinRater(s))
       throw InputError("--neural-styles: expected built-in styles, got '" + s + "'");
-  for (const std::string& l : a.learners) ParseLearner(l);
+  for (const std::string& l : a.learners) ParseLearner(l, "--learners");
   const std::vector<std::string> styles =
       a.neural_styles.empty() ? BuiltinStyleNames() : a.neural_styles;
   for (const std::string& learner : a.learners)

@@ -123,6 +123,8 @@ struct BenchLearnArgs {
   int count = 30;                  // planning instances per task
   std::vector<std::string> costs;  // cost files; default: train each style, both kinds
   std::vector<std::string> styles{"happy", "sad", "hesitant"};  // simulated raters to learn from
+  // What to learn (Learner: kinds, neural:paper, neural:motion); empty: every registered kind.
+  std::vector<std::string> learners;
   int learn_seeds = 1;     // costs learned per style and kind (seeds seed, seed+1, ...)
   int labels = 16;         // per learned cost
   std::string save_costs;  // directory: write each learned cost there (to replay failures)
@@ -133,6 +135,14 @@ struct BenchLearnArgs {
 // Benchmarks fitting (linear on 16 labels, neural on 1000 pairs) and planning with style costs
 // against SSD alone.
 int RunBenchLearn(const BenchLearnArgs& a);
+
+// A learner of the benchmarks' --learners: a cost kind ("neural", "trajectory") or
+// "neural:paper" / "neural:motion" (the network with those inputs). InputError naming `flag`.
+struct Learner {
+  std::string kind, inputs;
+  void Apply(TrainConfig* c) const;  // sets the kind (and the network's inputs)
+};
+Learner ParseLearner(const std::string& s, const char* flag);
 
 struct BenchQueriesArgs {
   // happy_sad: the 3 features [radius, height, orientation]; hesitant: with velocity (12 at T 10).

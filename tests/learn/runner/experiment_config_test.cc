@@ -86,7 +86,7 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, neural]")),
              Catch::Contains("bad.yaml:8: costs: expected the ssd baseline"));
   CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, nn, ssd]")),
-             Catch::Contains("costs[1]: expected one of featurized, neural, ssd, got 'nn'"));
+             Catch::Contains("costs[1]: expected one of featurized, neural, trajectory, ssd, got 'nn'"));
   CHECK_THAT(ConfigError(Replace(kSmall, "task: handover", "task: juggle")),
              Catch::Contains("tasks[0].task:"));
   CHECK_THAT(
