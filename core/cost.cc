@@ -97,6 +97,12 @@ std::vector<double> WeightedSumCost::TermValues(const Eigen::Ref<const Eigen::Ma
   return v;
 }
 
+bool WeightedSumCost::PrefersQuasiNewton() const {
+  for (const Term& t : terms_)
+    if (t.cost->PrefersQuasiNewton()) return true;
+  return false;
+}
+
 bool WeightedSumCost::HessianIsExact() const {
   for (const auto& t : terms_)
     if (!t.cost->HessianIsExact()) return false;

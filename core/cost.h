@@ -38,6 +38,10 @@ class Cost {
   virtual bool HessianIsExact() const = 0;
   // Number of joints this cost expects, or -1 for any.
   virtual int ExpectedDof() const { return -1; }
+  // True when AddHessian is no use to Newton steps (a cost coupling every waypoint, whose banded
+  // Hessian can only be a metric): the planner then lets Ipopt build a limited-memory
+  // quasi-Newton Hessian from the gradients (core/motion_descriptors.h measured why).
+  virtual bool PrefersQuasiNewton() const { return false; }
   virtual std::string Describe() const = 0;
 
  private:
@@ -80,6 +84,7 @@ class WeightedSumCost final : public Cost {
   std::vector<double> TermValues(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
   bool HessianIsExact() const override;
   int ExpectedDof() const override;
+  bool PrefersQuasiNewton() const override;  // any term's
   std::string Describe() const override;
 
  private:

@@ -5,7 +5,7 @@
 namespace stylecost {
 namespace {
 
-constexpr double kEps = 1e-4, kDelta = 1e-4, kPower = 16;
+constexpr double kEps = 3e-3, kDelta = 1e-4, kPower = 16;
 
 // Derivative weights of the cubic Hermite basis at fraction a: v = c[0] p_s + c[1] m_s + c[2]
 // p_{s+1} + c[3] m_{s+1} (per segment).

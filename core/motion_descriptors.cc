@@ -8,7 +8,7 @@
 namespace stylecost {
 namespace {
 
-constexpr double kEps = 1e-4, kSharp = 0.02, kTvEps = 1e-3;
+constexpr double kEps = 1e-4, kSharp = 0.06, kTvEps = 1e-2, kJerkEps = 1e-3;
 const double kSlow[] = {0.1, 0.2, 0.3, 0.5, 0.7};
 const double kSurge[] = {0.3, 0.5, 0.7};
 
@@ -27,6 +27,15 @@ const std::vector<std::string>& MotionDescriptorNames() {
       "slow_0.1",  "slow_0.2",  "slow_0.3", "slow_0.5", "slow_0.7",    "surges_0.3",  "surges_0.5",
       "surges_0.7", "speed_variation", "jerk", "lift", "pointing_up", "peak_speed", "path_length"};
   return names;
+}
+
+const Eigen::VectorXd& MotionDescriptorScales() {
+  static const Eigen::VectorXd s = [] {
+    Eigen::VectorXd v(kNumMotionDescriptors);
+    v << 0.05, 0.2, 0.3, 0.3, 0.15, 0.5, 0.5, 0.7, 0.4, 0.15, 0.1, 0.3, 0.08, 0.27;
+    return v;
+  }();
+  return s;
 }
 
 Eigen::VectorXd MotionDescriptors(const WaypointStates& s) {
@@ -51,7 +60,7 @@ Eigen::VectorXd MotionDescriptors(const WaypointStates& s) {
     psi[5 + k] = tv / 2;
   }
   for (int i = 1; i < f.n; ++i) psi[8] += SmoothAbs(f.r[i] - f.r[i - 1], &dd);
-  psi[9] = f.jerk.colwise().squaredNorm().mean();
+  psi[9] = std::sqrt(f.jerk.colwise().squaredNorm().mean() + kJerkEps * kJerkEps);
   const double z0 = s.position(2, 0), z1 = s.position(2, T - 1);
   for (int t = 0; t < T; ++t) {
     psi[10] += (s.position(2, t) - (z0 + t / static_cast<double>(T - 1) * (z1 - z0))) / T;
@@ -94,8 +103,9 @@ void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const E
     gr[i] += g[8] * dd;
     gr[i - 1] -= g[8] * dd;
   }
-  // Jerk: mean over segments of ||jerk_s||^2.
-  const Eigen::Matrix3Xd gjerk = g[9] * 2 * f.jerk / (T - 1);
+  // Jerk: sqrt(mean over segments of ||jerk_s||^2 + eps^2).
+  const double rms = std::sqrt(f.jerk.colwise().squaredNorm().mean() + kJerkEps * kJerkEps);
+  const Eigen::Matrix3Xd gjerk = g[9] * f.jerk / ((T - 1) * rms);
   Eigen::Matrix3Xd gp = Eigen::Matrix3Xd::Zero(3, T);
   HandProfileBackward(f, gr, g[12], gjerk, &gp);
   // Lift and pointing up.
@@ -131,23 +141,43 @@ MotionDescriptorCost::MotionDescriptorCost(std::shared_ptr<const RobotModel> rob
     throw InputError("trajectory cost: weights and mean must be finite, scales positive");
 }
 
+Eigen::VectorXd StandardizedDescriptors(const Eigen::VectorXd& psi, const Eigen::VectorXd& mean,
+                                        const Eigen::VectorXd& scale) {
+  const Eigen::ArrayXd z = (psi - mean).cwiseQuotient(scale).array() / kDescriptorClip;
+  return (kDescriptorClip * z.tanh()).matrix();
+}
+
 Eigen::VectorXd MotionDescriptorCost::Standardized(const WaypointStates& s) const {
-  return (MotionDescriptors(s) - mean_).cwiseQuotient(scale_);
+  return StandardizedDescriptors(MotionDescriptors(s), mean_, scale_);
 }
 
 double MotionDescriptorCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                     Eigen::MatrixXd* grad) const {
   std::vector<KinematicsData> kin;
   const WaypointStates s = KinematicStates(*robot_, x, grad ? &kin : nullptr);
-  const double c = Value(s);
+  const Eigen::VectorXd psi = MotionDescriptors(s);
+  const Eigen::VectorXd z = StandardizedDescriptors(psi, mean_, scale_);
+  const double c = w_.dot(z);
   if (!grad) return c;
   const int T = s.T();
+  // dz / dpsi = (1 - tanh^2) / scale.
+  const Eigen::ArrayXd th = z.array() / kDescriptorClip;
+  const Eigen::VectorXd gz = (w_.array() * (1 - th.square()) / scale_.array()).matrix();
   Eigen::Matrix3Xd dpos = Eigen::Matrix3Xd::Zero(3, T), ddir = Eigen::Matrix3Xd::Zero(3, T);
-  MotionDescriptorsBackward(s, w_.cwiseQuotient(scale_), &dpos, &ddir);
+  MotionDescriptorsBackward(s, gz, &dpos, &ddir);
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
   for (int t = 0; t < T; ++t)
     grad->col(t) += g.Jp[t].transpose() * dpos.col(t) + g.Jd[t].transpose() * ddir.col(t);
   return c;
+}
+
+}  // namespace stylecost
+
+namespace stylecost {
+
+void MotionDescriptorCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                                        BlockTridiagonal* H) const {
+  SsdCost().AddHessian(x, weight * kDescriptorMetric, H);
 }
 
 }  // namespace stylecost

@@ -188,6 +188,11 @@ class TrajectoryNlp : public Ipopt::TNLP {
   }
 
   const WeightedSumCost& cost_;
+
+ public:
+  const WeightedSumCost& cost() const { return cost_; }
+
+ private:
   const PathConstraints& cons_;
   CollisionChecker* checker_;
   const RobotModel& robot_;

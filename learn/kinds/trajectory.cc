@@ -23,25 +23,22 @@ class TrajectoryKind final : public LearnedCostKind {
     const TrainConfig& o = in.config;
     const TrajectoryConfig& tc = TrajectoryOptions(o);
     const int k = kNumMotionDescriptors;
-    // Standardize over the labelled motions; a descriptor that hardly varies keeps a floor of
-    // 1e-3 + 10% of its mean's size (so that a new motion cannot blow it up).
+    // Centred on the labelled motions, in the descriptors' fixed units
+    // (MotionDescriptorScales).
     std::vector<Eigen::VectorXd> ra, rb;
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(k), sq = Eigen::VectorXd::Zero(k);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(k);
     for (const LabeledPair& p : in.pairs) {
       ra.push_back(MotionDescriptors(p.a));
       rb.push_back(MotionDescriptors(p.b));
       mean += ra.back() + rb.back();
-      sq += ra.back().cwiseAbs2() + rb.back().cwiseAbs2();
     }
-    const double n = 2.0 * in.pairs.size();
-    mean /= n;
-    Eigen::VectorXd scale = (sq / n - mean.cwiseAbs2()).cwiseMax(0).cwiseSqrt();
-    scale = scale.cwiseMax((1e-3 + 0.1 * mean.array().abs()).matrix());
+    mean /= 2.0 * in.pairs.size();
+    const Eigen::VectorXd scale = MotionDescriptorScales();
     std::vector<Eigen::VectorXd> pa, pb, dphi;
     std::vector<Choice> ch;
     for (size_t i = 0; i < in.pairs.size(); ++i) {
-      pa.push_back((ra[i] - mean).cwiseQuotient(scale));
-      pb.push_back((rb[i] - mean).cwiseQuotient(scale));
+      pa.push_back(StandardizedDescriptors(ra[i], mean, scale));
+      pb.push_back(StandardizedDescriptors(rb[i], mean, scale));
       dphi.push_back(pb.back() - pa.back());
       ch.push_back(in.pairs[i].choice);
     }
