@@ -147,7 +147,7 @@ TEST_CASE("Motion descriptors: a pause and surges show") {
   const Eigen::VectorXd a = MotionDescriptors(smooth), b = MotionDescriptors(paused);
   CHECK(b[0] > a[0] + 0.1);  // more time below 10% of the peak
   CHECK(b[6] > a[6] + 0.5);  // a second surge through half the peak
-  CHECK(a[6] == Approx(1).margin(0.1));
+  CHECK(a[6] == Approx(1).margin(0.2));  // one surge (smoothed: sigmoid width 0.06)
   CHECK(a[11] == Approx(b[11]).margin(1e-12));  // the same pointing: the same pointing_up
 }
 

@@ -363,6 +363,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
   JobPoolOptions po;
   po.parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   po.error_file = [&](const std::string& key) { return a.out + "/runs/" + key + ".error"; };
+  po.keep_going = true;  // a run that fails (its .error file says why) is counted, not fatal
   int started = 0;
   po.on_start = [&](const PoolJob& j, pid_t) {
     ++started;
@@ -382,8 +383,17 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       po);
   // Aggregate.
   std::map<std::pair<std::string, std::string>, std::vector<json>> by;
-  for (const Run& r : runs)
-    by[{r.setting, r.strategy}].push_back(ReadJsonFile(a.out + "/runs/" + r.name + ".json"));
+  std::map<std::pair<std::string, std::string>, int> failed;
+  for (const Run& r : runs) {
+    const std::string f = a.out + "/runs/" + r.name + ".json";
+    if (!PathExists(f)) {
+      ++failed[{r.setting, r.strategy}];
+      std::printf("run %s failed: %s/runs/%s.error\n", r.name.c_str(), a.out.c_str(),
+                  r.name.c_str());
+      continue;
+    }
+    by[{r.setting, r.strategy}].push_back(ReadJsonFile(f));
+  }
   json results = json::array();
   std::printf("\n%-18s %-17s %6s %22s %22s %22s %9s\n", "setting", "strategy", "labels",
               "alignment med [p10,p90]", "map med [p10,p90]", "mean_cos med [p10,p90]",
@@ -393,6 +403,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     json row = {{"setting", key.first},
                 {"strategy", key.second},
                 {"runs", rs.size()},
+                {"failed_runs", failed[key]},
                 {"budgets", json::array()}};
     std::vector<double> sel, secs, batch_ms;
     double answered = 0, agreed = 0;
