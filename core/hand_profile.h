@@ -39,7 +39,8 @@ void HandProfileBackward(const HandProfile& f, const Eigen::Ref<const Eigen::Vec
 
 // d r_i / d p_s and d r_i / d p_{s+1} (1 x 3 each) of sample i of segment s with the peak held
 // fixed and the tangents' other waypoints left out (for block-tridiagonal Gauss-Newton).
-void LocalRatioJacobian(const HandProfile& f, int i, Eigen::RowVector3d* d0, Eigen::RowVector3d* d1);
+void LocalRatioJacobian(const HandProfile& f, int i, Eigen::RowVector3d* d0,
+                        Eigen::RowVector3d* d1);
 // The same for segment s's jerk: d jerk_s / d p_s = a0 I, d jerk_s / d p_{s+1} = a1 I.
 void LocalJerkJacobian(const HandProfile& f, int s, double* a0, double* a1);
 

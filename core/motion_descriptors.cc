@@ -12,7 +12,9 @@ constexpr double kEps = 1e-4, kSharp = 0.06, kTvEps = 1e-2, kJerkEps = 1e-3;
 const double kSlow[] = {0.1, 0.2, 0.3, 0.5, 0.7};
 const double kSurge[] = {0.3, 0.5, 0.7};
 
-double Sigmoid(double u) { return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u)); }
+double Sigmoid(double u) {
+  return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+}
 // sqrt(d^2 + e^2) - e and its derivative.
 double SmoothAbs(double d, double* dd) {
   const double r = std::sqrt(d * d + kTvEps * kTvEps);
@@ -24,8 +26,9 @@ double SmoothAbs(double d, double* dd) {
 
 const std::vector<std::string>& MotionDescriptorNames() {
   static const std::vector<std::string> names{
-      "slow_0.1",  "slow_0.2",  "slow_0.3", "slow_0.5", "slow_0.7",    "surges_0.3",  "surges_0.5",
-      "surges_0.7", "speed_variation", "jerk", "lift", "pointing_up", "peak_speed", "path_length"};
+      "slow_0.1",   "slow_0.2",    "slow_0.3",   "slow_0.5",        "slow_0.7",
+      "surges_0.3", "surges_0.5",  "surges_0.7", "speed_variation", "jerk",
+      "lift",       "pointing_up", "peak_speed", "path_length"};
   return names;
 }
 
@@ -136,8 +139,7 @@ MotionDescriptorCost::MotionDescriptorCost(std::shared_ptr<const RobotModel> rob
   if (w_.size() != kNumMotionDescriptors || mean_.size() != kNumMotionDescriptors ||
       scale_.size() != kNumMotionDescriptors)
     throw InputError("trajectory cost: weights, mean and scale need " + n + " entries each");
-  if (!w_.allFinite() || !mean_.allFinite() || !scale_.allFinite() ||
-      !(scale_.array() > 0).all())
+  if (!w_.allFinite() || !mean_.allFinite() || !scale_.allFinite() || !(scale_.array() > 0).all())
     throw InputError("trajectory cost: weights and mean must be finite, scales positive");
 }
 

@@ -187,8 +187,8 @@ NeuralCost::NeuralCost(std::shared_ptr<const RobotModel> robot, Mlp mlp, Eigen::
     throw InputError("neural cost: the network takes " + std::to_string(mlp_.inputs()) +
                      " inputs; this arm needs 2 D + 7" + extra + " = " +
                      std::to_string(NeuralInputSize(D, 2, motion_)) + " (or 3 D + 7" + extra +
-                     " = " + std::to_string(NeuralInputSize(D, 3, motion_)) +
-                     " with context 3)" + (motion_ ? " with motion inputs" : ""));
+                     " = " + std::to_string(NeuralInputSize(D, 3, motion_)) + " with context 3)" +
+                     (motion_ ? " with motion inputs" : ""));
   }
   if (mean_.size() != n || scale_.size() != n)
     throw InputError("neural cost: input normalization must have " + std::to_string(n) +
@@ -236,8 +236,8 @@ double NeuralCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Mat
     *grad += dq;
   }
   for (int t = 0; t < T; ++t) {
-    grad->col(t) += g.Jp[t].transpose() * dpos.col(t) +
-                    g.Jd[t].transpose() * din.col(t).segment(c + 4, 3);
+    grad->col(t) +=
+        g.Jp[t].transpose() * dpos.col(t) + g.Jd[t].transpose() * din.col(t).segment(c + 4, 3);
     for (int k = 0; k < context_; ++k)
       grad->col(std::max(t - k, 0)) += din.col(t).segment(k * D, D);
   }

@@ -88,7 +88,7 @@ class NeuralCost final : public Cost {
              Eigen::VectorXd input_scale, double output_scale = 1.0, bool motion = false);
   double output_scale() const { return out_scale_; }
   int context() const { return context_; }  // waypoints per input, 2 or 3
-  bool motion() const { return motion_; }    // the motion-context inputs follow the paper's
+  bool motion() const { return motion_; }   // the motion-context inputs follow the paper's
   const Mlp& mlp() const { return mlp_; }
   const Eigen::VectorXd& input_mean() const { return mean_; }
   const Eigen::VectorXd& input_scale() const { return scale_; }

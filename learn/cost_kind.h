@@ -66,6 +66,11 @@ struct StyleCost {
   double Score(const WaypointStates& s) const;
 };
 
+// A vector's entries as a JSON-ready std::vector (the kinds' file fields).
+inline std::vector<double> ToStdVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
 // Reads a kind's fields of a cost file, with errors naming the file and the field.
 class CostFileFields {
  public:

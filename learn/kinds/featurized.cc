@@ -10,10 +10,6 @@
 namespace stylecost {
 namespace {
 
-std::vector<double> Vec(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
 class FeaturizedKind final : public LearnedCostKind {
  public:
   std::string name() const override { return "featurized"; }
@@ -69,9 +65,9 @@ class FeaturizedKind final : public LearnedCostKind {
                                {"lapse", po.lapse},
                                {"samples", post.samples.cols()},
                                {"acceptance", post.acceptance},
-                               {"map", Vec(map)},
-                               {"mean_direction", Vec(post.MeanDirection())},
-                               {"direction_sd", Vec(post.DirectionSpread())},
+                               {"map", ToStdVector(map)},
+                               {"mean_direction", ToStdVector(post.MeanDirection())},
+                               {"direction_sd", ToStdVector(post.DirectionSpread())},
                                {"weight_labels", cost->WeightLabels()}};
     return c;
   }
@@ -125,7 +121,7 @@ class FeaturizedKind final : public LearnedCostKind {
     const FeaturizedCost& f = static_cast<const FeaturizedModel&>(*c.model).featurized();
     (*j)["T"] = f.T();
     (*j)["features"] = f.feature_names();
-    (*j)["weights"] = Vec(f.weights());
+    (*j)["weights"] = ToStdVector(f.weights());
     (*j)["weight_labels"] = f.WeightLabels();
   }
 

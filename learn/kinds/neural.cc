@@ -7,10 +7,6 @@
 namespace stylecost {
 namespace {
 
-std::vector<double> Vec(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
 class NeuralKind final : public LearnedCostKind {
  public:
   std::string name() const override { return "neural"; }
@@ -57,9 +53,9 @@ class NeuralKind final : public LearnedCostKind {
     const Mlp& m = n.mlp();
     (*j)["layers"] = m.sizes();
     (*j)["activation"] = "tanh";
-    (*j)["params"] = Vec(m.params());
-    (*j)["input_mean"] = Vec(n.input_mean());
-    (*j)["input_scale"] = Vec(n.input_scale());
+    (*j)["params"] = ToStdVector(m.params());
+    (*j)["input_mean"] = ToStdVector(n.input_mean());
+    (*j)["input_scale"] = ToStdVector(n.input_scale());
     (*j)["output_scale"] = n.output_scale();
     (*j)["inputs"] = std::string("x[t], x[t-1], t/(T-1), ee position (m), ee pointing direction") +
                      (n.motion() ? ", motion context (core/motion_context.h)" : "");
@@ -92,9 +88,8 @@ class NeuralKind final : public LearnedCostKind {
         in.Fail("input_set", "expected \"paper\" or \"motion\"");
       motion = is == "motion";
     }
-    return std::make_shared<NeuralModel>(
-        std::make_shared<NeuralCost>(robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"),
-                                     os.get<double>(), motion));
+    return std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
+        robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"), os.get<double>(), motion));
   }
 };
 

@@ -7,10 +7,6 @@
 namespace stylecost {
 namespace {
 
-std::vector<double> Vec(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
 class TrajectoryKind final : public LearnedCostKind {
  public:
   std::string name() const override { return "trajectory"; }
@@ -54,31 +50,29 @@ class TrajectoryKind final : public LearnedCostKind {
       report->accuracy =
           PreferenceAccuracy([&](const WaypointStates& s) { return cost->Value(s); }, in.pairs);
     }
-    StyleCost c = Make(o.style, std::make_shared<TrajectoryModel>(cost, post.samples,
-                                                                  post.DirectionSpread()));
+    StyleCost c = Make(
+        o.style, std::make_shared<TrajectoryModel>(cost, post.samples, post.DirectionSpread()));
     c.training["bt_scale"] = norm;
     c.training["posterior"] = {{"estimate", tc.estimate},
                                {"prior_norm", tc.posterior.prior_norm},
                                {"lapse", tc.posterior.lapse},
                                {"samples", post.samples.cols()},
                                {"acceptance", post.acceptance},
-                               {"map", Vec(map)},
-                               {"mean_direction", Vec(post.MeanDirection())},
-                               {"direction_sd", Vec(post.DirectionSpread())},
+                               {"map", ToStdVector(map)},
+                               {"mean_direction", ToStdVector(post.MeanDirection())},
+                               {"direction_sd", ToStdVector(post.DirectionSpread())},
                                {"weight_labels", MotionDescriptorNames()}};
     return c;
   }
 
-  double Lapse(const TrainConfig& o) const override {
-    return TrajectoryOptions(o).posterior.lapse;
-  }
+  double Lapse(const TrainConfig& o) const override { return TrajectoryOptions(o).posterior.lapse; }
 
   void Save(const StyleCost& c, nlohmann::json* j) const override {
     const MotionDescriptorCost& d = static_cast<const TrajectoryModel&>(*c.model).descriptors();
     (*j)["descriptors"] = MotionDescriptorNames();
-    (*j)["weights"] = Vec(d.weights());
-    (*j)["descriptor_mean"] = Vec(d.mean());
-    (*j)["descriptor_scale"] = Vec(d.scale());
+    (*j)["weights"] = ToStdVector(d.weights());
+    (*j)["descriptor_mean"] = ToStdVector(d.mean());
+    (*j)["descriptor_scale"] = ToStdVector(d.scale());
   }
 
   std::shared_ptr<const LearnedModel> Load(const CostFileFields& in,
@@ -95,7 +89,8 @@ class TrajectoryKind final : public LearnedCostKind {
                                                           : nullptr;
     if (key) in.Fail(key, "expected " + std::to_string(kNumMotionDescriptors) + " numbers");
     if (!(s.array() > 0).all()) in.Fail("descriptor_scale", "expected positive numbers");
-    return std::make_shared<TrajectoryModel>(std::make_shared<MotionDescriptorCost>(robot, w, m, s));
+    return std::make_shared<TrajectoryModel>(
+        std::make_shared<MotionDescriptorCost>(robot, w, m, s));
   }
 };
 

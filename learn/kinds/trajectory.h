@@ -1,9 +1,9 @@
 // The trajectory-level cost kind (issue 25): a Bayesian linear preference model on whole-motion
 // descriptors (core/motion_descriptors.h: the hand's peak-normalized speed distribution, surges,
 // jerk, lift, pointing, peak speed, path length), C = w^T z, the descriptors standardized over
-// the labelled motions and softly clipped at 3 sd (core/motion_descriptors.h). Its posterior over w (learn/posterior.h)
-// gives information-gain queries; it plans with the posterior's mean direction (unit norm, so
-// that lambda keeps its meaning, as the featurized cost).
+// the labelled motions and softly clipped at 3 sd (core/motion_descriptors.h). Its posterior over w
+// (learn/posterior.h) gives information-gain queries; it plans with the posterior's mean direction
+// (unit norm, so that lambda keeps its meaning, as the featurized cost).
 #pragma once
 
 #include <memory>

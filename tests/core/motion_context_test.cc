@@ -2,11 +2,12 @@
 // the trajectory-level descriptors, their exact (dense) derivatives against finite differences
 // (the shared helper) at random motions, at a motion with a pause and at one with two equal speed
 // peaks, and the neural cost's frozen-context Gauss-Newton Hessian (PSD, banded).
+#include "core/motion_context.h"
+
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 
 #include "core/gradient_check.h"
-#include "core/motion_context.h"
 #include "core/motion_descriptors.h"
 #include "core/neural_cost.h"
 #include "tests/core/core_test_util.h"
@@ -26,7 +27,8 @@ WaypointStates LineStates(const std::vector<double>& steps) {
   s.direction = Eigen::Matrix3Xd::Zero(3, T);
   for (int t = 0; t < T; ++t) {
     if (t > 0) {
-      s.position.col(t) = s.position.col(t - 1) + Eigen::Vector3d(steps[t - 1], 0, 0.1 * steps[t - 1]);
+      s.position.col(t) =
+          s.position.col(t - 1) + Eigen::Vector3d(steps[t - 1], 0, 0.1 * steps[t - 1]);
       s.q.col(t) = s.q.col(t - 1) + Eigen::VectorXd::Constant(7, steps[t - 1]);
     }
     s.direction.col(t) = Eigen::Vector3d(std::sin(0.1 * t), 0, std::cos(0.1 * t));
@@ -120,7 +122,7 @@ TEST_CASE("Motion context: values at a pause and at two equal peaks") {
 TEST_CASE("Motion context and descriptors: exact derivatives at a pause, two equal peaks, random") {
   std::vector<WaypointStates> cases{
       LineStates({0.05, 0.2, 0.1, 0, 0, 0.1, 0.2, 0.05}),  // pause and two equal peaks
-      LineStates({0.1, 0.1, 0.1, 0.1}),                          // every step equal
+      LineStates({0.1, 0.1, 0.1, 0.1}),                    // every step equal
   };
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0, 0.1);
@@ -145,9 +147,9 @@ TEST_CASE("Motion descriptors: a pause and surges show") {
   const WaypointStates smooth = LineStates({0.02, 0.06, 0.1, 0.12, 0.12, 0.1, 0.06, 0.02});
   const WaypointStates paused = LineStates({0.04, 0.12, 0.12, 0.0, 0.0, 0.12, 0.12, 0.04});
   const Eigen::VectorXd a = MotionDescriptors(smooth), b = MotionDescriptors(paused);
-  CHECK(b[0] > a[0] + 0.1);  // more time below 10% of the peak
-  CHECK(b[6] > a[6] + 0.5);  // a second surge through half the peak
-  CHECK(a[6] == Approx(1).margin(0.2));  // one surge (smoothed: sigmoid width 0.06)
+  CHECK(b[0] > a[0] + 0.1);                     // more time below 10% of the peak
+  CHECK(b[6] > a[6] + 0.5);                     // a second surge through half the peak
+  CHECK(a[6] == Approx(1).margin(0.2));         // one surge (smoothed: sigmoid width 0.06)
   CHECK(a[11] == Approx(b[11]).margin(1e-12));  // the same pointing: the same pointing_up
 }
 

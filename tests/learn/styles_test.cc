@@ -31,9 +31,8 @@ TEST_CASE("The built-in styles: names, nouns, traits and default features from o
   CHECK_FALSE(HasBuiltinRater("elated"));
   CHECK_THROWS_WITH(BuiltinTraitWeights("elated"),
                     Catch::Contains("simulated raters know happy, sad, hesitant, nervous"));
-  CHECK(StyleNouns() ==
-        nlohmann::json{{"happy", "happiness"},
-                        {"sad", "sadness"},
-                        {"hesitant", "hesitation"},
-                        {"nervous", "nervousness"}});
+  CHECK(StyleNouns() == nlohmann::json{{"happy", "happiness"},
+                                       {"sad", "sadness"},
+                                       {"hesitant", "hesitation"},
+                                       {"nervous", "nervousness"}});
 }

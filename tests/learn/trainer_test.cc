@@ -98,7 +98,8 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
   j["kind"] = "quadratic";
   CHECK_THROWS_WITH(
       LoadStyleCost(write("kind.json", j), robot),
-      Catch::Contains("kind: expected \"featurized\", \"neural\" or \"trajectory\", got \"quadratic\""));
+      Catch::Contains(
+          "kind: expected \"featurized\", \"neural\" or \"trajectory\", got \"quadratic\""));
   j = nlohmann::json::parse(ReadFile((dir / "neural.json").string()));
   j["params"].erase(0);
   CHECK_THROWS_WITH(LoadStyleCost(write("p.json", j), robot),

@@ -1,7 +1,7 @@
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <catch2/catch.hpp>
 #include <random>
 #include <tuple>
 
@@ -217,11 +217,12 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
 }
 
-TEST_CASE("A neural cost file from before the motion inputs loads as the paper's and plans the same") {
+TEST_CASE(
+    "A neural cost file from before the motion inputs loads as the paper's and plans the same") {
   // tests/data/learned_costs/README.md: the plan 986b6c2 made with this file.
   const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
-  const nlohmann::json ref =
-      nlohmann::json::parse(std::ifstream(dir + "sad_neural_seed2.carry_held_out_left_to_right.plan.json"));
+  const nlohmann::json ref = nlohmann::json::parse(
+      std::ifstream(dir + "sad_neural_seed2.carry_held_out_left_to_right.plan.json"));
   const Task task = LoadTask(ResolveTaskPath("carry"));
   const auto model = MujocoModel::Load(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
@@ -231,8 +232,9 @@ TEST_CASE("A neural cost file from before the motion inputs loads as the paper's
   CHECK_FALSE(neural->motion());
   CHECK(neural->mlp().inputs() == NeuralInputSize(7, 2, false));
   const auto instances = ResolveInstances(task, model->world());
-  const auto it = std::find_if(instances.begin(), instances.end(),
-                               [](const Instance& i) { return i.name == "held_out_left_to_right"; });
+  const auto it = std::find_if(instances.begin(), instances.end(), [](const Instance& i) {
+    return i.name == "held_out_left_to_right";
+  });
   REQUIRE(it != instances.end());
   Planner planner(model->world(), PlannerOptions{});
   Trajectory traj;

@@ -108,11 +108,7 @@ struct Run {
   int seed = 0;
 };
 
-bool IsLearnerSetting(const std::string& setting) {
-  return setting.find('/') != std::string::npos;
-}
-
-
+bool IsLearnerSetting(const std::string& setting) { return setting.find('/') != std::string::npos; }
 
 json FeaturizedRun(const BenchQueriesArgs& a, const Run& run, double beta) {
   const std::vector<std::string> f = SettingFeatures(run.setting);
@@ -348,8 +344,8 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
         for (int i = 0; i < a.neural_seeds; ++i) {
           std::string tag = learner;  // file names: neural-happy-random-0, neural_motion-...
           std::replace(tag.begin(), tag.end(), ':', '_');
-          runs.push_back({tag + "-" + style + "-" + q + "-" + std::to_string(i),
-                          learner + "/" + style, q, i});
+          runs.push_back(
+              {tag + "-" + style + "-" + q + "-" + std::to_string(i), learner + "/" + style, q, i});
         }
   std::vector<PoolJob> jobs;
   std::vector<size_t> todo;
@@ -376,8 +372,8 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
       jobs,
       [&](size_t i) {
         const Run& r = runs[todo[i]];
-        const json j = IsLearnerSetting(r.setting) ? LearnerRun(a, r)
-                                                   : FeaturizedRun(a, r, beta[r.setting]);
+        const json j =
+            IsLearnerSetting(r.setting) ? LearnerRun(a, r) : FeaturizedRun(a, r, beta[r.setting]);
         WriteFileAtomic(a.out + "/runs/" + r.name + ".json", j.dump(1) + "\n");
       },
       po);

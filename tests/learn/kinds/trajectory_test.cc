@@ -2,6 +2,8 @@
 // preference depends only on pauses relative to each motion's own peak speed, the trajectory
 // kind learns it from 64 noise-free labels where the paper's per-step inputs cannot (and the
 // motion inputs help the network); the trajectory kind's files round-trip and refuse bad fields.
+#include "learn/kinds/trajectory.h"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +11,6 @@
 #include "core/error.h"
 #include "core/interpolation.h"
 #include "learn/kinds/neural.h"
-#include "learn/kinds/trajectory.h"
 #include "learn/style_cost.h"
 #include "learn/train_config.h"
 #include "tests/learn/learn_test_util.h"
@@ -108,7 +109,8 @@ std::vector<LabeledPair> Pairs(const Pool& p, int n, std::mt19937_64* rng, bool 
 
 }  // namespace
 
-TEST_CASE("Pauses relative to the motion's peak: motion inputs and the trajectory kind learn them") {
+TEST_CASE(
+    "Pauses relative to the motion's peak: motion inputs and the trajectory kind learn them") {
   const auto robot = Robot();
   const Pool train = MakePool(*robot, 200, 1), test = MakePool(*robot, 200, 2);
   std::mt19937_64 rng(3);

@@ -85,8 +85,9 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
              Catch::Contains("styles[0].rater.command: an external rater needs a command"));
   CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, neural]")),
              Catch::Contains("bad.yaml:8: costs: expected the ssd baseline"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, nn, ssd]")),
-             Catch::Contains("costs[1]: expected one of featurized, neural, trajectory, ssd, got 'nn'"));
+  CHECK_THAT(
+      ConfigError(Replace(kSmall, "[featurized, neural, ssd]", "[featurized, nn, ssd]")),
+      Catch::Contains("costs[1]: expected one of featurized, neural, trajectory, ssd, got 'nn'"));
   CHECK_THAT(ConfigError(Replace(kSmall, "task: handover", "task: juggle")),
              Catch::Contains("tasks[0].task:"));
   CHECK_THAT(
