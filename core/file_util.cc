@@ -45,8 +45,26 @@ bool IsRegularFile(const std::filesystem::path& p) {
   return std::filesystem::is_regular_file(p, ec);
 }
 
+void MakeDirectories(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::create_directories(p, ec);
+  if (ec) throw InputError(p.string() + ": cannot create the directory: " + ec.message());
+}
+
 std::string ReadFile(const std::string& path) {
   if (IsDirectory(path)) throw InputError(path + ": is a directory; expected a file");
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!ec && st.type() != std::filesystem::file_type::regular &&
+      st.type() != std::filesystem::file_type::fifo)
+    throw InputError(path + ": expected a regular file (this is a device or a socket)");
+  if (!ec && st.type() == std::filesystem::file_type::regular) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxInputFileBytes)
+      throw InputError(path + ": " + std::to_string(size) +
+                       " bytes; input files may have at most " +
+                       std::to_string(kMaxInputFileBytes >> 20) + " MiB");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
@@ -54,9 +72,17 @@ std::string ReadFile(const std::string& path) {
                                  ? ": file not found"
                                  : ": cannot open file: " + std::string(std::strerror(err))));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Read in blocks up to the cap (a pipe has no size to check first).
+  std::string out;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    out.append(buf, static_cast<size_t>(in.gcount()));
+    if (out.size() > kMaxInputFileBytes)
+      throw InputError(path + ": more than " + std::to_string(kMaxInputFileBytes >> 20) +
+                       " MiB; input files may have at most that");
+  }
+  if (in.bad()) throw InputError(path + ": cannot read file: " + std::strerror(errno));
+  return out;
 }
 
 namespace {
@@ -118,6 +144,35 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint) {
   auto j = TryParseJson(text, &error);
   if (!j) throw InputError(path + ": not valid JSON: " + error + (hint.empty() ? "" : " " + hint));
   return std::move(*j);
+}
+
+InputError JsonContextError(const std::string& path, const nlohmann::json::exception& e,
+                            const std::string& hint) {
+  // "[json.exception.type_error.302] (/points/0/index) type must be number, but is string"
+  std::string msg = e.what();
+  if (msg.rfind("[json.exception.", 0) == 0 && msg.find("] ") != std::string::npos)
+    msg = msg.substr(msg.find("] ") + 2);
+  std::string field;
+  if (msg.size() > 1 && msg[0] == '(' && msg.find(") ") != std::string::npos) {
+    const std::string pointer = msg.substr(1, msg.find(") ") - 1);
+    msg = msg.substr(msg.find(") ") + 2);
+    // "/points/0/index" -> "points[0].index"
+    std::stringstream ss(pointer);
+    std::string part;
+    while (std::getline(ss, part, '/')) {
+      if (part.empty()) continue;
+      const bool index = part.find_first_not_of("0123456789") == std::string::npos;
+      field += index ? "[" + part + "]" : (field.empty() ? "" : ".") + part;
+    }
+  }
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t at = msg.find(a);
+    if (at != std::string::npos) msg.replace(at, a.size(), b);
+  };
+  replace("type must be ", "expected a ");
+  replace(", but is ", ", got a ");
+  if (field.empty()) field = "a field";
+  return InputError(path + ": " + field + ": " + msg + (hint.empty() ? "" : " (" + hint + ")"));
 }
 
 }  // namespace stylecost

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -42,7 +43,9 @@ Choice ParseChoice(const std::string& s, const std::string& where) {
 
 // A logged answer to query q, checked against the query this setup asks now.
 Choice Replayed(const AnswerSetup& o, const RaterQuery& q, const nlohmann::json& e) {
-  const std::string where = o.log_path + ": query " + std::to_string(q.id);
+  const std::string where = o.log_path +
+                            (e.contains("log_line") ? ":" + e["log_line"].dump() : std::string()) +
+                            ": query " + std::to_string(q.id);
   const std::string strategy = e.value("strategy", "random");
   if (strategy != o.strategy)
     throw InputError(where + ": the log's queries were chosen by '" + strategy +
@@ -80,32 +83,55 @@ void LabelLog::Append(const nlohmann::json& j) {
 
 std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
   std::map<int, nlohmann::json> out;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return out;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  size_t pos = 0, good_end = 0;
+  if (!PathExists(path)) return out;
+  const std::string text = ReadFile(path);
+  std::map<int, int> line_of;  // query id -> its line
+  size_t pos = 0;
   int line = 0;
   while (pos < text.size()) {
     ++line;
     const size_t nl = text.find('\n', pos);
-    const bool last = nl == std::string::npos || nl + 1 == text.size();
-    const std::string s = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    const std::optional<nlohmann::json> parsed = TryParseJson(s, nullptr);
-    const nlohmann::json j = parsed ? *parsed : nlohmann::json();
-    const bool ok = nl != std::string::npos && parsed && j.is_object() && j.contains("query") &&
-                    j["query"].is_number_integer() && j.contains("choice") &&
-                    j["choice"].is_string();
-    if (!ok) {
-      if (last) break;  // a crash cut the final write short: that answer was never committed
-      throw InputError(path + ":" + std::to_string(line) +
-                       ": expected one JSON answer object with query and choice");
+    const std::string where = path + ":" + std::to_string(line);
+    if (nl == std::string::npos) {
+      // Only a write that a crash cut short ends without a newline: that answer was never
+      // committed, so its query is asked again.
+      if (truncate(path.c_str(), static_cast<off_t>(pos)) != 0)
+        throw InputError(where + ": cannot cut off the unfinished last line");
+      std::fprintf(stderr,
+                   "warning: %s: cut off an unfinished last line (%zu bytes without a newline, "
+                   "from a run that was killed while writing it); its query is asked again\n",
+                   where.c_str(), text.size() - pos);
+      break;
     }
-    out[j["query"].get<int>()] = j;
+    const std::string s = text.substr(pos, nl - pos);
     pos = nl + 1;
-    good_end = pos;
+    const std::optional<nlohmann::json> parsed = TryParseJson(s, nullptr);
+    const bool ok = parsed && parsed->is_object() && parsed->contains("query") &&
+                    (*parsed)["query"].is_number_integer() && parsed->contains("choice") &&
+                    (*parsed)["choice"].is_string();
+    if (!ok) throw InputError(where + ": expected one JSON answer object with query and choice");
+    const nlohmann::json& j = *parsed;
+    for (const char* key : {"strategy", "style", "task", "instance"})
+      if (j.contains(key) && !j[key].is_string())
+        throw InputError(where + ": " + key + ": expected text, got " + j[key].type_name());
+    for (const char* key : {"a_waypoints_rad", "b_waypoints_rad"})
+      if (j.contains(key) && !j[key].is_array())
+        throw InputError(where + ": " + key + ": expected a list of waypoints");
+    const int q = j["query"].get<int>();
+    const auto seen = line_of.find(q);
+    if (seen != line_of.end()) {
+      nlohmann::json first = out[q];
+      first.erase("log_line");
+      if (first == j) continue;  // the same answer twice: nothing conflicts
+      throw InputError(where + ": query " + std::to_string(q) + " answered again ('" +
+                       j["choice"].get<std::string>() + "'; line " + std::to_string(seen->second) +
+                       " has '" + out[q]["choice"].get<std::string>() +
+                       "' or other motions); a query has one answer: keep one of the two lines");
+    }
+    line_of[q] = line;
+    out[q] = j;
+    out[q]["log_line"] = line;
   }
-  if (good_end < text.size() && truncate(path.c_str(), static_cast<off_t>(good_end)) != 0)
-    throw InputError(path + ": cannot cut off the unfinished last line");
   return out;
 }
 

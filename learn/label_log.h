@@ -28,9 +28,10 @@ class LabelLog {
   FILE* f_ = nullptr;
 };
 
-// Reads a label log: its complete lines by query id. A last line cut short by a crash (no
-// newline, or not JSON) was never committed: it is cut off the file. Throws InputError naming
-// the file and line of a bad line elsewhere.
+// Reads a label log: its lines by query id (each with "log_line", its line number, for
+// messages). Only a last line without a newline (a write a crash cut short, never committed) is
+// cut off the file, with a warning on stderr. Throws InputError "LOG:LINE: ..." for any other bad
+// line, the last one included, and for a second, different answer to a query.
 std::map<int, nlohmann::json> ReadLabelLog(const std::string& path);
 
 // Who asks: for the log's lines and for checking logged answers against this setup's queries.

@@ -125,6 +125,7 @@ std::vector<std::string> TakeMujocoWarnings() {
 std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& path) {
   InstallMujocoHandlers();
   if (!PathExists(path)) throw InputError(path + ": model file not found");
+  if (!IsRegularFile(path)) throw InputError(path + ": expected a regular file (an MJCF model)");
   char err[1024] = "";
   mjModel* m = nullptr;
   try {

@@ -12,8 +12,9 @@ namespace stylecost {
 YamlReader::YamlReader(const std::string& path) : path_(path) {
   if (!PathExists(path)) throw InputError(path + ": file not found");
   if (IsDirectory(path)) throw InputError(path + ": is a directory; expected a YAML file");
+  const std::string text = ReadFile(path);  // regular files only, size-capped
   try {
-    root_ = YAML::LoadFile(path);
+    root_ = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) +
                      ": YAML syntax error: " + e.msg);
@@ -31,7 +32,16 @@ YamlReader::YamlReader(std::string path, YAML::Node root)
 }
 
 void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth) const {
-  if (depth > 64) Fail(n, at.empty() ? "document" : at, "nested deeper than 64 levels");
+  // Every value is visited once per path to it, so aliases (*a) count each time they are used:
+  // a 1 KB "alias bomb" of 10^9 values stops here instead of in every later walk.
+  if (++visited_ > kMaxYamlValues)
+    Fail(n, at.empty() ? "document" : at,
+         "the document expands to more than " + std::to_string(kMaxYamlValues) +
+             " values (aliases *name count each time they are used); stylecost files need "
+             "far fewer");
+  if (depth > 64)
+    Fail(n, at.empty() ? "document" : at,
+         "nested deeper than 64 levels (lists and mappings inside each other)");
   if (n.IsSequence()) {
     for (size_t i = 0; i < n.size(); ++i)
       CheckKeys(n[i], at + "[" + std::to_string(i) + "]", depth + 1);

@@ -10,12 +10,17 @@
 
 namespace stylecost {
 
+// At most this many values in a document, counting each use of an alias: a sweep's grid of
+// 100,000 points fits, a 1 KB alias bomb (10^9 values) is refused within a second.
+constexpr long kMaxYamlValues = 2000000;
+
 class YamlReader {
  public:
   // Parses the file; throws InputError for a missing file or a YAML syntax error (with line).
   // Every document is checked whole first: map keys must be text (a key that is a list or a
   // mapping is an error, not a yaml-cpp conversion failure), no key may repeat in a mapping
-  // (yaml-cpp would silently keep the first), and nesting stops at 64 levels.
+  // (yaml-cpp would silently keep the first), nesting stops at 64 levels, and the document
+  // may hold at most kMaxYamlValues values.
   explicit YamlReader(const std::string& path);
   // A document built in memory (a sweep's point): errors and relative paths name `path`.
   YamlReader(std::string path, YAML::Node root);
@@ -38,6 +43,7 @@ class YamlReader {
 
  private:
   void CheckKeys(const YAML::Node& n, const std::string& at, int depth) const;
+  mutable long visited_ = 0;
   std::string path_;
   YAML::Node root_;
 };

@@ -68,7 +68,7 @@ std::string HumanRater::Render(const RaterQuery& q, const TrackedMotion& m,
   if (!q.model) throw std::logic_error("HumanRater: a query without its scene");
   auto& r = renderers_[q.model];
   if (!r) r = std::make_unique<Renderer>(*q.model, o_.width, o_.height, 1, o_.preset, "front");
-  fs::create_directories(fs::path(path).parent_path());
+  MakeDirectories(fs::path(path).parent_path());
   ClipOptions co;
   co.preset = o_.preset;
   RenderClip(r.get(), {&m}, {""}, path, co);  // the page labels the sides A and B

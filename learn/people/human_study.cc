@@ -62,8 +62,11 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
   if (!PathExists(mf))
     throw InputError(run_dir + ": not a stylecost run directory (no manifest.json)");
   const json m = ReadJsonFile(mf, "the run's manifest");
-  if (m.value("status", "") != "complete")
-    throw InputError(mf + ": status: the run is '" + m.value("status", "?") +
+  const std::string status = m.is_object() && m.contains("status") && m["status"].is_string()
+                                 ? m["status"].get<std::string>()
+                                 : "?";
+  if (status != "complete")
+    throw InputError(mf + ": status: the run is '" + status +
                      "', expected complete: finish it with stylecost run first");
   const json metrics = ReadJsonFile(run_dir + "/metrics.json", "the run's metrics");
   try {
@@ -272,7 +275,7 @@ ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path) {
       }
     }
   }
-  fs::create_directories(d.run_dir + "/human");
+  MakeDirectories(d.run_dir + "/human");
   const std::pair<const char*, std::string*> files[] = {{"human/participants.csv", &pcsv},
                                                         {"human/study1_ratings.csv", &r1},
                                                         {"human/study1_choices.csv", &c1},

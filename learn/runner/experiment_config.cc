@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 
 #include "core/error.h"
+#include "core/names.h"
 #include "core/style_features.h"
 #include "core/trajectory.h"
 #include "learn/fnv.h"
@@ -115,8 +115,8 @@ StyleConfig ReadStyle(const YamlReader& r, const YAML::Node& s, const std::strin
   YamlIn in(r, s, k);
   in.Require("name");
   in("name", sc.name);
-  if (!std::regex_match(sc.name, std::regex("[a-z][a-z0-9_]*")))
-    in.Fail("name", "expected lower-case letters, digits and '_' (it names files)");
+  if (const std::string e = NameError(sc.name, NameKind::kIdentifier); !e.empty())
+    in.Fail("name", e);
   in("labels", sc.labels, TrainConfig::LabelsRule());
   sc.features = DefaultFeatures(sc.name);
   in.Custom("features", [&](const YamlReader& rr, const YAML::Node& f, const std::string& key) {
@@ -427,8 +427,7 @@ ExperimentConfig LoadExperiment(const YamlReader& r) {
   YamlIn in(r, r.root(), "");
   Visit(in, c, r.root()["robot"]);
   in.Finish();
-  if (!std::regex_match(c.name, std::regex("[A-Za-z0-9_.-]+")))
-    in.Fail("name", "expected letters, digits, '_', '-' or '.' (it names the output directory)");
+  if (const std::string e = NameError(c.name, NameKind::kDirectory); !e.empty()) in.Fail("name", e);
   ValidatePlanner(r, r.root(), c.planner);
   // What each job's kind and strategy need (an ensemble for active neural queries, pools of
   // at least 2 motions per instance, at most 10 queries per active batch).

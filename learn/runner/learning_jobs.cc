@@ -101,7 +101,11 @@ void RunJob(const ExperimentConfig& c, const RunOptions& o, const RunScenes& sce
 bool Finished(const ExperimentConfig& c, const RunDir& run, const Job& j) {
   const std::string res = run.Path("learning/" + j.key + ".json");
   if (!PathExists(res) || !PathExists(run.Path("costs/" + j.key + ".cost.json"))) return false;
-  return ReadJsonFile(res, "a learning result").value("fingerprint", "") == Fingerprint(c);
+  // A result that is not what this run writes (hand-edited, damaged) is not finished: the job
+  // runs again, taking its answers from the label log.
+  const json r = ReadJsonFile(res, "a learning result");
+  return r.is_object() && r.contains("fingerprint") && r["fingerprint"].is_string() &&
+         r["fingerprint"].get<std::string>() == Fingerprint(c);
 }
 
 // Collects the jobs' results into out (and the files into run's list).
@@ -120,9 +124,12 @@ void LoadResults(const std::vector<Job>& all, const std::set<std::string>& ran,
     if (PathExists(tf)) {
       const json tj = ReadJsonFile(tf, "a learning timing");
       out->timing["learning"][j.key] = tj;
+      const auto count = [&](const char* k) {
+        return tj.is_object() && tj.contains(k) && tj[k].is_number_integer() ? tj[k].get<int>() : 0;
+      };
       if (ran.count(j.key)) {
-        out->labels_asked += tj.value("asked", 0);
-        out->labels_replayed += tj.value("replayed", 0);
+        out->labels_asked += count("asked");
+        out->labels_replayed += count("replayed");
       }
       run->Wrote("learning/" + j.key + ".timing.json");
     }

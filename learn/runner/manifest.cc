@@ -76,8 +76,12 @@ void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestS
 void AddToManifest(const std::string& dir, const std::vector<std::string>& files) {
   const std::string path = dir + "/manifest.json";
   nlohmann::json m = ReadJsonFile(path, "the run's manifest");
+  if (!m.is_object()) throw InputError(path + ": expected a JSON object (the run's manifest)");
   std::set<std::string> all;
-  for (const auto& f : m.value("files", nlohmann::json::array())) all.insert(f.get<std::string>());
+  ReadingJson(path, "the run's manifest", [&] {
+    for (const auto& f : m.value("files", nlohmann::json::array()))
+      all.insert(f.get<std::string>());
+  });
   for (const auto& f : files) all.insert(f);
   m["files"] = std::vector<std::string>(all.begin(), all.end());
   WriteFileAtomic(path, m.dump(1) + "\n");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
 
@@ -33,40 +34,76 @@ void Progress::operator()(const char* fmt, ...) const {
   if (::write(2, line.data(), line.size()) < 0) return;
 }
 
+namespace {
+
+// A directory with nothing in it but (possibly) its lock file.
+bool EmptyButLock(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec))
+    if (!IsLockFile(it->path().filename().string())) return false;
+  if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
+  return true;
+}
+
+}  // namespace
+
 RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool fresh,
                     bool* resumed) {
   *resumed = false;
   const std::string manifest = dir + "/manifest.json";
-  if (PathExists(dir) && !fs::is_empty(dir)) {
+  const auto check_is_run = [&](const char* advice) {
+    if (IsDirectory(dir) && !EmptyButLock(dir) && !PathExists(manifest))
+      throw InputError(dir + ": not empty and holds no stylecost run (manifest.json); " + advice);
+  };
+  if (PathExists(dir) && !IsDirectory(dir))
+    throw InputError(dir + ": is a file; expected a run directory (give another --out)");
+  // Before the lock file is made: a directory of something else is left untouched.
+  check_is_run(fresh ? "refusing to delete it with --fresh" : "give another --out");
+  RunDir run(dir);
+  run.lock_ = DirLock::Acquire(dir, "a stylecost run");
+  check_is_run(fresh ? "refusing to delete it with --fresh" : "give another --out");
+  if (!EmptyButLock(dir)) {
     if (fresh) {
-      if (!PathExists(manifest))
-        throw InputError(dir +
-                         ": not empty and holds no stylecost run (manifest.json); refusing "
-                         "to delete it with --fresh");
-      fs::remove_all(dir);
+      // Everything but the lock this process holds.
+      std::error_code ec;
+      for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec)) {
+        if (IsLockFile(it->path().filename().string())) continue;
+        std::error_code rm;
+        fs::remove_all(it->path(), rm);
+        if (rm)
+          throw InputError(it->path().string() + ": cannot delete it for --fresh: " + rm.message());
+      }
+      if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
     } else {
-      if (!PathExists(manifest))
-        throw InputError(dir +
-                         ": not empty and holds no stylecost run (manifest.json); give "
-                         "another --out");
       const nlohmann::json m = ReadJsonFile(manifest, "the run's manifest");
-      if (m.value("fingerprint", "") != fingerprint)
+      const auto text = [&](const char* key) {
+        return m.is_object() && m.contains(key) && m[key].is_string() ? m[key].get<std::string>()
+                                                                      : std::string();
+      };
+      if (!m.is_object())
+        throw InputError(manifest +
+                         ": expected a JSON object (the run's manifest); give --fresh "
+                         "to start the run again or another --out");
+      if (text("fingerprint").empty())
+        throw InputError(manifest +
+                         ": fingerprint: expected text (the manifest was edited or "
+                         "damaged); give --fresh to start the run again or another --out");
+      if (text("fingerprint") != fingerprint)
         throw InputError(dir + ": holds a run of a different configuration (" +
-                         m.value("experiment_file", std::string("?")) +
+                         (text("experiment_file").empty() ? "?" : text("experiment_file")) +
                          "); give --fresh to replace it or another --out");
       *resumed = true;
     }
   }
-  fs::create_directories(dir);
-  return RunDir(dir);
+  return run;
 }
 
 void RunDir::Write(const std::string& rel, const std::string& content) {
-  fs::create_directories(fs::path(Path(rel)).parent_path());
+  MakeDirectories(fs::path(Path(rel)).parent_path());
   WriteFileAtomic(Path(rel), content);
   Wrote(rel);
 }
 
-void RunDir::MakeDir(const std::string& rel) const { fs::create_directories(Path(rel)); }
+void RunDir::MakeDir(const std::string& rel) const { MakeDirectories(Path(rel)); }
 
 }  // namespace stylecost

@@ -3,10 +3,13 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <set>
 #include <string>
 
 namespace stylecost {
+
+class DirLock;
 
 // Progress lines "[12.3 s] ..." on stderr, one write per line (lines of parallel jobs do not
 // interleave); nothing when quiet.
@@ -26,10 +29,11 @@ double Since(std::chrono::steady_clock::time_point t0);
 
 class RunDir {
  public:
-  // Opens `dir` for a run whose configuration has `fingerprint`. An empty or missing dir starts
-  // a new run; a dir with a run of the same fingerprint is resumed (*resumed = true); fresh
-  // deletes an earlier run first. Throws InputError for a dir that holds something else or a
-  // run of another configuration.
+  // Opens `dir` for a run whose configuration has `fingerprint` and holds it (DirLock) while
+  // this RunDir (or a copy) lives. An empty or missing dir starts a new run; a dir with a run of
+  // the same fingerprint is resumed (*resumed = true); fresh deletes an earlier run first (under
+  // the lock). Throws InputError for a dir that holds something else, a run of another
+  // configuration, or a run another process is writing ("DIR: in use by process N ...").
   static RunDir Open(const std::string& dir, const std::string& fingerprint, bool fresh,
                      bool* resumed);
 
@@ -44,6 +48,7 @@ class RunDir {
  private:
   explicit RunDir(std::string dir) : dir_(std::move(dir)) {}
   std::string dir_;
+  std::shared_ptr<DirLock> lock_;
   std::set<std::string> files_;
 };
 

@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/names.h"
 #include "learn/fnv.h"
 #include "learn/runner/manifest.h"
 #include "tasks/yaml_util.h"
@@ -37,30 +37,42 @@ std::string Where(const YamlReader& r, const YAML::Node& n) {
   return r.path() + ":" + std::to_string(n.Mark().line >= 0 ? n.Mark().line + 1 : 1);
 }
 
-// "styles[0].labels" -> {("styles", {0}), ("labels", {})}; empty on a malformed path.
+// "styles[0].labels" -> {("styles", {0}), ("labels", {})}; empty on a malformed path. Read
+// character by character (std::regex recursed once per character and overflowed the stack on a
+// 30,000-character key); indices above kMaxIndex are malformed (no list is that long).
 struct Segment {
   std::string key;
   std::vector<size_t> indices;
 };
+constexpr size_t kMaxIndex = 100000000;
 std::vector<Segment> ParsePath(const std::string& path) {
-  static const std::regex seg("([A-Za-z_][A-Za-z0-9_]*)((\\[[0-9]+\\])*)");
+  const auto letter = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+  };
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
   std::vector<Segment> out;
-  std::stringstream ss(path);
-  std::string part;
-  while (std::getline(ss, part, '.')) {
-    std::smatch m;
-    if (!std::regex_match(part, m, seg)) return {};
-    Segment s{m[1].str(), {}};
-    const std::string idx = m[2].str();
-    for (size_t i = 0; i < idx.size();) {
-      const size_t close = idx.find(']', i);
-      s.indices.push_back(std::stoul(idx.substr(i + 1, close - i - 1)));
-      i = close + 1;
+  size_t i = 0;
+  while (true) {
+    Segment s;
+    if (i >= path.size() || !letter(path[i])) return {};
+    while (i < path.size() && (letter(path[i]) || digit(path[i]))) s.key += path[i++];
+    while (i < path.size() && path[i] == '[') {
+      ++i;
+      size_t v = 0, n = 0;
+      while (i < path.size() && digit(path[i])) {
+        v = v * 10 + static_cast<size_t>(path[i++] - '0');
+        if (v > kMaxIndex) return {};
+        ++n;
+      }
+      if (n == 0 || i >= path.size() || path[i] != ']') return {};
+      ++i;
+      s.indices.push_back(v);
     }
-    out.push_back(s);
+    out.push_back(std::move(s));
+    if (i == path.size()) return out;
+    if (path[i] != '.') return {};
+    ++i;
   }
-  if (!path.empty() && path.back() == '.') return {};
-  return out;
 }
 
 // Sets path in the base document to the override's value. Missing mappings on the way are
@@ -69,9 +81,13 @@ void Apply(const Override& o, YAML::Node root) {
   const std::string& key = o.path;
   const std::vector<Segment> segs = ParsePath(o.path);
   const auto fail = [&](const std::string& msg) {
-    throw InputError(o.where + ": " + key + ": " + msg);
+    throw InputError(o.where + ": " + Excerpt(key) + ": " + msg);
   };
-  if (segs.empty()) fail("expected a dotted key path such as styles[0].labels or queries.strategy");
+  if (segs.empty())
+    fail(
+        "expected a dotted key path such as styles[0].labels or queries.strategy (letters, "
+        "digits and '_', list indices up to " +
+        std::to_string(kMaxIndex) + ")");
   YAML::Node cur = root;
   std::string at;
   for (size_t s = 0; s < segs.size(); ++s) {
@@ -80,7 +96,8 @@ void Apply(const Override& o, YAML::Node root) {
     if (!cur.IsMap()) fail(at + " is not inside a mapping of the base experiment");
     const bool last = s + 1 == segs.size();
     if (last && g.indices.empty()) {
-      cur[g.key] = o.value;
+      cur[g.key] = YAML::Clone(o.value);  // a copy: assigning the node itself would merge the
+      // sweep document's node memory into every point's (quadratic time)
       return;
     }
     YAML::Node next = cur[g.key];
@@ -100,7 +117,7 @@ void Apply(const Override& o, YAML::Node root) {
              ", no entry " + std::to_string(i));
       at += "[" + std::to_string(i) + "]";
       if (last && k + 1 == g.indices.size()) {
-        next[i] = o.value;
+        next[i] = YAML::Clone(o.value);
         return;
       }
       YAML::Node item = next[i];
@@ -172,7 +189,8 @@ json ToJsonValue(const YAML::Node& n) {
   }
   const std::string where = ov.empty() ? std::string("?") : ov.front().where;
   std::string what;
-  for (const auto& o : ov) what += (what.empty() ? "" : ", ") + o.path + "=" + ScalarText(o.value);
+  for (const auto& o : ov)
+    what += (what.empty() ? "" : ", ") + Excerpt(o.path) + "=" + Excerpt(ScalarText(o.value));
   throw InputError(where + ": point " + std::to_string(index) + " (" + what + "): " + msg);
 }
 
@@ -215,6 +233,9 @@ std::string PointName(const std::string& pattern, const std::string& base_name, 
   for (char& ch : out)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-' && ch != '.')
       ch = '_';
+  if (const std::string e = NameError(out, NameKind::kDirectory, kMaxPointNameLength); !e.empty())
+    throw InputError(where + ": name_pattern: point " + std::to_string(index) + "'s name '" +
+                     Excerpt(out) + "': " + e);
   return out;
 }
 
@@ -225,6 +246,10 @@ std::vector<Override> ReadOverrides(const YamlReader& r, const YAML::Node& map,
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) r.Fail(kv.first, key, "keys must be dotted key paths (text)");
     const std::string path = kv.first.Scalar();
+    if (path.size() > 1000)
+      r.Fail(kv.first, key + "." + Excerpt(path),
+             "expected a dotted key path of at most 1000 characters, got " +
+                 std::to_string(path.size()));
     for (const auto& o : out)
       if (o.path == path) r.Fail(kv.first, key + "." + path, "listed twice");
     out.push_back({path, kv.second, Where(r, kv.first), kv.first.Mark().line + 1});
@@ -319,7 +344,10 @@ Sweep LoadSweep(const std::string& path) {
   const std::string pattern_where = root["name_pattern"] ? Where(r, root["name_pattern"]) : path;
   const SweepAxes ax = ReadAxes(r, root, &s);
   size_t combos = 1;
-  for (const auto& g : ax.grid) combos *= g.second.size();
+  for (const auto& g : ax.grid) {
+    combos *= g.second.size();
+    if (combos > 100000) break;  // (and no overflow with many axes)
+  }
   if (combos * ax.list.size() > 100000) r.Fail(root, "sweep", "expands to more than 100000 points");
   std::map<std::string, int> names;
   for (const auto& entry : ax.list)
@@ -387,7 +415,7 @@ void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
   }
   if (PathExists(dir) && !fs::is_empty(dir))
     throw InputError(dir + ": not empty and holds no sweep (sweep.json); give another -o");
-  fs::create_directories(dir + "/points");
+  MakeDirectories(dir + "/points");
   for (const auto& p : s.points) {
     json c = ToJson(p.config);
     c["output"]["dir"] = abs_dir + "/runs/" + p.name;
@@ -425,7 +453,7 @@ std::string HostName() {
 
 void WriteSweepPointStatus(const std::string& dir, int index, const std::string& status,
                            json extra) {
-  fs::create_directories(dir + "/status");
+  MakeDirectories(dir + "/status");
   extra["status"] = status;
   extra["index"] = index;
   extra["host"] = HostName();
@@ -434,6 +462,17 @@ void WriteSweepPointStatus(const std::string& dir, int index, const std::string&
   WriteFileAtomic(StatusFile(dir, index), extra.dump(1) + "\n");
 }
 
+namespace {
+
+// A status file's text field, or `def` when it is missing or not text (a status file that was
+// edited or cut short counts as no status: the point is pending).
+std::string StatusText(const json& st, const char* key, const std::string& def) {
+  return st.is_object() && st.contains(key) && st[key].is_string() ? st[key].get<std::string>()
+                                                                   : def;
+}
+
+}  // namespace
+
 bool SweepPointComplete(const std::string& dir, const json& point) {
   const std::string sf = StatusFile(dir, point.at("index").get<int>());
   const std::string rm = dir + "/" + SweepRunDir(point) + "/manifest.json";
@@ -441,8 +480,9 @@ bool SweepPointComplete(const std::string& dir, const json& point) {
   try {
     const json st = ReadJsonFile(sf);
     const json m = ReadJsonFile(rm);
-    return st.value("status", "") == "complete" && m.value("status", "") == "complete" &&
-           Hex(Fnv1a(0, m.value("fingerprint", std::string()))) == point.value("fingerprint", "");
+    return StatusText(st, "status", "") == "complete" &&
+           StatusText(m, "status", "") == "complete" &&
+           Hex(Fnv1a(0, StatusText(m, "fingerprint", ""))) == point.value("fingerprint", "");
   } catch (const InputError&) {
     return false;
   }
@@ -454,8 +494,33 @@ json ReadSweepManifest(const std::string& dir, bool write) {
     throw InputError(
         dir + ": holds no sweep (sweep.json); expand one with stylecost sweep FILE -o " + dir);
   json m = ReadJsonFile(path, "the sweep's manifest");
-  if (m.value("format", "") != "stylecost.sweep" || !m.contains("points"))
-    throw InputError(path + ": not a stylecost sweep manifest");
+  const auto bad = [&](const std::string& field, const std::string& what) {
+    return InputError(path + ": " + field + ": " + what +
+                      " (the sweep's manifest was edited or damaged; expand the sweep again "
+                      "into a new directory)");
+  };
+  if (!m.is_object() || !m.contains("format") || m["format"] != "stylecost.sweep")
+    throw bad("format", "expected \"stylecost.sweep\"");
+  if (!m.contains("points") || !m["points"].is_array())
+    throw bad("points", "expected a list of points");
+  for (size_t i = 0; i < m["points"].size(); ++i) {
+    const json& p = m["points"][i];
+    const std::string at = "points[" + std::to_string(i) + "]";
+    if (!p.is_object()) throw bad(at, "expected an object");
+    if (!p.contains("index") || !p["index"].is_number_integer() || p["index"] != i)
+      throw bad(at + ".index", "expected " + std::to_string(i) + " (points are numbered in order)");
+    for (const char* k : {"name", "fingerprint", "run_dir", "file"})
+      if (!p.contains(k) || !p[k].is_string()) throw bad(at + "." + k, "expected text");
+    const std::string name = p["name"].get<std::string>();
+    if (const std::string e = NameError(name, NameKind::kDirectory, kMaxPointNameLength);
+        !e.empty())
+      throw bad(at + ".name", e);
+    // Where the point's files are: inside this directory, nowhere else.
+    if (p["run_dir"] != "runs/" + name)
+      throw bad(at + ".run_dir", "expected \"runs/" + name + "\"");
+    if (p["file"] != SweepPointFile(static_cast<int>(i)))
+      throw bad(at + ".file", "expected \"" + SweepPointFile(static_cast<int>(i)) + "\"");
+  }
   const std::string host = HostName();
   for (json& p : m["points"]) {
     const int index = p.at("index").get<int>();
@@ -467,10 +532,11 @@ json ReadSweepManifest(const std::string& dir, bool write) {
       } catch (const InputError&) {
       }
     }
-    std::string status = st.value("status", "pending");
+    std::string status = StatusText(st, "status", "pending");
     if (status == "complete" && !SweepPointComplete(dir, p)) status = "pending";
-    if (status == "running" && st.value("host", "") == host) {
-      const long pid = st.value("pid", 0L);
+    if (status == "running" && StatusText(st, "host", "") == host) {
+      const long pid =
+          st.contains("pid") && st["pid"].is_number_integer() ? st["pid"].get<long>() : 0L;
       if (pid <= 0 || (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH))
         status = "interrupted";
     }

@@ -71,7 +71,9 @@ std::vector<std::pair<std::string, json>> KeyMetrics(const json& m) {
 
 int AggregateSweep(const std::string& dir) {
   const json m = ReadSweepManifest(dir, true);
-  std::vector<std::string> keys = m.value("keys", std::vector<std::string>{});
+  const std::vector<std::string> keys =
+      ReadingJson(dir + "/sweep.json", "the sweep's manifest",
+                  [&] { return m.value("keys", std::vector<std::string>{}); });
   std::vector<std::string> cols;
   std::set<std::string> seen;
   std::vector<std::map<std::string, json>> rows;
@@ -79,9 +81,10 @@ int AggregateSweep(const std::string& dir) {
   for (const auto& p : m["points"]) {
     std::map<std::string, json> row;
     if (p["status"] == "complete") {
-      const json metrics =
-          ReadJsonFile(dir + "/" + SweepRunDir(p) + "/metrics.json", "a sweep point's metrics");
-      for (auto& [k, v] : KeyMetrics(metrics)) {
+      const std::string mp = dir + "/" + SweepRunDir(p) + "/metrics.json";
+      const json metrics = ReadJsonFile(mp, "a sweep point's metrics");
+      for (auto& [k, v] :
+           ReadingJson(mp, "a sweep point's metrics", [&] { return KeyMetrics(metrics); })) {
         if (seen.insert(k).second) cols.push_back(k);
         row[k] = v;
       }

@@ -159,7 +159,7 @@ int RunBenchSim(const BenchSimArgs& a) {
       a.scratch.empty()
           ? (fs::temp_directory_path() / ("stylecost_bench_" + std::to_string(getpid()))).string()
           : a.scratch;
-  fs::create_directories(dir);
+  MakeDirectories(dir);
   const TrackedMotion& m = carry_motions[0];
   const TrackedMotion& m2 = carry_motions.size() > 1 ? carry_motions[1] : carry_motions[0];
   std::printf("\nRendering carry/%s: %d frames at 640x480 30 fps, median of %d\n", "held_out",
@@ -330,7 +330,7 @@ int RunBenchLearn(const BenchLearnArgs& a) {
                                std::to_string(o.config.seed) + ")",
                            TrainStyleCost(o, scenes, &rater).cost});
           if (!a.save_costs.empty()) {
-            std::filesystem::create_directories(a.save_costs);
+            MakeDirectories(a.save_costs);
             SaveStyleCost(a.save_costs + "/" + kind + "_" + style + "_seed" +
                               std::to_string(o.config.seed) + ".json",
                           costs.back().second, robot->joint_names);

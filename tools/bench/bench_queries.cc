@@ -281,7 +281,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
     if (!FindQueryStrategy(s))
       throw InputError("--neural-strategies: expected one of " + QueryStrategyList() + ", got '" +
                        s + "'");
-  fs::create_directories(a.out + "/runs");
+  MakeDirectories(a.out + "/runs");
   json report = {{"benchmark", "queries"},
                  {"seed", a.seed},
                  {"seeds", a.seeds},

@@ -60,7 +60,7 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
     throw InputError("--out: " + out + " is a single file but the task has " +
                      std::to_string(instances.size()) +
                      " instances; give --instance or a directory");
-  if (!out.empty() && !single_file) fs::create_directories(out);
+  if (!out.empty() && !single_file) MakeDirectories(out);
   if (header) PrintHeader();
   for (const Instance& inst : instances) {
     if (!only.empty() && inst.name != only) continue;
@@ -212,8 +212,8 @@ int RunDemo(const DemoArgs& a) {
   std::printf("\nExecution in MuJoCo (PD tracking; the goal held 0.5 s)\n");
   std::printf("%-44s %10s %10s %10s %9s %9s %s\n", "trajectory", "rms_rad", "max_rad", "ee_mm",
               "contacts", "RTF", "video");
-  fs::create_directories(a.out + "/tracked");
-  if (a.video != "none") fs::create_directories(a.out + "/videos");
+  MakeDirectories(a.out + "/tracked");
+  if (a.video != "none") MakeDirectories(a.out + "/videos");
   std::map<std::string, std::shared_ptr<const MujocoModel>> models;
   TrackingOptions track;
   track.hold_s = 0.5;

@@ -52,14 +52,17 @@ std::optional<std::vector<std::string>> RunSweepPlots(const std::string& dir, st
 }
 
 void AddHumanStats(const std::string& run_dir) {
-  const nlohmann::json metrics = ReadJsonFile(run_dir + "/metrics.json", "the run's metrics");
-  const std::vector<std::string> styles = metrics.at("standardization").at("styles");
-  std::vector<std::string> learned;
-  for (const auto& m : metrics.at("motions")) {
-    const std::string c = m.at("cost");
-    if (c != "ssd" && std::find(learned.begin(), learned.end(), c) == learned.end())
-      learned.push_back(c);
-  }
+  const std::string metrics_path = run_dir + "/metrics.json";
+  const nlohmann::json metrics = ReadJsonFile(metrics_path, "the run's metrics");
+  std::vector<std::string> styles, learned;
+  ReadingJson(metrics_path, "the run's metrics", [&] {
+    styles = metrics.at("standardization").at("styles").get<std::vector<std::string>>();
+    for (const auto& m : metrics.at("motions")) {
+      const std::string c = m.at("cost");
+      if (c != "ssd" && std::find(learned.begin(), learned.end(), c) == learned.end())
+        learned.push_back(c);
+    }
+  });
   std::vector<std::string> costs = learned;
   costs.push_back("ssd");
   const StudyRows rows = ReadStudyRows(run_dir + "/human");
@@ -67,6 +70,7 @@ void AddHumanStats(const std::string& run_dir) {
   h["summary"] = StudySummaries(rows, styles, costs);
   const std::string path = run_dir + "/stats.json";
   nlohmann::json st = ReadJsonFile(path, "the run's statistics");
+  if (!st.is_object()) throw InputError(path + ": expected a JSON object (the run's statistics)");
   st["human"] = h;
   WriteFileAtomic(path, st.dump(1) + "\n");
 }

@@ -71,7 +71,7 @@ int RunLocal(const SweepArgs& a, const std::string& dir, const json& m) {
   const int cores = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = std::max(1, cores / a.parallel);
   const std::string program = ProgramPath(a.program);
-  fs::create_directories(dir + "/logs");
+  MakeDirectories(dir + "/logs");
   const Progress progress(a.quiet);
   progress(
       "sweep %s: %d points, %d complete before, %d to run, %d at once (learning jobs per point: "
@@ -163,7 +163,7 @@ int RunSlurm(const SweepArgs& a, const std::string& dir, const json& m) {
     if (!SweepPointComplete(dir, p)) todo.push_back(p["index"].get<int>());
   const std::string abs = fs::absolute(dir).lexically_normal().string();
   const std::string program = ProgramPath(a.program);
-  fs::create_directories(dir + "/logs");
+  MakeDirectories(dir + "/logs");
   const std::string name = fs::path(abs).filename().string();
   if (todo.empty()) {
     std::printf("sweep %s: every point is complete; nothing to submit\n", dir.c_str());

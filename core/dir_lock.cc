@@ -1,0 +1,98 @@
+#include "core/dir_lock.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "core/error.h"
+
+namespace stylecost {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Held {
+  std::weak_ptr<DirLock> lock;
+  std::thread::id owner;
+};
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, Held>& Registry() {
+  static std::map<std::string, Held> r;
+  return r;
+}
+
+std::string HolderText(int fd) {
+  char buf[512] = {0};
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  std::string s = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+bool IsLockFile(const std::string& file_name) { return file_name == kLockFileName; }
+
+std::shared_ptr<DirLock> DirLock::Acquire(const std::string& dir, const std::string& what) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the directory: " + ec.message());
+  const fs::path canon = fs::weakly_canonical(dir, ec);
+  const std::string key = ec ? fs::absolute(dir).lexically_normal().string() : canon.string();
+  std::lock_guard<std::mutex> guard(RegistryMutex());
+  auto it = Registry().find(key);
+  if (it != Registry().end()) {
+    if (auto held = it->second.lock.lock()) {
+      if (it->second.owner == std::this_thread::get_id()) return held;
+      throw InputError(dir + ": in use by another thread of this process (" + what +
+                       "); wait for it to end or give another directory");
+    }
+  }
+  const std::string file = key + "/" + kLockFileName;
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(dir + ": cannot create the lock file " + kLockFileName + ": " +
+                     std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    const std::string holder = HolderText(fd);
+    ::close(fd);
+    if (err != EWOULDBLOCK)
+      throw InputError(dir + ": cannot lock " + kLockFileName + ": " + std::strerror(err));
+    throw InputError(dir + ": in use by " + (holder.empty() ? "another process" : holder) +
+                     "; wait for it to end or give another directory");
+  }
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  char when[32] = "";
+  const std::time_t now = std::time(nullptr);
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  const std::string text = "process " + std::to_string(::getpid()) + " on " + host + " (" + what +
+                           " since " + when + ")\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) < 0) {
+    // The lock holds without the text; the next taker's message is only less specific.
+  }
+  std::shared_ptr<DirLock> lock(new DirLock(key, fd));
+  Registry()[key] = {lock, std::this_thread::get_id()};
+  return lock;
+}
+
+DirLock::~DirLock() {
+  std::lock_guard<std::mutex> guard(RegistryMutex());
+  auto it = Registry().find(dir_);
+  if (it != Registry().end() && it->second.lock.expired()) Registry().erase(it);
+  ::close(fd_);  // releases the flock
+}
+
+}  // namespace stylecost
