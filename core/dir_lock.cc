@@ -44,6 +44,14 @@ std::string HolderText(int fd) {
 
 bool IsLockFile(const std::string& file_name) { return file_name == kLockFileName; }
 
+bool EmptyButLock(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec))
+    if (!IsLockFile(it->path().filename().string())) return false;
+  if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
+  return true;
+}
+
 std::shared_ptr<DirLock> DirLock::Acquire(const std::string& dir, const std::string& what) {
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -34,5 +34,8 @@ class DirLock {
 // True for the directory's own lock file (not a result: manifests, emptiness checks and
 // --fresh leave it out).
 bool IsLockFile(const std::string& file_name);
+// True for a directory that holds nothing but (perhaps) its lock file; throws InputError when it
+// cannot be listed.
+bool EmptyButLock(const std::string& dir);
 
 }  // namespace stylecost

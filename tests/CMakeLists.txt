@@ -70,3 +70,15 @@ add_test(NAME python.pytest COMMAND ${PYTEST} -k "not releases_the_gil")
 add_test(NAME python.gil COMMAND ${PYTEST} -k "releases_the_gil")
 set_tests_properties(python.pytest python.gil PROPERTIES TIMEOUT 900 ENVIRONMENT "${PYTEST_ENV}")
 set_tests_properties(python.gil PROPERTIES RUN_SERIAL TRUE)
+
+# Issue 29's reproducers (tests/data/repro2, from ../shared/repro/hardening2), one CTest each:
+# tests/hardening/hardening2_test.py says what each asserts.
+foreach(t names alias_bomb sweep_linear sweep_index fs_errors devices edited_files label_log
+    concurrency)
+  add_test(NAME hardening2.${t} COMMAND /usr/bin/python3
+    ${CMAKE_CURRENT_SOURCE_DIR}/hardening/hardening2_test.py --stylecost $<TARGET_FILE:stylecost>
+    --python-dir ${PROJECT_BINARY_DIR}/python ${t})
+  set_tests_properties(hardening2.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endforeach()
+# Expansion time is compared between two sizes in one process: not beside another test's load.
+set_tests_properties(hardening2.sweep_linear PROPERTIES RUN_SERIAL TRUE)

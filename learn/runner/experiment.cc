@@ -64,6 +64,7 @@ RunSummary Run(const ExperimentConfig& c, const RunOptions& o) {
   WriteRunFiles(c, scenes, {&pool, &learned, &ev, &stimuli, &study, &ms.summary}, &run);
   server.Stop();
   ms.summary.out_dir = run.dir();
+  ms.summary.lock = run.lock();
   ms.summary.seconds = progress.Elapsed();
   ms.timing["total_s"] = ms.summary.seconds;
   ms.status = "complete";

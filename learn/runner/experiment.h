@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "learn/runner/experiment_config.h"
 
 namespace stylecost {
+
+class DirLock;
 
 struct RunOptions {
   std::string out;                 // overrides the file's output directory
@@ -36,6 +39,9 @@ struct RunSummary {
   int labels_asked = 0, labels_replayed = 0;
   int plans = 0, plans_failed = 0;
   std::vector<std::string> warnings;
+  // The run directory stays locked (DirLock) while the caller holds this: the report and the
+  // manifest's last additions are written under the same lock as the run.
+  std::shared_ptr<DirLock> lock;
 };
 
 // Runs the experiment; resumes an earlier, interrupted run of the same configuration in the

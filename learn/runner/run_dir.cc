@@ -34,19 +34,6 @@ void Progress::operator()(const char* fmt, ...) const {
   if (::write(2, line.data(), line.size()) < 0) return;
 }
 
-namespace {
-
-// A directory with nothing in it but (possibly) its lock file.
-bool EmptyButLock(const std::string& dir) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec))
-    if (!IsLockFile(it->path().filename().string())) return false;
-  if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
-  return true;
-}
-
-}  // namespace
-
 RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool fresh,
                     bool* resumed) {
   *resumed = false;

@@ -44,6 +44,7 @@ class RunDir {
   void Wrote(const std::string& rel) { files_.insert(rel); }  // records a file written elsewhere
   void MakeDir(const std::string& rel) const;                 // creates dir/rel
   const std::set<std::string>& files() const { return files_; }
+  const std::shared_ptr<DirLock>& lock() const { return lock_; }
 
  private:
   explicit RunDir(std::string dir) : dir_(std::move(dir)) {}

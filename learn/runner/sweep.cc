@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/names.h"
@@ -413,7 +414,7 @@ void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
                        " points); give another -o or delete it");
     return;  // the same sweep: nothing to do
   }
-  if (PathExists(dir) && !fs::is_empty(dir))
+  if (IsDirectory(dir) && !EmptyButLock(dir))
     throw InputError(dir + ": not empty and holds no sweep (sweep.json); give another -o");
   MakeDirectories(dir + "/points");
   for (const auto& p : s.points) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
@@ -283,6 +284,10 @@ int RunExperimentCommand(const RunArgs& a) {
 
 int RunStudyCommand(const StudyArgs& a) {
   const StudyDesign d = LoadStudyDesign(a.run_dir);
+  // The study server and the export write into the run (people.sqlite, human/, the report):
+  // no run --fresh may delete it meanwhile, and one export at a time.
+  const auto lock = DirLock::Acquire(
+      a.run_dir, a.export_only ? "stylecost study --export" : "the stylecost study server");
   if (a.export_only) {
     const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir));
     std::printf(

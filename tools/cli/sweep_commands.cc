@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/process.h"
@@ -241,6 +242,12 @@ int RunSweepCommand(const SweepArgs& a) {
   if (a.local && a.slurm) throw InputError("give --local or --slurm, not both");
   if (a.submit && !a.slurm) throw InputError("--submit: only with --slurm");
   const Sweep s = LoadSweep(a.file);
+  // One sweep process per directory (points lock their own run directories).
+  if (PathExists(a.out) && !IsDirectory(a.out))
+    throw InputError(a.out + ": is a file; expected a sweep directory (-o)");
+  if (IsDirectory(a.out) && !EmptyButLock(a.out) && !PathExists(a.out + "/sweep.json"))
+    throw InputError(a.out + ": not empty and holds no sweep (sweep.json); give another -o");
+  const auto lock = DirLock::Acquire(a.out, "stylecost sweep");
   bool created = false;
   WriteSweep(s, a.out, &created);
   std::printf(
@@ -286,6 +293,9 @@ int RunSweepPointCommand(const SweepPointArgs& a) {
                      std::to_string(a.index));
   const json& p = m["points"][a.index];
   const std::string name = p["name"];
+  // Before the status says "running": a point another process runs is refused untouched.
+  const auto lock = DirLock::Acquire(a.dir + "/" + SweepRunDir(p),
+                                     "sweep point " + std::to_string(a.index) + " of " + a.dir);
   json extra = json::object();
   for (const char* k : {"SLURM_JOB_ID", "SLURM_ARRAY_JOB_ID", "SLURM_ARRAY_TASK_ID"}) {
     std::string key = k;
@@ -343,6 +353,8 @@ int RunSweepPointCommand(const SweepPointArgs& a) {
 }
 
 int RunSweepReportCommand(const std::string& dir) {
+  ReadSweepManifest(dir);  // (a directory without a sweep gets no lock file)
+  const auto lock = DirLock::Acquire(dir, "stylecost sweep-report");
   const int complete = AggregateSweep(dir);
   const json m = ReadSweepManifest(dir);
   const int n = static_cast<int>(m["points"].size());

@@ -3,12 +3,15 @@
 #include "learn/runner/run_dir.h"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
+#include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/queries.h"
@@ -43,6 +46,46 @@ TEST_CASE("Run directory: new, resumed by fingerprint, refused for another confi
   RunDir fresh = RunDir::Open((d / "run").string(), "fp2", true, &resumed);
   CHECK_FALSE(resumed);
   CHECK_FALSE(fs::exists(fresh.Path("sub/a.txt")));
+}
+
+TEST_CASE("Directory lock: another process or thread is refused, a killed holder leaves none") {
+  const fs::path d = test::TempDir("stylecost_dir_lock");
+  const std::string dir = (d / "run").string();
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t child = fork();
+  if (child == 0) {
+    const auto lock = DirLock::Acquire(dir, "a test holder");
+    if (write(ready[1], "x", 1) != 1) _exit(1);
+    pause();
+    _exit(0);
+  }
+  char c;
+  REQUIRE(read(ready[0], &c, 1) == 1);
+  CHECK_THROWS_WITH(DirLock::Acquire(dir, "test"),
+                    Catch::Contains(dir + ": in use by process " + std::to_string(child)) &&
+                        Catch::Contains("a test holder"));
+  bool resumed = false;
+  CHECK_THROWS_WITH(RunDir::Open(dir, "fp", true, &resumed), Catch::Contains("in use by process"));
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  // The kernel dropped the killed holder's lock: no stale lock blocks the next run.
+  auto lock = DirLock::Acquire(dir, "test");
+  CHECK(DirLock::Acquire(dir, "again") == lock);  // the same thread shares it
+  std::string other;
+  std::thread t([&] {
+    try {
+      DirLock::Acquire(dir, "thread");
+    } catch (const InputError& e) {
+      other = e.what();
+    }
+  });
+  t.join();
+  CHECK_THAT(other, Catch::Contains("in use by another thread of this process"));
+  CHECK(EmptyButLock(dir));
+  lock.reset();
+  RunDir r = RunDir::Open(dir, "fp", false, &resumed);  // a directory with only the lock is new
+  CHECK_FALSE(resumed);
 }
 
 }  // namespace

@@ -1,0 +1,382 @@
+#!/usr/bin/python3
+"""Regression tests for issue 29's defects (the reproducers in tests/data/repro2, copied from
+../shared/repro/hardening2), run as the command-line user would run them.
+
+Usage: hardening2_test.py --stylecost BIN [--python-dir DIR] CASE
+Cases: names, alias_bomb, sweep_linear, sweep_index, fs_errors, devices, edited_files,
+       label_log, concurrency, lease, slowloris, python_api, messages
+Each exits 0 when every property holds, else prints what broke and exits 1.
+"""
+import argparse
+import json
+import os
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(os.path.dirname(HERE), "data", "repro2")
+TINY = os.path.join(DATA, "tiny.yaml")
+ARGS = None
+FAILURES = []
+
+
+def check(cond, msg):
+    if not cond:
+        FAILURES.append(msg)
+        print("FAIL:", msg)
+    return cond
+
+
+def sc(*args, timeout=300, **kw):
+    """Runs stylecost; returns (rc, stdout, stderr)."""
+    p = subprocess.run([os.path.abspath(ARGS.stylecost)] + [str(a) for a in args], capture_output=True, text=True,
+                       timeout=timeout, **kw)
+    return p.returncode, p.stdout, p.stderr
+
+
+def exit2(what, rc, err, *needles):
+    """rc 2 and a message holding every needle (the place and the reason)."""
+    check(rc == 2, "%s: expected exit 2, got %d (%s)" % (what, rc, err.strip()[:300]))
+    for n in needles:
+        check(n in err, "%s: the message should name %r: %s" % (what, n, err.strip()[:300]))
+    check(len(err) < 2000, "%s: a %d-character message (input should be quoted short)" %
+          (what, len(err)))
+
+
+def tmp():
+    d = tempfile.mkdtemp(prefix="stylecost_h2_")
+    return d
+
+
+def tiny_with(d, name, text_from, text_to):
+    p = os.path.join(d, name)
+    with open(TINY) as f:
+        s = f.read()
+    assert text_from in s
+    with open(p, "w") as f:
+        f.write(s.replace(text_from, text_to))
+    return p
+
+
+def labels_of(run_dir):
+    lines = []
+    ldir = os.path.join(run_dir, "labels")
+    for f in sorted(os.listdir(ldir)) if os.path.isdir(ldir) else []:
+        with open(os.path.join(ldir, f)) as fh:
+            lines += [l for l in fh.read().splitlines() if l.strip()]
+    return lines
+
+
+# --- 1 and 3: names --------------------------------------------------------------------------
+def case_names():
+    d = tmp()
+    for field, frm, to in [("name", "name: tiny", "name: " + "n" * 30000),
+                           ("styles[0].name", "name: sad", "name: " + "s" * 30000)]:
+        p = tiny_with(d, "long.yaml", frm, to)
+        rc, _, err = sc("run", p, "--check")
+        exit2("a 30,000-character " + field, rc, err, "long.yaml:", field + ": expected at most")
+    with open(os.path.join(d, "tiny.yaml"), "w") as f:
+        f.write(open(TINY).read())
+    with open(os.path.join(d, "key.yaml"), "w") as f:
+        f.write("base: tiny.yaml\ngrid:\n  ? " + "a" * 30000 + "\n  : [1]\n")
+    rc, _, err = sc("sweep", os.path.join(d, "key.yaml"), "-o", os.path.join(d, "s1"))
+    exit2("a 30,000-character sweep key", rc, err, "key.yaml:3", "at most 1000 characters")
+    with open(os.path.join(d, "point.yaml"), "w") as f:
+        f.write('base: tiny.yaml\nname_pattern: "' + "n" * 30000 + '{index}"\ngrid:\n  seed: [1]\n')
+    rc, _, err = sc("sweep", os.path.join(d, "point.yaml"), "-o", os.path.join(d, "s2"))
+    exit2("a 30,000-character point name", rc, err, "point.yaml:2", "name_pattern", "at most 200")
+    # '..' and '.': refused before anything is written; another run in out/runs survives --fresh.
+    keep = tiny_with(d, "keep.yaml", "name: tiny", "name: keepme")
+    rc, _, err = sc("run", keep, "-q", cwd=d)
+    check(rc == 0, "keepme: rc %d %s" % (rc, err[-300:]))
+    for bad in ['".."', '"."']:
+        p = tiny_with(d, "dot.yaml", "name: tiny", "name: " + bad)
+        for extra in ([], ["--fresh"]):
+            rc, _, err = sc("run", p, "-q", *extra, cwd=d)
+            exit2("name " + bad, rc, err, "dot.yaml:2", "is not a usable directory name")
+    check(os.path.isfile(os.path.join(d, "out", "runs", "keepme", "manifest.json")),
+          "out/runs/keepme was deleted")
+    with open(os.path.join(d, "dots.yaml"), "w") as f:
+        f.write('base: tiny.yaml\nname_pattern: ".."\ngrid:\n  seed: [1]\n')
+    rc, _, err = sc("sweep", os.path.join(d, "dots.yaml"), "-o", os.path.join(d, "s3"))
+    exit2("name_pattern '..'", rc, err, "dots.yaml:2", "not a usable directory name")
+    shutil.rmtree(d)
+
+
+# --- 4: a YAML alias bomb --------------------------------------------------------------------
+def case_alias_bomb():
+    t0 = time.time()
+    rc, _, err = sc("run", os.path.join(DATA, "alias_bomb_experiment.yaml"), "--check", timeout=60)
+    exit2("alias bomb", rc, err, "alias_bomb_experiment.yaml:", "description", "values")
+    print("alias bomb refused in %.2f s" % (time.time() - t0))
+
+
+# --- 5: sweep expansion linear in the points -------------------------------------------------
+def case_sweep_linear():
+    # Relative, not absolute: 4x the points must take well under the 16x of quadratic growth
+    # (measured before the fix: 400 -> 1,600 points 5.7 s -> 58 s, a ratio of 10).
+    d = tmp()
+    times = {}
+    for n in (200, 800):
+        f = os.path.join(d, "many%d.yaml" % n)
+        with open(f, "w") as fh:
+            fh.write("base: %s\ngrid:\n  seed: [%s]\n" % (TINY, ", ".join(str(i) for i in range(n))))
+        t0 = time.time()
+        rc, out, err = sc("sweep", f, "-o", os.path.join(d, "o%d" % n), "-q", timeout=600)
+        times[n] = time.time() - t0
+        check(rc == 0, "sweep of %d points: rc %d %s" % (n, rc, err[-300:]))
+        with open(os.path.join(d, "o%d" % n, "sweep.json")) as fh:
+            check(len(json.load(fh)["points"]) == n, "sweep.json of %d points" % n)
+    ratio = times[800] / max(times[200], 1e-3)
+    print("expansion: 200 points %.2f s, 800 points %.2f s (ratio %.1f; linear 4)" %
+          (times[200], times[800], ratio))
+    check(ratio < 8, "4x the points took %.1fx the time: not linear" % ratio)
+    shutil.rmtree(d)
+
+
+# --- 6: a huge list index in a sweep key -----------------------------------------------------
+def case_sweep_index():
+    d = tmp()
+    shutil.copy(TINY, os.path.join(d, "quickstart.yaml"))
+    os.makedirs(os.path.join(d, "sweeps"))
+    shutil.copy(os.path.join(DATA, "sweep_huge_index.yaml"), os.path.join(d, "sweeps"))
+    rc, _, err = sc("sweep", os.path.join(d, "sweeps", "sweep_huge_index.yaml"), "-o",
+                    os.path.join(d, "o"))
+    exit2("styles[99999999999999999999]", rc, err, "sweep_huge_index.yaml:7",
+          "styles[99999999999999999999].labels")
+    shutil.rmtree(d)
+
+
+# --- 6: file-system errors -------------------------------------------------------------------
+def case_fs_errors():
+    d = tmp()
+    for args in (["plan", "carry", "-o", "/etc/passwd/x"], ["run", TINY, "-o", "/etc/passwd/x", "-q"],
+                 ["sweep", os.path.join(DATA, "sweep_one_point.yaml"), "-o", "/etc/passwd/x", "-q"]):
+        rc, _, err = sc(*args)
+        exit2(" ".join(args[:1]) + " -o under a file", rc, err, "/etc/passwd/x",
+              "cannot create the directory: Not a directory")
+    # A run directory that is a file, and a run whose labels/ is a file.
+    f = os.path.join(d, "afile")
+    open(f, "w").write("x")
+    rc, _, err = sc("run", TINY, "-o", f, "-q")
+    exit2("run -o FILE", rc, err, f, "is a file")
+    r = os.path.join(d, "r")
+    os.makedirs(r)
+    open(os.path.join(r, "labels"), "w").write("x")
+    rc, _, err = sc("run", TINY, "-o", r, "-q")
+    exit2("a directory that holds no run", rc, err, r, "holds no stylecost run")
+    shutil.rmtree(d)
+
+
+# --- 6: devices as input files ---------------------------------------------------------------
+def case_devices():
+    for cmd in (["simulate", "/dev/zero", "-o", "/tmp/stylecost_dz.json"],
+                ["render", "/dev/urandom", "-o", "/tmp/stylecost_dz.png"],
+                ["run", "/dev/zero", "--check"],
+                ["simulate", "/dev/stdin", "-o", "/tmp/stylecost_dz.json"]):
+        rc, _, err = sc(*cmd, timeout=60, stdin=open("/dev/zero"))
+        exit2(" ".join(cmd), rc, err, cmd[1],
+              "expected a regular file")
+
+
+# --- 6: hand-edited run and sweep files ------------------------------------------------------
+def case_edited_files():
+    d = tmp()
+    base = os.path.join(d, "base")
+    rc, _, err = sc("run", TINY, "-o", base, "-q")
+    assert rc == 0, err
+
+    def edit(name, rel, fn):
+        dst = os.path.join(d, name)
+        shutil.copytree(base, dst)
+        p = os.path.join(dst, rel)
+        with open(p) as f:
+            j = json.load(f)
+        j = fn(j)
+        with open(p, "w") as f:
+            json.dump(j, f)
+        return dst
+
+    def setf(k, v):
+        def f(j):
+            j[k] = v
+            return j
+        return f
+
+    cases = [("fingerprint_number", "manifest.json", setf("fingerprint", 1), "fingerprint"),
+             ("manifest_array", "manifest.json", lambda j: [], "manifest.json"),
+             ("manifest_files", "manifest.json", setf("files", 7), None)]
+    for name, rel, fn, needle in cases:
+        dst = edit(name, rel, fn)
+        rc, _, err = sc("run", TINY, "-o", dst, "-q")
+        if needle:
+            exit2(name, rc, err, needle)
+        else:
+            check(rc in (0, 2), "%s: rc %d %s" % (name, rc, err[-300:]))
+    # An unreadable learning result is not finished: the job runs again from its label log.
+    dst = edit("learning_array", "learning/sad_featurized.json", lambda j: [])
+    rc, out, err = sc("run", TINY, "-o", dst, "-q")
+    check(rc == 0 and "0 labels asked, 8 taken" in out,
+          "learning result []: expected a resume from the label log, rc %d %s %s" % (rc, out, err))
+    one = os.path.join(d, "one.yaml")
+    open(one, "w").write("base: %s\ngrid:\n  seed: [1]\n" % TINY)
+    sw = os.path.join(d, "sw")
+    rc, _, err = sc("sweep", one, "-o", sw, "-q")
+    assert rc == 0, err
+    for field, value in (("index", "0"), ("run_dir", "../../elsewhere"), ("name", ".."),
+                         ("file", "/etc/passwd")):
+        with open(os.path.join(sw, "sweep.json")) as f:
+            j = json.load(f)
+        keep = j["points"][0][field]
+        j["points"][0][field] = value
+        open(os.path.join(sw, "sweep.json"), "w").write(json.dumps(j))
+        rc, _, err = sc("run", "--sweep", sw, "--index", "0", "-q")
+        exit2("sweep.json points[0].%s = %r" % (field, value), rc, err, "sweep.json",
+              "points[0]." + field)
+        rc, _, err = sc("sweep-report", sw)
+        exit2("sweep-report, points[0].%s" % field, rc, err, "sweep.json", "points[0]." + field)
+        j["points"][0][field] = keep
+        open(os.path.join(sw, "sweep.json"), "w").write(json.dumps(j))
+    shutil.rmtree(d)
+
+
+# --- 8: label log repair ---------------------------------------------------------------------
+def case_label_log():
+    env = dict(os.environ, PYTHONPATH=ARGS.python_dir)
+    p = subprocess.run(["/usr/bin/python3", os.path.join(DATA, "labellog_last_line.py")],
+                       capture_output=True, text=True, env=env, timeout=300)
+    out = p.stdout + p.stderr
+    print(out.strip())
+    check("typo: raised ValueError" in out and ":8: expected one JSON answer" in out,
+          "a complete but invalid last line should be ValueError LOG:8")
+    check("asked again 0" in out, "the query of the bad line was asked again")
+    check("file lost its last answer: False" in out, "the bad last line was deleted")
+    check("raised ValueError" in out.split("conflicting")[1] and "answered again" in out,
+          "a conflicting second answer should be ValueError LOG:LINE: ... answered again")
+
+
+# --- 2: one writer per directory, under kill -9 ----------------------------------------------
+def start(*args):
+    return subprocess.Popen([os.path.abspath(ARGS.stylecost)] + [str(a) for a in args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+
+def finish(p, timeout=300):
+    out, err = p.communicate(timeout=timeout)
+    return p.returncode, out, err
+
+
+def case_concurrency():
+    rng = random.Random(int(os.environ.get("STYLECOST_TEST_SEED", "29")))
+    d = tmp()
+    with open(TINY) as f:
+        tiny = f.read()
+    for trial in range(4):
+        r = os.path.join(d, "run%d" % trial)
+        a = start("run", TINY, "-o", r, "-q")
+        time.sleep(rng.uniform(0.05, 2.0))
+        b = start("run", TINY, "-o", r, "-q", *(["--fresh"] if trial % 2 else []))
+        kill_a = trial >= 2
+        if kill_a:
+            time.sleep(rng.uniform(0.0, 1.5))
+            os.killpg(a.pid, signal.SIGKILL)
+        ra, _, ea = finish(a)
+        rb, _, eb = finish(b)
+        if rb == 2:
+            check("in use by process %d" % a.pid in eb,
+                  "trial %d: the refused run should name process %d: %s" % (trial, a.pid, eb[-300:]))
+        else:
+            # b started after a had finished (or a was killed first): a resume or a fresh run.
+            check(rb == 0, "trial %d: second run rc %d %s" % (trial, rb, eb[-300:]))
+        check(kill_a or ra == 0, "trial %d: first run rc %d %s" % (trial, ra, ea[-300:]))
+        # Whatever happened, a resume completes with every label exactly once.
+        rc, out, err = sc("run", TINY, "-o", r, "-q")
+        check(rc == 0, "trial %d: resume rc %d %s" % (trial, rc, err[-300:]))
+        lines = labels_of(r)
+        ids = [json.loads(l)["query"] for l in lines]
+        check(len(ids) == 8 and len(set(ids)) == 8,
+              "trial %d: %d label lines, %d distinct queries (expected 8 and 8)" %
+              (trial, len(ids), len(set(ids))))
+        print("trial %d: first rc %s%s, second rc %d; after resume 8 labels: %s" %
+              (trial, ra, " (killed)" if kill_a else "", rb, len(set(ids)) == 8))
+    # A run and a sweep point on one directory.
+    one = os.path.join(d, "one.yaml")
+    open(one, "w").write("base: %s\ngrid:\n  seed: [1]\n" % TINY)
+    sw = os.path.join(d, "sw")
+    rc, _, err = sc("sweep", one, "-o", sw, "-q")
+    assert rc == 0, err
+    with open(os.path.join(sw, "sweep.json")) as f:
+        point = json.load(f)["points"][0]
+    point_file = os.path.join(sw, point["file"])
+    run_dir = os.path.join(sw, point["run_dir"])
+    a = start("run", "--sweep", sw, "--index", "0", "-q")
+    time.sleep(1.0)
+    rb, _, eb = sc("run", point_file, "-o", run_dir, "-q")
+    ra, _, ea = finish(a)
+    check(ra == 0, "sweep point rc %d %s" % (ra, ea[-300:]))
+    check(rb == 2 and "in use by process %d" % a.pid in eb,
+          "a run on the point's directory while the point runs: rc %d %s" % (rb, eb[-300:]))
+    with open(os.path.join(sw, "status", "0000.json")) as f:
+        check(json.load(f)["status"] == "complete", "the point's status after the refused run")
+    b = start("run", point_file, "-o", run_dir, "-q", "--fresh")
+    time.sleep(0.8)
+    ra2, _, ea2 = sc("run", "--sweep", sw, "--index", "0", "-q")
+    rb2, _, eb2 = finish(b)
+    check(rb2 == 0, "the --fresh run of the point's directory: rc %d %s" % (rb2, eb2[-300:]))
+    check(ra2 == 2 and "in use by process %d" % b.pid in ea2,
+          "the sweep point while a run holds its directory: rc %d %s" % (ra2, ea2[-300:]))
+    with open(os.path.join(sw, "status", "0000.json")) as f:
+        st = json.load(f)["status"]
+    check(st == "complete", "a refused point must not mark the point failed: status %s" % st)
+    check(len(labels_of(run_dir)) == 8, "the point's labels: %d lines" % len(labels_of(run_dir)))
+    # A run and study --export on one directory (a complete run with videos).
+    r = os.path.join(d, "study")
+    rc, _, err = sc("run", TINY, "-o", r, "-q", "--video", "fast")
+    assert rc == 0, err
+    e = start("study", r, "--export")
+    time.sleep(0.3)
+    rb, _, eb = sc("run", TINY, "-o", r, "-q", "--video", "fast", "--fresh")
+    re_, oe, ee = finish(e)
+    check(re_ == 0, "study --export rc %d %s" % (re_, ee[-300:]))
+    check(rb == 2 and "in use by process %d" % e.pid in eb and "study --export" in eb,
+          "run --fresh during study --export: rc %d %s" % (rb, eb[-300:]))
+    check(os.path.isfile(os.path.join(r, "human", "participants.csv")),
+          "the export's files after the refused --fresh")
+    b = start("run", TINY, "-o", r, "-q", "--video", "fast", "--fresh")
+    time.sleep(1.5)
+    re2, _, ee2 = sc("study", r, "--export")
+    rb2, _, eb2 = finish(b)
+    check(rb2 == 0, "run --fresh rc %d %s" % (rb2, eb2[-300:]))
+    check(re2 == 2, "study --export during a run: rc %d %s" % (re2, ee2[-300:]))
+    check("in use by process %d" % b.pid in ee2 or "expected complete" in ee2,
+          "the export should say why it was refused: %s" % ee2[-300:])
+    check(len(labels_of(r)) == 8, "the run's labels after --fresh: %d lines" % len(labels_of(r)))
+    shutil.rmtree(d)
+
+
+CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--stylecost", required=True)
+    ap.add_argument("--python-dir", default="")
+    ap.add_argument("case", choices=sorted(CASES))
+    ARGS = ap.parse_args()
+    CASES[ARGS.case]()
+    if FAILURES:
+        print("%d failure(s)" % len(FAILURES))
+        return 1
+    print("ok")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
