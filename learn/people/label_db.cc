@@ -278,19 +278,23 @@ AnswerStatus LabelDb::Answer(const std::string& query, const std::string& labele
                              const std::string& choice, std::string* answered_by, double lease_s) {
   std::lock_guard<std::mutex> l(mu_);
   Transaction t(db_, path_);
+  // Held by another labeler: leased to someone else and that lease still runs. A labeler whose
+  // own lease ran out (a person watching the videos for minutes) still answers while nobody else
+  // took the query.
   Stmt q(db_, path_,
-         "SELECT consumed, leased_by = ?2 AND leased_at >= ?3 FROM queries WHERE id = ?1");
+         "SELECT consumed, leased_by IS NOT NULL AND leased_by != ?2 AND leased_at >= ?3 FROM "
+         "queries WHERE id = ?1");
   q.Bind(1, query).Bind(2, labeler).Bind(3, UnixNow() - lease_s);
   if (!q.Step()) return AnswerStatus::kUnknownQuery;
   if (q.Int(0)) return AnswerStatus::kConsumed;
-  const bool mine = q.Int(1) == 1;
+  const bool other = q.Int(1) == 1;
   Stmt a(db_, path_, "SELECT labeler FROM answers WHERE query = ? AND undone IS NULL");
   a.Bind(1, query);
   if (a.Step()) {
     if (answered_by) *answered_by = a.Text(0);
     return AnswerStatus::kAlreadyAnswered;
   }
-  if (lease_s > 0 && !mine) return AnswerStatus::kHeldByOther;
+  if (lease_s > 0 && other) return AnswerStatus::kHeldByOther;
   Stmt s(db_, path_, "INSERT INTO answers(query, labeler, choice, time) VALUES(?, ?, ?, ?)");
   s.Bind(1, query).Bind(2, labeler).Bind(3, choice).Bind(4, IsoNow()).Run();
   Stmt u(db_, path_, "UPDATE queries SET leased_by = NULL, leased_at = NULL WHERE id = ?");

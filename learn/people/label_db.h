@@ -40,8 +40,9 @@ struct LabelProgress {
   std::map<std::string, std::pair<int, int>> per_style;  // style -> (answered, budget)
 };
 
-// kHeldByOther: lease_s > 0 and the query is leased (unexpired) to another labeler, or to
-// nobody (a labeler answers only the query /next gave it).
+// kHeldByOther: lease_s > 0 and the query is leased, unexpired, to another labeler. A labeler
+// whose own lease ran out (a person who watched the videos for minutes) still answers while
+// nobody else holds the query.
 enum class AnswerStatus { kOk, kUnknownQuery, kAlreadyAnswered, kConsumed, kHeldByOther };
 enum class UndoStatus { kOk, kNothing, kConsumed };
 

@@ -14,6 +14,8 @@
 // Debian's cpp-httplib is a compiled library: its CPPHTTPLIB_* sizes (8 threads, a backlog of
 // 5) are fixed there, so Guards() and Bind() set them at run time.
 #include <httplib.h>
+
+#include "learn/people/elastic_pool.h"
 #undef _res
 
 namespace stylecost {
@@ -31,6 +33,10 @@ std::string RandomHex(int bytes) {
   }
   return s;
 }
+
+// Open connections served at once (each has a thread); under the 1,024 file descriptors a
+// process may have by default.
+constexpr size_t kMaxConnections = 500;
 
 void Reply(httplib::Response& res, int status, const json& j) {
   res.status = status;
@@ -229,9 +235,10 @@ bool SameToken(const std::string& a, const std::string& b) {
 
 void WebServer::Impl::Guards() {
   svr.set_payload_max_length(1 << 20);
-  // Slow clients must not starve the server: many threads (a half-sent request holds one until
-  // its read timeout), no Nagle delay on keep-alive responses, a deep backlog (Bind()).
-  svr.new_task_queue = [] { return new httplib::ThreadPool(64); };
+  // Slow clients must not starve the server: a thread per open connection up to 500 (a
+  // half-sent request holds one; ElasticPool), no Nagle delay on keep-alive responses, a deep
+  // backlog (Bind()).
+  svr.new_task_queue = [] { return new ElasticPool(16, kMaxConnections); };
   svr.set_tcp_nodelay(true);
   svr.set_socket_options([this](socket_t sock) {
     int yes = 1;

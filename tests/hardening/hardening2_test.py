@@ -360,6 +360,123 @@ def case_concurrency():
     shutil.rmtree(d)
 
 
+# --- 9 and 10: the labeling server ------------------------------------------------------------
+class LabelServer:
+    """`stylecost label` of tests/web/tiny_human.yaml on a free loopback port."""
+
+    def __init__(self, *extra):
+        self.dir = tmp()
+        human = os.path.join(os.path.dirname(HERE), "web", "tiny_human.yaml")
+        self.p = subprocess.Popen([os.path.abspath(ARGS.stylecost), "label", human, "-o",
+                                   os.path.join(self.dir, "run"), "--port", "0", "--bind",
+                                   "127.0.0.1", "--fresh"] + list(extra),
+                                  stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+                                  start_new_session=True)
+        import re
+        deadline = time.time() + 120
+        self.port = self.token = None
+        while time.time() < deadline:
+            line = self.p.stderr.readline()
+            if not line:
+                raise AssertionError("the labeling server did not start")
+            m = re.search(r"http://127\.0\.0\.1:(\d+)/label\?token=([0-9a-f]+)", line)
+            if m:
+                self.port, self.token = int(m.group(1)), m.group(2)
+                break
+        assert self.port, "no URL from the server"
+        import threading
+        threading.Thread(target=lambda: [None for _ in self.p.stderr], daemon=True).start()
+
+    def req(self, method, path, body=None, timeout=20):
+        import http.client
+        c = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+        h = {"X-Stylecost-Token": self.token, "Content-Type": "application/json"}
+        c.request(method, path, body=json.dumps(body) if body is not None else None, headers=h)
+        r = c.getresponse()
+        data = r.read()
+        c.close()
+        try:
+            return r.status, json.loads(data or b"null")
+        except ValueError:
+            return r.status, data
+
+    def next_query(self, who):
+        for _ in range(240):
+            st, j = self.req("GET", "/api/label/next?labeler=" + who)
+            if st == 200 and (j or {}).get("query"):
+                return j["query"]
+            time.sleep(0.5)
+        raise AssertionError("no query for " + who)
+
+    def stop(self):
+        os.killpg(self.p.pid, signal.SIGTERM)
+        self.p.wait()
+        shutil.rmtree(self.dir)
+
+
+def case_lease():
+    # The repro waits 62 s against the 60 s lease; here the lease is 2 s and the wait 3.5 s.
+    s = LabelServer("--lease", "2")
+    try:
+        q = s.next_query("dave")
+        time.sleep(3.5)
+        st, j = s.req("POST", "/api/label/answer", {"labeler": "dave", "query": q["id"], "choice": "A"})
+        check(st == 200, "an answer 3.5 s after a 2 s lease, nobody else asking: %s %s" % (st, j))
+        # Another labeler's unexpired lease still wins.
+        q2 = s.next_query("erin")
+        st, j = s.req("POST", "/api/label/answer", {"labeler": "dave", "query": q2["id"], "choice": "B"})
+        check(st == 409 and "not shown to dave" in j.get("error", ""),
+              "dave answering erin's (unexpired) query: %s %s" % (st, j))
+        st, j = s.req("POST", "/api/label/answer", {"labeler": "erin", "query": q2["id"], "choice": "B"})
+        check(st == 200, "erin's own answer: %s %s" % (st, j))
+    finally:
+        s.stop()
+
+
+def case_slowloris():
+    import threading
+    s = LabelServer()
+    stop = [False]
+    try:
+        def drip():
+            try:
+                k = socket.create_connection(("127.0.0.1", s.port))
+                k.sendall(b"GET /label HTTP/1.1\r\nHost: 127.0.0.1\r\n")
+                while not stop[0]:
+                    k.sendall(b"X")
+                    time.sleep(1)
+                k.close()
+            except OSError:
+                pass
+        for n in (64, 200):
+            stop[0] = False
+            ts = [threading.Thread(target=drip, daemon=True) for _ in range(n)]
+            for t in ts:
+                t.start()
+            time.sleep(1.5)
+            lat, bad = [], 0
+            t_end = time.time() + 6
+            while time.time() < t_end:
+                t0 = time.time()
+                try:
+                    st, _ = s.req("GET", "/api/label/next?labeler=zoe", timeout=2)
+                    lat.append(time.time() - t0)
+                    check(st == 200, "status %s" % st)
+                except Exception:
+                    bad += 1
+                time.sleep(0.2)
+            stop[0] = True
+            for t in ts:
+                t.join()
+            lat.sort()
+            print("%d slow clients: %d served, %d not within 2 s; median %.3f s, max %.3f s" %
+                  (n, len(lat), bad, lat[len(lat) // 2] if lat else -1, lat[-1] if lat else -1))
+            check(bad == 0 and lat, "%d slow clients: %d requests not served within 2 s" % (n, bad))
+    finally:
+        stop[0] = True
+        s.stop()
+
+
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}
 
 

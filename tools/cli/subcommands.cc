@@ -51,7 +51,12 @@ void AddServerOptions(CLI::App* c, ServerOptions* o) {
   c->add_option("--bind", o->bind, "Address to listen on (non-loopback needs the token)");
   c->add_option("--port", o->port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
   c->add_option("--token", o->token,
-                "Access token (default: random when the address is not loopback)");
+                "Access token (default: a new random one, also on loopback; the printed URL "
+                "carries it)");
+  c->add_option("--lease", o->lease_s,
+                "Seconds a query shown to a labeler is held for them against other labelers "
+                "(an answer after that still counts while nobody else took the query)")
+      ->check(CLI::Range(1.0, 86400.0));
   c->add_flag("--log-requests", o->log_requests, "Print each request");
 }
 

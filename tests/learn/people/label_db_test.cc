@@ -106,6 +106,23 @@ TEST_CASE("label database: leases, answers, undo and use for learning") {
   CHECK_THROWS_WITH(LabelDb(path), Catch::Contains("another schema version (99"));
 }
 
+TEST_CASE(
+    "label database: an answer after the own lease ran out is kept while nobody else holds it") {
+  const fs::path dir = test::TempDir("stylecost_label_db_lease");
+  LabelDb db((dir / "people.sqlite").string());
+  db.RegisterJob("sad_featurized", "sad", 8);
+  std::vector<DbQuery> qs = {test::Q(1), test::Q(2)};
+  db.Publish(qs);
+  REQUIRE(db.Next("dave", 60)->id == qs[0].id);
+  // dave watched for longer than the lease (here: a lease of 1 ns): nobody else took it.
+  CHECK(db.Answer(qs[0].id, "dave", "A", nullptr, 1e-9) == AnswerStatus::kOk);
+  // A query another labeler holds (unexpired) is refused.
+  REQUIRE(db.Next("erin", 60)->id == qs[1].id);
+  CHECK(db.Answer(qs[1].id, "dave", "B", nullptr, 60) == AnswerStatus::kHeldByOther);
+  // Once erin's lease has run out, dave's answer counts.
+  CHECK(db.Answer(qs[1].id, "dave", "B", nullptr, 1e-9) == AnswerStatus::kOk);
+}
+
 TEST_CASE("label database: study participants answer their pages in order, once") {
   const fs::path dir = test::TempDir("stylecost_study_db");
   LabelDb db((dir / "people.sqlite").string());
