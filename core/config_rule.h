@@ -30,7 +30,9 @@ struct Rule {
   static Rule Range(double lo, double hi) { return {kRange, lo, hi}; }        // [lo, hi]
   static Rule PositiveAtMost(double hi) { return {kPositiveAtMost, 0, hi}; }  // (0, hi]
 
+  // Every rule wants a finite number (inf and NaN are never a setting).
   bool Accepts(double v) const {
+    if (!(v - v == 0)) return false;  // NaN or inf (no <cmath> here)
     switch (kind) {
       case kAny:
         return true;
@@ -54,17 +56,18 @@ struct Rule {
   // "a positive number", "an integer >= 3", ...
   std::string Describe(bool integer) const {
     const std::string n = integer ? "an integer" : "a number";
+    const std::string finite = integer ? "an integer" : "a finite number";  // unbounded rules
     switch (kind) {
       case kAny:
-        return n;
+        return finite;
       case kPositive:
-        return integer ? "a positive integer" : "a positive number";
+        return integer ? "a positive integer" : "a finite positive number";
       case kNonNegative:
-        return n + " >= 0";
+        return finite + " >= 0";
       case kProbability:
         return n + " in [0, 1]";
       case kAtLeast:
-        return n + " >= " + Number(lo);
+        return finite + " >= " + Number(lo);
       case kUnitOpen:
         return n + " in [0, 1)";
       case kRange:

@@ -2,7 +2,10 @@
 #include "tools/python/bindings.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+
+#include "core/trajectory.h"
 
 namespace stylecost::bindings {
 
@@ -120,6 +123,49 @@ py::dict TrackedDict(const TrackedMotion& m) {
   d["report"] = JsonToPy(ToJson(m.report));
   d["ok"] = m.report.ok();
   return d;
+}
+
+namespace {
+
+std::string Shown(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
+
+double CheckArg(const char* name, double v, const Rule& rule) {
+  if (!rule.Accepts(v))
+    throw py::value_error(std::string(name) + ": expected " + rule.Describe(false) + ", got " +
+                          Shown(v));
+  return v;
+}
+
+int WaypointsOr(int T, int task_T, const char* name) {
+  if (T == 0) return task_T;
+  if (T < 3 || T > kMaxWaypoints)
+    throw py::value_error(std::string(name) + ": expected 0 (the task's) or 3 to " +
+                          std::to_string(kMaxWaypoints) + " waypoints, got " + std::to_string(T));
+  return T;
+}
+
+double DurationOr(double d, double task_s, const char* name) {
+  if (d == 0) return task_s;
+  if (!(d > 0 && d <= kMaxDuration && std::isfinite(d)) || d < 1e-3)
+    throw py::value_error(std::string(name) + ": expected 0 (the task's) or 0.001 to " +
+                          Shown(kMaxDuration) + " s, got " + Shown(d));
+  return d;
+}
+
+const PyCost* CostArg(const py::object& cost, const char* name) {
+  if (cost.is_none()) return nullptr;
+  if (!py::isinstance<PyCost>(cost))
+    throw py::type_error(std::string(name) +
+                         ": expected a stylecost Cost (ssd(), load_cost(...), FeaturizedCost(...)) "
+                         "or None, got " +
+                         std::string(py::str(py::type::of(cost).attr("__name__"))));
+  return &cost.cast<const PyCost&>();
 }
 
 }  // namespace stylecost::bindings

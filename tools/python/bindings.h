@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "core/config_rule.h"
 #include "core/cost.h"
 #include "core/kinematics.h"
 #include "learn/style_cost.h"
@@ -52,6 +53,16 @@ py::array_t<double> ToArray(const Eigen::VectorXd& v);
 py::object JsonToPy(const nlohmann::json& j);
 // A tracked motion as a dict of numpy arrays (simulate's documented result).
 py::dict TrackedDict(const TrackedMotion& m);
+
+// Arguments get the CLI's bounds (ValueError/TypeError naming the argument).
+// A number its rule accepts (finite always): "name: expected a finite number >= 0, got -1".
+double CheckArg(const char* name, double v, const Rule& rule);
+// T: 0 is `task_T`; else 3 to 1000 waypoints.
+int WaypointsOr(int T, int task_T, const char* name = "T");
+// A duration in s: 0 is `task_s`; else finite, in (0, 600].
+double DurationOr(double d, double task_s, const char* name = "duration");
+// cost: None, or a stylecost Cost (TypeError naming what was given otherwise).
+const PyCost* CostArg(const py::object& cost, const char* name = "cost");
 
 // The raters, train, run_experiment and read_metrics (learning_bindings.cc).
 void RegisterLearning(py::module_& m);

@@ -88,8 +88,9 @@ void RegisterLearning(py::module_& m) {
              if (!HasBuiltinRater(style))
                throw py::value_error("style: no built-in simulated rater for '" + style +
                                      "' (happy, sad, hesitant)");
-             if (!(beta >= 0)) throw py::value_error("beta: expected >= 0");
-             if (!(lapse >= 0 && lapse <= 1)) throw py::value_error("lapse: expected 0 to 1");
+             CheckArg("beta", beta, Rule::NonNegative());  // RaterConfig's rules
+             CheckArg("lapse", lapse, Rule::Probability());
+             CheckArg("tie_band", tie_band, Rule::NonNegative());
              return PySimulatedRater{style, beta, lapse, tie_band, seed};
            }),
            py::arg("style"), py::arg("beta") = 5.0, py::arg("lapse") = 0.05, py::arg("seed") = 1,

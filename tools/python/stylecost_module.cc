@@ -81,10 +81,14 @@ std::shared_ptr<PyTask> LoadPyTask(const std::string& name_or_path, uint64_t see
 // the task does not list): then its own start and goal.
 Instance FindInstance(const PyTask& t, const py::handle& inst) {
   if (py::isinstance<py::int_>(inst)) {
-    const long i = inst.cast<long>();
+    long i = -1;
+    try {
+      i = inst.cast<long>();
+    } catch (const py::cast_error&) {  // beyond a C long (10**20)
+    }
     if (i < 0 || i >= static_cast<long>(t.instances.size()))
       throw py::value_error("instance: expected 0 to " + std::to_string(t.instances.size() - 1) +
-                            ", got " + std::to_string(i));
+                            ", got " + std::string(py::str(inst)));
     return t.instances[i];
   }
   std::string name;
@@ -137,7 +141,9 @@ py::tuple CostValueAndGradient(const PyCost& c, const py::handle& wp) {
 
 PyCost MakeFeaturized(const PyTask& task, const std::vector<std::string>& features,
                       const py::handle& weights, int T) {
-  if (T < 3) throw py::value_error("T: expected at least 3 waypoints, got " + std::to_string(T));
+  if (T < 3 || T > kMaxWaypoints)
+    throw py::value_error("T: expected 3 to " + std::to_string(kMaxWaypoints) + " waypoints, got " +
+                          std::to_string(T));
   for (const auto& f : features) MakeFeature(f);  // InputError for an unknown name
   const int n = FeatureDimension(features, T);
   const Eigen::VectorXd w = Vector(weights, "weights", n);
@@ -163,8 +169,10 @@ PyCost LoadCost(const std::string& path, const PyTask& task) {
 
 // The planning cost of the CLI (tools/cli/command_util.cc MakeCost): style + lambda SSD.
 WeightedSumCost PlanCost(const py::object& cost, double lambda) {
-  if (cost.is_none()) return PlanningCost(nullptr, 1.0);
-  const PyCost& c = cost.cast<const PyCost&>();
+  CheckArg("lam", lambda, Rule::NonNegative());
+  const PyCost* pc = CostArg(cost);
+  if (!pc) return PlanningCost(nullptr, 1.0);
+  const PyCost& c = *pc;
   if (c.kind == "ssd") return PlanningCost(nullptr, 1.0);
   return PlanningCost(&*c.style, lambda);
 }
@@ -175,11 +183,11 @@ WeightedSumCost PlanCost(const py::object& cost, double lambda) {
 py::tuple Plan(const PyTask& t, const py::handle& instance, const py::object& cost, int T,
                double duration, double lambda, int max_iterations, const py::object& initial) {
   const Instance inst = FindInstance(t, instance);
-  if (T <= 0) T = t.task.T;
-  if (!(duration > 0)) duration = t.task.duration;
-  if (T < 3) throw py::value_error("T: expected at least 3 waypoints, got " + std::to_string(T));
-  if (T > 1000)
-    throw py::value_error("T: expected at most 1000 waypoints, got " + std::to_string(T));
+  T = WaypointsOr(T, t.task.T);
+  duration = DurationOr(duration, t.task.duration);
+  if (max_iterations < 0)
+    throw py::value_error("max_iterations: expected 0 (the default) or a positive integer, got " +
+                          std::to_string(max_iterations));
   const WeightedSumCost c = PlanCost(cost, lambda);
   PlannerOptions po;
   if (max_iterations > 0) po.max_iterations = max_iterations;
@@ -211,7 +219,7 @@ py::tuple Plan(const PyTask& t, const py::handle& instance, const py::object& co
 TrackedMotion Simulate(const PyTask& t, const py::handle& wp, double duration, double hold_s) {
   Trajectory traj;
   traj.waypoints = Waypoints(wp, t.dof());
-  traj.duration = duration > 0 ? duration : t.task.duration;
+  traj.duration = DurationOr(duration, t.task.duration);
   if (!(hold_s >= 0) || hold_s > 60) throw py::value_error("hold_s: expected 0 to 60 s");
   traj.Validate("waypoints");
   TrackingOptions o;
@@ -383,7 +391,15 @@ void Register(py::module_& m) {
             return c;
           },
           py::arg("path"), py::arg("task"), "A neural cost file on the task's arm, as a Cost.");
-  m.def("feature_dimension", &FeatureDimension, py::arg("features"), py::arg("T") = 10);
+  m.def(
+      "feature_dimension",
+      [](const std::vector<std::string>& features, int T) {
+        if (T < 3 || T > kMaxWaypoints)
+          throw py::value_error("T: expected 3 to " + std::to_string(kMaxWaypoints) +
+                                " waypoints, got " + std::to_string(T));
+        return FeatureDimension(features, T);
+      },
+      py::arg("features"), py::arg("T") = 10);
   m.def("load_cost", &LoadCost, py::arg("path"), py::arg("task"),
         "A learned cost file (featurized or neural) on the task's arm.");
   m.def(
@@ -432,6 +448,7 @@ void Register(py::module_& m) {
       [](const PyTask& t, const py::handle& wp, const std::string& path, const std::string& preset,
          double duration, const py::object& other, int width, int height, double fps,
          const std::string& camera, double hold_s) {
+        CheckArg("fps", fps, Rule::PositiveAtMost(240));
         std::vector<TrackedMotion> motions;
         motions.push_back(Simulate(t, wp, duration, hold_s));
         if (!other.is_none()) motions.push_back(Simulate(t, other, duration, hold_s));
@@ -475,8 +492,9 @@ void Register(py::module_& m) {
       "render_frame",
       [](const PyTask& t, const py::handle& wp, double time, const std::string& preset,
          double duration, int width, int height, const std::string& camera) {
+        if (time != -1.0) CheckArg("time", time, Rule::NonNegative());
         const TrackedMotion mo = Simulate(t, wp, duration, 0.0);
-        const double when = time < 0 ? 0.5 * mo.duration : time;
+        const double when = time == -1.0 ? 0.5 * mo.duration : std::min(time, mo.duration);
         Image im;
         {
           py::gil_scoped_release release;

@@ -124,7 +124,7 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {estimate: median}")),
              Catch::Contains("featurized.estimate: expected one of mean, map, got 'median'"));
   CHECK_THAT(ConfigError(Replace(kSmall, "seed: 3", "seed: 3\nfeaturized: {prior_norm: 0}")),
-             Catch::Contains("featurized.prior_norm: expected a positive number"));
+             Catch::Contains("featurized.prior_norm: expected a finite positive number"));
 }
 
 TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checked with file:line") {

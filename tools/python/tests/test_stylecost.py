@@ -223,7 +223,7 @@ def test_bad_inputs(carry, tmp_path):
     # train's configuration keywords take the experiment files' keys and bounds.
     with pytest.raises(ValueError, match=r"^T: expected an integer in \[3, 1000\], got 1000000"):
         sc.train("sad", T=10**6)
-    with pytest.raises(ValueError, match=r"^lambda: expected a number >= 0, got -1"):
+    with pytest.raises(ValueError, match=r"^lambda: expected a finite number >= 0, got -1"):
         sc.train("sad", lam=-1)
     with pytest.raises(ValueError, match=r"^neural.steps: expected an integer >= 1, got 0"):
         sc.train("sad", kind="neural", neural={"steps": 0})
@@ -240,6 +240,42 @@ def test_bad_inputs(carry, tmp_path):
     bad_key.write_bytes(b"scene: carry\nT: 10\n\xff\xfe: 1\n")
     with pytest.raises(ValueError, match=r"utf8.yaml:3: \ufffd\ufffd: unknown key"):
         sc.load_task(str(bad_key))
+
+
+def test_arguments_get_the_clis_bounds(carry, tmp_path):
+    """Issue 29's python_api_misuse.py: each argument is checked, the error names it."""
+    x, _ = sc.plan(carry, "left_to_right")
+    nan, inf = float("nan"), float("inf")
+    with pytest.raises(ValueError, match=r"^time: expected a finite number >= 0, got nan"):
+        sc.render_frame(carry, x, time=nan)
+    with pytest.raises(ValueError, match=r"^fps: expected a positive number <= 240, got inf"):
+        sc.render(carry, x, str(tmp_path / "a.png"), fps=inf)
+    for d in (inf, nan, 1e-300, -1.0, 601.0):
+        with pytest.raises(ValueError, match=r"^duration: expected 0 \(the task's\) or 0.001 to 600 s"):
+            sc.plan(carry, 0, duration=d)
+        with pytest.raises(ValueError, match=r"^duration: "):
+            sc.simulate(carry, x, duration=d)
+    for T in (-5, 1, 1001):
+        with pytest.raises(ValueError, match=r"^T: expected 0 \(the task's\) or 3 to 1000 waypoints, got %d" % T):
+            sc.plan(carry, 0, T=T)
+    with pytest.raises(ValueError, match=r"^T: expected 3 to 1000 waypoints, got -5"):
+        sc.feature_dimension(["velocity"], T=-5)
+    cost = sc.FeaturizedCost(carry, ["height"], np.ones(1))
+    with pytest.raises(ValueError, match=r"^lam: expected a finite number >= 0, got -1"):
+        sc.plan(carry, 0, cost=cost, lam=-1)
+    with pytest.raises(ValueError, match=r"^lam: expected a finite number >= 0, got inf"):
+        sc.plan(carry, 0, cost=cost, lam=inf)
+    with pytest.raises(ValueError, match=r"^instance: expected 0 to 4, got 100000000000000000000"):
+        sc.plan(carry, 10**20)
+    with pytest.raises(TypeError, match=r"^cost: expected a stylecost Cost .* got str"):
+        sc.plan(carry, 0, cost="sad")
+    with pytest.raises(ValueError, match=r"^beta: expected a finite number >= 0, got inf"):
+        sc.SimulatedRater("sad", beta=inf)
+    with pytest.raises(ValueError, match=r"^lapse: expected a number in \[0, 1\], got 2"):
+        sc.SimulatedRater("sad", lapse=2)
+    # Inside the bounds all still works: the end of the motion, the task's T and duration.
+    assert sc.render_frame(carry, x, time=1e9).shape == (480, 640, 3)
+    assert sc.plan(carry, 0, T=0, duration=0)[0].shape == (10, 7)
 
 
 def test_run_experiment_and_metrics(tmp_path):
