@@ -8,7 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 
@@ -86,22 +88,63 @@ std::string ReadFile(const std::string& path) {
 }
 
 namespace {
-struct TooDeep {};
+
+std::string LineColumn(const std::string& text, size_t pos) {
+  const size_t line = 1 + std::count(text.begin(), text.begin() + pos, '\n');
+  const size_t nl = pos == 0 ? std::string::npos : text.rfind('\n', pos - 1);
+  const size_t column = pos - (nl == std::string::npos ? 0 : nl + 1) + 1;
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// One pass over the text before nlohmann parses it: nesting deeper than max_depth and a key
+// repeated in an object (nlohmann keeps the last silently; YAML files refuse it too), each with
+// its line and column. Syntax errors are left to the parser. Keys are compared as written.
+std::string ScanJson(const std::string& text, int max_depth) {
+  struct Level {
+    bool object;
+    std::set<std::string> keys;
+  };
+  std::vector<Level> stack;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '{' || c == '[') {
+      if (static_cast<int>(stack.size()) >= max_depth)
+        return "nested deeper than " + std::to_string(max_depth) + " levels at " +
+               LineColumn(text, i);
+      stack.push_back({c == '{', {}});
+    } else if (c == '}' || c == ']') {
+      if (!stack.empty()) stack.pop_back();
+    } else if (c == '"') {
+      const size_t start = i;
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      if (i >= text.size()) return "";  // unterminated: the parser says so
+      size_t k = i + 1;
+      while (k < text.size() &&
+             (text[k] == ' ' || text[k] == '\t' || text[k] == '\n' || text[k] == '\r'))
+        ++k;
+      if (k < text.size() && text[k] == ':' && !stack.empty() && stack.back().object) {
+        const std::string key = text.substr(start + 1, i - start - 1);
+        if (!stack.back().keys.insert(key).second)
+          return "duplicate key '" + Excerpt(key) + "' at " + LineColumn(text, start) +
+                 " (each key may appear once in an object)";
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string* error,
                                            int max_depth) {
   using nlohmann::json;
-  const json::parser_callback_t cb = [max_depth](int depth, json::parse_event_t ev, json&) {
-    if ((ev == json::parse_event_t::object_start || ev == json::parse_event_t::array_start) &&
-        depth >= max_depth)
-      throw TooDeep{};
-    return true;
-  };
+  if (const std::string e = ScanJson(text, max_depth); !e.empty()) {
+    if (error) *error = e;
+    return std::nullopt;
+  }
   try {
-    return json::parse(text, cb);
-  } catch (const TooDeep&) {
-    if (error) *error = "nested deeper than " + std::to_string(max_depth) + " levels";
+    return json::parse(text);
   } catch (const json::exception& e) {  // syntax errors, number overflow (1e999)
     if (error) {
       // The parser quotes what it last read, which can be the whole input: keep ~80 characters.
@@ -142,7 +185,11 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint) {
   const std::string text = ReadFile(path);
   std::string error;
   auto j = TryParseJson(text, &error);
-  if (!j) throw InputError(path + ": not valid JSON: " + error + (hint.empty() ? "" : " " + hint));
+  // The hint is for syntax errors (NaN written as NaN), not for depth or duplicate keys.
+  const bool syntax = error.find("syntax error") != std::string::npos;
+  if (!j)
+    throw InputError(path + ": not valid JSON: " + error +
+                     (hint.empty() || !syntax ? "" : " " + hint));
   return std::move(*j);
 }
 

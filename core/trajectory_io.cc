@@ -1,5 +1,7 @@
 #include "core/trajectory_io.h"
 
+#include <cmath>
+
 #include "core/error.h"
 #include "core/file_util.h"
 
@@ -60,6 +62,23 @@ TrajectoryFile ReadTrajectoryFile(const std::string& path) {
     }
   }
   f.trajectory.Validate(path);
+  // times_s is written for readers; waypoints are equally spaced in time, so it must say so.
+  if (j.contains("times_s")) {
+    const auto& ts = j["times_s"];
+    const int T = f.trajectory.num_waypoints();
+    if (!ts.is_array() || static_cast<int>(ts.size()) != T)
+      throw InputError(path + ": times_s: expected " + std::to_string(T) +
+                       " times, one per waypoint (or leave the field out)");
+    for (int t = 0; t < T; ++t) {
+      const double want = f.trajectory.time(t);
+      if (!ts[t].is_number() || !(std::abs(ts[t].get<double>() - want) <= 1e-6 * (1 + want)))
+        throw InputError(path + ": times_s[" + std::to_string(t) + "]: expected " +
+                         std::to_string(want) +
+                         " s (waypoints are equally spaced over duration_s; "
+                         "leave times_s out or fix it), got " +
+                         ts[t].dump());
+    }
+  }
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& k = it.key();
     if (k != "format" && k != "version" && k != "joint_names" && k != "duration_s" &&

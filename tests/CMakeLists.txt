@@ -74,7 +74,7 @@ set_tests_properties(python.gil PROPERTIES RUN_SERIAL TRUE)
 # Issue 29's reproducers (tests/data/repro2, from ../shared/repro/hardening2), one CTest each:
 # tests/hardening/hardening2_test.py says what each asserts.
 foreach(t names alias_bomb sweep_linear sweep_index fs_errors devices edited_files label_log
-    concurrency lease slowloris)
+    concurrency lease slowloris messages)
   add_test(NAME hardening2.${t} COMMAND /usr/bin/python3
     ${CMAKE_CURRENT_SOURCE_DIR}/hardening/hardening2_test.py --stylecost $<TARGET_FILE:stylecost>
     --python-dir ${PROJECT_BINARY_DIR}/python ${t})

@@ -278,6 +278,8 @@ const char* IpoptStatusName(Ipopt::ApplicationReturnStatus st) {
       return "Restoration_Failed";
     case Ipopt::Search_Direction_Becomes_Too_Small:
       return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
     default:
       return nullptr;
   }
@@ -320,6 +322,10 @@ void Classify(Ipopt::ApplicationReturnStatus st, bool relaxed, const std::string
     msg << what << ": stopped at the iteration/time limit (" << res->solver_status
         << "), constraint violation " << Fmt("%.2e", res->max_constraint_violation)
         << "; raise max_iterations or simplify the problem";
+  } else if (st == Ipopt::Invalid_Number_Detected) {
+    res->status = SolveStatus::kSolverError;
+    msg << what << ": the cost or its gradient is not finite (NaN or inf) at an iterate ("
+        << res->solver_status << "); check the cost's weights or parameters";
   } else {
     res->status = SolveStatus::kSolverError;
     msg << what << ": Ipopt returned " << res->solver_status;

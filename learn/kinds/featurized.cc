@@ -1,5 +1,7 @@
 #include "learn/kinds/featurized.h"
 
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/error.h"
@@ -8,6 +10,9 @@
 #include "learn/train_config.h"
 
 namespace stylecost {
+
+// The largest |weight| a cost file may give a feature.
+constexpr double kMaxCostWeight = 1e6;
 namespace {
 
 class FeaturizedKind final : public LearnedCostKind {
@@ -142,7 +147,22 @@ class FeaturizedKind final : public LearnedCostKind {
         in.Fail("features[" + std::to_string(i) + "]", e.what());
       }
     }
-    auto cost = std::make_shared<FeaturizedCost>(robot, feats, in.Numbers("weights"), T.get<int>());
+    const Eigen::VectorXd w = in.Numbers("weights");
+    const int n = FeatureDimension(feats, T.get<int>());
+    if (w.size() != n)
+      in.Fail("weights", "expected " + std::to_string(n) +
+                             " weights (the features' values at T = " +
+                             std::to_string(T.get<int>()) + "), got " + std::to_string(w.size()));
+    // Learned weights are O(1) to O(100) (the posterior's prior has norm 5); 1e308 would only
+    // overflow the cost inside Ipopt.
+    for (int i = 0; i < w.size(); ++i)
+      if (!(std::abs(w[i]) <= kMaxCostWeight)) {
+        char got[32];
+        std::snprintf(got, sizeof got, "%g", w[i]);
+        in.Fail("weights[" + std::to_string(i) + "]",
+                std::string("expected a finite weight with |w| <= 1e6, got ") + got);
+      }
+    auto cost = std::make_shared<FeaturizedCost>(robot, feats, w, T.get<int>());
     Eigen::VectorXd spread;
     if (in.Has("training")) {
       const auto& t = in.Get("training");

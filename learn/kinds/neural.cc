@@ -80,6 +80,19 @@ class NeuralKind final : public LearnedCostKind {
     mlp.set_params(p);
     const auto& os = in.Get("output_scale");
     if (!os.is_number()) in.Fail("output_scale", "expected a positive number");
+    if (in.Has("activation") && in.Get("activation") != "tanh")
+      in.Fail("activation",
+              "expected \"tanh\" (the hidden layers' activation; the only one "
+              "stylecost's networks have), got " +
+                  in.Get("activation").dump());
+    const Eigen::VectorXd mean = in.Numbers("input_mean"), scale = in.Numbers("input_scale");
+    for (const auto& [key, v] :
+         {std::pair<const char*, const Eigen::VectorXd*>{"input_mean", &mean},
+          {"input_scale", &scale}})
+      if (v->size() != sizes.front())
+        in.Fail(key, "expected " + std::to_string(sizes.front()) +
+                         " values (one per network input, layers[0]), got " +
+                         std::to_string(v->size()));
     // Files written before the motion inputs have no input_set: the paper's.
     bool motion = false;
     if (in.Has("input_set")) {
@@ -88,8 +101,8 @@ class NeuralKind final : public LearnedCostKind {
         in.Fail("input_set", "expected \"paper\" or \"motion\"");
       motion = is == "motion";
     }
-    return std::make_shared<NeuralModel>(std::make_shared<NeuralCost>(
-        robot, mlp, in.Numbers("input_mean"), in.Numbers("input_scale"), os.get<double>(), motion));
+    return std::make_shared<NeuralModel>(
+        std::make_shared<NeuralCost>(robot, mlp, mean, scale, os.get<double>(), motion));
   }
 };
 

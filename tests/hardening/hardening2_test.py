@@ -360,6 +360,53 @@ def case_concurrency():
     shutil.rmtree(d)
 
 
+# --- 11: messages name their place; fields are checked, not ignored -------------------------
+def case_messages():
+    d = tmp()
+    t, n, f = (os.path.join(d, x) for x in ("t.json", "n.json", "f.json"))
+    assert sc("plan", "carry", "--instance", "left_to_right", "-o", t)[0] == 0
+    assert sc("train", "--style", "sad", "--cost", "nn", "--labels", "4", "-o", n)[0] == 0
+    assert sc("train", "--style", "sad", "--labels", "4", "-o", f)[0] == 0
+
+    def edited(src, name, fn, raw=None):
+        with open(src) as fh:
+            j = json.load(fh)
+        fn(j)
+        text = json.dumps(j) if raw is None else raw(json.dumps(j))
+        out = os.path.join(d, name)
+        open(out, "w").write(text)
+        return out
+
+    deep = edited(t, "deep.json", lambda j: j.update(result="@"),
+                  lambda s: s.replace('"@"', "[" * 70 + "]" * 70))
+    rc, _, err = sc("simulate", deep, "-o", os.path.join(d, "x.json"))
+    exit2("JSON nested 70 deep", rc, err, "deep.json", "nested deeper than 64 levels at line 1")
+    check("NaN" not in err, "the NaN hint is for syntax errors only: " + err)
+    plan = ["plan", "carry", "--instance", "left_to_right", "-q", "--cost"]
+    rc, _, err = sc(*plan, edited(n, "n2.json", lambda j: j.update(input_mean=j["input_mean"][:-1])))
+    exit2("input_mean one short", rc, err, "n2.json: input_mean: expected 21 values")
+    rc, _, err = sc(*plan, edited(f, "f2.json", lambda j: j["weights"].append(1.0)))
+    exit2("a weight too many", rc, err, "f2.json: weights: expected 3 weights")
+    rc, _, err = sc(*plan, edited(f, "f3.json", lambda j: j.update(weights=[1e308] * 3)))
+    exit2("weights 1e308", rc, err, "f3.json: weights[0]: expected a finite weight")
+    rc, _, err = sc("train", "--style", "sad", "--labels", "4", "--beta", "inf", "-o",
+                    os.path.join(d, "b.json"))
+    check(rc != 0 and "--beta: expected a finite number >= 0, got inf" in err,
+          "--beta inf: rc %d %s" % (rc, err[:300]))
+    rc, out, _ = sc("label", "--help")
+    check("a new random one, also on loopback" in out, "label --help on the token: " + out[:200])
+    rc, _, err = sc(*plan, edited(n, "n3.json", lambda j: j.update(activation="relu")))
+    exit2("activation relu", rc, err, "n3.json: activation: expected \"tanh\"")
+    rc, _, err = sc("simulate", edited(t, "t2.json", lambda j: j.update(times_s=j["times_s"][::-1])),
+                    "-o", os.path.join(d, "x2.json"))
+    exit2("times_s reversed", rc, err, "t2.json: times_s[0]: expected 0")
+    dup = edited(t, "t3.json", lambda j: None,
+                 lambda s: s.replace('"duration_s": 3.0', '"duration_s": 3.0, "duration_s": 700'))
+    rc, _, err = sc("simulate", dup, "-o", os.path.join(d, "x3.json"))
+    exit2("duplicate key", rc, err, "t3.json: not valid JSON: duplicate key 'duration_s' at line 1")
+    shutil.rmtree(d)
+
+
 # --- 9 and 10: the labeling server ------------------------------------------------------------
 class LabelServer:
     """`stylecost label` of tests/web/tiny_human.yaml on a free loopback port."""

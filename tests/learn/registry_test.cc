@@ -114,7 +114,8 @@ output:
       LoadExperiment(test::WriteText(
           d, "neg.yaml",
           ReadFile(yaml).replace(ReadFile(yaml).find("magnitude: 2"), 12, "magnitude: -2"))),
-      Catch::Contains("neg.yaml:13: toy_height.magnitude: expected a positive"));
+      Catch::Contains(
+          "neg.yaml:13: toy_height.magnitude: expected a finite positive number, got -2"));
   CHECK_THROWS_WITH(LoadExperiment(bad),
                     Catch::Contains("bad.yaml:10: queries.toy_height_strategy: expected one of "
                                     "random, information_gain, disagreement, uncertainty"));

@@ -84,8 +84,10 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
   nlohmann::json good = nlohmann::json::parse(ReadFile((dir / "featurized.json").string()));
   nlohmann::json j = good;
   j["weights"].push_back(1.0);
-  CHECK_THROWS_WITH(LoadStyleCost(write("w.json", j), robot),
-                    Catch::Contains("w.json: featurized cost: 4 weights for features of 3 values"));
+  CHECK_THROWS_WITH(
+      LoadStyleCost(write("w.json", j), robot),
+      Catch::Contains(
+          "w.json: weights: expected 3 weights (the features' values at T = 10), got 4"));
   j = good;
   j["joint_names"][0] = "shoulder";
   CHECK_THROWS_WITH(LoadStyleCost(write("names.json", j), robot),

@@ -71,7 +71,12 @@ TEST_CASE("Numbers that overflow and documents nested too deep are bad input nam
   std::string error;
   CHECK(TryParseJson(ok, &error));
   CHECK_FALSE(TryParseJson("[" + ok + "]", &error));
-  CHECK(error == "nested deeper than 64 levels");
+  CHECK(error == "nested deeper than 64 levels at line 1, column 65");
+  // A key twice in one object is refused where it repeats (nlohmann would keep the last);
+  // brackets and quotes inside strings are text, the same key in another object is fine.
+  CHECK(TryParseJson(R"({"a": {"a": 1}, "b": "]}{[\""})", &error));
+  CHECK_FALSE(TryParseJson("{\"a\": 1,\n \"b\": \"{[\\\"\", \"a\": 2}", &error));
+  CHECK(error == "duplicate key 'a' at line 2, column 15 (each key may appear once in an object)");
 }
 
 TEST_CASE("A cost file for another T, and huge T or durations, are bad input with bounds") {

@@ -446,7 +446,7 @@ Subcommand AddBenchPlan(CLI::App* app) {
   b->add_option("--json", bench->json, "Write the figures to this JSON file");
   b->add_option("--cost", bench->cost, "ssd, or a learned cost file (.json)");
   b->add_option("--lambda", bench->lambda, "Weight of SSD beside a style cost")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   AddPlannerOptions(b, &bench->planner);
 
   return {b, [bench] { return RunBench(*bench); }};

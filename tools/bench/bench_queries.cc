@@ -485,7 +485,7 @@ Subcommand AddBenchQueries(CLI::App* app) {
       ->check(CLI::Range(1, 100000));
   bqs->add_option("--beta-scale", bq->beta_scale,
                   "Rater beta = this / median true cost difference of the paper's pairs")
-      ->check(CLI::PositiveNumber);
+      ->check(RuleCheck(Rule::Positive()));
   bqs->add_option("--lapse", bq->lapse, "Rater lapse rate")->check(CLI::Range(0.0, 1.0));
   bqs->add_option("--neural-seeds", bq->neural_seeds, "Neural runs per style (0: none)")
       ->check(CLI::Range(0, 100000));

@@ -20,6 +20,21 @@
 
 namespace stylecost {
 
+// A CLI11 check from a configuration rule: "--beta: expected a finite number >= 0, got inf"
+// (for the flags written by hand too, so that they refuse what the files refuse).
+inline CLI::Validator RuleCheck(Rule rule, bool integer = false) {
+  return CLI::Validator(
+      [rule, integer](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0' || !std::isfinite(v) ||
+            (integer && v != std::floor(v)) || !rule.Accepts(v))
+          return "expected " + rule.Describe(integer) + ", got " + s;
+        return "";
+      },
+      "");
+}
+
 class CliFlags {
  public:
   struct Names {
@@ -118,18 +133,7 @@ class CliFlags {
     for (const auto& r : names_->required)
       if (r == Dotted(key)) o->required();
   }
-  static CLI::Validator Check(Rule rule, bool integer) {
-    return CLI::Validator(
-        [rule, integer](std::string& s) -> std::string {
-          char* end = nullptr;
-          const double v = std::strtod(s.c_str(), &end);
-          if (end == s.c_str() || *end != '\0' || !std::isfinite(v) ||
-              (integer && v != std::floor(v)) || !rule.Accepts(v))
-            return "expected " + rule.Describe(integer) + ", got " + s;
-          return "";
-        },
-        "");
-  }
+  static CLI::Validator Check(Rule rule, bool integer) { return RuleCheck(rule, integer); }
   template <class T>
   void Number(const char* key, T& v, Rule rule, bool integer) {
     Done(app_->add_option(Flag(key), v, Help(key, rule.Describe(integer)))

@@ -17,7 +17,7 @@ Subcommand AddPlan(CLI::App* app) {
   p->add_option("--instance", plan->instance, "Instance name (default: all)");
   p->add_option("--cost", plan->cost, "Cost to minimize: ssd, or a learned cost file (.json)");
   p->add_option("--lambda", plan->lambda, "Weight of SSD beside a style cost")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   p->add_option("--T", plan->T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));
   p->add_option("--duration", plan->duration, "Seconds (default: the task's)")
       ->check(CLI::Range(1e-3, 600.0));
@@ -102,9 +102,9 @@ Subcommand AddSimulate(CLI::App* app) {
   s->add_option("--model", sim->model, "MJCF model (default: the trajectory's scene)");
   s->add_option("--hold", sim->tracking.hold_s,
                 "Keep tracking the goal this long after the end (s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   s->add_option("--bandwidth", sim->tracking.frequency_hz, "PD bandwidth (Hz)")
-      ->check(CLI::PositiveNumber);
+      ->check(RuleCheck(Rule::Positive()));
   return {s, [sim] { return RunSimulate(*sim); }};
 }
 
@@ -128,7 +128,7 @@ Subcommand AddRender(CLI::App* app) {
   r->add_option("--hold", ren->hold_s, "Seconds the final pose is shown")
       ->check(CLI::Range(0.0, 60.0));
   r->add_option("--frame", ren->frame, "For .png: the frame to write (default: mid-motion)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   r->add_flag("-q,--quiet", ren->quiet, "No progress");
   return {r, [ren] { return RunRender(*ren); }};
 }

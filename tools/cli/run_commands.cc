@@ -36,7 +36,7 @@ Subcommand AddRun(CLI::App* app) {
   c->add_option("experiment", run->file, "Experiment YAML (experiments/quickstart.yaml)");
   c->add_option("--sweep", point->dir, "Run one point of this sweep directory (with --index)");
   c->add_option("--index", point->index, "The sweep point to run (0-based; $SLURM_ARRAY_TASK_ID)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   AddRunOptions(c, run.get());
   c->add_flag("--check", run->check_only, "Only validate the experiment file");
   return {c, [run, point] {

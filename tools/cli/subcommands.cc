@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "learn/raters.h"
+#include "tools/cli/cli_flags.h"
 #include "tools/cli/subcommand.h"
 
 namespace stylecost {
@@ -33,13 +34,13 @@ int RunChosen(const std::vector<Subcommand>& subs) {
 
 void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
   c->add_option("--margin", p->path.margin, "Required clearance to obstacles and links (m)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RuleCheck(Rule::NonNegative()));
   c->add_option("--samples", p->path.samples_per_segment, "Collision samples per segment")
-      ->check(CLI::PositiveNumber);
+      ->check(RuleCheck(Rule::Positive()));
   c->add_option("--max-iterations", p->max_iterations, "Ipopt iteration limit")
-      ->check(CLI::PositiveNumber);
+      ->check(RuleCheck(Rule::Positive()));
   c->add_option("--mu-init", p->mu_init, "Ipopt's initial barrier parameter")
-      ->check(CLI::PositiveNumber);
+      ->check(RuleCheck(Rule::Positive()));
   c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
       ->check(CLI::Range(0, 12));
   c->add_option("--linear-solver", p->linear_solver,

@@ -101,7 +101,8 @@ Subcommand AddTrain(CLI::App* app) {
   t->add_option("--rater-protocol", tr->protocol,
                 "External rater protocol: 2 (answers echo the query id) or 1 (no ids)")
       ->check(CLI::Range(1, 2));
-  t->add_option("--beta", tr->beta, "Simulated rater rationality")->check(CLI::NonNegativeNumber);
+  t->add_option("--beta", tr->beta, "Simulated rater rationality")
+      ->check(RuleCheck(Rule::NonNegative()));
   t->add_option("--lapse", tr->lapse, "Simulated rater lapse rate")->check(CLI::Range(0.0, 1.0));
   t->add_option("--label-log", tr->label_log, "Label log (default: OUT.labels.jsonl)");
   t->add_option("-o,--out", tr->out, "Output cost file (.json)")->required();
