@@ -1,4 +1,5 @@
 #include "sim/video.h"
+
 #include "core/file_util.h"
 
 extern "C" {
@@ -10,6 +11,7 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -33,8 +35,13 @@ std::string AvError(int err) {
   return buf;
 }
 
+// A refused write (disk full, read-only, quota) is the environment, not a defect: exit 2 with
+// the file and the reason, as for any other file that cannot be written.
 void Check(int err, const std::string& what) {
-  if (err < 0) throw std::runtime_error("FFmpeg: " + what + ": " + AvError(err));
+  if (err >= 0) return;
+  for (const int e : {ENOSPC, EIO, EACCES, EROFS, EDQUOT, EFBIG, EPERM})
+    if (err == AVERROR(e)) throw InputError(what + ": " + AvError(err));
+  throw std::runtime_error("FFmpeg: " + what + ": " + AvError(err));
 }
 
 std::string Extension(const std::string& path) {

@@ -171,6 +171,21 @@ def case_fs_errors():
     open(os.path.join(r, "labels"), "w").write("x")
     rc, _, err = sc("run", TINY, "-o", r, "-q")
     exit2("a directory that holds no run", rc, err, r, "holds no stylecost run")
+    # A full disk while encoding a video (a 16 KB tmpfs; needs root, else skipped).
+    full = os.path.join(d, "full")
+    os.makedirs(full)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16k", "tmpfs", full],
+                      capture_output=True).returncode == 0:
+        try:
+            t = os.path.join(d, "t.json")
+            assert sc("plan", "carry", "--instance", "left_to_right", "-o", t, "-q")[0] == 0
+            rc, _, err = sc("render", t, "-o", os.path.join(full, "v.mp4"))
+            exit2("render on a full disk", rc, err, "v.mp4", "No space left on device")
+            check(os.listdir(full) == [], "a partial video was left: %s" % os.listdir(full))
+        finally:
+            subprocess.run(["umount", full])
+    else:
+        print("full disk: skipped (no tmpfs mount without root)")
     shutil.rmtree(d)
 
 

@@ -63,7 +63,8 @@ seed_dir() {
   if [ -d "$ROOT/tests/fuzz/seeds/$t" ]; then cp "$ROOT/tests/fuzz/seeds/$t"/* "$d"/; fi
   case "$t" in
     task) cp "$ROOT"/tests/data/repro/*task*.yaml "$d"/ ;;
-    experiment) cp "$ROOT"/tests/data/repro/*experiment*.yaml "$d"/ ;;
+    experiment) cp "$ROOT"/tests/data/repro/*experiment*.yaml "$ROOT"/tests/data/repro2/*.yaml "$d"/ ;;
+    sweep) cp "$ROOT"/tests/data/repro2/sweep_*.yaml "$d"/ ;;
     trajectory) cp "$ROOT"/tests/data/repro/*traj*.json "$d"/ ;;
     cost) cp "$ROOT"/tests/data/repro/*cost*.json "$d"/ ;;
   esac
@@ -80,9 +81,16 @@ for t in "${TARGETS[@]}"; do
   log="$findings/fuzz.log"
   if [ "$MODE" = runs ]; then limit=(-runs="$AMOUNT"); else limit=(-max_total_time="$AMOUNT"); fi
   start=$(python3 -c 'import time; print(time.time())')
+  # STYLECOST_FUZZ_MESSAGES_DIR=DIR: every input error's message goes to DIR/TARGET.txt, for
+  # tools/fuzz/audit_messages.py (does each name its place?).
+  messages=()
+  if [ -n "${STYLECOST_FUZZ_MESSAGES_DIR:-}" ]; then
+    mkdir -p "$STYLECOST_FUZZ_MESSAGES_DIR"
+    messages=(env "STYLECOST_FUZZ_MESSAGES=$STYLECOST_FUZZ_MESSAGES_DIR/$t.txt")
+  fi
   set +e
   # -rss_limit_mb: MuJoCo allocates its arena per model; -timeout: a hang is 10 s on one input.
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "$BUILD/tools/fuzz/fuzz_$t" "${limit[@]}" \
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "${messages[@]}" "$BUILD/tools/fuzz/fuzz_$t" "${limit[@]}" \
     -timeout=10 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$findings/" "$corpus" "$BUILD/seeds/$t" >"$log" 2>&1
   rc=$?
