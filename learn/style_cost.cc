@@ -55,7 +55,12 @@ StyleCost LoadStyleCost(const std::string& path, std::shared_ptr<const RobotMode
     if (msg.rfind(path, 0) == 0) throw;
     throw InputError(path + ": " + msg);
   }
-  if (j.contains("training")) c.training = j["training"];
+  if (j.contains("training")) {
+    if (!j["training"].is_object())
+      throw InputError(path + ": training: expected an object (how the cost was learned), got " +
+                       j["training"].type_name());
+    c.training = j["training"];
+  }
   return c;
 }
 

@@ -78,7 +78,10 @@ foreach(t names alias_bomb sweep_linear sweep_index fs_errors devices edited_fil
   add_test(NAME hardening2.${t} COMMAND /usr/bin/python3
     ${CMAKE_CURRENT_SOURCE_DIR}/hardening/hardening2_test.py --stylecost $<TARGET_FILE:stylecost>
     --python-dir ${PROJECT_BINARY_DIR}/python ${t})
-  set_tests_properties(hardening2.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  # LABELS hardening: what they check does not depend on the planner's linear solver, so
+  # .ci/run's second (MUMPS) suite leaves them out (-LE hardening).
+  set_tests_properties(hardening2.${t} PROPERTIES TIMEOUT 600 LABELS hardening
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 # Expansion time is compared between two sizes in one process: not beside another test's load.
 set_tests_properties(hardening2.sweep_linear PROPERTIES RUN_SERIAL TRUE)

@@ -104,17 +104,37 @@ bool Finished(const ExperimentConfig& c, const RunDir& run, const Job& j) {
   // A result that is not what this run writes (hand-edited, damaged) is not finished: the job
   // runs again, taking its answers from the label log.
   const json r = ReadJsonFile(res, "a learning result");
-  return r.is_object() && r.contains("fingerprint") && r["fingerprint"].is_string() &&
-         r["fingerprint"].get<std::string>() == Fingerprint(c);
+  const auto text = [&](const char* k) { return r.contains(k) && r[k].is_string(); };
+  if (!r.is_object() || !text("fingerprint") || !text("style") || !text("cost") ||
+      !r.contains("labels") || !r["labels"].is_number_integer() || !r.contains("batches") ||
+      !r["batches"].is_array())
+    return false;
+  for (const json& b : r["batches"])
+    if (!b.is_object() || !b.contains("labels") || !b["labels"].is_number_integer() ||
+        !b.contains("training_accuracy") || !b["training_accuracy"].is_number() ||
+        !b.contains("heldout_accuracy") ||
+        !(b["heldout_accuracy"].is_number() || b["heldout_accuracy"].is_null()))
+      return false;
+  if (r["style"] != c.styles[j.style].name || r["cost"] != j.cost) return false;
+  // The cost file must load and be for this run's T (else the job is learned again).
+  return r["fingerprint"].get<std::string>() == Fingerprint(c);
 }
 
 // Collects the jobs' results into out (and the files into run's list).
-void LoadResults(const std::vector<Job>& all, const std::set<std::string>& ran,
-                 const RunScenes& scenes, RunDir* run, LearnedCosts* out) {
+void LoadResults(const ExperimentConfig& c, const std::vector<Job>& all,
+                 const std::set<std::string>& ran, const RunScenes& scenes, RunDir* run,
+                 LearnedCosts* out) {
   for (const Job& j : all) {
     const std::string ef = run->Path("learning/" + j.key + ".error");
     if (PathExists(ef)) fs::remove(ef);
-    out->costs[j.key] = LoadStyleCost(run->Path("costs/" + j.key + ".cost.json"), scenes.robot);
+    const std::string cost_path = run->Path("costs/" + j.key + ".cost.json");
+    out->costs[j.key] = LoadStyleCost(cost_path, scenes.robot);
+    const int learned_T = out->costs[j.key].model->T();  // 0: any
+    if (learned_T > 0 && learned_T != c.train.T)
+      throw InputError(cost_path +
+                       ": T: the cost was learned for T = " + std::to_string(learned_T) +
+                       " waypoints, this run plans with T = " + std::to_string(c.train.T) +
+                       " (the file was edited; give --fresh)");
     out->results[j.key] =
         ReadJsonFile(run->Path("learning/" + j.key + ".json"), "a learning result");
     run->Wrote("labels/" + j.key + ".jsonl");
@@ -194,7 +214,7 @@ LearnedCosts LearnStyleCosts(const ExperimentConfig& c, const RunOptions& o,
   };
   RunJobPool(
       pj, [&](size_t i) { RunJob(c, o, scenes, pool, *run, progress, todo[i]); }, po);
-  LoadResults(all, ran, scenes, run, &out);
+  LoadResults(c, all, ran, scenes, run, &out);
   out.timing["learning_s"] = Since(t);
   out.timing["jobs"] = jobs;
   return out;

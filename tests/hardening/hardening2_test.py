@@ -239,6 +239,17 @@ def case_edited_files():
     rc, out, err = sc("run", TINY, "-o", dst, "-q")
     check(rc == 0 and "0 labels asked, 8 taken" in out,
           "learning result []: expected a resume from the label log, rc %d %s %s" % (rc, out, err))
+    for field, value in (("batches", "x"), ("style", 7), ("cost", None)):
+        dst = edit("learning_" + field, "learning/sad_featurized.json", setf(field, value))
+        rc, out, err = sc("run", TINY, "-o", dst, "-q")
+        check(rc == 0 and "0 labels asked, 8 taken" in out,
+              "learning result %s=%r: expected a resume from the label log, rc %d %s" %
+              (field, value, rc, err[-300:]))
+    for field, value, needle in (("T", 7, "T: the cost was learned for T = 7"),
+                                 ("training", 3, "training: expected an object")):
+        dst = edit("cost_" + field, "costs/sad_featurized.cost.json", setf(field, value))
+        rc, _, err = sc("run", TINY, "-o", dst, "-q")
+        exit2("cost file %s=%r" % (field, value), rc, err, "sad_featurized.cost.json: " + needle)
     one = os.path.join(d, "one.yaml")
     open(one, "w").write("base: %s\ngrid:\n  seed: [1]\n" % TINY)
     sw = os.path.join(d, "sw")
@@ -350,6 +361,19 @@ def case_concurrency():
         st = json.load(f)["status"]
     check(st == "complete", "a refused point must not mark the point failed: status %s" % st)
     check(len(labels_of(run_dir)) == 8, "the point's labels: %d lines" % len(labels_of(run_dir)))
+    # The point killed at a random moment of a --fresh start: the next point run resumes (no
+    # stale lock), its status ends complete, every label once.
+    shutil.rmtree(run_dir)
+    a = start("run", "--sweep", sw, "--index", "0", "-q")
+    time.sleep(rng.uniform(0.3, 3.0))
+    os.killpg(a.pid, signal.SIGKILL)
+    finish(a)
+    rc, _, err = sc("run", "--sweep", sw, "--index", "0", "-q")
+    check(rc == 0, "the point after its process was killed: rc %d %s" % (rc, err[-300:]))
+    with open(os.path.join(sw, "status", "0000.json")) as f:
+        check(json.load(f)["status"] == "complete", "status after the killed point's resume")
+    ids = [json.loads(l)["query"] for l in labels_of(run_dir)]
+    check(len(ids) == 8 and len(set(ids)) == 8, "the point's labels after a kill: %s" % ids)
     # A run and study --export on one directory (a complete run with videos).
     r = os.path.join(d, "study")
     rc, _, err = sc("run", TINY, "-o", r, "-q", "--video", "fast")
@@ -372,6 +396,14 @@ def case_concurrency():
     check("in use by process %d" % b.pid in ee2 or "expected complete" in ee2,
           "the export should say why it was refused: %s" % ee2[-300:])
     check(len(labels_of(r)) == 8, "the run's labels after --fresh: %d lines" % len(labels_of(r)))
+    # The export killed at a random moment: the next one takes the directory and completes.
+    e = start("study", r, "--export")
+    time.sleep(rng.uniform(0.1, 1.5))
+    os.killpg(e.pid, signal.SIGKILL)
+    finish(e)
+    rc, _, err = sc("study", r, "--export")
+    check(rc == 0, "study --export after a killed one: rc %d %s" % (rc, err[-300:]))
+    check(os.path.isfile(os.path.join(r, "human", "participants.csv")), "the export's files")
     shutil.rmtree(d)
 
 
