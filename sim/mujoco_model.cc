@@ -1,5 +1,4 @@
 #include "sim/mujoco_model.h"
-#include "core/file_util.h"
 
 #include <mujoco/mujoco.h>
 
@@ -11,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/interpolation.h"
 #include "sim/mj_data.h"
 
@@ -153,10 +153,47 @@ std::string MjName(const mjModel* m, int type, int id) {
   return std::string(kind ? kind : "object") + "#" + std::to_string(id);
 }
 
+namespace {
+
+// "FILE:LINE" of the MJCF element named `name` (name="..."), searched in `path` and the files
+// it includes (<include file="..."/>, relative to the including file), for messages about a
+// compiled model's element. Empty when not found (a generated name such as geom#3).
+std::string ElementLine(const std::string& path, const std::string& name, int depth = 0) {
+  if (depth > 8 || name.empty() || name.find('#') != std::string::npos) return "";
+  std::string text;
+  try {
+    text = ReadFile(path);
+  } catch (const InputError&) {
+    return "";
+  }
+  const std::string needle = "name=\"" + name + "\"";
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+    if (at > 0 && text[at - 1] != ' ' && text[at - 1] != '\t' && text[at - 1] != '\n') continue;
+    return path + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
+  }
+  const std::string inc = "<include file=\"";
+  for (size_t at = text.find(inc); at != std::string::npos; at = text.find(inc, at + 1)) {
+    const size_t from = at + inc.size(), to = text.find('"', from);
+    if (to == std::string::npos) break;
+    const std::filesystem::path f =
+        std::filesystem::path(path).parent_path() / text.substr(from, to - from);
+    const std::string found = ElementLine(f.string(), name, depth + 1);
+    if (!found.empty()) return found;
+  }
+  return "";
+}
+
+}  // namespace
+
 void MujocoModel::Build() {
   const mjModel* m = m_;
   name_ = m->names;  // the model name comes first in the names buffer
   auto bad = [&](const std::string& what) { throw InputError(path_ + ": " + what); };
+  // The same, at the named element's line when the files show it ("FILE:LINE: geom x: ...").
+  auto bad_at = [&](const std::string& element, const std::string& name, const std::string& what) {
+    const std::string where = ElementLine(path_, name);
+    throw InputError((where.empty() ? path_ : where) + ": " + element + " " + name + ": " + what);
+  };
   MjDataPtr d(mj_makeData(m));
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = 0;
   mj_kinematics(m, d.get());
@@ -167,9 +204,9 @@ void MujocoModel::Build() {
   for (int j = 0; j < m->njnt; ++j) {
     const char* jn = mj_id2name(m, mjOBJ_JOINT, j);
     const std::string jname = jn && *jn ? jn : ("joint" + std::to_string(j));
-    if (m->jnt_type[j] != mjJNT_HINGE) bad("joint " + jname + ": only hinge joints are supported");
+    if (m->jnt_type[j] != mjJNT_HINGE) bad_at("joint", jname, "only hinge joints are supported");
     if (m->jnt_qposadr[j] != j || m->qpos0[j] != 0.0)
-      bad("joint " + jname + ": expected qpos0 = 0 and one joint per body");
+      bad_at("joint", jname, "expected qpos0 = 0 and one joint per body");
     r.joint_names.push_back(jname);
   }
   const int D = m->njnt;
@@ -182,7 +219,7 @@ void MujocoModel::Build() {
   for (int b = 1; b < m->nbody; ++b) {
     if (m->body_weldid[b] == 0) continue;  // static
     if (m->body_jntnum[b] > 1)
-      bad("body " + MjName(m, mjOBJ_BODY, b) + ": more than one joint per body is not supported");
+      bad_at("body", MjName(m, mjOBJ_BODY, b), "more than one joint per body is not supported");
     Body body;
     body.name = MjName(m, mjOBJ_BODY, b);
     const int p = m->body_parentid[b];
@@ -248,17 +285,18 @@ void MujocoModel::Build() {
           s.type = Shape::Type::kBox;
           break;
         default:
-          bad("geom " + s.name + ": collision shape type " + std::to_string(m->geom_type[g]) +
-              " is not supported (use sphere, capsule, cylinder or box, or set contype and "
-              "conaffinity to 0)");
+          bad_at("geom", s.name,
+                 "collision shape type " + std::to_string(m->geom_type[g]) +
+                     " is not supported (use sphere, capsule, cylinder or box, or set contype and "
+                     "conaffinity to 0)");
       }
       s.size =
           Eigen::Vector3d(m->geom_size[3 * g], m->geom_size[3 * g + 1], m->geom_size[3 * g + 2]);
       if (arm && s.type != Shape::Type::kCapsule && s.type != Shape::Type::kSphere)
-        bad("geom " + s.name +
-            ": collision shapes on the arm must be capsules or spheres (exact "
-            "signed distance); enclose it in one and set contype=\"0\" conaffinity=\"0\" on the "
-            "visual geom");
+        bad_at("geom", s.name,
+               "collision shapes on the arm must be capsules or spheres (exact "
+               "signed distance); enclose it in one and set contype=\"0\" conaffinity=\"0\" on the "
+               "visual geom");
       if (arm) {
         s.body = body_index[b];
         s.pose = Pose(m->geom_pos + 3 * g, m->geom_quat + 4 * g);

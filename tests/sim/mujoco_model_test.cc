@@ -51,7 +51,8 @@ TEST_CASE("Model errors name the file and what is wrong, and write no log file")
                     Catch::Contains("broken.xml: MuJoCo could not load the model") &&
                         Catch::Contains("Line number=4"));
   CHECK_THROWS_WITH(MujocoModel::Load(data + "/box_arm.xml"),
-                    Catch::Contains("geom boxy: collision shapes on the arm must be capsules"));
+                    Catch::Contains("box_arm.xml:6: geom boxy: collision shapes on the arm must "
+                                    "be capsules"));
   CHECK_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
 }
 
