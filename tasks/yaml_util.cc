@@ -23,43 +23,70 @@ YamlReader::YamlReader(const std::string& path) : path_(path) {
   } catch (const std::ios_base::failure& e) {
     throw InputError(path + ": cannot read file: " + e.what());
   }
-  CheckKeys(root_, "", 0);
+  CheckKeys(root_, nullptr, 0);
 }
 
 YamlReader::YamlReader(std::string path, YAML::Node root)
     : path_(std::move(path)), root_(std::move(root)) {
-  CheckKeys(root_, "", 0);
+  CheckKeys(root_, nullptr, 0);
 }
 
-void YamlReader::CheckKeys(const YAML::Node& n, const std::string& at, int depth) const {
+namespace {
+
+// Where CheckKeys is, as a chain to the root: the "styles[0].name" text is made only for a
+// message (making it for every value cost more than the check itself on large documents).
+struct YamlPath {
+  const YamlPath* parent;
+  const std::string* key;  // a mapping's key, or null for a list's entry
+  size_t index;
+};
+
+std::string PathText(const YamlPath* p) {
+  if (!p) return "";
+  const std::string up = PathText(p->parent);
+  if (!p->key) return up + "[" + std::to_string(p->index) + "]";
+  const std::string k = p->key->empty() ? "\"\"" : Excerpt(*p->key);
+  return up.empty() ? k : up + "." + k;
+}
+
+}  // namespace
+
+void YamlReader::CheckKeys(const YAML::Node& n, const void* where, int depth) const {
+  const YamlPath* at = static_cast<const YamlPath*>(where);
+  const auto name = [&](const char* root) {
+    const std::string t = PathText(at);
+    return t.empty() ? std::string(root) : t;
+  };
   // Every value is visited once per path to it, so aliases (*a) count each time they are used:
   // a 1 KB "alias bomb" of 10^9 values stops here instead of in every later walk.
   if (++visited_ > kMaxYamlValues)
-    Fail(n, at.empty() ? "document" : at,
+    Fail(n, name("document"),
          "the document expands to more than " + std::to_string(kMaxYamlValues) +
              " values (aliases *name count each time they are used); stylecost files need "
              "far fewer");
   if (depth > 64)
-    Fail(n, at.empty() ? "document" : at,
+    Fail(n, name("document"),
          "nested deeper than 64 levels (lists and mappings inside each other)");
   if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i)
-      CheckKeys(n[i], at + "[" + std::to_string(i) + "]", depth + 1);
+    size_t i = 0;
+    for (auto it = n.begin(); it != n.end(); ++it, ++i) {
+      const YamlPath child{at, nullptr, i};
+      CheckKeys(*it, &child, depth + 1);
+    }
   } else if (n.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : n) {
       if (!kv.first.IsScalar())
-        Fail(kv.first, at.empty() ? "key" : at,
+        Fail(kv.first, name("key"),
              std::string("a key must be text, got a ") +
                  (kv.first.IsSequence() ? "list"
                   : kv.first.IsMap()    ? "mapping"
                                         : "null") +
                  " (write the key itself, e.g. seed: 1)");
-      const std::string k = kv.first.Scalar().empty() ? "\"\"" : Excerpt(kv.first.Scalar());
-      const std::string full = at.empty() ? k : at + "." + k;
+      const YamlPath child{at, &kv.first.Scalar(), 0};
       if (!seen.insert(kv.first.Scalar()).second)
-        Fail(kv.first, full, "duplicate key (each key may appear once in a mapping)");
-      CheckKeys(kv.second, full, depth + 1);
+        Fail(kv.first, PathText(&child), "duplicate key (each key may appear once in a mapping)");
+      CheckKeys(kv.second, &child, depth + 1);
     }
   }
 }

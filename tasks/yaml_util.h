@@ -11,8 +11,9 @@
 namespace stylecost {
 
 // At most this many values in a document, counting each use of an alias: a sweep's grid of
-// 100,000 points fits, a 1 KB alias bomb (10^9 values) is refused within a second.
-constexpr long kMaxYamlValues = 2000000;
+// 100,000 points fits ten times, a 1 KB alias bomb (10^9 values) is refused within a second
+// (0.15 s; 2.5 s under AddressSanitizer, well inside the fuzzers' 10 s).
+constexpr long kMaxYamlValues = 1000000;
 
 class YamlReader {
  public:
@@ -42,7 +43,7 @@ class YamlReader {
   Eigen::VectorXd Vector(const YAML::Node& node, const std::string& key, int size = -1) const;
 
  private:
-  void CheckKeys(const YAML::Node& n, const std::string& at, int depth) const;
+  void CheckKeys(const YAML::Node& n, const void* at, int depth) const;  // at: a YamlPath
   mutable long visited_ = 0;
   std::string path_;
   YAML::Node root_;
