@@ -14,8 +14,12 @@ class InputError : public std::runtime_error {
 
 // What a message quotes of the input: at most max characters ("..." after a cut), so that a
 // 1 MB feature name gives a short message.
+// Control characters (a NUL, a newline, ESC) become '?': a message is one line of text.
 inline std::string Excerpt(const std::string& s, size_t max = 80) {
-  return s.size() <= max ? s : s.substr(0, max - 3) + "...";
+  std::string out = s.size() <= max ? s : s.substr(0, max - 3) + "...";
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
 }
 
 }  // namespace stylecost

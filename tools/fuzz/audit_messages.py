@@ -23,8 +23,10 @@ import sys
 WHOLE_FILE = re.compile(
     r"(file not found|cannot open|is a directory|expected a regular file|bytes; input files may "
     r"have at most|more than \d+ MiB|is empty|empty file|not a stylecost|expected a JSON object|"
-    r"expected a mapping \(the document|holds no|cannot read file)", re.I)
-LINE = re.compile(r"(:\d+:|\bline \d+|\bat byte \d+|\bcolumn \d+)")
+    r"expected a mapping \(the document|holds no|cannot read file|the model has no joints|"
+    r"root element not found|Unrecognized XML model type)", re.I)
+LINE = re.compile(r"(:\d+:|\b[Ll]ine \d+|\bLine number=\d+|\bline ?= ?\d+|\bat byte \d+|\bcolumn \d+)")
+NAMED = re.compile(r"(missing field '[^']+'|missing key '[^']+')")
 # "PATH: field: ..." where field is a key path (a.b[3].c), possibly quoted.
 FIELD = re.compile(r"^[^ ]*?\.(?:json|jsonl|yaml|yml|xml|txt|http)\S*: (?:\"[^\"]+\"|'[^']+'|"
                    r"[A-Za-z_][\w.\-]*(?:\[\d+\])*(?:\.[\w\-]+(?:\[\d+\])*)*|\(document\)|"
@@ -35,7 +37,7 @@ FIELD = re.compile(r"^[^ ]*?\.(?:json|jsonl|yaml|yml|xml|txt|http)\S*: (?:\"[^\"
 def place(msg):
     if LINE.search(msg):
         return "line"
-    if FIELD.search(msg):
+    if FIELD.search(msg) or NAMED.search(msg):
         return "field"
     if WHOLE_FILE.search(msg):
         return "file"
