@@ -12,7 +12,8 @@ namespace stylecost {
 
 // At most this many values in a document, counting each use of an alias: a sweep's grid of
 // 100,000 points fits ten times, a 1 KB alias bomb (10^9 values) is refused within a second
-// (0.15 s; 2.5 s under AddressSanitizer, well inside the fuzzers' 10 s).
+// (0.2 to 0.5 s, 1.0 to 1.5 s under AddressSanitizer, on 2 busy cores: inside the fuzzers'
+// 10 s).
 constexpr long kMaxYamlValues = 1000000;
 
 class YamlReader {
