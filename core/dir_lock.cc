@@ -1,10 +1,12 @@
 #include "core/dir_lock.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -40,6 +42,32 @@ std::string HolderText(int fd) {
   return s;
 }
 
+// The pid a holder's text names ("process N on HOST (...)") when HOST is this machine; else 0.
+pid_t LocalHolder(const std::string& text) {
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  long pid = 0;
+  char name[256] = "";
+  if (std::sscanf(text.c_str(), "process %ld on %255s", &pid, name) != 2) return 0;
+  return std::string(name) == host ? static_cast<pid_t>(pid) : 0;
+}
+
+// flock(LOCK_EX | LOCK_NB), but a holder that has ended is waited for up to 2 s: its forked
+// children (the labeling server, job workers) share the lock's file and die with it
+// (PR_SET_PDEATHSIG), a few ms after the parent's exit was reported. False with errno set.
+bool TakeLock(int fd) {
+  for (int waited_ms = 0;; waited_ms += 20) {
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return true;
+    const int err = errno;
+    const pid_t holder = err == EWOULDBLOCK ? LocalHolder(HolderText(fd)) : 0;
+    if (holder <= 0 || ::kill(holder, 0) == 0 || errno != ESRCH || waited_ms >= 2000) {
+      errno = err;
+      return false;
+    }
+    ::usleep(20000);
+  }
+}
+
 }  // namespace
 
 bool IsLockFile(const std::string& file_name) { return file_name == kLockFileName; }
@@ -50,6 +78,14 @@ bool EmptyButLock(const std::string& dir) {
     if (!IsLockFile(it->path().filename().string())) return false;
   if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
   return true;
+}
+
+std::shared_ptr<DirLock> DirLock::AcquireChecked(const std::string& dir, const std::string& what,
+                                                 const std::function<void()>& check) {
+  check();
+  auto lock = Acquire(dir, what);
+  check();
+  return lock;
 }
 
 std::shared_ptr<DirLock> DirLock::Acquire(const std::string& dir, const std::string& what) {
@@ -72,13 +108,16 @@ std::shared_ptr<DirLock> DirLock::Acquire(const std::string& dir, const std::str
   if (fd < 0)
     throw InputError(dir + ": cannot create the lock file " + kLockFileName + ": " +
                      std::strerror(errno));
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (!TakeLock(fd)) {
     const int err = errno;
     const std::string holder = HolderText(fd);
     ::close(fd);
     if (err != EWOULDBLOCK)
       throw InputError(dir + ": cannot lock " + kLockFileName + ": " + std::strerror(err));
+    const pid_t pid = LocalHolder(holder);
+    const bool ended = pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH;
     throw InputError(dir + ": in use by " + (holder.empty() ? "another process" : holder) +
+                     (ended ? ", which has ended; a process it started still holds the lock" : "") +
                      "; wait for it to end or give another directory");
   }
   char host[256] = "?";

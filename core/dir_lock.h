@@ -6,6 +6,7 @@
 // flock to byte-range locks there).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,11 @@ class DirLock {
   // N on HOST (WHAT since TIME); wait for it to end or give another directory" when another
   // process or thread holds it, or naming the reason when the directory cannot be made.
   static std::shared_ptr<DirLock> Acquire(const std::string& dir, const std::string& what);
+  // Acquire between two calls of `check` (which throws InputError for a directory that is not
+  // what the command expects): before, so that a directory of something else gets no lock
+  // file; after, since another process may have changed it until the lock was held.
+  static std::shared_ptr<DirLock> AcquireChecked(const std::string& dir, const std::string& what,
+                                                 const std::function<void()>& check);
   ~DirLock();
   DirLock(const DirLock&) = delete;
   DirLock& operator=(const DirLock&) = delete;

@@ -85,3 +85,15 @@ foreach(t names alias_bomb sweep_linear sweep_index fs_errors devices edited_fil
 endforeach()
 # Expansion time is compared between two sizes in one process: not beside another test's load.
 set_tests_properties(hardening2.sweep_linear PROPERTIES RUN_SERIAL TRUE)
+
+# A fresh clone has no CTest timing history, so `ctest -j` would start these long scripts in
+# the order written and end with one of them alone on a core. COST (about their seconds on the
+# 2-core machine) starts them first; the short Catch2 tests fill the other core.
+foreach(t_cost web.labeling:60 sweep.resume:45 hardening2.concurrency:40 sweep.slurm:35
+    python.pytest:30 hardening2.edited_files:20 web.study:18 hardening2.slowloris:17
+    hardening2.lease:10)
+  string(REPLACE ":" ";" _tc ${t_cost})
+  list(GET _tc 0 _t)
+  list(GET _tc 1 _c)
+  set_tests_properties(${_t} PROPERTIES COST ${_c})
+endforeach()

@@ -44,11 +44,10 @@ RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool
   };
   if (PathExists(dir) && !IsDirectory(dir))
     throw InputError(dir + ": is a file; expected a run directory (give another --out)");
-  // Before the lock file is made: a directory of something else is left untouched.
-  check_is_run(fresh ? "refusing to delete it with --fresh" : "give another --out");
   RunDir run(dir);
-  run.lock_ = DirLock::Acquire(dir, "a stylecost run");
-  check_is_run(fresh ? "refusing to delete it with --fresh" : "give another --out");
+  run.lock_ = DirLock::AcquireChecked(dir, "a stylecost run", [&] {
+    check_is_run(fresh ? "refusing to delete it with --fresh" : "give another --out");
+  });
   if (!EmptyButLock(dir)) {
     if (fresh) {
       // Everything but the lock this process holds.

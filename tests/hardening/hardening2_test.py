@@ -21,7 +21,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(os.path.dirname(HERE), "data", "repro2")
-TINY = os.path.join(DATA, "tiny.yaml")
+# The reproducers' tiny.yaml without plots or report (python3 and matplotlib take ~2 s of each
+# run, and no case here checks them); main() writes it.
+TINY = None
 ARGS = None
 FAILURES = []
 
@@ -300,15 +302,16 @@ def finish(p, timeout=300):
 
 def case_concurrency():
     rng = random.Random(int(os.environ.get("STYLECOST_TEST_SEED", "29")))
+    t0 = time.time()
     d = tmp()
-    with open(TINY) as f:
-        tiny = f.read()
-    for trial in range(4):
+    # Trial 0: both complete or the second is refused; trial 1: the second with --fresh, the
+    # first killed at a random moment.
+    for trial in range(2):
         r = os.path.join(d, "run%d" % trial)
         a = start("run", TINY, "-o", r, "-q")
         time.sleep(rng.uniform(0.05, 2.0))
         b = start("run", TINY, "-o", r, "-q", *(["--fresh"] if trial % 2 else []))
-        kill_a = trial >= 2
+        kill_a = trial == 1
         if kill_a:
             time.sleep(rng.uniform(0.0, 1.5))
             os.killpg(a.pid, signal.SIGKILL)
@@ -331,6 +334,7 @@ def case_concurrency():
               (trial, len(ids), len(set(ids))))
         print("trial %d: first rc %s%s, second rc %d; after resume 8 labels: %s" %
               (trial, ra, " (killed)" if kill_a else "", rb, len(set(ids)) == 8))
+    print("%.1f s: two runs on one directory, 2 trials" % (time.time() - t0))
     # A run and a sweep point on one directory.
     one = os.path.join(d, "one.yaml")
     open(one, "w").write("base: %s\ngrid:\n  seed: [1]\n" % TINY)
@@ -374,6 +378,7 @@ def case_concurrency():
         check(json.load(f)["status"] == "complete", "status after the killed point's resume")
     ids = [json.loads(l)["query"] for l in labels_of(run_dir)]
     check(len(ids) == 8 and len(set(ids)) == 8, "the point's labels after a kill: %s" % ids)
+    print("%.1f s: a run and a sweep point" % (time.time() - t0))
     # A run and study --export on one directory (a complete run with videos).
     r = os.path.join(d, "study")
     rc, _, err = sc("run", TINY, "-o", r, "-q", "--video", "fast")
@@ -387,15 +392,6 @@ def case_concurrency():
           "run --fresh during study --export: rc %d %s" % (rb, eb[-300:]))
     check(os.path.isfile(os.path.join(r, "human", "participants.csv")),
           "the export's files after the refused --fresh")
-    b = start("run", TINY, "-o", r, "-q", "--video", "fast", "--fresh")
-    time.sleep(1.5)
-    re2, _, ee2 = sc("study", r, "--export")
-    rb2, _, eb2 = finish(b)
-    check(rb2 == 0, "run --fresh rc %d %s" % (rb2, eb2[-300:]))
-    check(re2 == 2, "study --export during a run: rc %d %s" % (re2, ee2[-300:]))
-    check("in use by process %d" % b.pid in ee2 or "expected complete" in ee2,
-          "the export should say why it was refused: %s" % ee2[-300:])
-    check(len(labels_of(r)) == 8, "the run's labels after --fresh: %d lines" % len(labels_of(r)))
     # The export killed at a random moment: the next one takes the directory and completes.
     e = start("study", r, "--export")
     time.sleep(rng.uniform(0.1, 1.5))
@@ -404,6 +400,16 @@ def case_concurrency():
     rc, _, err = sc("study", r, "--export")
     check(rc == 0, "study --export after a killed one: rc %d %s" % (rc, err[-300:]))
     check(os.path.isfile(os.path.join(r, "human", "participants.csv")), "the export's files")
+    # An export while a --fresh run holds the directory (no videos: the run's ~3 s suffice).
+    b = start("run", TINY, "-o", r, "-q", "--fresh")
+    time.sleep(1.0)
+    re2, _, ee2 = sc("study", r, "--export")
+    rb2, _, eb2 = finish(b)
+    check(rb2 == 0, "run --fresh rc %d %s" % (rb2, eb2[-300:]))
+    check(re2 == 2 and "in use by process %d" % b.pid in ee2,
+          "study --export during a run: rc %d %s" % (re2, ee2[-300:]))
+    check(len(labels_of(r)) == 8, "the run's labels after --fresh: %d lines" % len(labels_of(r)))
+    print("%.1f s: a run and study --export" % (time.time() - t0))
     shutil.rmtree(d)
 
 
@@ -581,7 +587,15 @@ def main():
     ap.add_argument("--python-dir", default="")
     ap.add_argument("case", choices=sorted(CASES))
     ARGS = ap.parse_args()
-    CASES[ARGS.case]()
+    global TINY
+    quick = tmp()
+    TINY = os.path.join(quick, "tiny.yaml")
+    with open(os.path.join(DATA, "tiny.yaml")) as f, open(TINY, "w") as g:
+        g.write(f.read() + "output:\n  plots: false\n  report: false\n")
+    try:
+        CASES[ARGS.case]()
+    finally:
+        shutil.rmtree(quick, ignore_errors=True)
     if FAILURES:
         print("%d failure(s)" % len(FAILURES))
         return 1

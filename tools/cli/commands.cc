@@ -283,11 +283,15 @@ int RunExperimentCommand(const RunArgs& a) {
 }
 
 int RunStudyCommand(const StudyArgs& a) {
-  const StudyDesign d = LoadStudyDesign(a.run_dir);
   // The study server and the export write into the run (people.sqlite, human/, the report):
-  // no run --fresh may delete it meanwhile, and one export at a time.
-  const auto lock = DirLock::Acquire(
-      a.run_dir, a.export_only ? "stylecost study --export" : "the stylecost study server");
+  // no run --fresh may delete it meanwhile, and one export at a time. The run is read once the
+  // lock is held (a run that holds it is named, not its half-written manifest).
+  const auto lock = DirLock::AcquireChecked(
+      a.run_dir, a.export_only ? "stylecost study --export" : "the stylecost study server", [&] {
+        if (!IsDirectory(a.run_dir) || !PathExists(a.run_dir + "/manifest.json"))
+          throw InputError(a.run_dir + ": not a stylecost run directory (no manifest.json)");
+      });
+  const StudyDesign d = LoadStudyDesign(a.run_dir);
   if (a.export_only) {
     const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir));
     std::printf(

@@ -245,9 +245,10 @@ int RunSweepCommand(const SweepArgs& a) {
   // One sweep process per directory (points lock their own run directories).
   if (PathExists(a.out) && !IsDirectory(a.out))
     throw InputError(a.out + ": is a file; expected a sweep directory (-o)");
-  if (IsDirectory(a.out) && !EmptyButLock(a.out) && !PathExists(a.out + "/sweep.json"))
-    throw InputError(a.out + ": not empty and holds no sweep (sweep.json); give another -o");
-  const auto lock = DirLock::Acquire(a.out, "stylecost sweep");
+  const auto lock = DirLock::AcquireChecked(a.out, "stylecost sweep", [&] {
+    if (IsDirectory(a.out) && !EmptyButLock(a.out) && !PathExists(a.out + "/sweep.json"))
+      throw InputError(a.out + ": not empty and holds no sweep (sweep.json); give another -o");
+  });
   bool created = false;
   WriteSweep(s, a.out, &created);
   std::printf(
@@ -353,8 +354,8 @@ int RunSweepPointCommand(const SweepPointArgs& a) {
 }
 
 int RunSweepReportCommand(const std::string& dir) {
-  ReadSweepManifest(dir);  // (a directory without a sweep gets no lock file)
-  const auto lock = DirLock::Acquire(dir, "stylecost sweep-report");
+  const auto lock =
+      DirLock::AcquireChecked(dir, "stylecost sweep-report", [&] { ReadSweepManifest(dir); });
   const int complete = AggregateSweep(dir);
   const json m = ReadSweepManifest(dir);
   const int n = static_cast<int>(m["points"].size());

@@ -88,5 +88,63 @@ TEST_CASE("Directory lock: another process or thread is refused, a killed holder
   CHECK_FALSE(resumed);
 }
 
+// A holder that has ended while a process it forked still shares the lock's file (the labeling
+// server, a job worker: they die with it a few ms later).
+static pid_t HolderWithLingeringChild(const std::string& dir, int linger_ms) {
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t holder = fork();
+  if (holder == 0) {
+    const auto lock = DirLock::Acquire(dir, "a test holder");
+    if (fork() == 0) {
+      close(1);  // (a test runner reading the output would wait for it)
+      close(2);
+      usleep(linger_ms * 1000);
+      _exit(0);
+    }
+    if (write(ready[1], "x", 1) != 1) _exit(1);
+    _exit(0);
+  }
+  char c;
+  REQUIRE(read(ready[0], &c, 1) == 1);
+  waitpid(holder, nullptr, 0);
+  close(ready[0]);
+  close(ready[1]);
+  return holder;
+}
+
+TEST_CASE("Directory lock: an ended holder's forked children are waited for, up to 2 s") {
+  const fs::path d = test::TempDir("stylecost_dir_lock_children");
+  const std::string dir = (d / "run").string();
+  HolderWithLingeringChild(dir, 300);
+  CHECK_NOTHROW(DirLock::Acquire(dir, "the next run"));  // after the child's ~300 ms
+  const std::string dir2 = (d / "run2").string();
+  const pid_t holder = HolderWithLingeringChild(dir2, 3000);
+  CHECK_THROWS_WITH(DirLock::Acquire(dir2, "the next run"),
+                    Catch::Contains("in use by process " + std::to_string(holder)) &&
+                        Catch::Contains("which has ended; a process it started still holds"));
+}
+
+TEST_CASE("Directory lock: AcquireChecked checks before and after taking the lock") {
+  const fs::path d = test::TempDir("stylecost_dir_lock_checked");
+  const std::string dir = (d / "other").string();
+  int calls = 0;
+  const auto lock = DirLock::AcquireChecked(dir, "test", [&] { ++calls; });
+  CHECK(calls == 2);
+  CHECK(lock != nullptr);
+  // A check that refuses the directory: no lock is taken, no lock file made.
+  const std::string refused = (d / "refused").string();
+  fs::create_directories(refused);
+  calls = 0;
+  CHECK_THROWS_WITH(DirLock::AcquireChecked(refused, "test",
+                                            [&] {
+                                              ++calls;
+                                              throw InputError(refused + ": not ours");
+                                            }),
+                    Catch::Contains("not ours"));
+  CHECK(calls == 1);
+  CHECK(fs::is_empty(refused));
+}
+
 }  // namespace
 }  // namespace stylecost
