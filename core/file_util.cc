@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <vector>
 
 #include "core/error.h"
@@ -195,31 +194,30 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& hint) {
 
 InputError JsonContextError(const std::string& path, const nlohmann::json::exception& e,
                             const std::string& hint) {
-  // "[json.exception.type_error.302] (/points/0/index) type must be number, but is string"
+  // "[json.exception.type_error.302] type must be number, but is string": without
+  // JSON_DIAGNOSTICS nlohmann names no field, so the message says "a field".
   std::string msg = e.what();
   if (msg.rfind("[json.exception.", 0) == 0 && msg.find("] ") != std::string::npos)
     msg = msg.substr(msg.find("] ") + 2);
-  std::string field;
-  if (msg.size() > 1 && msg[0] == '(' && msg.find(") ") != std::string::npos) {
-    const std::string pointer = msg.substr(1, msg.find(") ") - 1);
-    msg = msg.substr(msg.find(") ") + 2);
-    // "/points/0/index" -> "points[0].index"
-    std::stringstream ss(pointer);
-    std::string part;
-    while (std::getline(ss, part, '/')) {
-      if (part.empty()) continue;
-      const bool index = part.find_first_not_of("0123456789") == std::string::npos;
-      field += index ? "[" + part + "]" : (field.empty() ? "" : ".") + part;
-    }
-  }
   const auto replace = [&](const std::string& a, const std::string& b) {
     const size_t at = msg.find(a);
     if (at != std::string::npos) msg.replace(at, a.size(), b);
   };
   replace("type must be ", "expected a ");
   replace(", but is ", ", got a ");
-  if (field.empty()) field = "a field";
-  return InputError(path + ": " + field + ": " + msg + (hint.empty() ? "" : " (" + hint + ")"));
+  return InputError(path + ": a field: " + msg + (hint.empty() ? "" : " (" + hint + ")"));
+}
+
+std::string JsonTextOr(const nlohmann::json& j, const char* key, const std::string& def) {
+  if (!j.is_object()) return def;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : def;
+}
+
+long long JsonIntOr(const nlohmann::json& j, const char* key, long long def) {
+  if (!j.is_object()) return def;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number_integer() ? it->get<long long>() : def;
 }
 
 }  // namespace stylecost

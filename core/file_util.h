@@ -44,6 +44,12 @@ std::optional<nlohmann::json> TryParseJson(const std::string& text, std::string*
 // The same; throws InputError "what: not valid JSON: ..." instead.
 nlohmann::json ParseJson(const std::string& text, const std::string& what);
 
+// j[key] when j is an object holding text (or an integer) there, else `def`: for the files the
+// program writes for itself and reads tolerantly (status, summaries), where an edited or cut
+// field counts as missing.
+std::string JsonTextOr(const nlohmann::json& j, const char* key, const std::string& def = "");
+long long JsonIntOr(const nlohmann::json& j, const char* key, long long def = 0);
+
 // A JSON type or lookup error met while reading a file (one that was hand-edited or damaged) as
 // an InputError "PATH: a field: expected a string, got a number (HINT)". Readers check the fields
 // they know first (naming them); this is the net under them. (nlohmann's JSON_DIAGNOSTICS would

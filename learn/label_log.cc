@@ -85,7 +85,6 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
   std::map<int, nlohmann::json> out;
   if (!PathExists(path)) return out;
   const std::string text = ReadFile(path);
-  std::map<int, int> line_of;  // query id -> its line
   size_t pos = 0;
   int line = 0;
   while (pos < text.size()) {
@@ -118,17 +117,17 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
       if (j.contains(key) && !j[key].is_array())
         throw InputError(where + ": " + key + ": expected a list of waypoints");
     const int q = j["query"].get<int>();
-    const auto seen = line_of.find(q);
-    if (seen != line_of.end()) {
-      nlohmann::json first = out[q];
+    const auto seen = out.find(q);
+    if (seen != out.end()) {
+      nlohmann::json first = seen->second;
+      const int first_line = first["log_line"].get<int>();
       first.erase("log_line");
       if (first == j) continue;  // the same answer twice: nothing conflicts
       throw InputError(where + ": query " + std::to_string(q) + " answered again ('" +
-                       j["choice"].get<std::string>() + "'; line " + std::to_string(seen->second) +
-                       " has '" + out[q]["choice"].get<std::string>() +
+                       j["choice"].get<std::string>() + "'; line " + std::to_string(first_line) +
+                       " has '" + first["choice"].get<std::string>() +
                        "' or other motions); a query has one answer: keep one of the two lines");
     }
-    line_of[q] = line;
     out[q] = j;
     out[q]["log_line"] = line;
   }

@@ -62,9 +62,7 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
   if (!PathExists(mf))
     throw InputError(run_dir + ": not a stylecost run directory (no manifest.json)");
   const json m = ReadJsonFile(mf, "the run's manifest");
-  const std::string status = m.is_object() && m.contains("status") && m["status"].is_string()
-                                 ? m["status"].get<std::string>()
-                                 : "?";
+  const std::string status = JsonTextOr(m, "status", "?");
   if (status != "complete")
     throw InputError(mf + ": status: the run is '" + status +
                      "', expected complete: finish it with stylecost run first");

@@ -144,9 +144,7 @@ void LoadResults(const ExperimentConfig& c, const std::vector<Job>& all,
     if (PathExists(tf)) {
       const json tj = ReadJsonFile(tf, "a learning timing");
       out->timing["learning"][j.key] = tj;
-      const auto count = [&](const char* k) {
-        return tj.is_object() && tj.contains(k) && tj[k].is_number_integer() ? tj[k].get<int>() : 0;
-      };
+      const auto count = [&](const char* k) { return static_cast<int>(JsonIntOr(tj, k)); };
       if (ran.count(j.key)) {
         out->labels_asked += count("asked");
         out->labels_replayed += count("replayed");

@@ -62,10 +62,7 @@ RunDir RunDir::Open(const std::string& dir, const std::string& fingerprint, bool
       if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
     } else {
       const nlohmann::json m = ReadJsonFile(manifest, "the run's manifest");
-      const auto text = [&](const char* key) {
-        return m.is_object() && m.contains(key) && m[key].is_string() ? m[key].get<std::string>()
-                                                                      : std::string();
-      };
+      const auto text = [&](const char* key) { return JsonTextOr(m, key); };
       if (!m.is_object())
         throw InputError(manifest +
                          ": expected a JSON object (the run's manifest); give --fresh "

@@ -463,17 +463,6 @@ void WriteSweepPointStatus(const std::string& dir, int index, const std::string&
   WriteFileAtomic(StatusFile(dir, index), extra.dump(1) + "\n");
 }
 
-namespace {
-
-// A status file's text field, or `def` when it is missing or not text (a status file that was
-// edited or cut short counts as no status: the point is pending).
-std::string StatusText(const json& st, const char* key, const std::string& def) {
-  return st.is_object() && st.contains(key) && st[key].is_string() ? st[key].get<std::string>()
-                                                                   : def;
-}
-
-}  // namespace
-
 bool SweepPointComplete(const std::string& dir, const json& point) {
   const std::string sf = StatusFile(dir, point.at("index").get<int>());
   const std::string rm = dir + "/" + SweepRunDir(point) + "/manifest.json";
@@ -481,9 +470,9 @@ bool SweepPointComplete(const std::string& dir, const json& point) {
   try {
     const json st = ReadJsonFile(sf);
     const json m = ReadJsonFile(rm);
-    return StatusText(st, "status", "") == "complete" &&
-           StatusText(m, "status", "") == "complete" &&
-           Hex(Fnv1a(0, StatusText(m, "fingerprint", ""))) == point.value("fingerprint", "");
+    return JsonTextOr(st, "status", "") == "complete" &&
+           JsonTextOr(m, "status", "") == "complete" &&
+           Hex(Fnv1a(0, JsonTextOr(m, "fingerprint", ""))) == point.value("fingerprint", "");
   } catch (const InputError&) {
     return false;
   }
@@ -533,11 +522,10 @@ json ReadSweepManifest(const std::string& dir, bool write) {
       } catch (const InputError&) {
       }
     }
-    std::string status = StatusText(st, "status", "pending");
+    std::string status = JsonTextOr(st, "status", "pending");
     if (status == "complete" && !SweepPointComplete(dir, p)) status = "pending";
-    if (status == "running" && StatusText(st, "host", "") == host) {
-      const long pid =
-          st.contains("pid") && st["pid"].is_number_integer() ? st["pid"].get<long>() : 0L;
+    if (status == "running" && JsonTextOr(st, "host", "") == host) {
+      const long pid = static_cast<long>(JsonIntOr(st, "pid"));
       if (pid <= 0 || (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH))
         status = "interrupted";
     }

@@ -142,12 +142,16 @@ double CheckArg(const char* name, double v, const Rule& rule) {
   return v;
 }
 
-int WaypointsOr(int T, int task_T, const char* name) {
-  if (T == 0) return task_T;
+int CheckWaypoints(int T, const char* name, bool zero_is_task) {
   if (T < 3 || T > kMaxWaypoints)
-    throw py::value_error(std::string(name) + ": expected 0 (the task's) or 3 to " +
+    throw py::value_error(std::string(name) + ": expected " +
+                          (zero_is_task ? "0 (the task's) or " : "") + "3 to " +
                           std::to_string(kMaxWaypoints) + " waypoints, got " + std::to_string(T));
   return T;
+}
+
+int WaypointsOr(int T, int task_T, const char* name) {
+  return T == 0 ? task_T : CheckWaypoints(T, name, true);
 }
 
 double DurationOr(double d, double task_s, const char* name) {

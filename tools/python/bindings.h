@@ -57,7 +57,10 @@ py::dict TrackedDict(const TrackedMotion& m);
 // Arguments get the CLI's bounds (ValueError/TypeError naming the argument).
 // A number its rule accepts (finite always): "name: expected a finite number >= 0, got -1".
 double CheckArg(const char* name, double v, const Rule& rule);
-// T: 0 is `task_T`; else 3 to 1000 waypoints.
+// T: 3 to kMaxWaypoints waypoints, else ValueError naming `name` (the one rule of every T
+// argument; "0 (the task's) or" in the message when `zero_is_task`).
+int CheckWaypoints(int T, const char* name, bool zero_is_task = false);
+// T: 0 is `task_T`; else CheckWaypoints.
 int WaypointsOr(int T, int task_T, const char* name = "T");
 // A duration in s: 0 is `task_s`; else finite, in (0, 600].
 double DurationOr(double d, double task_s, const char* name = "duration");

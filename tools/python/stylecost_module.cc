@@ -141,9 +141,7 @@ py::tuple CostValueAndGradient(const PyCost& c, const py::handle& wp) {
 
 PyCost MakeFeaturized(const PyTask& task, const std::vector<std::string>& features,
                       const py::handle& weights, int T) {
-  if (T < 3 || T > kMaxWaypoints)
-    throw py::value_error("T: expected 3 to " + std::to_string(kMaxWaypoints) + " waypoints, got " +
-                          std::to_string(T));
+  CheckWaypoints(T, "T");
   for (const auto& f : features) MakeFeature(f);  // InputError for an unknown name
   const int n = FeatureDimension(features, T);
   const Eigen::VectorXd w = Vector(weights, "weights", n);
@@ -394,10 +392,7 @@ void Register(py::module_& m) {
   m.def(
       "feature_dimension",
       [](const std::vector<std::string>& features, int T) {
-        if (T < 3 || T > kMaxWaypoints)
-          throw py::value_error("T: expected 3 to " + std::to_string(kMaxWaypoints) +
-                                " waypoints, got " + std::to_string(T));
-        return FeatureDimension(features, T);
+        return FeatureDimension(features, CheckWaypoints(T, "T"));
       },
       py::arg("features"), py::arg("T") = 10);
   m.def("load_cost", &LoadCost, py::arg("path"), py::arg("task"),
