@@ -12,6 +12,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# ccache when installed (tools/scripts/bootstrap.sh installs it): rebuilds after a branch switch
+# or in a second build directory (.ci/run's MUMPS build) reuse identical compilations.
+find_program(STYLECOST_CCACHE ccache)
+if(STYLECOST_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${STYLECOST_CCACHE}")
+endif()
 # Fuzzing build (tools/fuzz/fuzz.sh): clang, coverage and AddressSanitizer everywhere.
 option(STYLECOST_FUZZ "Build the libFuzzer harnesses in tools/fuzz (needs clang)" OFF)
 if(STYLECOST_FUZZ)

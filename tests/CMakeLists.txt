@@ -5,11 +5,11 @@ add_executable(stylecost_core_tests
   core/cost_test.cc core/style_features_test.cc core/neural_cost_test.cc core/kinematics_test.cc
   core/gradient_test.cc core/collision_test.cc core/optimizer_test.cc core/process_test.cc
   core/interpolation_test.cc core/motion_context_test.cc)
-if(TARGET stylecost_planning)
-  get_target_property(_kkt stylecost_planning INTERFACE_COMPILE_DEFINITIONS)
-  if("${_kkt}" MATCHES "STYLECOST_CONDENSED_KKT")
-    target_sources(stylecost_core_tests PRIVATE core/kkt_solver_test.cc)
-  endif()
+get_property(_kkt GLOBAL PROPERTY STYLECOST_CONDENSED_KKT)
+if(_kkt)
+  target_sources(stylecost_core_tests PRIVATE core/kkt_solver_test.cc)
+  set_source_files_properties(core/kkt_solver_test.cc tasks/planning_test.cc
+    PROPERTIES COMPILE_DEFINITIONS STYLECOST_CONDENSED_KKT=1)
 endif()
 target_link_libraries(stylecost_core_tests PRIVATE stylecost_planning PkgConfig::IPOPT
   Catch2::Catch2WithMain)

@@ -9,7 +9,10 @@ target_link_libraries(stylecost_planning PUBLIC stylecost_collision PRIVATE PkgC
 option(STYLECOST_FORCE_MUMPS "Plan with Ipopt's MUMPS only (no condensed KKT solver)" OFF)
 if(IPOPT_VERSION VERSION_EQUAL 3.11.9 AND NOT STYLECOST_FORCE_MUMPS)
   target_sources(stylecost_planning PRIVATE kkt_solver.cc)
-  target_compile_definitions(stylecost_planning PUBLIC STYLECOST_CONDENSED_KKT=1)
+  # PRIVATE (and on the two test files that ask, through the global property): the MUMPS build
+  # then compiles every other file as the default build does, and ccache shares them (.ci/run).
+  target_compile_definitions(stylecost_planning PRIVATE STYLECOST_CONDENSED_KKT=1)
+  set_property(GLOBAL PROPERTY STYLECOST_CONDENSED_KKT ON)
   target_link_libraries(stylecost_planning PRIVATE PkgConfig::LAPACK)
 elseif(STYLECOST_FORCE_MUMPS)
   message(STATUS "STYLECOST_FORCE_MUMPS: planning uses MUMPS (slower)")

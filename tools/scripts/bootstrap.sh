@@ -4,7 +4,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
-PACKAGES=(build-essential cmake pkg-config libeigen3-dev libmujoco-dev
+PACKAGES=(build-essential cmake ccache pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev liblapack-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
   python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev
