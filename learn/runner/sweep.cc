@@ -327,7 +327,7 @@ std::vector<Override> GridOverrides(const YamlReader& r, const SweepAxes& ax, si
 
 }  // namespace
 
-Sweep LoadSweep(const std::string& path) {
+Sweep LoadSweep(const std::string& path, const SweepPointVisitor& each) {
   const YamlReader r(path);
   const YAML::Node root = r.root();
   r.ExpectMap(root, "sweep", {"base", "name_pattern", "grid", "list", "description"});
@@ -375,65 +375,96 @@ Sweep LoadSweep(const std::string& path) {
       names[p.name] = p.index;
       doc["name"] = p.name;
       p.where = ov.empty() ? path : ov.front().where;
+      ExperimentConfig config;
       try {
-        p.config = LoadExperiment(YamlReader(s.base, doc));
+        config = LoadExperiment(YamlReader(s.base, doc));
       } catch (const InputError& e) {
         Rethrow(e, s.base, ov, p.index);
       }
+      p.fingerprint = SweepFingerprint(config);
+      if (each) each(p, config);  // the config lives for this call only: memory stays flat
       s.points.push_back(std::move(p));
     }
   return s;
 }
 
-void WriteSweep(const Sweep& s, const std::string& dir, bool* created) {
+bool SweepDirEmpty(const std::string& dir) {
+  if (!IsDirectory(dir)) return true;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (!IsLockFile(n) && n != "points.partial") return false;
+  }
+  if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
+  return true;
+}
+
+Sweep WriteSweep(const std::string& sweep_file, const std::string& dir, bool* created) {
   *created = false;
-  const std::string abs_dir = fs::absolute(dir).lexically_normal().string();
-  json points = json::array();
-  for (const auto& p : s.points) {
-    points.push_back({{"index", p.index},
-                      {"name", p.name},
-                      {"overrides", p.overrides},
-                      {"file", SweepPointFile(p.index)},
-                      {"run_dir", "runs/" + p.name},
-                      {"fingerprint", SweepFingerprint(p.config)},
-                      {"where", p.where},
-                      {"status", "pending"}});
-  }
   const std::string manifest = dir + "/sweep.json";
+  const auto entry = [](const SweepPoint& p) {
+    return json{{"index", p.index},
+                {"name", p.name},
+                {"overrides", p.overrides},
+                {"file", SweepPointFile(p.index)},
+                {"run_dir", "runs/" + p.name},
+                {"fingerprint", p.fingerprint},
+                {"where", p.where},
+                {"status", "pending"}};
+  };
   if (PathExists(manifest)) {
+    const Sweep s = LoadSweep(sweep_file);
     const json old = ReadJsonFile(manifest, "the sweep's manifest");
-    bool same = old.value("points", json::array()).size() == points.size();
-    for (size_t i = 0; same && i < points.size(); ++i) {
-      const json& o = old["points"][i];
-      same = o.value("name", "") == points[i]["name"] &&
-             o.value("fingerprint", "") == points[i]["fingerprint"];
-    }
+    const json& op = old.is_object() && old.contains("points") && old["points"].is_array()
+                         ? old["points"]
+                         : json::array();
+    bool same = op.size() == s.points.size();
+    for (size_t i = 0; same && i < s.points.size(); ++i)
+      same = JsonTextOr(op[i], "name") == s.points[i].name &&
+             JsonTextOr(op[i], "fingerprint") == s.points[i].fingerprint;
     if (!same)
-      throw InputError(dir + ": holds another sweep (" + old.value("sweep_file", std::string("?")) +
-                       ", " + std::to_string(old.value("points", json::array()).size()) +
-                       " points); give another -o or delete it");
-    return;  // the same sweep: nothing to do
+      throw InputError(dir + ": holds another sweep (" + JsonTextOr(old, "sweep_file", "?") + ", " +
+                       std::to_string(op.size()) + " points); give another -o or delete it");
+    return s;  // the same sweep: nothing to do
   }
-  if (IsDirectory(dir) && !EmptyButLock(dir))
+  if (!SweepDirEmpty(dir))
     throw InputError(dir + ": not empty and holds no sweep (sweep.json); give another -o");
-  MakeDirectories(dir + "/points");
-  for (const auto& p : s.points) {
-    json c = ToJson(p.config);
-    c["output"]["dir"] = abs_dir + "/runs/" + p.name;
-    WriteFileAtomic(dir + "/" + SweepPointFile(p.index),
-                    "# stylecost sweep " + s.file + ", point " + std::to_string(p.index) +
-                        " (the resolved experiment; JSON is YAML)\n" + c.dump(1) + "\n");
+  // Each point's resolved experiment is written as it is made (into points.partial/, renamed
+  // to points/ when every point is valid), so no configuration is kept in memory.
+  MakeDirectories(dir);
+  const std::string abs_dir = fs::absolute(dir).lexically_normal().string();
+  const std::string partial = dir + "/points.partial";
+  std::error_code ec;
+  fs::remove_all(partial, ec);  // left by an expansion that was killed (we hold the lock)
+  MakeDirectories(partial);
+  Sweep s;
+  try {
+    s = LoadSweep(sweep_file, [&](const SweepPoint& p, const ExperimentConfig& config) {
+      json c = ToJson(config);
+      c["output"]["dir"] = abs_dir + "/runs/" + p.name;
+      WriteFileAtomic(partial + "/" + fs::path(SweepPointFile(p.index)).filename().string(),
+                      "# stylecost sweep " + sweep_file + ", point " + std::to_string(p.index) +
+                          " (the resolved experiment; JSON is YAML)\n" + c.dump(1) + "\n");
+    });
+  } catch (...) {
+    fs::remove_all(partial, ec);
+    throw;
   }
+  fs::rename(partial, dir + "/points", ec);
+  if (ec) throw InputError(dir + "/points: cannot move the expanded points there: " + ec.message());
+  json points = json::array();
+  for (const auto& p : s.points) points.push_back(entry(p));
   json m = {{"format", "stylecost.sweep"},
             {"version", 1},
             {"sweep_file", fs::absolute(s.file).lexically_normal().string()},
             {"base", fs::absolute(s.base).lexically_normal().string()},
             {"keys", s.keys},
             {"created", Iso8601Now()},
-            {"points", points}};
+            {"points", std::move(points)}};
   m.update(SourceVersion());
   WriteFileAtomic(manifest, m.dump(1) + "\n");
   *created = true;
+  return s;
 }
 
 namespace {

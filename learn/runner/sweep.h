@@ -7,6 +7,7 @@
 // experiments/sweeps/README.md.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -20,7 +21,7 @@ struct SweepPoint {
   std::string name;  // the point's experiment name (name_pattern)
   nlohmann::json overrides = nlohmann::json::object();  // dotted path -> value
   std::string where;                                    // "sweep.yaml:line" of its first override
-  ExperimentConfig config;                              // resolved
+  std::string fingerprint;                              // SweepFingerprint of its experiment
 };
 
 struct Sweep {
@@ -29,18 +30,28 @@ struct Sweep {
   std::vector<SweepPoint> points;
 };
 
-// Reads and expands a sweep file; every point is loaded as an experiment, so every error is
-// found here: "sweep.yaml:line: grid.queries.strategy: ..." (InputError).
-Sweep LoadSweep(const std::string& path);
+// Called for each point as it is expanded, with its resolved experiment (valid for the call).
+using SweepPointVisitor = std::function<void(const SweepPoint&, const ExperimentConfig&)>;
 
-// Writes DIR/points/NNNN.yaml and DIR/sweep.json for a new DIR. An existing DIR of the same
-// sweep (the same points and fingerprints) is left as it is (*created = false); another sweep
-// is refused (InputError).
-void WriteSweep(const Sweep& s, const std::string& dir, bool* created);
+// Reads and expands a sweep file; every point is loaded as an experiment, so every error is
+// found here: "sweep.yaml:line: grid.queries.strategy: ..." (InputError). The points keep their
+// names, overrides and fingerprints, not their experiments (those go to `each`): memory grows
+// by the manifest's entry per point, not by an experiment's.
+Sweep LoadSweep(const std::string& path, const SweepPointVisitor& each = nullptr);
+
+// Expands SWEEP_FILE into DIR: DIR/points/NNNN.yaml and DIR/sweep.json for a new DIR (an error
+// in any point leaves no points/ and no sweep.json). An existing DIR of the same sweep (the
+// same points and fingerprints) is left as it is (*created = false); another sweep is refused
+// (InputError). Returns the sweep.
+Sweep WriteSweep(const std::string& sweep_file, const std::string& dir, bool* created);
 
 // DIR/sweep.json with every point's status refreshed from DIR/status/ and its run directory
 // ("pending", "running", "complete", "failed"); written back atomically when write is set.
 nlohmann::json ReadSweepManifest(const std::string& dir, bool write = false);
+
+// True when DIR can take a new sweep: it is missing, or holds nothing but its lock and what an
+// expansion that was killed left (points.partial/).
+bool SweepDirEmpty(const std::string& dir);
 
 // A short digest of Fingerprint(c): what the manifest records for each point.
 std::string SweepFingerprint(const ExperimentConfig& c);

@@ -123,15 +123,22 @@ def case_alias_bomb():
 def case_sweep_linear():
     # Relative, not absolute: 4x the points must take well under the 16x of quadratic growth
     # (measured before the fix: 400 -> 1,600 points 5.7 s -> 58 s, a ratio of 10).
+    # Memory likewise: the peak RSS may grow by the manifest's entries (2.8 KB a point: its
+    # nlohmann::json copies), not by a resolved experiment per point as well (5.7 KB before).
     d = tmp()
-    times = {}
+    times, rss = {}, {}
     for n in (200, 800):
         f = os.path.join(d, "many%d.yaml" % n)
         with open(f, "w") as fh:
             fh.write("base: %s\ngrid:\n  seed: [%s]\n" % (TINY, ", ".join(str(i) for i in range(n))))
         t0 = time.time()
-        rc, out, err = sc("sweep", f, "-o", os.path.join(d, "o%d" % n), "-q", timeout=600)
+        p = subprocess.Popen([os.path.abspath(ARGS.stylecost), "sweep", f, "-o", os.path.join(d, "o%d" % n), "-q"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        err = p.stderr.read().decode(errors="replace")
+        _, status, usage = os.wait4(p.pid, 0)
+        rc = os.waitstatus_to_exitcode(status)
         times[n] = time.time() - t0
+        rss[n] = usage.ru_maxrss  # KB
         check(rc == 0, "sweep of %d points: rc %d %s" % (n, rc, err[-300:]))
         with open(os.path.join(d, "o%d" % n, "sweep.json")) as fh:
             check(len(json.load(fh)["points"]) == n, "sweep.json of %d points" % n)
@@ -139,6 +146,9 @@ def case_sweep_linear():
     print("expansion: 200 points %.2f s, 800 points %.2f s (ratio %.1f; linear 4)" %
           (times[200], times[800], ratio))
     check(ratio < 8, "4x the points took %.1fx the time: not linear" % ratio)
+    per_point = (rss[800] - rss[200]) / 600.0
+    print("peak memory: 200 points %d KB, 800 points %d KB (%.2f KB a point)" % (rss[200], rss[800], per_point))
+    check(per_point < 4.0, "the peak memory grew by %.2f KB a point: an experiment per point is kept" % per_point)
     shutil.rmtree(d)
 
 

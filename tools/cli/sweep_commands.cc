@@ -241,16 +241,34 @@ int RunSlurm(const SweepArgs& a, const std::string& dir, const json& m) {
 int RunSweepCommand(const SweepArgs& a) {
   if (a.local && a.slurm) throw InputError("give --local or --slurm, not both");
   if (a.submit && !a.slurm) throw InputError("--submit: only with --slurm");
-  const Sweep s = LoadSweep(a.file);
   // One sweep process per directory (points lock their own run directories).
   if (PathExists(a.out) && !IsDirectory(a.out))
     throw InputError(a.out + ": is a file; expected a sweep directory (-o)");
-  const auto lock = DirLock::AcquireChecked(a.out, "stylecost sweep", [&] {
-    if (IsDirectory(a.out) && !EmptyButLock(a.out) && !PathExists(a.out + "/sweep.json"))
+  // The directories the lock creates (-o and missing parents, deepest first): a refused sweep
+  // file removes them again (rmdir: what another process put there stays), so it leaves nothing.
+  std::vector<fs::path> made;
+  for (fs::path p = fs::absolute(a.out).lexically_normal(); !p.empty() && !PathExists(p.string());
+       p = p.parent_path()) {
+    if (!p.filename().empty()) made.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  auto lock = DirLock::AcquireChecked(a.out, "stylecost sweep", [&] {
+    if (!SweepDirEmpty(a.out) && !PathExists(a.out + "/sweep.json"))
       throw InputError(a.out + ": not empty and holds no sweep (sweep.json); give another -o");
   });
   bool created = false;
-  WriteSweep(s, a.out, &created);
+  Sweep s;
+  try {
+    s = WriteSweep(a.file, a.out, &created);
+  } catch (const InputError&) {
+    if (!made.empty()) {
+      std::error_code ec;
+      fs::remove(made.front() / kLockFileName, ec);
+      lock.reset();
+      for (const auto& d : made) fs::remove(d, ec);
+    }
+    throw;
+  }
   std::printf(
       "sweep %s: %zu points (%s) in %s%s\n", a.file.c_str(), s.points.size(),
       [&] {

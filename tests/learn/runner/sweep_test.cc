@@ -62,29 +62,35 @@ TEST_CASE("A sweep expands grid x list in order, with overrides into lists") {
                                   "  - {lambda: 0.5}\n"
                                   "  - styles[0].labels: 12\n"
                                   "    styles[0].rater.beta: 3\n");
-  const Sweep s = LoadSweep(f);
-  REQUIRE(s.points.size() == 12);  // 2 list entries x 3 seeds x 2 strategies
+  std::vector<ExperimentConfig> configs;  // each point's experiment, as the expansion visits it
+  const Sweep s = LoadSweep(f, [&](const SweepPoint& p, const ExperimentConfig& c) {
+    CHECK(p.index == static_cast<int>(configs.size()));
+    CHECK(p.fingerprint == SweepFingerprint(c));
+    configs.push_back(c);
+  });
+  REQUIRE(s.points.size() == 12);
+  REQUIRE(configs.size() == 12);  // 2 list entries x 3 seeds x 2 strategies
   REQUIRE(s.keys == std::vector<std::string>{"seed", "queries.strategy", "lambda",
                                              "styles[0].labels", "styles[0].rater.beta"});
   // The first grid key varies slowest, the list outermost.
-  CHECK(s.points[0].config.seed == 1);
-  CHECK(s.points[0].config.StrategyOf("featurized") == "random");
-  CHECK(s.points[1].config.StrategyOf("featurized") == "information_gain");
-  CHECK(s.points[2].config.seed == 2);
-  CHECK(s.points[0].config.train.lambda == 0.5);
-  CHECK(s.points[0].config.styles[0].labels == 8);  // the base's
-  CHECK(s.points[6].config.train.lambda == 1.0);
-  CHECK(s.points[6].config.styles[0].labels == 12);
-  CHECK(s.points[6].config.styles[0].rater.beta == 3.0);
+  CHECK(configs[0].seed == 1);
+  CHECK(configs[0].StrategyOf("featurized") == "random");
+  CHECK(configs[1].StrategyOf("featurized") == "information_gain");
+  CHECK(configs[2].seed == 2);
+  CHECK(configs[0].train.lambda == 0.5);
+  CHECK(configs[0].styles[0].labels == 8);  // the base's
+  CHECK(configs[6].train.lambda == 1.0);
+  CHECK(configs[6].styles[0].labels == 12);
+  CHECK(configs[6].styles[0].rater.beta == 3.0);
   CHECK(s.points[5].name == "p0005-s3-information_gain");
-  CHECK(s.points[5].config.name == s.points[5].name);
+  CHECK(configs[5].name == s.points[5].name);
   CHECK(s.points[6].overrides == json({{"seed", 1},
                                        {"queries.strategy", "random"},
                                        {"styles[0].labels", 12},
                                        {"styles[0].rater.beta", 3}}));
   // Every point is a different configuration.
   std::set<std::string> prints;
-  for (const auto& p : s.points) prints.insert(Fingerprint(p.config));
+  for (const auto& c : configs) prints.insert(Fingerprint(c));
   CHECK(prints.size() == 12);
 }
 
@@ -117,10 +123,10 @@ TEST_CASE("Sweep file errors name the sweep file, its line and the key") {
 TEST_CASE("A sweep directory: points reload with their fingerprints, re-expanding is a no-op") {
   const fs::path d = TempDir("manifest");
   const std::string dir = (d / "sweep").string();
-  const Sweep s = LoadSweep(kData + "/tiny_sweep.yaml");
   bool created = false;
-  WriteSweep(s, dir, &created);
+  const Sweep s = WriteSweep(kData + "/tiny_sweep.yaml", dir, &created);
   REQUIRE(created);
+  CHECK(s.points.size() == 4);
   const json m = ReadSweepManifest(dir);
   REQUIRE(m["points"].size() == 4);
   CHECK(m["git_commit"].get<std::string>().size() == 40);
@@ -130,12 +136,12 @@ TEST_CASE("A sweep directory: points reload with their fingerprints, re-expandin
     CHECK(p["status"] == "pending");
   }
   const std::string before = ReadFile(dir + "/sweep.json");
-  WriteSweep(s, dir, &created);
+  WriteSweep(kData + "/tiny_sweep.yaml", dir, &created);
   CHECK_FALSE(created);
   CHECK(ReadFile(dir + "/sweep.json") == before);
   // Another sweep into the same directory is refused.
-  const Sweep other = LoadSweep(kData + "/bad_point_sweep.yaml");
-  CHECK_THROWS_WITH(WriteSweep(other, dir, &created), Catch::Contains("holds another sweep"));
+  CHECK_THROWS_WITH(WriteSweep(kData + "/bad_point_sweep.yaml", dir, &created),
+                    Catch::Contains("holds another sweep"));
   // Status files decide the status; a dead running point is interrupted.
   WriteSweepPointStatus(dir, 2, "running", {{"pid", 999999999}});
   json st = ReadJsonFile(dir + "/status/0002.json");
@@ -144,6 +150,33 @@ TEST_CASE("A sweep directory: points reload with their fingerprints, re-expandin
   CHECK(ReadSweepManifest(dir)["points"][2]["status"] == "interrupted");
   WriteSweepPointStatus(dir, 1, "complete");  // but its run directory holds no complete run
   CHECK(ReadSweepManifest(dir)["points"][1]["status"] == "pending");
+}
+
+TEST_CASE("A sweep refused at a later point leaves no points and no manifest behind") {
+  const fs::path d = TempDir("refused");
+  const std::string f = SweepFile(d, "grid:\n  lambda: [1, 2, -3]\n");  // point 2 is refused
+  const std::string dir = (d / "sweep").string();
+  bool created = false;
+  CHECK_THROWS_WITH(WriteSweep(f, dir, &created), Catch::Contains(":3: lambda"));
+  CHECK_FALSE(created);
+  CHECK_FALSE(PathExists(dir + "/points"));
+  CHECK_FALSE(PathExists(dir + "/points.partial"));
+  CHECK_FALSE(PathExists(dir + "/sweep.json"));
+  // What a killed expansion leaves (points.partial/) does not stop the next one.
+  MakeDirectories(dir + "/points.partial");
+  WriteFileAtomic(dir + "/points.partial/0000.yaml", "cut");
+  fs::create_directories(d / "good");
+  const std::string good = SweepFile(d / "good", "grid:\n  lambda: [1, 2]\n");
+  WriteSweep(good, dir, &created);
+  CHECK(created);
+  CHECK(PathExists(dir + "/points/0001.yaml"));
+  CHECK_FALSE(PathExists(dir + "/points.partial"));
+  // The command removes the directory it made for a refused sweep file, and its new parents.
+  const std::string fresh = (d / "new" / "deeper").string();
+  const Run r = Sh("sweep " + f + " -o " + fresh + " -q");
+  CHECK(r.code == 2);
+  CHECK(r.out.find(":3: lambda") != std::string::npos);
+  CHECK_FALSE(PathExists((d / "new").string()));
 }
 
 TEST_CASE("stylecost sweep --local runs every point, and a bad point fails alone") {
