@@ -75,7 +75,7 @@ const std::string& Dir() {
 
 // With STYLECOST_FUZZ_MESSAGES=FILE, every input error's message is appended to FILE (one
 // line each; the audit of what the messages name, tools/fuzz/README.md).
-void Record(const std::string& m) {
+[[maybe_unused]] void Record(const std::string& m) {
   static FILE* f = [] {
     const char* p = std::getenv("STYLECOST_FUZZ_MESSAGES");
     return p ? std::fopen(p, "a") : nullptr;
