@@ -28,15 +28,19 @@ add_executable(stylecost_tests
   learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc
   learn/people/human_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
-  tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc)
+  tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc
+  test_binary.cc)
+# The program's path goes into test_binary.cc alone (it is the one flag build/ and build-mumps/
+# differ in, so ccache shares every other test file between them).
+set_source_files_properties(test_binary.cc PROPERTIES
+  COMPILE_DEFINITIONS "STYLECOST_BINARY=\"$<TARGET_FILE:stylecost>\"")
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 target_link_libraries(stylecost_tests PRIVATE stylecost_commands mujoco::mujoco Catch2::Catch2WithMain
   PkgConfig::TEST_SQLITE3)
 target_include_directories(stylecost_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stylecost_tests PRIVATE
   STYLECOST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  STYLECOST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  STYLECOST_BINARY="$<TARGET_FILE:stylecost>")
+  STYLECOST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(stylecost_tests stylecost)
 # -w NoTests: a CTest entry whose name matches no test case fails instead of passing.
 catch_discover_tests(stylecost_tests EXTRA_ARGS -w NoTests)

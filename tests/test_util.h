@@ -16,14 +16,16 @@ inline std::string ScenePath(const std::string& name) {
   return DefaultAssetsDir() + "/scenes/" + name + "/scene.xml";
 }
 
-#ifdef STYLECOST_BINARY
+// The stylecost program of this build (tests/test_binary.cc; stylecost_tests only).
+const char* StylecostBinary();
+
 struct ShRun {
   int code;         // exit status
   std::string out;  // stdout and stderr
 };
 // Runs the stylecost program with `args` (through /bin/sh, so quoting and redirections work).
 inline ShRun Sh(const std::string& args) {
-  const std::string cmd = std::string(STYLECOST_BINARY) + " " + args + " 2>&1";
+  const std::string cmd = std::string(StylecostBinary()) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -31,6 +33,5 @@ inline ShRun Sh(const std::string& args) {
   const int st = pclose(p);
   return {WEXITSTATUS(st), out};
 }
-#endif
 
 }  // namespace stylecost::test

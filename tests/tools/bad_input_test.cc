@@ -149,7 +149,7 @@ TEST_CASE("SIGTERM to stylecost alone says how to resume and leaves no job behin
   fs::create_directories(dir);
   const std::string out = (dir / "run").string();
   const std::string err = (dir / "err.txt").string();
-  const std::string script = std::string(STYLECOST_BINARY) + " run " + STYLECOST_SOURCE_DIR +
+  const std::string script = std::string(test::StylecostBinary()) + " run " + STYLECOST_SOURCE_DIR +
                              "/experiments/quickstart.yaml -o " + out + " 2> " + err +
                              " > /dev/null & pid=$!; sleep 2; kill -TERM $pid; wait $pid; "
                              "echo rc=$?; sleep 0.5; pgrep -f -- '" +

@@ -134,8 +134,9 @@ done
   cfg = Replace(cfg, "[featurized, neural, ssd]", "[featurized, ssd]");
   const std::string yaml = test::WriteText(d, "resume.yaml", cfg);
   test::WriteText(d, "armed", "");
-  const std::string run = "setsid " + std::string(STYLECOST_BINARY) + " run " + yaml + " -q -o " +
-                          (d / "run").string() + " > " + (d / "log.txt").string() + " 2>&1";
+  const std::string run = "setsid " + std::string(test::StylecostBinary()) + " run " + yaml +
+                          " -q -o " + (d / "run").string() + " > " + (d / "log.txt").string() +
+                          " 2>&1";
   const int st = std::system(run.c_str());
   INFO(ReadFile((d / "log.txt").string()));
   REQUIRE(st != 0);  // killed
@@ -159,7 +160,7 @@ done
   CHECK(all.begin()->first == 1);
   CHECK(all.rbegin()->first == 12);
   // The resumed run's results equal those of an uninterrupted run.
-  const std::string clean = std::string(STYLECOST_BINARY) + " run " + yaml + " -q -o " +
+  const std::string clean = std::string(test::StylecostBinary()) + " run " + yaml + " -q -o " +
                             (d / "clean").string() + " > /dev/null 2>&1";
   REQUIRE(std::system(clean.c_str()) == 0);
   CHECK(Slurp(d / "run/metrics.json") == Slurp(d / "clean/metrics.json"));
@@ -167,7 +168,7 @@ done
         Slurp(d / "clean/labels/sad_featurized.jsonl"));
   // A run directory of another configuration is refused, not overwritten.
   const std::string other = test::WriteText(d, "other.yaml", Replace(cfg, "seed: 3", "seed: 9"));
-  const std::string refuse = std::string(STYLECOST_BINARY) + " run " + other + " -q -o " +
+  const std::string refuse = std::string(test::StylecostBinary()) + " run " + other + " -q -o " +
                              (d / "run").string() + " > " + (d / "log2.txt").string() + " 2>&1";
   const int rc = std::system(refuse.c_str());
   CHECK(WEXITSTATUS(rc) == 2);
@@ -178,7 +179,7 @@ done
 TEST_CASE("stylecost run: a bad experiment file exits 2 with its message and writes nothing") {
   const fs::path d = test::TempDir("stylecost_experiment_cli");
   const std::string bad = test::WriteText(d, "bad.yaml", Replace(kSmall, "labels: 8", "labels: 0"));
-  const std::string cmd = std::string(STYLECOST_BINARY) + " run " + bad + " -o " +
+  const std::string cmd = std::string(test::StylecostBinary()) + " run " + bad + " -o " +
                           (d / "run").string() + " > " + (d / "log.txt").string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   CHECK(WEXITSTATUS(rc) == 2);
@@ -187,7 +188,7 @@ TEST_CASE("stylecost run: a bad experiment file exits 2 with its message and wri
   CHECK_FALSE(fs::exists(d / "run"));
   // --check validates a good file without running it.
   const std::string good = test::WriteText(d, "good.yaml", kSmall);
-  const std::string check = std::string(STYLECOST_BINARY) + " run " + good + " --check -o " +
+  const std::string check = std::string(test::StylecostBinary()) + " run " + good + " --check -o " +
                             (d / "run").string() + " > /dev/null 2>&1";
   CHECK(std::system(check.c_str()) == 0);
   CHECK_FALSE(fs::exists(d / "run"));
