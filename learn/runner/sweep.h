@@ -55,6 +55,8 @@ bool SweepDirEmpty(const std::string& dir);
 
 // A short digest of Fingerprint(c): what the manifest records for each point.
 std::string SweepFingerprint(const ExperimentConfig& c);
+// The same digest of a run's recorded fingerprint (its manifest.json).
+std::string FingerprintDigest(const std::string& fingerprint);
 
 std::string SweepPointFile(int index);                 // "points/0003.yaml"
 std::string SweepRunDir(const nlohmann::json& point);  // "runs/NAME"
