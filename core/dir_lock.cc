@@ -72,10 +72,12 @@ bool TakeLock(int fd) {
 
 bool IsLockFile(const std::string& file_name) { return file_name == kLockFileName; }
 
-bool EmptyButLock(const std::string& dir) {
+bool EmptyButLock(const std::string& dir, const std::string& also) {
   std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec))
-    if (!IsLockFile(it->path().filename().string())) return false;
+  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!IsLockFile(name) && (also.empty() || name != also)) return false;
+  }
   if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
   return true;
 }

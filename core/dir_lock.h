@@ -40,8 +40,8 @@ class DirLock {
 // True for the directory's own lock file (not a result: manifests, emptiness checks and
 // --fresh leave it out).
 bool IsLockFile(const std::string& file_name);
-// True for a directory that holds nothing but (perhaps) its lock file; throws InputError when it
-// cannot be listed.
-bool EmptyButLock(const std::string& dir);
+// True for a directory that holds nothing but (perhaps) its lock file and, when given, an entry
+// named `also` (a sweep's points.partial/); throws InputError when it cannot be listed.
+bool EmptyButLock(const std::string& dir, const std::string& also = "");
 
 }  // namespace stylecost

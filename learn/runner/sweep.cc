@@ -389,14 +389,7 @@ Sweep LoadSweep(const std::string& path, const SweepPointVisitor& each) {
 }
 
 bool SweepDirEmpty(const std::string& dir) {
-  if (!IsDirectory(dir)) return true;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), e; !ec && it != e; it.increment(ec)) {
-    const std::string n = it->path().filename().string();
-    if (!IsLockFile(n) && n != "points.partial") return false;
-  }
-  if (ec) throw InputError(dir + ": cannot list the directory: " + ec.message());
-  return true;
+  return !IsDirectory(dir) || EmptyButLock(dir, "points.partial");
 }
 
 Sweep WriteSweep(const std::string& sweep_file, const std::string& dir, bool* created) {
