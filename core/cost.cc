@@ -50,6 +50,22 @@ void Cost::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
   DoAddHessian(x, weight, H);
 }
 
+void Cost::AddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                           Eigen::MatrixXd* H) const {
+  CheckSize(x);
+  const Eigen::Index n = x.size();
+  if (H->rows() != n || H->cols() != n)
+    throw std::invalid_argument(Describe() + ": dense Hessian does not match the trajectory size");
+  DoAddDenseHessian(x, weight, H);
+}
+
+void Cost::DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                             Eigen::MatrixXd* H) const {
+  BlockTridiagonal B(static_cast<int>(x.rows()), static_cast<int>(x.cols()));
+  DoAddHessian(x, weight, &B);
+  *H += B.ToDense();
+}
+
 double SsdCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {
   double c = 0.0;
   for (int t = 0; t + 1 < x.cols(); ++t) {
@@ -97,9 +113,9 @@ std::vector<double> WeightedSumCost::TermValues(const Eigen::Ref<const Eigen::Ma
   return v;
 }
 
-bool WeightedSumCost::PrefersQuasiNewton() const {
+bool WeightedSumCost::HasDenseHessian() const {
   for (const Term& t : terms_)
-    if (t.cost->PrefersQuasiNewton()) return true;
+    if (t.cost->HasDenseHessian()) return true;
   return false;
 }
 
@@ -143,6 +159,12 @@ void WeightedSumCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, d
                                    BlockTridiagonal* H) const {
   for (const auto& t : terms_)
     if (t.weight != 0.0) t.cost->AddHessian(x, weight * t.weight, H);
+}
+
+void WeightedSumCost::DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                                        Eigen::MatrixXd* H) const {
+  for (const auto& t : terms_)
+    if (t.weight != 0.0) t.cost->AddDenseHessian(x, weight * t.weight, H);
 }
 
 }  // namespace stylecost

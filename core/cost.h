@@ -38,10 +38,14 @@ class Cost {
   virtual bool HessianIsExact() const = 0;
   // Number of joints this cost expects, or -1 for any.
   virtual int ExpectedDof() const { return -1; }
-  // True when AddHessian is no use to Newton steps (a cost coupling every waypoint, whose banded
-  // Hessian can only be a metric): the planner then lets Ipopt build a limited-memory
-  // quasi-Newton Hessian from the gradients (core/motion_descriptors.h measured why).
-  virtual bool PrefersQuasiNewton() const { return false; }
+  // True when the cost couples every waypoint (its banded AddHessian can only be a metric) and
+  // gives its curvature as a dense PSD matrix (AddDenseHessian): the planner then declares a
+  // dense Hessian structure (core/motion_descriptors.h measured why).
+  virtual bool HasDenseHessian() const { return false; }
+  // H += weight * (a PSD Hessian approximation) at x, dense: H is (D T) x (D T), waypoint-major.
+  // By default the block-tridiagonal AddHessian's.
+  void AddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                       Eigen::MatrixXd* H) const;
   virtual std::string Describe() const = 0;
 
  private:
@@ -49,6 +53,8 @@ class Cost {
                         Eigen::MatrixXd* grad) const = 0;
   virtual void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                             BlockTridiagonal* H) const = 0;
+  virtual void DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                                 Eigen::MatrixXd* H) const;
   void CheckSize(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
 };
 
@@ -84,13 +90,15 @@ class WeightedSumCost final : public Cost {
   std::vector<double> TermValues(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
   bool HessianIsExact() const override;
   int ExpectedDof() const override;
-  bool PrefersQuasiNewton() const override;  // any term's
+  bool HasDenseHessian() const override;  // any term's
   std::string Describe() const override;
 
  private:
   double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const override;
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
+  void DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                         Eigen::MatrixXd* H) const override;
   std::vector<Term> terms_;
 };
 

@@ -7,7 +7,7 @@
 // a surge between waypoints is seen (the joints' spline mapped through forward kinematics is
 // close to it: on 1,504 executed held-out motions, the pause fractions it gives correlate 0.998
 // with the executed ones). Speeds are per segment (m / segment): u = sqrt(||v||^2 + eps^2) - eps,
-// eps = 1e-4; the peak is the p-norm (sum u^16 + delta^16)^(1/16), delta = 1e-4 (smooth at two
+// eps = 3e-3; the peak is the p-norm (sum u^16 + delta^16)^(1/16), delta = 1e-4 (smooth at two
 // equal peaks, between max u and 1.3 max u); r = u / peak. The spline's jerk is constant per
 // segment: 12 p_s + 6 m_s - 12 p_{s+1} + 6 m_{s+1} (m / segment^3).
 #pragma once

@@ -1,5 +1,6 @@
 #include "core/motion_descriptors.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "core/error.h"
@@ -153,6 +154,39 @@ Eigen::VectorXd MotionDescriptorCost::Standardized(const WaypointStates& s) cons
   return StandardizedDescriptors(MotionDescriptors(s), mean_, scale_);
 }
 
+namespace {
+// d (w^T z) / d position (3 T, column-major) at states s, directions held.
+Eigen::VectorXd PositionGradient(const WaypointStates& s, const Eigen::VectorXd& w,
+                                 const Eigen::VectorXd& mean, const Eigen::VectorXd& scale) {
+  const Eigen::VectorXd z = StandardizedDescriptors(MotionDescriptors(s), mean, scale);
+  const Eigen::ArrayXd th = z.array() / kDescriptorClip;
+  const Eigen::VectorXd gz = (w.array() * (1 - th.square()) / scale.array()).matrix();
+  Eigen::Matrix3Xd dpos = Eigen::Matrix3Xd::Zero(3, s.T()), ddir = Eigen::Matrix3Xd::Zero(3, s.T());
+  MotionDescriptorsBackward(s, gz, &dpos, &ddir);
+  return Eigen::Map<const Eigen::VectorXd>(dpos.data(), dpos.size());
+}
+}  // namespace
+
+Eigen::MatrixXd DescriptorPositionHessian(const WaypointStates& s, const Eigen::VectorXd& w,
+                                          const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
+                                          bool psd) {
+  const int m = 3 * s.T();
+  const Eigen::VectorXd g0 = PositionGradient(s, w, mean, scale);
+  Eigen::MatrixXd H(m, m);
+  WaypointStates sh = s;
+  constexpr double h = 1e-6;  // m
+  for (int i = 0; i < m; ++i) {
+    sh.position.data()[i] += h;
+    H.col(i) = (PositionGradient(sh, w, mean, scale) - g0) / h;
+    sh.position.data()[i] = s.position.data()[i];
+  }
+  H = 0.5 * (H + H.transpose()).eval();
+  if (!psd) return H;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0).asDiagonal() *
+         es.eigenvectors().transpose();
+}
+
 double MotionDescriptorCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                     Eigen::MatrixXd* grad) const {
   std::vector<KinematicsData> kin;
@@ -180,6 +214,20 @@ namespace stylecost {
 void MotionDescriptorCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                                         BlockTridiagonal* H) const {
   SsdCost().AddHessian(x, weight * kDescriptorMetric, H);
+}
+
+void MotionDescriptorCost::DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                                             double weight, Eigen::MatrixXd* H) const {
+  std::vector<KinematicsData> kin;
+  const WaypointStates s = KinematicStates(*robot_, x, &kin);
+  const int T = s.T(), D = s.D();
+  const Eigen::MatrixXd Hp = DescriptorPositionHessian(s, w_, mean_, scale_, /*psd=*/true);
+  // Through forward kinematics (Gauss-Newton: the kinematics' own curvature left out).
+  const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
+  for (int t = 0; t < T; ++t)
+    for (int u = 0; u < T; ++u)
+      H->block(t * D, u * D, D, D) +=
+          weight * g.Jp[t].transpose() * Hp.block(3 * t, 3 * u, 3, 3) * g.Jp[u];
 }
 
 }  // namespace stylecost

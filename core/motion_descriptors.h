@@ -5,10 +5,10 @@
 // The hand's speed profile along the executed spline, its peak and its ratios r to the peak:
 // core/hand_profile.h. Samples in the middle 80% of the time count for the slow fractions.
 //   0-4  slow fraction below tau = 0.1, 0.2, 0.3, 0.5, 0.7 of the peak: mean of
-//        sigmoid((tau - r) / 0.02) (a smooth, peak-normalized speed distribution)
+//        sigmoid((tau - r) / 0.06) (a smooth, peak-normalized speed distribution)
 //   5-7  surges through tau = 0.3, 0.5, 0.7: half the smoothed total variation of
-//        sigmoid((r - tau) / 0.02) (each rise through tau and fall back counts 1)
-//   8    total variation of r (smoothed: sqrt(d^2 + 1e-6) - 1e-3)
+//        sigmoid((r - tau) / 0.06) (each rise through tau and fall back counts 1)
+//   8    total variation of r (smoothed: sqrt(d^2 + 1e-4) - 1e-2)
 //   9    RMS hand jerk of the spline, m / segment^3 (sqrt(mean ||jerk||^2 + 1e-6))
 //   10   lift: mean height above the straight line from start to goal height (m)
 //   11   pointing up: mean z of the pointing direction
@@ -47,13 +47,26 @@ constexpr double kDescriptorClip = 3;
 Eigen::VectorXd StandardizedDescriptors(const Eigen::VectorXd& psi, const Eigen::VectorXd& mean,
                                         const Eigen::VectorXd& scale);
 
+// The Hessian of w^T z(psi) in the hand's positions (3T x 3T, column-major over position
+// (3 x T)), directions held: forward differences (h = 1e-6 m) of the exact gradient,
+// symmetrized; with psd, its negative eigenvalues are set to 0.
+Eigen::MatrixXd DescriptorPositionHessian(const WaypointStates& s, const Eigen::VectorXd& w,
+                                          const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
+                                          bool psd);
+
 // C(x) = w^T z(psi(x)). psi couples every waypoint (outside the block-tridiagonal band) and
-// w^T z is neither convex nor a sum of squares, so the Hessian it adds is a metric, not its own:
-// kDescriptorMetric times SSD's (constant, PSD). With it (or none), Ipopt crawled (steps of
-// 2-20% of its direction, the dual infeasibility stuck near 1) to the iteration limit on most
-// of carry's instances, so the cost asks for Ipopt's limited-memory quasi-Newton Hessian
-// (PrefersQuasiNewton): carry's five instances all planned with it, two of them after the
-// ladder's restarts.
+// w^T z is neither convex nor a sum of squares. The planner uses its dense Hessian
+// (HasDenseHessian): J_p^T H_p J_p, H_p = DescriptorPositionHessian(psd) and J_p the hand's
+// position Jacobians (Gauss-Newton through forward kinematics: the kinematics' curvature, and
+// the directions' (only `pointing_up`, linear in them) are left out). Measured on 30 random
+// instances (hesitant, 16 labels, T = 10): with it 29-30 of 30 planned, median 51 iterations and
+// 73 ms (SSD: 11 and 22 ms); with a metric in its place (SSD's Hessian times 0.2, 1 or 5) Ipopt
+// crawled to the iteration limit on most of carry's instances; with Ipopt's limited-memory
+// quasi-Newton Hessian 28 of 30 planned, median 947 ms; with a dense damped-BFGS Hessian of this
+// term beside the exact others, 27 of 30 and 69 ms; with the full Hessian in the joints (finite
+// differences of the joint gradient, the kinematics' curvature included) 30 of 30, the same 52
+// median iterations at twice the time per iteration. The banded AddHessian (for other users) is
+// kDescriptorMetric times SSD's (constant, PSD).
 constexpr double kDescriptorMetric = 1.0;
 class MotionDescriptorCost final : public Cost {
  public:
@@ -67,7 +80,7 @@ class MotionDescriptorCost final : public Cost {
   Eigen::VectorXd Standardized(const WaypointStates& s) const;
   double Value(const WaypointStates& s) const { return w_.dot(Standardized(s)); }
   bool HessianIsExact() const override { return false; }
-  bool PrefersQuasiNewton() const override { return true; }
+  bool HasDenseHessian() const override { return true; }
   int ExpectedDof() const override { return robot_->dof(); }
   std::string Describe() const override { return "trajectory descriptors"; }
 
@@ -75,6 +88,8 @@ class MotionDescriptorCost final : public Cost {
   double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const override;
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
+  void DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                         Eigen::MatrixXd* H) const override;
   std::shared_ptr<const RobotModel> robot_;
   Eigen::VectorXd w_, mean_, scale_;
 };

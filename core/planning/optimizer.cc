@@ -417,10 +417,6 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error, 
   auto& o = *app->Options();
   o.SetIntegerValue("print_level", options_.print_level);
   o.SetStringValue("sb", "yes");
-  // A cost whose Hessian is only a metric (core/cost.h: PrefersQuasiNewton) plans with Ipopt's
-  // limited-memory quasi-Newton Hessian instead of ours.
-  o.SetStringValue("hessian_approximation",
-                   nlp->cost().PrefersQuasiNewton() ? "limited-memory" : "exact");
   o.SetIntegerValue("max_iter", full_budget ? options_.max_iterations
                                             : std::min(options_.max_iterations,
                                                        options_.iterations_per_waypoint * T));

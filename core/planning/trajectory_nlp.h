@@ -1,7 +1,9 @@
 // The trajectory optimization problem as Ipopt sees it (internal to core/planning): variables
 // are the interior waypoints (waypoint-major), the objective is the weighted cost, rows are the
 // path constraints; exact gradients, and a Hessian of the cost (plus, optionally, the collision
-// rows' curvature).
+// rows' curvature). When a cost term couples every waypoint (Cost::HasDenseHessian), the
+// Hessian's structure is the whole lower triangle (n = D (T - 2) = 56 at T = 10, so the dense
+// factorization costs little against the cost's own evaluation).
 #pragma once
 
 #include <IpTNLP.hpp>
@@ -31,7 +33,10 @@ class TrajectoryNlp : public Ipopt::TNLP {
         T_(static_cast<int>(x0.cols())),
         H_(D_, T_),
         use_constraint_hessian_(constraint_hessian),
-        damping_(damping) {}
+        damping_(damping) {
+    for (const auto& t : cost_.terms()) dense_ = dense_ || t.cost->HasDenseHessian();
+    band_ = dense_ ? std::max(0, T_ - 3) : kBand;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -103,12 +108,12 @@ class TrajectoryNlp : public Ipopt::TNLP {
   }
 
   // Lower triangle of the interior-waypoint blocks (i + o, i), o = 0..3: the cost couples
-  // neighbours, a collision row couples the window x[s-1..s+2].
+  // neighbours, a collision row couples the window x[s-1..s+2]; every block with a dense term.
   static constexpr int kBand = 3;
   int NumHessianNonzeros() const {
     const int I = T_ - 2;
     int nnz = I * D_ * (D_ + 1) / 2;
-    for (int o = 1; o <= kBand; ++o) nnz += std::max(0, I - o) * D_ * D_;
+    for (int o = 1; o <= band_; ++o) nnz += std::max(0, I - o) * D_ * D_;
     return nnz;
   }
 
@@ -124,7 +129,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
             iRow[k] = i * D_ + r;
             jCol[k++] = i * D_ + c;
           }
-        for (int o = 1; o <= kBand && i + o < I; ++o)
+        for (int o = 1; o <= band_ && i + o < I; ++o)
           for (int r = 0; r < D_; ++r)
             for (int c = 0; c < D_; ++c) {
               iRow[k] = (i + o) * D_ + r;
@@ -136,13 +141,20 @@ class TrajectoryNlp : public Ipopt::TNLP {
     Timer timer(&eval_s_);
     Load(z);
     H_.SetZero();
-    cost_.AddHessian(x_, obj_factor, &H_);
+    for (const auto& t : cost_.terms())
+      if (!t.cost->HasDenseHessian()) t.cost->AddHessian(x_, obj_factor * t.weight, &H_);
     // Damping in the smoothness metric A (SSD's Hessian): shorter, smooth Newton steps.
     if (damping_ > 0) SsdCost().AddHessian(x_, obj_factor * damping_, &H_);
     Hd_.setZero(n, n);
     for (int i = 0; i < I; ++i) {
       Hd_.block(i * D_, i * D_, D_, D_) = H_.diag[i + 1];
       if (i + 1 < I) Hd_.block((i + 1) * D_, i * D_, D_, D_) = H_.lower[i + 1];
+    }
+    for (const auto& t : cost_.terms()) {
+      if (!t.cost->HasDenseHessian()) continue;
+      Hfull_.setZero(D_ * T_, D_ * T_);
+      t.cost->AddDenseHessian(x_, obj_factor * t.weight, &Hfull_);
+      Hd_ += Hfull_.block(D_, D_, n, n);
     }
     if (use_constraint_hessian_) {
       lambda_ = Eigen::Map<const Eigen::VectorXd>(lambda, m);
@@ -151,7 +163,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
     for (int i = 0; i < I; ++i) {
       for (int r = 0; r < D_; ++r)
         for (int c = 0; c <= r; ++c) values[k++] = Hd_(i * D_ + r, i * D_ + c);
-      for (int o = 1; o <= kBand && i + o < I; ++o)
+      for (int o = 1; o <= band_ && i + o < I; ++o)
         for (int r = 0; r < D_; ++r)
           for (int c = 0; c < D_; ++c) values[k++] = Hd_((i + o) * D_ + r, i * D_ + c);
     }
@@ -199,9 +211,11 @@ class TrajectoryNlp : public Ipopt::TNLP {
   Eigen::MatrixXd x_, best_, grad_;
   int D_, T_;
   BlockTridiagonal H_;
-  Eigen::MatrixXd Hd_;
+  Eigen::MatrixXd Hd_, Hfull_;
   Eigen::VectorXd g_, jac_, lambda_;
   bool use_constraint_hessian_ = true;
+  bool dense_ = false;  // a term has a dense Hessian
+  int band_ = kBand;    // off-diagonal blocks in the Hessian's structure
   double damping_ = 0;  // weight of A added to the Lagrangian Hessian (times obj_factor)
   double eval_s_ = 0;   // time spent in our callbacks (cost, constraints, Hessian)
   struct Timer {

@@ -206,3 +206,56 @@ TEST_CASE("Trajectory descriptor cost: exact gradient through forward kinematics
   }
   CHECK_THROWS_WITH(MotionDescriptorCost(robot, w, mean, -scale), Catch::Contains("positive"));
 }
+
+TEST_CASE("Trajectory descriptor cost: dense Hessian is the PSD position Hessian through the arm") {
+  const auto robot = test::Robot();
+  std::mt19937_64 rng(11);
+  const Eigen::VectorXd w = test::UniformVector(kNumMotionDescriptors, 5);
+  const Eigen::VectorXd scale = MotionDescriptorScales();
+  const int T = 10;
+  Eigen::MatrixXd x = test::RandomTrajectory(*robot, T, &rng);
+  x.col(4) = x.col(5);  // a pause mid-way
+  const WaypointStates s = KinematicStates(*robot, x);
+  const Eigen::VectorXd mean = MotionDescriptors(s);
+  const MotionDescriptorCost cost(robot, w, mean, scale);
+  // The raw position Hessian against central differences of the exact position gradient.
+  VectorFunction grad = [&](const Eigen::VectorXd& p, Eigen::MatrixXd* J) {
+    WaypointStates sp = s;
+    sp.position = Eigen::Map<const Eigen::Matrix3Xd>(p.data(), 3, T);
+    Eigen::Matrix3Xd dp = Eigen::Matrix3Xd::Zero(3, T), dd = Eigen::Matrix3Xd::Zero(3, T);
+    const Eigen::VectorXd z = StandardizedDescriptors(MotionDescriptors(sp), mean, scale);
+    const Eigen::ArrayXd th = z.array() / kDescriptorClip;
+    MotionDescriptorsBackward(sp, (w.array() * (1 - th.square()) / scale.array()).matrix(), &dp,
+                              &dd);
+    if (J) *J = DescriptorPositionHessian(sp, w, mean, scale, false);
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(dp.data(), 3 * T));
+  };
+  const Eigen::VectorXd p0 = Eigen::Map<const Eigen::VectorXd>(s.position.data(), 3 * T);
+  const GradientCheck hc = CheckJacobian(grad, p0, 1e-5);
+  INFO("position Hessian: " << hc.Describe());
+  // Entries reach ~3e4 / m^2 (the slow fractions' sigmoids are sharp); forward differences
+  // (h = 1e-6 m) against central ones (1e-5 m) agree to 0.5% of the largest.
+  CHECK(hc.Passed(1e-2));
+  // PSD: the raw Hessian's negative eigenvalues set to 0, the rest kept.
+  const Eigen::MatrixXd raw = DescriptorPositionHessian(s, w, mean, scale, false);
+  const Eigen::MatrixXd psd = DescriptorPositionHessian(s, w, mean, scale, true);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> er(raw), ep(psd), ed(psd - raw);
+  REQUIRE(er.eigenvalues().minCoeff() < -1e-3);  // this motion has negative curvature
+  CHECK(ep.eigenvalues().minCoeff() > -1e-9);
+  CHECK(ed.eigenvalues().minCoeff() > -1e-9);
+  CHECK(ep.eigenvalues().maxCoeff() == Approx(er.eigenvalues().maxCoeff()).epsilon(1e-9));
+  // Dense: dx' H dx = (J_p dx)' H_p (J_p dx), J_p dx the hand's velocity by central differences.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(7 * T, 7 * T);
+  cost.AddDenseHessian(x, 2.0, &H);
+  CHECK((H - H.transpose()).norm() < 1e-9 * H.norm());
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::MatrixXd dx = test::UniformVector(7 * T, 20 + k).reshaped(7, T);
+    const double h = 1e-6;
+    const Eigen::Matrix3Xd v = (KinematicStates(*robot, x + h * dx).position -
+                                KinematicStates(*robot, x - h * dx).position) /
+                               (2 * h);
+    const Eigen::VectorXd vv = Eigen::Map<const Eigen::VectorXd>(v.data(), 3 * T);
+    const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(dx.data(), 7 * T);
+    CHECK(d.dot(H * d) == Approx(2.0 * vv.dot(psd * vv)).epsilon(1e-5));
+  }
+}

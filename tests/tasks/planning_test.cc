@@ -253,3 +253,55 @@ TEST_CASE(
   CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() < 0.02);  // MUMPS's iterates differ
 #endif
 }
+
+namespace {
+// A cost with the wrapped cost's value and gradient but only its banded AddHessian (for a
+// trajectory cost: a metric), to measure what the dense Hessian buys.
+class BandedOnly final : public Cost {
+ public:
+  explicit BandedOnly(std::shared_ptr<const Cost> c) : c_(std::move(c)) {}
+  bool HessianIsExact() const override { return false; }
+  int ExpectedDof() const override { return c_->ExpectedDof(); }
+  std::string Describe() const override { return c_->Describe() + " (banded)"; }
+
+ private:
+  double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* g) const override {
+    return c_->Eval(x, g);
+  }
+  void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double w,
+                    BlockTridiagonal* H) const override {
+    c_->AddHessian(x, w, H);
+  }
+  std::shared_ptr<const Cost> c_;
+};
+}  // namespace
+
+TEST_CASE("A trajectory-level cost plans with its dense Hessian in under half the iterations") {
+  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = MujocoModel::Load(task.scene_path);
+  const auto robot = std::make_shared<RobotModel>(model->world().robot);
+  const StyleCost style = LoadStyleCost(dir + "trajectory_hesitant_bench11.cost.json", robot);
+  REQUIRE(style.cost()->HasDenseHessian());
+  const WeightedSumCost dense = PlanningCost(&style, 1.0);
+  WeightedSumCost banded;
+  banded.AddCost("style", std::make_shared<BandedOnly>(style.cost()), 1.0);
+  banded.AddCost("ssd", std::make_shared<SsdCost>(), 1.0, /*base=*/true);
+  Planner planner(model->world(), PlannerOptions{});
+  int it_dense = 0, it_banded = 0;
+  const auto instances = ResolveInstances(task, model->world());
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const Instance& in = instances[i];
+    Trajectory traj;
+    const SolveResult r =
+        planner.Plan(dense, in.start, in.goal, task.T, task.duration, in.name, &traj);
+    INFO(in.name << " dense: " << r.message);
+    CHECK(r.ok());
+    CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
+    it_dense += r.iterations;
+    it_banded +=
+        planner.Plan(banded, in.start, in.goal, task.T, task.duration, in.name, nullptr).iterations;
+  }
+  INFO("iterations: dense " << it_dense << ", banded metric " << it_banded);
+  CHECK(2 * it_dense < it_banded);  // measured: 209 against 590 on the 5 instances
+}
