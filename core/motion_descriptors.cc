@@ -14,7 +14,8 @@ const double kSlow[] = {0.1, 0.2, 0.3, 0.5, 0.7};
 const double kSurge[] = {0.3, 0.5, 0.7};
 
 double Sigmoid(double u) {
-  return u >= 0 ? 1 / (1 + std::exp(-u)) : std::exp(u) / (1 + std::exp(u));
+  const double e = std::exp(-std::abs(u));  // one exp, no overflow
+  return u >= 0 ? 1 / (1 + e) : e / (1 + e);
 }
 // sqrt(d^2 + e^2) - e and its derivative.
 double SmoothAbs(double d, double* dd) {
@@ -42,25 +43,39 @@ const Eigen::VectorXd& MotionDescriptorScales() {
   return s;
 }
 
-Eigen::VectorXd MotionDescriptors(const WaypointStates& s) {
-  Eigen::VectorXd psi = Eigen::VectorXd::Zero(kNumMotionDescriptors);
+namespace {
+
+// The forward pass, kept for the backward one: the profile and the sigmoids of r.
+struct DescriptorPass {
+  HandProfile f;
+  Eigen::MatrixXd slow, surge;  // sigmoid((tau_k - r_i) / sharp) (5 x n), of (r_i - tau_k) (3 x n)
+  Eigen::VectorXd psi;
+};
+
+DescriptorPass Forward(const WaypointStates& s) {
+  DescriptorPass d;
+  Eigen::VectorXd& psi = d.psi;
+  psi = Eigen::VectorXd::Zero(kNumMotionDescriptors);
   const int T = s.T();
-  if (T < 2) return psi;
-  const HandProfile f = MakeHandProfile(s.position);
+  if (T < 2) return d;
+  d.f = MakeHandProfile(s.position);
+  const HandProfile& f = d.f;
+  d.slow.resize(5, f.n);
+  d.surge.resize(3, f.n);
+  for (int i = 0; i < f.n; ++i) {
+    for (int k = 0; k < 5; ++k) d.slow(k, i) = Sigmoid((kSlow[k] - f.r[i]) / kSharp);
+    for (int k = 0; k < 3; ++k) d.surge(k, i) = Sigmoid((f.r[i] - kSurge[k]) / kSharp);
+  }
   for (int k = 0; k < 5; ++k) {
     double a = 0;
     for (int i = 0; i < f.n; ++i)
-      if (f.mid[i]) a += Sigmoid((kSlow[k] - f.r[i]) / kSharp);
+      if (f.mid[i]) a += d.slow(k, i);
     psi[k] = f.n_mid ? a / f.n_mid : 0;
   }
   double dd;
   for (int k = 0; k < 3; ++k) {
-    double tv = 0, prev = Sigmoid((f.r[0] - kSurge[k]) / kSharp);
-    for (int i = 1; i < f.n; ++i) {
-      const double cur = Sigmoid((f.r[i] - kSurge[k]) / kSharp);
-      tv += SmoothAbs(cur - prev, &dd);
-      prev = cur;
-    }
+    double tv = 0;
+    for (int i = 1; i < f.n; ++i) tv += SmoothAbs(d.surge(k, i) - d.surge(k, i - 1), &dd);
     psi[5 + k] = tv / 2;
   }
   for (int i = 1; i < f.n; ++i) psi[8] += SmoothAbs(f.r[i] - f.r[i - 1], &dd);
@@ -73,34 +88,37 @@ Eigen::VectorXd MotionDescriptors(const WaypointStates& s) {
   psi[12] = f.peak;
   for (int t = 1; t < T; ++t)
     psi[13] += std::sqrt((s.position.col(t) - s.position.col(t - 1)).squaredNorm() + kEps * kEps);
-  return psi;
+  return d;
 }
 
-void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const Eigen::VectorXd>& g,
-                               Eigen::Matrix3Xd* dpos, Eigen::Matrix3Xd* ddir) {
+void Backward(const DescriptorPass& d, const WaypointStates& s,
+              const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Matrix3Xd* dpos,
+              Eigen::Matrix3Xd* ddir) {
   const int T = s.T();
   if (T < 2) return;
-  const HandProfile f = MakeHandProfile(s.position);
+  const HandProfile& f = d.f;
   Eigen::VectorXd gr = Eigen::VectorXd::Zero(f.n);  // d / d r_i
   for (int k = 0; k < 5; ++k) {
     if (!f.n_mid) break;
     for (int i = 0; i < f.n; ++i) {
       if (!f.mid[i]) continue;
-      const double sg = Sigmoid((kSlow[k] - f.r[i]) / kSharp);
+      const double sg = d.slow(k, i);
       gr[i] -= g[k] * sg * (1 - sg) / kSharp / f.n_mid;
     }
   }
   double dd;
+  Eigen::VectorXd gs(f.n);
   for (int k = 0; k < 3; ++k) {
-    std::vector<double> sg(f.n);
-    for (int i = 0; i < f.n; ++i) sg[i] = Sigmoid((f.r[i] - kSurge[k]) / kSharp);
-    Eigen::VectorXd gs = Eigen::VectorXd::Zero(f.n);
+    gs.setZero();
     for (int i = 1; i < f.n; ++i) {
-      SmoothAbs(sg[i] - sg[i - 1], &dd);
+      SmoothAbs(d.surge(k, i) - d.surge(k, i - 1), &dd);
       gs[i] += g[5 + k] / 2 * dd;
       gs[i - 1] -= g[5 + k] / 2 * dd;
     }
-    for (int i = 0; i < f.n; ++i) gr[i] += gs[i] * sg[i] * (1 - sg[i]) / kSharp;
+    for (int i = 0; i < f.n; ++i) {
+      const double sg = d.surge(k, i);
+      gr[i] += gs[i] * sg * (1 - sg) / kSharp;
+    }
   }
   for (int i = 1; i < f.n; ++i) {
     SmoothAbs(f.r[i] - f.r[i - 1], &dd);
@@ -127,6 +145,15 @@ void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const E
     gp.col(t - 1) -= gd;
   }
   *dpos += gp;
+}
+
+}  // namespace
+
+Eigen::VectorXd MotionDescriptors(const WaypointStates& s) { return Forward(s).psi; }
+
+void MotionDescriptorsBackward(const WaypointStates& s, const Eigen::Ref<const Eigen::VectorXd>& g,
+                               Eigen::Matrix3Xd* dpos, Eigen::Matrix3Xd* ddir) {
+  Backward(Forward(s), s, g, dpos, ddir);
 }
 
 MotionDescriptorCost::MotionDescriptorCost(std::shared_ptr<const RobotModel> robot,
@@ -158,11 +185,12 @@ namespace {
 // d (w^T z) / d position (3 T, column-major) at states s, directions held.
 Eigen::VectorXd PositionGradient(const WaypointStates& s, const Eigen::VectorXd& w,
                                  const Eigen::VectorXd& mean, const Eigen::VectorXd& scale) {
-  const Eigen::VectorXd z = StandardizedDescriptors(MotionDescriptors(s), mean, scale);
+  const DescriptorPass d = Forward(s);
+  const Eigen::VectorXd z = StandardizedDescriptors(d.psi, mean, scale);
   const Eigen::ArrayXd th = z.array() / kDescriptorClip;
   const Eigen::VectorXd gz = (w.array() * (1 - th.square()) / scale.array()).matrix();
   Eigen::Matrix3Xd dpos = Eigen::Matrix3Xd::Zero(3, s.T()), ddir = Eigen::Matrix3Xd::Zero(3, s.T());
-  MotionDescriptorsBackward(s, gz, &dpos, &ddir);
+  Backward(d, s, gz, &dpos, &ddir);
   return Eigen::Map<const Eigen::VectorXd>(dpos.data(), dpos.size());
 }
 }  // namespace
@@ -191,8 +219,8 @@ double MotionDescriptorCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
                                     Eigen::MatrixXd* grad) const {
   std::vector<KinematicsData> kin;
   const WaypointStates s = KinematicStates(*robot_, x, grad ? &kin : nullptr);
-  const Eigen::VectorXd psi = MotionDescriptors(s);
-  const Eigen::VectorXd z = StandardizedDescriptors(psi, mean_, scale_);
+  const DescriptorPass d = Forward(s);
+  const Eigen::VectorXd z = StandardizedDescriptors(d.psi, mean_, scale_);
   const double c = w_.dot(z);
   if (!grad) return c;
   const int T = s.T();
@@ -200,7 +228,7 @@ double MotionDescriptorCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
   const Eigen::ArrayXd th = z.array() / kDescriptorClip;
   const Eigen::VectorXd gz = (w_.array() * (1 - th.square()) / scale_.array()).matrix();
   Eigen::Matrix3Xd dpos = Eigen::Matrix3Xd::Zero(3, T), ddir = Eigen::Matrix3Xd::Zero(3, T);
-  MotionDescriptorsBackward(s, gz, &dpos, &ddir);
+  Backward(d, s, gz, &dpos, &ddir);
   const FeatureGeometry g = MakeFeatureGeometry(*robot_, s, std::move(kin));
   for (int t = 0; t < T; ++t)
     grad->col(t) += g.Jp[t].transpose() * dpos.col(t) + g.Jd[t].transpose() * ddir.col(t);
