@@ -15,8 +15,10 @@ double Ms(std::chrono::steady_clock::time_point t0) {
 }
 
 // Plans x0 on the item under the current cost (SSD alone if that fails), draws `want`
-// variations of it and executes them all; appends x0 and then the variations to `pool`.
-void AddInstanceMotions(const TrainConfig& o, const TrainItem& it, const StyleCost* current,
+// variations of it and executes them all; appends x0 and then the variations to `pool`. A plan
+// pressed against an obstacle may have no collision-free variation: then SSD's plan is varied
+// instead; false (nothing appended) when that has none either.
+bool AddInstanceMotions(const TrainConfig& o, const TrainItem& it, const StyleCost* current,
                         int want, std::mt19937_64* rng, BatchLog* bl, std::vector<PoolMotion>* pool,
                         bool active) {
   const TrainingScene& sc = *it.scene;
@@ -27,31 +29,51 @@ void AddInstanceMotions(const TrainConfig& o, const TrainItem& it, const StyleCo
   SolveResult r = sc.planner->Plan(PlanningCost(current, o.lambda), inst.start, inst.goal, o.T,
                                    o.duration, name, &x0);
   std::string status = ToString(r.status);
-  if (!r.ok()) {
+  bool ssd = !current;
+  auto plan_ssd = [&] {
     r = sc.planner->Plan(PlanningCost(nullptr, o.lambda), inst.start, inst.goal, o.T, o.duration,
                          name, &x0);
-    status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
+    ssd = true;
     if (!r.ok()) throw InputError(name + ": cannot plan: " + r.message);
+  };
+  if (!r.ok()) {
+    plan_ssd();
+    status += " (fell back to SSD: " + std::string(ToString(r.status)) + ")";
   }
+  std::vector<Eigen::MatrixXd> vars =
+      Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng, nullptr, active);
+  if (vars.empty() && !ssd) {
+    plan_ssd();
+    status += " (no collision-free variation: varied SSD's plan)";
+    vars = Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng, nullptr, active);
+  }
+  if (vars.empty()) status += " (no collision-free variation: skipped)";
   bl->plan_status += (bl->plan_status.empty() ? "" : ", ") + status;
   bl->plan_ms += Ms(t0);
-  const std::vector<Eigen::MatrixXd> vars =
-      Variations(x0.waypoints, want, sc.planner.get(), o.queries, rng, nullptr, active);
-  if (vars.empty())
-    throw InputError(name + ": no collision-free variation found; lower queries." +
-                     (active ? "pool_norm" : "norm") + " (the perturbation size, rad)");
+  if (vars.empty()) return false;
   t0 = std::chrono::steady_clock::now();
   pool->push_back({&it, x0.waypoints, Execute(*sc.model, x0)});
   for (const auto& v : vars)
     pool->push_back({&it, v, Execute(*sc.model, Trajectory{v, o.duration})});
   bl->execute_ms += Ms(t0);
+  return true;
+}
+
+[[noreturn]] void NoVariation(const BatchInput& in, bool active) {
+  throw InputError("no collision-free variation found on any of the " +
+                   std::to_string(in.items.size()) + " training instances; lower queries." +
+                   (active ? "pool_norm" : "norm") +
+                   " (the perturbation size, rad) or queries.clearance (m)");
 }
 
 // The paper's batch: x0 of the batch's instance and its variations, paired by QueryPairs.
 BatchPlan PaperBatch(const BatchInput& in, std::mt19937_64* rng, BatchLog* bl) {
   BatchPlan p;
-  const TrainItem& it = in.items[in.batch % in.items.size()];
-  AddInstanceMotions(in.config, it, in.current, in.want, rng, bl, &p.pool, false);
+  // The batch's instance, or the next one that has variations.
+  size_t k = 0;
+  while (!AddInstanceMotions(in.config, in.items[(in.batch + k) % in.items.size()], in.current,
+                             in.want, rng, bl, &p.pool, false))
+    if (++k == in.items.size()) NoVariation(in, false);
   p.pairs = QueryPairs(static_cast<int>(p.pool.size()) - 1);
   return p;
 }
@@ -76,12 +98,14 @@ BatchPlan ActiveBatch(const BatchInput& in, const QueryStrategy& s, std::mt19937
   const int ni = std::min<int>(o.queries.instances, static_cast<int>(in.items.size()));
   const int per = o.queries.candidates / ni;
   std::vector<std::pair<int, int>> ranges;  // each instance's [begin, end) in the pool
-  for (int k = 0; k < ni; ++k) {
+  // ni instances from the batch's on; one without variations gives its place to the next.
+  for (size_t k = 0; static_cast<int>(ranges.size()) < ni && k < in.items.size(); ++k) {
     const int begin = static_cast<int>(p.pool.size());
-    AddInstanceMotions(o, in.items[(in.batch + k) % in.items.size()], in.current, per - 1, rng, bl,
-                       &p.pool, true);
-    ranges.push_back({begin, static_cast<int>(p.pool.size())});
+    if (AddInstanceMotions(o, in.items[(in.batch + k) % in.items.size()], in.current, per - 1, rng,
+                           bl, &p.pool, true))
+      ranges.push_back({begin, static_cast<int>(p.pool.size())});
   }
+  if (ranges.empty()) NoVariation(in, true);
   bl->candidates = static_cast<int>(p.pool.size());
   const auto t0 = std::chrono::steady_clock::now();
   const std::shared_ptr<const LearnedModel> members = Members(in, s);

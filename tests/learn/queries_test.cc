@@ -119,3 +119,45 @@ TEST_CASE("Query pairs: (x0, x'1), (x'1, x'2), (x0, x'3), (x'3, x'4), ...") {
   CHECK(p == want);
   CHECK(QueryPairs(0).empty());
 }
+
+TEST_CASE("A batch skips an instance with no collision-free variation and says so") {
+  const auto scenes = LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, 1);
+  // Each instance's endpoint clearance (m): no variation (endpoints fixed) can be clearer.
+  auto ends = [](const TrainItem& it) {
+    double c = 1e9;
+    for (const Eigen::VectorXd& q : {it.inst->start, it.inst->goal}) {
+      Eigen::MatrixXd x(q.size(), 2);
+      x << q, q;
+      c = std::min(c, it.scene->planner->CheckPath(x, 0.01).min_clearance);
+    }
+    return c;
+  };
+  std::vector<TrainItem> all;
+  for (const TrainingScene& sc : scenes)
+    for (const Instance& in : sc.train) all.push_back({&sc, &in});
+  std::sort(all.begin(), all.end(),
+            [&](const TrainItem& a, const TrainItem& b) { return ends(a) < ends(b); });
+  const std::vector<TrainItem> items{all.front(), all.back()};  // the tightest, the clearest
+  const double c0 = ends(items[0]), c1 = ends(items[1]);
+  INFO("endpoint clearances " << c0 << ", " << c1 << " m");
+  REQUIRE(c1 - c0 > 0.01);
+  TrainConfig o;
+  o.style = "happy";
+  o.queries.clearance = 0.5 * (c0 + c1);  // the first instance cannot have a variation
+  const std::vector<LabeledPair> none;
+  const auto robot = std::make_shared<RobotModel>(items[1].scene->model->world().robot);
+  std::mt19937_64 rng(3);
+  BatchLog log;
+  const BatchPlan p = MakeBatch({o, items, 0, nullptr, none, robot, 4}, &rng, &log);
+  REQUIRE(!p.pool.empty());
+  for (const PoolMotion& m : p.pool) CHECK(m.item == &items[1]);
+  CHECK_THAT(log.plan_status, Catch::Contains("no collision-free variation: skipped"));
+  // None anywhere: the error names the instances tried and the option to lower.
+  o.queries.clearance = 10;
+  BatchLog log2;
+  CHECK_THROWS_WITH(MakeBatch({o, items, 0, nullptr, none, robot, 4}, &rng, &log2),
+                    Catch::Contains("no collision-free variation found on any of the 2 training "
+                                    "instances") &&
+                        Catch::Contains("queries.pool_norm") &&
+                        Catch::Contains("queries.clearance"));
+}
