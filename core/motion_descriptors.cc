@@ -12,6 +12,12 @@ namespace {
 constexpr double kEps = 1e-4, kSharp = 0.06, kTvEps = 1e-2, kJerkEps = 1e-3;
 const double kSlow[] = {0.1, 0.2, 0.3, 0.5, 0.7};
 const double kSurge[] = {0.3, 0.5, 0.7};
+constexpr int kNSlow = sizeof(kSlow) / sizeof(kSlow[0]),
+              kNSurge = sizeof(kSurge) / sizeof(kSurge[0]);
+// Indices of the descriptors after the slow fractions and the surges.
+constexpr int kTv = kNSlow + kNSurge, kJerk = kTv + 1, kLift = kTv + 2, kUp = kTv + 3,
+              kPeak = kTv + 4, kLength = kTv + 5;
+static_assert(kLength + 1 == kNumMotionDescriptors, "descriptor layout");
 
 double Sigmoid(double u) {
   const double e = std::exp(-std::abs(u));  // one exp, no overflow
@@ -48,7 +54,8 @@ namespace {
 // The forward pass, kept for the backward one: the profile and the sigmoids of r.
 struct DescriptorPass {
   HandProfile f;
-  Eigen::MatrixXd slow, surge;  // sigmoid((tau_k - r_i) / sharp) (5 x n), of (r_i - tau_k) (3 x n)
+  // sigmoid((tau_k - r_i) / sharp) (kNSlow x n), sigmoid((r_i - tau_k) / sharp) (kNSurge x n)
+  Eigen::MatrixXd slow, surge;
   Eigen::VectorXd psi;
 };
 
@@ -60,34 +67,35 @@ DescriptorPass Forward(const WaypointStates& s) {
   if (T < 2) return d;
   d.f = MakeHandProfile(s.position);
   const HandProfile& f = d.f;
-  d.slow.resize(5, f.n);
-  d.surge.resize(3, f.n);
+  d.slow.resize(kNSlow, f.n);
+  d.surge.resize(kNSurge, f.n);
   for (int i = 0; i < f.n; ++i) {
-    for (int k = 0; k < 5; ++k) d.slow(k, i) = Sigmoid((kSlow[k] - f.r[i]) / kSharp);
-    for (int k = 0; k < 3; ++k) d.surge(k, i) = Sigmoid((f.r[i] - kSurge[k]) / kSharp);
+    for (int k = 0; k < kNSlow; ++k) d.slow(k, i) = Sigmoid((kSlow[k] - f.r[i]) / kSharp);
+    for (int k = 0; k < kNSurge; ++k) d.surge(k, i) = Sigmoid((f.r[i] - kSurge[k]) / kSharp);
   }
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < kNSlow; ++k) {
     double a = 0;
     for (int i = 0; i < f.n; ++i)
       if (f.mid[i]) a += d.slow(k, i);
     psi[k] = f.n_mid ? a / f.n_mid : 0;
   }
   double dd;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < kNSurge; ++k) {
     double tv = 0;
     for (int i = 1; i < f.n; ++i) tv += SmoothAbs(d.surge(k, i) - d.surge(k, i - 1), &dd);
-    psi[5 + k] = tv / 2;
+    psi[kNSlow + k] = tv / 2;
   }
-  for (int i = 1; i < f.n; ++i) psi[8] += SmoothAbs(f.r[i] - f.r[i - 1], &dd);
-  psi[9] = std::sqrt(f.jerk.colwise().squaredNorm().mean() + kJerkEps * kJerkEps);
+  for (int i = 1; i < f.n; ++i) psi[kTv] += SmoothAbs(f.r[i] - f.r[i - 1], &dd);
+  psi[kJerk] = std::sqrt(f.jerk.colwise().squaredNorm().mean() + kJerkEps * kJerkEps);
   const double z0 = s.position(2, 0), z1 = s.position(2, T - 1);
   for (int t = 0; t < T; ++t) {
-    psi[10] += (s.position(2, t) - (z0 + t / static_cast<double>(T - 1) * (z1 - z0))) / T;
-    psi[11] += s.direction(2, t) / T;
+    psi[kLift] += (s.position(2, t) - (z0 + t / static_cast<double>(T - 1) * (z1 - z0))) / T;
+    psi[kUp] += s.direction(2, t) / T;
   }
-  psi[12] = f.peak;
+  psi[kPeak] = f.peak;
   for (int t = 1; t < T; ++t)
-    psi[13] += std::sqrt((s.position.col(t) - s.position.col(t - 1)).squaredNorm() + kEps * kEps);
+    psi[kLength] +=
+        std::sqrt((s.position.col(t) - s.position.col(t - 1)).squaredNorm() + kEps * kEps);
   return d;
 }
 
@@ -98,7 +106,7 @@ void Backward(const DescriptorPass& d, const WaypointStates& s,
   if (T < 2) return;
   const HandProfile& f = d.f;
   Eigen::VectorXd gr = Eigen::VectorXd::Zero(f.n);  // d / d r_i
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < kNSlow; ++k) {
     if (!f.n_mid) break;
     for (int i = 0; i < f.n; ++i) {
       if (!f.mid[i]) continue;
@@ -108,12 +116,12 @@ void Backward(const DescriptorPass& d, const WaypointStates& s,
   }
   double dd;
   Eigen::VectorXd gs(f.n);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < kNSurge; ++k) {
     gs.setZero();
     for (int i = 1; i < f.n; ++i) {
       SmoothAbs(d.surge(k, i) - d.surge(k, i - 1), &dd);
-      gs[i] += g[5 + k] / 2 * dd;
-      gs[i - 1] -= g[5 + k] / 2 * dd;
+      gs[i] += g[kNSlow + k] / 2 * dd;
+      gs[i - 1] -= g[kNSlow + k] / 2 * dd;
     }
     for (int i = 0; i < f.n; ++i) {
       const double sg = d.surge(k, i);
@@ -122,25 +130,25 @@ void Backward(const DescriptorPass& d, const WaypointStates& s,
   }
   for (int i = 1; i < f.n; ++i) {
     SmoothAbs(f.r[i] - f.r[i - 1], &dd);
-    gr[i] += g[8] * dd;
-    gr[i - 1] -= g[8] * dd;
+    gr[i] += g[kTv] * dd;
+    gr[i - 1] -= g[kTv] * dd;
   }
   // Jerk: sqrt(mean over segments of ||jerk_s||^2 + eps^2).
   const double rms = std::sqrt(f.jerk.colwise().squaredNorm().mean() + kJerkEps * kJerkEps);
-  const Eigen::Matrix3Xd gjerk = g[9] * f.jerk / ((T - 1) * rms);
+  const Eigen::Matrix3Xd gjerk = g[kJerk] * f.jerk / ((T - 1) * rms);
   Eigen::Matrix3Xd gp = Eigen::Matrix3Xd::Zero(3, T);
-  HandProfileBackward(f, gr, g[12], gjerk, &gp);
+  HandProfileBackward(f, gr, g[kPeak], gjerk, &gp);
   // Lift and pointing up.
   for (int t = 0; t < T; ++t) {
     const double a = t / static_cast<double>(T - 1);
-    gp(2, t) += g[10] / T;
-    gp(2, 0) -= g[10] / T * (1 - a);
-    gp(2, T - 1) -= g[10] / T * a;
-    (*ddir)(2, t) += g[11] / T;
+    gp(2, t) += g[kLift] / T;
+    gp(2, 0) -= g[kLift] / T * (1 - a);
+    gp(2, T - 1) -= g[kLift] / T * a;
+    (*ddir)(2, t) += g[kUp] / T;
   }
   for (int t = 1; t < T; ++t) {
     const Eigen::Vector3d d = s.position.col(t) - s.position.col(t - 1);
-    const Eigen::Vector3d gd = g[13] * d / std::sqrt(d.squaredNorm() + kEps * kEps);
+    const Eigen::Vector3d gd = g[kLength] * d / std::sqrt(d.squaredNorm() + kEps * kEps);
     gp.col(t) += gd;
     gp.col(t - 1) -= gd;
   }
