@@ -60,13 +60,13 @@ Eigen::MatrixXd DescriptorPositionHessian(const WaypointStates& s, const Eigen::
 // position Jacobians (Gauss-Newton through forward kinematics: the kinematics' curvature, and
 // the directions' (only `pointing_up`, linear in them) are left out). Measured on 30 random
 // instances (hesitant, 16 labels, T = 10): with it 29-30 of 30 planned, median 51 iterations and
-// 73 ms (SSD: 11 and 22 ms); with a metric in its place (SSD's Hessian times 0.2, 1 or 5) Ipopt
-// crawled to the iteration limit on most of carry's instances; with Ipopt's limited-memory
-// quasi-Newton Hessian 28 of 30 planned, median 947 ms; with a dense damped-BFGS Hessian of this
-// term beside the exact others, 27 of 30 and 69 ms; with the full Hessian in the joints (finite
-// differences of the joint gradient, the kinematics' curvature included) 30 of 30, the same 52
-// median iterations at twice the time per iteration. The banded AddHessian (for other users) is
-// kDescriptorMetric times SSD's (constant, PSD).
+// 73 ms (SSD: 11 and 22 ms); with Ipopt's limited-memory quasi-Newton Hessian 28 of 30, median
+// 947 ms; with a dense damped-BFGS Hessian of this term beside the exact others, 27 of 30 and
+// 69 ms; with the full Hessian in the joints (finite differences of the joint gradient, the
+// kinematics' curvature included) 30 of 30, the same 52 median iterations at twice the time per
+// iteration. With only the banded metric below, carry's 5 shipped instances took 590 iterations
+// against 209 (tests/tasks/planning_test.cc). The banded AddHessian is kDescriptorMetric times
+// SSD's (constant, PSD).
 constexpr double kDescriptorMetric = 1.0;
 class MotionDescriptorCost final : public Cost {
  public:
