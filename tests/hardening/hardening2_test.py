@@ -121,13 +121,15 @@ def case_alias_bomb():
 
 # --- 5: sweep expansion linear in the points -------------------------------------------------
 def case_sweep_linear():
-    # Relative, not absolute: 4x the points must take well under the 16x of quadratic growth
-    # (measured before the fix: 400 -> 1,600 points 5.7 s -> 58 s, a ratio of 10).
+    # Relative, not absolute: 10x the points must take well under the 100x of quadratic growth
+    # (measured before the fix: 400 -> 1,600 points 5.7 s -> 58 s, a ratio of 10 for 4x).
     # Memory likewise: the peak RSS may grow by the manifest's entries (2.8 KB a point: its
     # nlohmann::json copies), not by a resolved experiment per point as well (5.7 KB before).
+    # 1,800 points apart: the peak RSS (~88 MB) varies by ~1 MB between runs, 0.6 KB a point
+    # here (with 600 apart it was 1.7, and one run in ~10 went over the bound).
     d = tmp()
     times, rss = {}, {}
-    for n in (200, 800):
+    for n in (200, 2000):
         f = os.path.join(d, "many%d.yaml" % n)
         with open(f, "w") as fh:
             fh.write("base: %s\ngrid:\n  seed: [%s]\n" % (TINY, ", ".join(str(i) for i in range(n))))
@@ -142,12 +144,12 @@ def case_sweep_linear():
         check(rc == 0, "sweep of %d points: rc %d %s" % (n, rc, err[-300:]))
         with open(os.path.join(d, "o%d" % n, "sweep.json")) as fh:
             check(len(json.load(fh)["points"]) == n, "sweep.json of %d points" % n)
-    ratio = times[800] / max(times[200], 1e-3)
-    print("expansion: 200 points %.2f s, 800 points %.2f s (ratio %.1f; linear 4)" %
-          (times[200], times[800], ratio))
-    check(ratio < 8, "4x the points took %.1fx the time: not linear" % ratio)
-    per_point = (rss[800] - rss[200]) / 600.0
-    print("peak memory: 200 points %d KB, 800 points %d KB (%.2f KB a point)" % (rss[200], rss[800], per_point))
+    ratio = times[2000] / max(times[200], 1e-3)
+    print("expansion: 200 points %.2f s, 2000 points %.2f s (ratio %.1f; linear 10)" %
+          (times[200], times[2000], ratio))
+    check(ratio < 25, "10x the points took %.1fx the time: not linear" % ratio)
+    per_point = (rss[2000] - rss[200]) / 1800.0
+    print("peak memory: 200 points %d KB, 2000 points %d KB (%.2f KB a point)" % (rss[200], rss[2000], per_point))
     check(per_point < 4.0, "the peak memory grew by %.2f KB a point: an experiment per point is kept" % per_point)
     shutil.rmtree(d)
 
