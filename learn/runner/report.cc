@@ -274,9 +274,11 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   metrics.update(StudySummaries(rows, styles, c.costs), true);
   metrics["study1"]["participants"] = r.study->study1_participants.size();
   metrics["study2"]["participants"] = r.study->study2_participants.size();
+  std::string group;
+  for (const std::string& k : c.costs) group += (group.empty() ? "" : ", ") + k;
   metrics["study1"]["design"] =
-      "task between subjects (participant p sees task p mod #tasks); groups {featurized, neural, "
-      "ssd} per style and held-out instance";
+      "task between subjects (participant p sees task p mod #tasks); groups {" + group +
+      "} per style and held-out instance";
   metrics["study2"]["design"] =
       "all within; per task instance and learned cost type, rank the motions of every style plus "
       "SSD for each style; score = n + 1 - position";

@@ -90,6 +90,9 @@ output:
   o.out = (d / "run").string();
   const RunSummary s = RunExperiment(c, o);
   CHECK(s.plans_failed == 0);
+  // Study 1's groups are the file's costs (metrics.json said featurized, neural, ssd for any).
+  CHECK_THAT(ReadJsonFile((d / "run/metrics.json").string())["study1"]["design"].get<std::string>(),
+             Catch::Contains("groups {toy_height, featurized, ssd}"));
   const auto robot =
       std::make_shared<RobotModel>(MujocoModel::Load(test::ScenePath("handover"))->world().robot);
   const StyleCost cost = LoadStyleCost((d / "run/costs/sad_toy_height.cost.json").string(), robot);
