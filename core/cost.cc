@@ -1,5 +1,6 @@
 #include "core/cost.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -64,6 +65,27 @@ void Cost::DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double 
   BlockTridiagonal B(static_cast<int>(x.rows()), static_cast<int>(x.cols()));
   DoAddHessian(x, weight, &B);
   *H += B.ToDense();
+}
+
+void AddDifferencedHessian(const Cost& cost, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                           double weight, Eigen::MatrixXd* H) {
+  const int n = static_cast<int>(x.size());
+  if (H->rows() != n || H->cols() != n)
+    throw std::invalid_argument(cost.Describe() + ": dense Hessian does not match the trajectory");
+  constexpr double h = 1e-6;  // rad
+  Eigen::MatrixXd g0, g1, xx = x, Hx(n, n);
+  cost.Eval(x, &g0);
+  for (int i = 0; i < n; ++i) {
+    xx.data()[i] += h;
+    cost.Eval(xx, &g1);
+    g1 -= g0;
+    Hx.col(i) = Eigen::Map<const Eigen::VectorXd>(g1.data(), n) / h;
+    xx.data()[i] = x.data()[i];
+  }
+  Hx = 0.5 * (Hx + Hx.transpose()).eval();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hx);
+  *H += weight * es.eigenvectors() * es.eigenvalues().cwiseMax(0).asDiagonal() *
+        es.eigenvectors().transpose();
 }
 
 double SsdCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {

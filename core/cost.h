@@ -58,6 +58,13 @@ class Cost {
   void CheckSize(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
 };
 
+// H += weight * the PSD part of cost's Hessian at x (dense, (D T) x (D T)): forward
+// differences (h = 1e-6 rad) of the exact gradient, D T + 1 evaluations, symmetrized, negative
+// eigenvalues set to 0. For costs whose curvature couples every waypoint through normalizers
+// that no closed form keeps PSD (the neural cost's motion inputs).
+void AddDifferencedHessian(const Cost& cost, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                           double weight, Eigen::MatrixXd* H);
+
 // Eq. 2: C_ssd(x) = sum_{t=0}^{T-2} ||x[t+1] - x[t]||^2 (rad^2). Exact constant Hessian.
 class SsdCost final : public Cost {
  public:

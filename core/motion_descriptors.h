@@ -64,8 +64,8 @@ Eigen::MatrixXd DescriptorPositionHessian(const WaypointStates& s, const Eigen::
 // 947 ms; with a dense damped-BFGS Hessian of this term beside the exact others, 27 of 30 and
 // 69 ms; with the full Hessian in the joints (finite differences of the joint gradient, the
 // kinematics' curvature included) 30 of 30, the same 52 median iterations at twice the time per
-// iteration. With only the banded metric below, carry's 5 shipped instances took 590 iterations
-// against 209 (tests/tasks/planning_test.cc). The banded AddHessian is kDescriptorMetric times
+// iteration. With only the banded metric below, carry's 5 shipped instances took 1,497 iterations
+// against 177 (tests/tasks/planning_test.cc). The banded AddHessian is kDescriptorMetric times
 // SSD's (constant, PSD).
 constexpr double kDescriptorMetric = 1.0;
 class MotionDescriptorCost final : public Cost {

@@ -266,6 +266,11 @@ void NeuralCost::InputDerivatives(const FeatureGeometry& g, const MotionContext&
   }
 }
 
+void NeuralCost::DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                                   Eigen::MatrixXd* H) const {
+  AddDifferencedHessian(*this, x, weight, H);
+}
+
 void NeuralCost::DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                               BlockTridiagonal* H) const {
   std::vector<KinematicsData> kin;

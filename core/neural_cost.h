@@ -17,7 +17,11 @@
 // peak and its mean, the fraction of the path done, the previous step's peak ratio), 8 more
 // inputs after the paper's. They depend on the whole motion, so the gradient is dense (exact);
 // the Gauss-Newton Hessian holds the normalizers fixed (LocalMotionJacobians), which keeps it
-// PSD and block-tridiagonal ("frozen-context Gauss-Newton").
+// PSD and block-tridiagonal ("frozen-context Gauss-Newton"). The planner uses the dense
+// Hessian instead (HasDenseHessian: AddDifferencedHessian, the PSD part of differences of the
+// exact gradient). Measured (bench-learn, 30 random instances per style, one cost each, T =
+// 10): success 27% -> 100% for sad, median 101x -> 5.2x SSD's; hesitant 8.3x -> 4.6x, happy
+// 5.8x -> 3.9x, both 100% either way.
 #pragma once
 
 #include <Eigen/Core>
@@ -97,11 +101,14 @@ class NeuralCost final : public Cost {
   // C of some states (tracked motions), no gradient.
   double Value(const WaypointStates& s) const;
   bool HessianIsExact() const override { return false; }
+  bool HasDenseHessian() const override { return motion_; }
   int ExpectedDof() const override { return robot_->dof(); }
   std::string Describe() const override;
 
  private:
   double DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const override;
+  void DoAddDenseHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
+                         Eigen::MatrixXd* H) const override;
   void DoAddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x, double weight,
                     BlockTridiagonal* H) const override;
   // d in_t / d x[t - k] (inputs x D, unnormalized) for k = 0 .. context - 1, each lag that

@@ -51,3 +51,15 @@ TEST_CASE("SSD alone with no obstacle in the way gives the equally spaced straig
     CHECK(r.cost == Approx((b - a).squaredNorm() / (T - 1)).epsilon(1e-9));
   }
 }
+
+TEST_CASE("Differenced Hessian: exact for SSD, PSD, and sized checked") {
+  const Eigen::MatrixXd x = test::UniformMatrix(7, 6, 3);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(42, 42);
+  AddDifferencedHessian(SsdCost(), x, 2.0, &H);
+  BlockTridiagonal B(7, 6);
+  SsdCost().AddHessian(x, 2.0, &B);
+  CHECK((H - B.ToDense()).cwiseAbs().maxCoeff() < 1e-4);
+  Eigen::MatrixXd wrong = Eigen::MatrixXd::Zero(3, 3);
+  CHECK_THROWS_WITH(AddDifferencedHessian(SsdCost(), x, 1.0, &wrong),
+                    Catch::Contains("does not match"));
+}

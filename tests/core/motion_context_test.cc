@@ -180,9 +180,26 @@ TEST_CASE("Neural cost with motion inputs: exact gradient, frozen-context Gauss-
         const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H.ToDense());
         CHECK(es.eigenvalues().minCoeff() > -1e-9 * es.eigenvalues().maxCoeff());
         CHECK(es.eigenvalues().maxCoeff() > 0);
+        // The planner's dense Hessian: the PSD part of the differenced one, so at least the
+        // raw one in every direction.
+        REQUIRE(cost.HasDenseHessian());
+        Eigen::MatrixXd Hd = Eigen::MatrixXd::Zero(7 * T, 7 * T);
+        cost.AddDenseHessian(x, 1.0, &Hd);
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ed(Hd);
+        CHECK(ed.eigenvalues().minCoeff() > -1e-9 * ed.eigenvalues().maxCoeff());
+        const Eigen::VectorXd d = test::UniformVector(7 * T, 30 + T);
+        const double h = 1e-4;
+        const Eigen::MatrixXd dx = d.reshaped(7, T);
+        const double curv = (cost.Eval(x + h * dx, nullptr) - 2 * cost.Eval(x, nullptr) +
+                             cost.Eval(x - h * dx, nullptr)) /
+                            (h * h);
+        CHECK(d.dot(Hd * d) >= curv - 1e-3 * (1 + std::abs(curv)));
       }
     }
   }
+  CHECK_FALSE(NeuralCost(robot, Mlp({21, 4, 3}, 1), Eigen::VectorXd::Zero(21),
+                         Eigen::VectorXd::Ones(21))
+                  .HasDenseHessian());  // the paper's inputs keep the banded Gauss-Newton
   // A network for the paper's inputs is refused for motion inputs, naming both sizes.
   CHECK_THROWS_WITH(NeuralCost(robot, Mlp({21, 4, 3}, 1), Eigen::VectorXd::Zero(21),
                                Eigen::VectorXd::Ones(21), 1.0, true),

@@ -276,12 +276,14 @@ class BandedOnly final : public Cost {
 };
 }  // namespace
 
-TEST_CASE("A trajectory-level cost plans with its dense Hessian in under half the iterations") {
-  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+// Plans a learned cost file on carry's shipped instances with its dense Hessian (each must plan
+// collision-free) and with only its banded one; returns the iterations of both.
+std::pair<int, int> DenseAndBanded(const std::string& file) {
   const Task task = LoadTask(ResolveTaskPath("carry"));
   const auto model = MujocoModel::Load(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
-  const StyleCost style = LoadStyleCost(dir + "trajectory_hesitant_bench11.cost.json", robot);
+  const StyleCost style =
+      LoadStyleCost(std::string(STYLECOST_TEST_DATA) + "/learned_costs/" + file, robot);
   REQUIRE(style.cost()->HasDenseHessian());
   const WeightedSumCost dense = PlanningCost(&style, 1.0);
   WeightedSumCost banded;
@@ -289,19 +291,28 @@ TEST_CASE("A trajectory-level cost plans with its dense Hessian in under half th
   banded.AddCost("ssd", std::make_shared<SsdCost>(), 1.0, /*base=*/true);
   Planner planner(model->world(), PlannerOptions{});
   int it_dense = 0, it_banded = 0;
-  const auto instances = ResolveInstances(task, model->world());
-  for (size_t i = 0; i < instances.size(); ++i) {
-    const Instance& in = instances[i];
+  for (const Instance& in : ResolveInstances(task, model->world())) {
     Trajectory traj;
     const SolveResult r =
         planner.Plan(dense, in.start, in.goal, task.T, task.duration, in.name, &traj);
-    INFO(in.name << " dense: " << r.message);
+    INFO(file << " " << in.name << " dense: " << r.message);
     CHECK(r.ok());
     CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
     it_dense += r.iterations;
     it_banded +=
         planner.Plan(banded, in.start, in.goal, task.T, task.duration, in.name, nullptr).iterations;
   }
-  INFO("iterations: dense " << it_dense << ", banded metric " << it_banded);
-  CHECK(2 * it_dense < it_banded);  // measured: 209 against 590 on the 5 instances
+  return {it_dense, it_banded};
+}
+
+TEST_CASE("A trajectory-level cost plans with its dense Hessian in under half the iterations") {
+  const auto [dense, banded] = DenseAndBanded("trajectory_hesitant_bench11.cost.json");
+  INFO("iterations: dense " << dense << ", banded metric " << banded);
+  CHECK(2 * dense < banded);  // measured: 177 against 1,497 on the 5 instances
+}
+
+TEST_CASE("A neural cost with motion inputs plans with its dense Hessian in fewer iterations") {
+  const auto [dense, banded] = DenseAndBanded("neural_motion_sad_bench11.cost.json");
+  INFO("iterations: dense " << dense << ", frozen-context Gauss-Newton " << banded);
+  CHECK(2 * dense < banded);  // measured: 198 against 3,654 on the 5 instances
 }
