@@ -82,10 +82,13 @@ void AddDifferencedHessian(const Cost& cost, const Eigen::Ref<const Eigen::Matri
     Hx.col(i) = Eigen::Map<const Eigen::VectorXd>(g1.data(), n) / h;
     xx.data()[i] = x.data()[i];
   }
-  Hx = 0.5 * (Hx + Hx.transpose()).eval();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hx);
-  *H += weight * es.eigenvectors() * es.eigenvalues().cwiseMax(0).asDiagonal() *
-        es.eigenvectors().transpose();
+  *H += weight * PsdPart(0.5 * (Hx + Hx.transpose()));
+}
+
+Eigen::MatrixXd PsdPart(const Eigen::MatrixXd& symmetric) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(symmetric);
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0).asDiagonal() *
+         es.eigenvectors().transpose();
 }
 
 double SsdCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::MatrixXd* grad) const {

@@ -58,6 +58,9 @@ class Cost {
   void CheckSize(const Eigen::Ref<const Eigen::MatrixXd>& x) const;
 };
 
+// The PSD part of a symmetric matrix: its negative eigenvalues set to 0.
+Eigen::MatrixXd PsdPart(const Eigen::MatrixXd& symmetric);
+
 // H += weight * the PSD part of cost's Hessian at x (dense, (D T) x (D T)): forward
 // differences (h = 1e-6 rad) of the exact gradient, D T + 1 evaluations, symmetrized, negative
 // eigenvalues set to 0. For costs whose curvature couples every waypoint through normalizers

@@ -217,10 +217,7 @@ Eigen::MatrixXd DescriptorPositionHessian(const WaypointStates& s, const Eigen::
     sh.position.data()[i] = s.position.data()[i];
   }
   H = 0.5 * (H + H.transpose()).eval();
-  if (!psd) return H;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0).asDiagonal() *
-         es.eigenvectors().transpose();
+  return psd ? PsdPart(H) : H;
 }
 
 double MotionDescriptorCost::DoEval(const Eigen::Ref<const Eigen::MatrixXd>& x,
