@@ -8,7 +8,7 @@ add_library(stylecost_learn cost_kind.cc kinds/featurized.cc kinds/neural.cc kin
                             strategies/information_gain.cc strategies/disagreement.cc
                             style_cost.cc styles.cc train_config.cc linear_rater.cc
                             preferences.cc posterior.cc queries.cc query_selection.cc raters.cc
-                            training_scenes.cc query_pool.cc label_log.cc trainer.cc)
+                            training_scenes.cc query_pool.cc label_log.cc trainer.cc pretrain.cc)
 target_link_libraries(stylecost_learn PUBLIC stylecost_tasks stylecost_planning)
 
 add_subdirectory(people)

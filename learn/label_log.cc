@@ -81,7 +81,7 @@ void LabelLog::Append(const nlohmann::json& j) {
     throw InputError(path_ + ": writing the label log failed");
 }
 
-std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
+std::map<int, nlohmann::json> ReadLabelLog(const std::string& path, bool repair) {
   std::map<int, nlohmann::json> out;
   if (!PathExists(path)) return out;
   const std::string text = ReadFile(path);
@@ -91,6 +91,7 @@ std::map<int, nlohmann::json> ReadLabelLog(const std::string& path) {
     ++line;
     const size_t nl = text.find('\n', pos);
     const std::string where = path + ":" + std::to_string(line);
+    if (nl == std::string::npos && !repair) break;
     if (nl == std::string::npos) {
       // Only a write that a crash cut short ends without a newline: that answer was never
       // committed, so its query is asked again.

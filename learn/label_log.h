@@ -31,8 +31,10 @@ class LabelLog {
 // Reads a label log: its lines by query id (each with "log_line", its line number, for
 // messages). Only a last line without a newline (a write a crash cut short, never committed) is
 // cut off the file, with a warning on stderr. Throws InputError "LOG:LINE: ..." for any other bad
-// line, the last one included, and for a second, different answer to a query.
-std::map<int, nlohmann::json> ReadLabelLog(const std::string& path);
+// line, the last one included, and for a second, different answer to a query. With repair
+// false (a reader of another run's log, which may be written at that moment) an unfinished last
+// line is skipped and the file left as it is.
+std::map<int, nlohmann::json> ReadLabelLog(const std::string& path, bool repair = true);
 
 // Who asks: for the log's lines and for checking logged answers against this setup's queries.
 struct AnswerSetup {

@@ -126,28 +126,40 @@ namespace {
 struct NeuralItem {
   Eigen::MatrixXd a, b;
   double y;
+  int head = 0;  // whose output rows score it (PretrainNeural: one head per style)
 };
 
 // Each pair and its rotated copies about the base (Sec. II-E).
 std::vector<NeuralItem> AugmentedItems(const std::vector<LabeledPair>& pairs,
-                                       const NeuralTrainOptions& o, std::mt19937_64* rng) {
+                                       const NeuralTrainOptions& o, std::mt19937_64* rng,
+                                       int head = 0) {
   std::vector<NeuralItem> items;
   std::uniform_real_distribution<double> angle(-o.max_rotation, o.max_rotation);
   for (const LabeledPair& p : pairs) {
     items.push_back({NeuralInputs(p.a, o.context, o.motion()),
-                     NeuralInputs(p.b, o.context, o.motion()), LabelOf(p.choice)});
+                     NeuralInputs(p.b, o.context, o.motion()), LabelOf(p.choice), 0});
     for (int r = 0; r < o.rotations; ++r) {
       const double th = angle(*rng);
       items.push_back({NeuralInputs(RotateAboutBase(p.a, th), o.context, o.motion()),
                        NeuralInputs(RotateAboutBase(p.b, th), o.context, o.motion()),
-                       LabelOf(p.choice)});
+                       LabelOf(p.choice), 0});
     }
   }
+  for (NeuralItem& it : items) it.head = head;
   return items;
 }
 
 // Input normalization: mean and standard deviation of every input over the training set; the
 // items are normalized in place.
+void ApplyNormalization(std::vector<NeuralItem>* items, const Eigen::VectorXd& mean,
+                        const Eigen::VectorXd& scale) {
+  for (NeuralItem& it : *items)
+    for (Eigen::MatrixXd* m : {&it.a, &it.b}) {
+      m->colwise() -= mean;
+      m->array().colwise() /= scale.array();
+    }
+}
+
 void Normalize(std::vector<NeuralItem>* items, Eigen::VectorXd* mean, Eigen::VectorXd* scale) {
   const int nin = static_cast<int>(items->front().a.rows());
   *mean = Eigen::VectorXd::Zero(nin);
@@ -162,34 +174,33 @@ void Normalize(std::vector<NeuralItem>* items, Eigen::VectorXd* mean, Eigen::Vec
   *mean /= cols;
   *scale = (sq / cols - mean->cwiseProduct(*mean)).cwiseMax(0).cwiseSqrt();
   *scale = scale->cwiseMax(1e-2);  // constant inputs (a joint never moved) keep scale 0.01
-  for (NeuralItem& it : *items)
-    for (Eigen::MatrixXd* m : {&it.a, &it.b}) {
-      m->colwise() -= *mean;
-      m->array().colwise() /= scale->array();
-    }
+  ApplyNormalization(items, *mean, *scale);
 }
 
-// One minibatch's Bradley-Terry cross-entropy of C = sum_t ||y_t||^2 and its gradient in Y.
+// One minibatch's Bradley-Terry cross-entropy of C = sum_t ||y_t||^2 and its gradient in Y. An
+// item's cost reads its head's K output rows (K = Y.rows() with one head).
 double BatchLoss(const Eigen::MatrixXd& Y, const std::vector<NeuralItem>& items,
-                 const std::vector<int>& batch, int T, Eigen::MatrixXd* dY) {
+                 const std::vector<int>& batch, int T, int K, Eigen::MatrixXd* dY) {
   const int B = static_cast<int>(batch.size());
-  dY->resize(Y.rows(), Y.cols());
+  dY->setZero(Y.rows(), Y.cols());
   double L = 0;
   for (int i = 0; i < B; ++i) {
-    const double ca = Y.middleCols(2 * i * T, T).squaredNorm();
-    const double cb = Y.middleCols((2 * i + 1) * T, T).squaredNorm();
-    const double u = cb - ca, y = items[batch[i]].y;
+    const int r = items[batch[i]].head * K;
+    const auto ya = Y.block(r, 2 * i * T, K, T), yb = Y.block(r, (2 * i + 1) * T, K, T);
+    const double u = yb.squaredNorm() - ya.squaredNorm(), y = items[batch[i]].y;
     L += CrossEntropy(u, y) / B;
     const double dLdu = (Sigmoid(u) - y) / B;
-    dY->middleCols(2 * i * T, T) = -dLdu * 2 * Y.middleCols(2 * i * T, T);
-    dY->middleCols((2 * i + 1) * T, T) = dLdu * 2 * Y.middleCols((2 * i + 1) * T, T);
+    dY->block(r, 2 * i * T, K, T) = -dLdu * 2 * ya;
+    dY->block(r, (2 * i + 1) * T, K, T) = dLdu * 2 * yb;
   }
   return L;
 }
 
-// Adam with dropout on shuffled minibatches; returns the last step's loss.
-double TrainAdam(const std::vector<NeuralItem>& items, const NeuralTrainOptions& o, int T,
-                 std::mt19937_64* rng, Mlp* net) {
+// Adam with dropout on shuffled minibatches; returns the last step's loss. K: output rows per
+// head. `trainable` (1 or 0 per parameter, or empty for all): frozen parameters keep their values
+// (no gradient, no weight decay).
+double TrainAdam(const std::vector<NeuralItem>& items, const NeuralTrainOptions& o, int T, int K,
+                 std::mt19937_64* rng, Mlp* net, const Eigen::VectorXd& trainable = {}) {
   Eigen::VectorXd theta = net->params();
   Eigen::VectorXd m1 = Eigen::VectorXd::Zero(theta.size()), m2 = m1, grad(theta.size());
   const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
@@ -214,11 +225,16 @@ double TrainAdam(const std::vector<NeuralItem>& items, const NeuralTrainOptions&
     }
     Mlp::Cache cache;
     const Eigen::MatrixXd Y = net->Forward(Z, &cache, o.dropout, rng);
-    const double L = BatchLoss(Y, items, batch, T, &dY);
+    const double L = BatchLoss(Y, items, batch, T, K, &dY);
     grad.setZero();
     net->Backward(cache, dY, &grad);
     grad += o.l2 * theta;
-    last_loss = L + 0.5 * o.l2 * theta.squaredNorm();
+    if (trainable.size()) {
+      grad.array() *= trainable.array();
+      last_loss = L + 0.5 * o.l2 * theta.cwiseProduct(trainable).squaredNorm();
+    } else {
+      last_loss = L + 0.5 * o.l2 * theta.squaredNorm();
+    }
     m1 = b1 * m1 + (1 - b1) * grad;
     m2 = b2 * m2 + (1 - b2) * grad.cwiseProduct(grad);
     const double c1 = 1 - std::pow(b1, step + 1), c2 = 1 - std::pow(b2, step + 1);
@@ -271,17 +287,58 @@ Mlp FoldInputMap(const Mlp& net, const Eigen::MatrixXd& M, const Eigen::VectorXd
   return out;
 }
 
-NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
-                     const NeuralTrainOptions& o, FitReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (pairs.empty()) throw std::invalid_argument("FitNeural: no pairs");
+namespace {
+
+void CheckNeuralOptions(const NeuralTrainOptions& o) {
   if (o.dropout < 0 || o.dropout >= 1 || o.steps < 0 || o.batch < 1 || o.rotations < 0)
     throw InputError("neural training: dropout in [0, 1), steps >= 0, batch >= 1, rotations >= 0");
-  std::mt19937_64 rng(o.seed);
   if (o.context != 2 && o.context != 3)
     throw InputError("neural training: context must be 2 (the paper's) or 3");
   if (o.inputs != "paper" && o.inputs != "motion")
     throw InputError("neural training: inputs must be paper or motion, got '" + o.inputs + "'");
+}
+
+// Waypoints per motion, the same for every item (else InputError).
+int WaypointCount(const std::vector<NeuralItem>& items) {
+  const int T = static_cast<int>(items[0].a.cols());
+  for (const NeuralItem& it : items)
+    if (it.a.cols() != T || it.b.cols() != T)
+      throw InputError("neural training: every motion must have the same number of waypoints");
+  return T;
+}
+
+// A fresh network: Glorot layers, the output layer scaled by output_init, biases output_bias.
+Mlp FreshNetwork(std::vector<int> sizes, const NeuralTrainOptions& o) {
+  Mlp net(std::move(sizes), o.seed);
+  net.W().back() *= o.output_init;
+  net.b().back().setConstant(o.output_bias);
+  return net;
+}
+
+NeuralCost FinishedCost(std::shared_ptr<const RobotModel> robot, const Mlp& net,
+                        const Eigen::VectorXd& mean, const Eigen::VectorXd& scale, bool motion,
+                        const std::vector<LabeledPair>& pairs, double last_loss, int steps,
+                        std::chrono::steady_clock::time_point t0, FitReport* report) {
+  NeuralCost cost(robot, net, mean, scale,
+                  OutputScale(NeuralCost(robot, net, mean, scale, 1.0, motion), pairs), motion);
+  if (report) {
+    report->iterations = steps;
+    report->loss = last_loss;
+    report->accuracy =
+        PreferenceAccuracy([&](const WaypointStates& s) { return cost.Value(s); }, pairs);
+    report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return cost;
+}
+
+}  // namespace
+
+NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
+                     const NeuralTrainOptions& o, FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (pairs.empty()) throw std::invalid_argument("FitNeural: no pairs");
+  CheckNeuralOptions(o);
+  std::mt19937_64 rng(o.seed);
   const int nin = NeuralInputSize(robot->dof(), o.context, o.motion());
   std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
   const Eigen::MatrixXd M = DifferenceInputMap(robot->dof(), o.context, o.motion());
@@ -295,30 +352,135 @@ NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<
   std::vector<int> sizes{nin};
   for (int h : o.hidden) sizes.push_back(h);
   sizes.push_back(o.outputs);
-  Mlp net(sizes, o.seed);
-  net.W().back() *= o.output_init;
-  net.b().back().setConstant(o.output_bias);
-  const int T = static_cast<int>(items[0].a.cols());
-  for (const NeuralItem& it : items)
-    if (it.a.cols() != T || it.b.cols() != T)
-      throw InputError("neural training: every motion must have the same number of waypoints");
-  const double last_loss = TrainAdam(items, o, T, &rng, &net);
+  Mlp net = FreshNetwork(sizes, o);
+  const int T = WaypointCount(items);
+  const double last_loss = TrainAdam(items, o, T, o.outputs, &rng, &net);
   if (o.differences) {
     net = FoldInputMap(net, M, mean, scale);
     mean = Eigen::VectorXd::Zero(nin);
     scale = Eigen::VectorXd::Ones(nin);
   }
-  const bool mo = o.motion();
-  NeuralCost cost(robot, net, mean, scale,
-                  OutputScale(NeuralCost(robot, net, mean, scale, 1.0, mo), pairs), mo);
+  return FinishedCost(robot, net, mean, scale, o.motion(), pairs, last_loss, o.steps, t0, report);
+}
+
+Mlp NeuralHead(const NeuralBody& body, int k) {
+  std::vector<int> sizes = body.net.sizes();
+  const int K = sizes.back() = body.outputs, L = body.net.num_layers();
+  Mlp m(sizes, 0);
+  for (int l = 0; l + 1 < L; ++l) {
+    m.W()[l] = body.net.W()[l];
+    m.b()[l] = body.net.b()[l];
+  }
+  m.W().back() = body.net.W().back().middleRows(k * K, K);
+  m.b().back() = body.net.b().back().segment(k * K, K);
+  return m;
+}
+
+NeuralBody PretrainNeural(std::shared_ptr<const RobotModel> robot,
+                          const std::vector<std::pair<std::string, std::vector<LabeledPair>>>& data,
+                          const NeuralTrainOptions& o, FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (data.empty()) throw InputError("pretraining: no styles given");
+  CheckNeuralOptions(o);
+  std::mt19937_64 rng(o.seed);
+  const int nin = NeuralInputSize(robot->dof(), o.context, o.motion());
+  std::vector<NeuralItem> items;
+  for (size_t k = 0; k < data.size(); ++k) {
+    if (data[k].second.empty())
+      throw InputError("pretraining: style '" + data[k].first + "' has no labelled pairs");
+    for (size_t j = 0; j < k; ++j)
+      if (data[j].first == data[k].first)
+        throw InputError("pretraining: style '" + data[k].first + "' given twice");
+    for (NeuralItem& it : AugmentedItems(data[k].second, o, &rng, static_cast<int>(k)))
+      items.push_back(std::move(it));
+  }
+  const Eigen::MatrixXd M = DifferenceInputMap(robot->dof(), o.context, o.motion());
+  if (o.differences)
+    for (NeuralItem& it : items) {
+      it.a = M * it.a;
+      it.b = M * it.b;
+    }
+  NeuralBody body;
+  Normalize(&items, &body.input_mean, &body.input_scale);
+  std::vector<int> sizes{nin};
+  for (int h : o.hidden) sizes.push_back(h);
+  sizes.push_back(o.outputs * static_cast<int>(data.size()));
+  body.net = FreshNetwork(sizes, o);
+  const int T = WaypointCount(items);
+  const double last_loss = TrainAdam(items, o, T, o.outputs, &rng, &body.net);
+  if (o.differences) {
+    body.net = FoldInputMap(body.net, M, body.input_mean, body.input_scale);
+    body.input_mean = Eigen::VectorXd::Zero(nin);
+    body.input_scale = Eigen::VectorXd::Ones(nin);
+  }
+  body.outputs = o.outputs;
+  body.inputs = o.inputs;
+  body.context = o.context;
+  int right = 0, counted = 0;
+  for (size_t k = 0; k < data.size(); ++k) {
+    body.styles.push_back(data[k].first);
+    body.pairs.push_back(static_cast<int>(data[k].second.size()));
+    const NeuralCost head(robot, NeuralHead(body, static_cast<int>(k)), body.input_mean,
+                          body.input_scale, 1.0, o.motion());
+    for (const LabeledPair& p : data[k].second) {
+      if (p.choice == Choice::kTie) continue;
+      ++counted;
+      right += (head.Value(p.a) < head.Value(p.b)) == (p.choice == Choice::kA);
+    }
+  }
+  body.training_accuracy = counted ? right / static_cast<double>(counted) : 0;
   if (report) {
     report->iterations = o.steps;
     report->loss = last_loss;
-    report->accuracy =
-        PreferenceAccuracy([&](const WaypointStates& s) { return cost.Value(s); }, pairs);
+    report->accuracy = body.training_accuracy;
     report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  return cost;
+  return body;
+}
+
+NeuralCost FitNeuralFrom(const NeuralBody& body, std::shared_ptr<const RobotModel> robot,
+                         const std::vector<LabeledPair>& pairs, const NeuralTrainOptions& o,
+                         FitReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (pairs.empty()) throw std::invalid_argument("FitNeuralFrom: no pairs");
+  CheckNeuralOptions(o);
+  if (o.inputs != body.inputs)
+    throw InputError("neural.inputs: the pretrained body reads the '" + body.inputs +
+                     "' inputs, got '" + o.inputs + "'");
+  if (o.context != body.context)
+    throw InputError("neural.context: the pretrained body reads " + std::to_string(body.context) +
+                     " waypoints per input, got " + std::to_string(o.context));
+  if (o.differences)
+    throw InputError(
+        "neural.differences: a pretrained body's first layer reads the inputs as they are; set "
+        "differences false");
+  if (o.fine_tune != "head" && o.fine_tune != "all")
+    throw InputError("neural.fine_tune: expected head or all, got '" + o.fine_tune + "'");
+  const int nin = NeuralInputSize(robot->dof(), o.context, o.motion());
+  if (body.net.inputs() != nin || body.input_mean.size() != nin || body.input_scale.size() != nin)
+    throw InputError("neural.pretrained: the body reads " + std::to_string(body.net.inputs()) +
+                     " inputs; a " + std::to_string(robot->dof()) + "-joint arm's '" + o.inputs +
+                     "' inputs are " + std::to_string(nin) + " (a body from another robot?)");
+  std::mt19937_64 rng(o.seed);
+  std::vector<NeuralItem> items = AugmentedItems(pairs, o, &rng);
+  ApplyNormalization(&items, body.input_mean, body.input_scale);
+  std::vector<int> sizes = body.net.sizes();
+  sizes.back() = o.outputs;
+  Mlp net = FreshNetwork(sizes, o);
+  const int L = net.num_layers();
+  for (int l = 0; l + 1 < L; ++l) {
+    net.W()[l] = body.net.W()[l];
+    net.b()[l] = body.net.b()[l];
+  }
+  Eigen::VectorXd trainable;
+  if (o.fine_tune == "head") {  // the output layer's parameters are the last ones (Mlp::params)
+    trainable = Eigen::VectorXd::Zero(net.num_params());
+    trainable.tail(net.W().back().size() + net.b().back().size()).setOnes();
+  }
+  const int T = WaypointCount(items);
+  const double last_loss = TrainAdam(items, o, T, o.outputs, &rng, &net, trainable);
+  return FinishedCost(robot, net, body.input_mean, body.input_scale, o.motion(), pairs, last_loss,
+                      o.steps, t0, report);
 }
 
 double PreferenceAccuracy(const std::function<double(const WaypointStates&)>& score,

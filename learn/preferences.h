@@ -76,6 +76,14 @@ struct NeuralTrainOptions {
   // so that a sum over steps can judge pauses and surges relative to the motion's own pace.
   std::string inputs = "paper";
   bool motion() const { return inputs == "motion"; }
+  // A pretrained body (`stylecost pretrain`: hidden layers learned from other styles' labels,
+  // learn/pretrain.h): the network starts from its hidden layers and input normalization, with a
+  // fresh output layer; "" for a fresh network. Its inputs, context and hidden sizes are the
+  // file's (inputs and context here must match it).
+  std::string pretrained;
+  // With a pretrained body: "head" trains the output layer only (the body stays as learned),
+  // "all" trains every layer from the body.
+  std::string fine_tune = "head";
   uint64_t seed = 1;  // not a file field: the runner derives it per job
   template <class V>
   void Visit(V& v) {
@@ -93,6 +101,8 @@ struct NeuralTrainOptions {
     v("context", context, Rule::Range(2, 3));
     v("differences", differences);
     v.OneOf("inputs", inputs, {"paper", "motion"});
+    v("pretrained", pretrained);
+    v.OneOf("fine_tune", fine_tune, {"head", "all"});
   }
 };
 
@@ -108,6 +118,36 @@ Mlp FoldInputMap(const Mlp& net, const Eigen::MatrixXd& M, const Eigen::VectorXd
 // rotation augmentation; input normalization from the (augmented) training inputs.
 NeuralCost FitNeural(std::shared_ptr<const RobotModel> robot, const std::vector<LabeledPair>& pairs,
                      const NeuralTrainOptions& o, FitReport* report);
+
+// A network with one output layer (head) per style over shared hidden layers, learned from the
+// labels of several styles at once (learn/pretrain.h writes and reads it).
+struct NeuralBody {
+  Mlp net;                          // sizes: inputs, hidden..., outputs * styles.size()
+  int outputs = 0;                  // per head
+  std::vector<std::string> styles;  // head k's style
+  std::vector<int> pairs;           // labelled pairs per style
+  Eigen::VectorXd input_mean, input_scale;
+  std::string inputs = "paper";  // NeuralTrainOptions::inputs
+  int context = 2;
+  double training_accuracy = 0;  // over every style's pairs, each scored by its own head
+};
+
+// Learns a body from each style's pairs (style name, pairs): the hidden layers are shared, each
+// style has its own output layer; dropout, rotations, Adam and weight decay as FitNeural.
+// o.steps counts Adam steps over all styles.
+NeuralBody PretrainNeural(std::shared_ptr<const RobotModel> robot,
+                          const std::vector<std::pair<std::string, std::vector<LabeledPair>>>& data,
+                          const NeuralTrainOptions& o, FitReport* report);
+
+// Style k's network of a body: the shared hidden layers and head k (outputs rows).
+Mlp NeuralHead(const NeuralBody& body, int k);
+
+// FitNeural from a body (o.pretrained is not read: the caller loaded `body`): the hidden layers
+// and input normalization are the body's, the output layer fresh; o.fine_tune says which layers
+// train. Throws InputError when the body does not fit the robot or o's inputs and context.
+NeuralCost FitNeuralFrom(const NeuralBody& body, std::shared_ptr<const RobotModel> robot,
+                         const std::vector<LabeledPair>& pairs, const NeuralTrainOptions& o,
+                         FitReport* report);
 
 // Fraction of the pairs (ties left out) that `score` orders as labelled (lower score preferred).
 double PreferenceAccuracy(const std::function<double(const WaypointStates&)>& score,

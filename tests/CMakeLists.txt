@@ -23,6 +23,7 @@ add_executable(stylecost_tests
   learn/trainer_test.cc learn/posterior_test.cc learn/query_selection_test.cc
   learn/registry_test.cc learn/toys/toy_cost_kind.cc learn/toys/toy_strategy.cc
   learn/kinds/trajectory_test.cc learn/styles_test.cc learn/train_config_test.cc learn/cost_kind_test.cc learn/label_log_test.cc
+  learn/pretrain_test.cc
   learn/runner/experiment_config_test.cc learn/runner/experiment_test.cc
   learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
   learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc

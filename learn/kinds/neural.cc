@@ -1,7 +1,9 @@
 #include "learn/kinds/neural.h"
 
+#include <optional>
 #include <random>
 
+#include "learn/pretrain.h"
 #include "learn/train_config.h"
 
 namespace stylecost {
@@ -29,6 +31,8 @@ class NeuralKind final : public LearnedCostKind {
     const int members = std::max(1, o.ensemble);
     std::mt19937_64 boot(in.seed);
     FitReport first;
+    std::optional<NeuralBody> body;
+    if (!NeuralOptions(o).pretrained.empty()) body = ReadNeuralBody(NeuralOptions(o).pretrained);
     std::vector<std::shared_ptr<const NeuralCost>> nets;
     for (int m = 0; m < members; ++m) {
       NeuralTrainOptions nn = NeuralOptions(o);
@@ -39,12 +43,18 @@ class NeuralKind final : public LearnedCostKind {
         for (auto& p : sample) p = in.pairs[pick(boot)];
       }
       FitReport r;
-      nets.push_back(std::make_shared<NeuralCost>(FitNeural(in.robot, sample, nn, &r)));
+      nets.push_back(
+          std::make_shared<NeuralCost>(body ? FitNeuralFrom(*body, in.robot, sample, nn, &r)
+                                            : FitNeural(in.robot, sample, nn, &r)));
       if (m == 0) first = r;
     }
     if (report) *report = first;
     StyleCost c = Make(o.style, std::make_shared<NeuralModel>(nets.front(), nets));
     if (members > 1) c.training["ensemble"] = members;
+    if (body)
+      c.training["pretrained"] = {{"body", NeuralOptions(o).pretrained},
+                                  {"styles", body->styles},
+                                  {"fine_tune", NeuralOptions(o).fine_tune}};
     return c;
   }
 

@@ -12,6 +12,8 @@
 #include "core/style_features.h"
 #include "core/trajectory.h"
 #include "learn/fnv.h"
+#include "learn/kinds/neural.h"
+#include "learn/pretrain.h"
 #include "learn/runner/config_io.h"
 #include "learn/style_cost.h"
 #include "learn/styles.h"
@@ -388,6 +390,34 @@ void ValidatePlanner(const YamlReader& r, const YAML::Node& root, const PlannerO
   r.Fail(at.IsDefined() ? at : root, "planner." + key, err.substr(err.find(':') + 2));
 }
 
+// neural.pretrained: relative to the experiment file; the body must load and read the network's
+// inputs and context.
+void CheckPretrainedBody(const YamlReader& r, TrainConfig* t) {
+  NeuralTrainOptions& n = NeuralOptions(*t);
+  if (n.pretrained.empty()) return;
+  YAML::Node at = r.root()["neural"];
+  if (at.IsMap() && at["pretrained"].IsDefined()) at = at["pretrained"];
+  fs::path p(n.pretrained);
+  if (p.is_relative()) p = fs::path(r.path()).parent_path() / p;
+  n.pretrained = p.lexically_normal().string();
+  NeuralBody body;
+  try {
+    body = ReadNeuralBody(n.pretrained);
+  } catch (const InputError& e) {
+    r.Fail(at, "neural.pretrained", e.what());
+  }
+  if (body.inputs != n.inputs)
+    r.Fail(at, "neural.pretrained",
+           n.pretrained + " reads the '" + body.inputs + "' inputs; neural.inputs is '" + n.inputs +
+               "'");
+  if (body.context != n.context)
+    r.Fail(at, "neural.pretrained",
+           n.pretrained + " reads " + std::to_string(body.context) +
+               " waypoints per input; neural.context is " + std::to_string(n.context));
+  if (n.differences)
+    r.Fail(at, "neural.differences", "a pretrained body reads the inputs as they are; set false");
+}
+
 }  // namespace
 
 std::string ExperimentConfig::StrategyOf(const std::string& kind) const {
@@ -429,6 +459,7 @@ ExperimentConfig LoadExperiment(const YamlReader& r) {
   in.Finish();
   if (const std::string e = NameError(c.name, NameKind::kDirectory); !e.empty()) in.Fail("name", e);
   ValidatePlanner(r, r.root(), c.planner);
+  CheckPretrainedBody(r, &c.train);
   // What each job's kind and strategy need (an ensemble for active neural queries, pools of
   // at least 2 motions per instance, at most 10 queries per active batch).
   for (const std::string& kind : c.LearnedCosts()) {

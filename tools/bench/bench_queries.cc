@@ -22,11 +22,13 @@
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"
+#include "learn/pretrain.h"
 #include "learn/raters.h"
 #include "learn/runner/job_pool.h"
 #include "learn/styles.h"
 #include "learn/trainer.h"
 #include "tasks/task.h"
+#include "tools/bench/bench_pools.h"
 #include "tools/cli/command_util.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/report_script.h"
@@ -40,40 +42,16 @@ namespace {
 
 const std::vector<std::string> kTasks{"carry", "place", "handover"};
 
+// OUT/bodies/INPUTS-for-STYLE.json: the body a "+pretrained" learner of `style` starts from.
+std::string BodyPath(const BenchQueriesArgs& a, const std::string& inputs,
+                     const std::string& style) {
+  return a.out + "/bodies/" + inputs + "-for-" + style + ".json";
+}
+
 std::vector<std::string> SettingFeatures(const std::string& s) {
   if (s == "happy_sad") return {"radius", "height", "orientation"};
   if (s == "hesitant") return {"radius", "height", "orientation", "velocity"};
   throw InputError("--settings: expected happy_sad or hesitant, got '" + s + "'");
-}
-
-// The paper's queries on every listed instance of the scenes (`train`): x0 under SSD and `vars`
-// variations, executed; their states, and the pairs (QueryPairs) as indices into them.
-std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& scenes, int vars,
-                                            uint64_t seed, std::vector<std::pair<int, int>>* pairs,
-                                            std::vector<TrackedMotion>* tracked) {
-  std::mt19937_64 rng(seed);
-  std::vector<WaypointStates> states;
-  for (const TrainingScene& sc : scenes) {
-    const Eigen::Vector3d base = sc.model->world().robot.base_position;
-    for (const Instance& inst : sc.train) {
-      Trajectory x0;
-      const SolveResult r = sc.planner->Plan(PlanningCost(nullptr, 1), inst.start, inst.goal, 10,
-                                             3.0, inst.name, &x0);
-      if (!r.ok()) continue;
-      const int first = static_cast<int>(states.size());
-      std::vector<Eigen::MatrixXd> m{x0.waypoints};
-      for (auto& v : Variations(x0.waypoints, vars, sc.planner.get(), QueryOptions{}, &rng))
-        m.push_back(v);
-      for (const auto& w : m) {
-        TrackedMotion t = Execute(*sc.model, Trajectory{w, 3.0});
-        states.push_back(TrackedStates(t, base));
-        if (tracked) tracked->push_back(std::move(t));
-      }
-      for (const auto& [i, j] : QueryPairs(static_cast<int>(m.size()) - 1))
-        pairs->push_back({first + i, first + j});
-    }
-  }
-  return states;
 }
 
 struct Calibration {
@@ -197,6 +175,7 @@ json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
   c = a.base;  // the shared options; then this run's
   c.style = style;
   learner.Apply(&c);
+  if (learner.pretrained) NeuralOptions(c).pretrained = BodyPath(a, NeuralOptions(c).inputs, style);
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
   c.model_seed = s ^ 0x9e37ULL;
@@ -227,6 +206,7 @@ json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
           {"setting", run.setting},
           {"kind", learner.kind},
           {"inputs", learner.kind == "neural" ? NeuralOptions(c).inputs : ""},
+          {"pretrained", NeuralOptions(c).pretrained},
           {"strategy", run.strategy},
           {"seed", run.seed},
           {"heldout_pairs", hp.size()},
@@ -252,9 +232,16 @@ double At(const json& curve, int labels, const char* key) {
 
 }  // namespace
 
-Learner ParseLearner(const std::string& s, const char* flag) {
+Learner ParseLearner(const std::string& spec, const char* flag) {
+  const std::string suffix = "+pretrained";
+  const bool pre = spec.size() > suffix.size() &&
+                   spec.compare(spec.size() - suffix.size(), suffix.size(), suffix) == 0;
+  const std::string s = pre ? spec.substr(0, spec.size() - suffix.size()) : spec;
   const size_t colon = s.find(':');
-  Learner l{s.substr(0, colon), colon == std::string::npos ? "" : s.substr(colon + 1)};
+  Learner l{s.substr(0, colon), colon == std::string::npos ? "" : s.substr(colon + 1), pre};
+  if (pre && l.kind != "neural")
+    throw InputError(std::string(flag) + ": only neural learners start from a pretrained body (" +
+                     "neural+pretrained, neural:motion+pretrained), got '" + spec + "'");
   if (!FindCostKind(l.kind))
     throw InputError(std::string(flag) + ": expected a cost kind (" + CostKindList() +
                      ") or neural:paper / neural:motion, got '" + s + "'");
@@ -270,6 +257,59 @@ void Learner::Apply(TrainConfig* c) const {
   c->kind = kind;
   if (!inputs.empty()) NeuralOptions(*c).inputs = inputs;
 }
+
+namespace {
+
+// Pretrains the bodies the runs need (each style's from the other pretrain styles), once.
+void PrepareBodies(const BenchQueriesArgs& a, const std::vector<std::string>& styles) {
+  std::vector<std::pair<std::string, std::string>> need;  // inputs, style
+  for (const std::string& spec : a.learners) {
+    const Learner l = ParseLearner(spec, "--learners");
+    if (!l.pretrained) continue;
+    TrainConfig c = a.base;
+    l.Apply(&c);
+    for (const std::string& s : styles)
+      if (!PathExists(BodyPath(a, NeuralOptions(c).inputs, s)))
+        need.push_back({NeuralOptions(c).inputs, s});
+  }
+  if (need.empty()) return;
+  for (const std::string& s : a.pretrain_styles)
+    if (!HasBuiltinRater(s))
+      throw InputError("--pretrain-styles: expected built-in styles, got '" + s + "'");
+  std::printf("pretraining %zu bodies on %d simulated labels a style...\n", need.size(),
+              a.pretrain_labels);
+  std::fflush(stdout);
+  const auto labels =
+      SimulatedStyleLabels(a.pretrain_styles, a.pretrain_labels, a.seed ^ 0xb0d1ULL);
+  const auto robot = std::make_shared<RobotModel>(
+      LoadTrainingScenes({"carry"}, {}, PlannerOptions{}, a.seed).front().model->world().robot);
+  MakeDirectories(a.out + "/bodies");
+  for (const auto& [inputs, style] : need) {
+    std::vector<std::pair<std::string, std::vector<LabeledPair>>> others;
+    for (const auto& l : labels)
+      if (l.first != style) others.push_back(l);
+    if (others.empty())
+      throw InputError("--pretrain-styles: no style other than '" + style + "' to pretrain on");
+    NeuralTrainOptions o = NeuralOptions(a.base);
+    o.inputs = inputs;
+    o.pretrained.clear();
+    o.steps = a.pretrain_steps;
+    o.seed = Fnv1a(a.seed, "body/" + inputs + "/" + style);
+    FitReport r;
+    const NeuralBody body = PretrainNeural(robot, others, o, &r);
+    json about = {{"pretrain_labels", a.pretrain_labels},
+                  {"steps", o.steps},
+                  {"seed", o.seed},
+                  {"loss", r.loss}};
+    WriteNeuralBody(body, BodyPath(a, inputs, style), about);
+    std::printf("  %s: %s inputs, styles", BodyPath(a, inputs, style).c_str(), inputs.c_str());
+    for (const auto& s : body.styles) std::printf(" %s", s.c_str());
+    std::printf("; %s\n", r.Describe().c_str());
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
 
 int RunBenchQueries(const BenchQueriesArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -347,6 +387,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
           runs.push_back(
               {tag + "-" + style + "-" + q + "-" + std::to_string(i), learner + "/" + style, q, i});
         }
+  if (a.neural_seeds > 0) PrepareBodies(a, styles);
   std::vector<PoolJob> jobs;
   std::vector<size_t> todo;
   for (size_t i = 0; i < runs.size(); ++i)
@@ -495,8 +536,19 @@ Subcommand AddBenchQueries(CLI::App* app) {
   bqs->add_option("--neural-strategies", bq->neural_strategies, "Neural query strategies")
       ->delimiter(',');
   bqs->add_option("--learners", bq->learners,
-                  "Held-out learners side by side: cost kinds, or neural:paper, neural:motion")
+                  "Held-out learners side by side: cost kinds, or neural:paper, neural:motion; "
+                  "+pretrained: from a body of the other styles (neural:motion+pretrained)")
       ->delimiter(',');
+  bqs->add_option("--pretrain-styles", bq->pretrain_styles,
+                  "Learners ...+pretrained: the styles a body is pretrained on (minus the one "
+                  "learned)")
+      ->delimiter(',');
+  bqs->add_option("--pretrain-labels", bq->pretrain_labels,
+                  "Learners ...+pretrained: simulated labels per pretraining style")
+      ->check(CLI::Range(8, 100000));
+  bqs->add_option("--pretrain-steps", bq->pretrain_steps,
+                  "Learners ...+pretrained: Adam steps of each body")
+      ->check(CLI::Range(1, 1000000));
   bqs->add_option("--neural-styles", bq->neural_styles,
                   "Built-in styles the learners are held out on (default: all)")
       ->delimiter(',');

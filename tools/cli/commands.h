@@ -140,6 +140,7 @@ int RunBenchLearn(const BenchLearnArgs& a);
 // "neural:paper" / "neural:motion" (the network with those inputs). InputError naming `flag`.
 struct Learner {
   std::string kind, inputs;
+  bool pretrained = false;  // "+pretrained": the network starts from a body of the other styles
   void Apply(TrainConfig* c) const;  // sets the kind (and the network's inputs)
 };
 Learner ParseLearner(const std::string& s, const char* flag);
@@ -160,6 +161,11 @@ struct BenchQueriesArgs {
   // "neural:paper" / "neural:motion" (the network with those inputs; plain "neural": --inputs).
   std::vector<std::string> learners{"neural"};
   std::vector<std::string> neural_styles;  // empty: every built-in style
+  // Learners "...+pretrained" (neural only): each style's network starts from a body pretrained on
+  // these styles' simulated labels except its own (pretrain_labels pairs each; OUT/bodies/).
+  std::vector<std::string> pretrain_styles{"happy", "sad", "hesitant", "nervous"};
+  int pretrain_labels = 256;
+  int pretrain_steps = 2000;  // Adam steps of each body (the runs' own: --nn-steps)
   // What every run trains with (active pools, the featurized prior, the networks; flags from
   // TrainConfig's fields); each run sets its style, kind, features, labels, strategy and seeds.
   TrainConfig base;

@@ -37,6 +37,7 @@ Subcommand AddCheckModel(CLI::App* app);
 Subcommand AddSimulate(CLI::App* app);
 Subcommand AddRender(CLI::App* app);
 Subcommand AddTrain(CLI::App* app);
+Subcommand AddPretrain(CLI::App* app);
 Subcommand AddRun(CLI::App* app);
 Subcommand AddLabel(CLI::App* app);
 Subcommand AddStudy(CLI::App* app);
