@@ -94,7 +94,7 @@ NeuralBody ReadNeuralBody(const std::string& path) {
                            std::to_string(sizes.back()) + ") over the " +
                            std::to_string(b.styles.size()) + " styles");
   b.outputs = outputs.get<int>();
-  if (in.Has("pairs")) {
+  if (in.Has("pairs") && !(in.Get("pairs").is_array() && in.Get("pairs").empty())) {
     const auto& p = in.Get("pairs");
     if (!p.is_array() || p.size() != b.styles.size())
       in.Fail("pairs", "expected one pair count per style");

@@ -3,6 +3,7 @@
 #include <optional>
 #include <random>
 
+#include "core/error.h"
 #include "learn/pretrain.h"
 #include "learn/train_config.h"
 
@@ -22,6 +23,25 @@ class NeuralKind final : public LearnedCostKind {
       return "ensemble: " + o.StrategyName() +
              " queries for the neural cost need an ensemble of at least 2 networks, got " +
              std::to_string(o.ensemble);
+    // A body that cannot be used fails now, not after the first batch's labels.
+    const NeuralTrainOptions& n = NeuralOptions(o);
+    if (!n.pretrained.empty()) {
+      NeuralBody body;
+      try {
+        body = ReadNeuralBody(n.pretrained);
+      } catch (const InputError& e) {
+        return std::string("neural.pretrained: ") + e.what();
+      }
+      if (body.inputs != n.inputs)
+        return "neural.pretrained: " + n.pretrained + " reads the '" + body.inputs +
+               "' inputs, the network's are '" + n.inputs + "' (neural.inputs)";
+      if (body.context != n.context)
+        return "neural.pretrained: " + n.pretrained + " reads " + std::to_string(body.context) +
+               " waypoints per input, the network " + std::to_string(n.context) +
+               " (neural.context)";
+      if (n.differences)
+        return "neural.differences: a pretrained body reads the inputs as they are; set false";
+    }
     return "";
   }
 

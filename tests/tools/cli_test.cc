@@ -300,3 +300,64 @@ TEST_CASE("stylecost train --queries, and bench-queries writes its figures") {
   CHECK_THAT(r.out, Catch::Contains("4 runs (4 done before)"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("stylecost pretrain learns a body from label logs that train starts from") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_pretrain_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  for (const char* style : {"happy", "sad"}) {
+    const Run r = Sh(std::string("train --style ") + style +
+                     " --cost nn --labels 6 --batch 3 --steps 30 --tasks handover -o " + d + "/" +
+                     style + ".json");
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+  }
+  const std::string body = d + "/body.json";
+  Run r = Sh("pretrain " + d + "/happy.json.labels.jsonl " + d +
+             "/sad.json.labels.jsonl --neural-steps 100 -o " + body);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out,
+             Catch::Contains("6 answered pairs") && Catch::Contains("use it as neural.pretrained"));
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(body));
+  CHECK(b["format"] == "stylecost-neural-body");
+  CHECK(b["styles"] == nlohmann::json({"happy", "sad"}));
+  CHECK(b["pairs"] == nlohmann::json({6, 6}));
+  CHECK(b["layers"] == nlohmann::json({21, 42, 21, 42}));
+  // A new style's network starts from it: its hidden layers are the body's, bit for bit.
+  const std::string cost = d + "/hesitant.json";
+  r =
+      Sh("train --style hesitant --cost nn --labels 3 --batch 3 --steps 30 --tasks handover "
+         "--neural-pretrained " +
+         body + " -o " + cost);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const nlohmann::json c = nlohmann::json::parse(ReadFile(cost));
+  CHECK(c["training"]["pretrained"]["styles"] == nlohmann::json({"happy", "sad"}));
+  const size_t hidden = 21 * 42 + 42 + 42 * 21 + 21;  // the hidden layers' parameters come first
+  REQUIRE(c["params"].size() > hidden);
+  bool same = true;
+  for (size_t i = 0; i < hidden; ++i) same = same && c["params"][i] == b["params"][i];
+  CHECK(same);
+  CHECK(c["input_mean"] == b["input_mean"]);
+  // Bad requests: exit 2, the file and what was wrong, before any label is asked.
+  r = Sh("pretrain " + d + "/missing.jsonl -o " + d + "/b2.json");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("missing.jsonl: no such label log"));
+  CHECK_FALSE(fs::exists(d + "/b2.json"));
+  r = Sh("pretrain " + d + "/happy.json.labels.jsonl --styles nervous -o " + d + "/b2.json");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("no answered query of style 'nervous'"));
+  for (const auto& [flags, what] : std::vector<std::pair<std::string, std::string>>{
+           {"--neural-pretrained " + cost, "format: expected \"stylecost-neural-body\""},
+           {"--neural-pretrained " + body + " --neural-inputs motion", "reads the 'paper' inputs"},
+           {"--neural-pretrained " + d + "/nothing.json", "nothing.json"}}) {
+    r = Sh("train --style nervous --cost nn --labels 3 --tasks handover " + flags + " -o " + d +
+           "/n.json");
+    INFO(r.out);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains("--neural-pretrained: ") && Catch::Contains(what));
+    CHECK_FALSE(fs::exists(d + "/n.json.labels.jsonl"));
+  }
+}

@@ -11,6 +11,8 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "learn/kinds/neural.h"
+#include "learn/pretrain.h"
 #include "learn/runner/experiment.h"
 #include "learn/trainer.h"
 #include "tests/learn/runner/experiment_test_util.h"
@@ -174,4 +176,38 @@ TEST_CASE("experiment files: the resolved configuration is itself an experiment 
     CHECK(ToJson(back) == ToJson(c));
     CHECK(Fingerprint(back) == Fingerprint(c));
   }
+}
+
+TEST_CASE("experiment files: neural.pretrained is relative to the file and checked at its line") {
+  const fs::path d = test::TempDir("stylecost_experiment_pretrained");
+  fs::create_directories(d / "bodies");
+  NeuralBody b;
+  b.net = Mlp({21, 42, 21, 42}, 1);
+  b.outputs = 21;
+  b.styles = {"happy", "sad"};
+  b.input_mean = Eigen::VectorXd::Zero(21);
+  b.input_scale = Eigen::VectorXd::Ones(21);
+  WriteNeuralBody(b, (d / "bodies" / "b.json").string(), {});
+  const std::string with =
+      Replace(kSmall, "seed: 3", "seed: 3\nneural:\n  pretrained: bodies/b.json");
+  const ExperimentConfig c = LoadExperiment(test::WriteText(d, "pre.yaml", with));
+  CHECK(NeuralOptions(c.train).pretrained == (d / "bodies" / "b.json").lexically_normal().string());
+  CHECK(NeuralOptions(TrainConfigFor(c, 0, "neural")).pretrained ==
+        NeuralOptions(c.train).pretrained);
+  const auto error = [&](const std::string& text) {
+    try {
+      LoadExperiment(test::WriteText(d, "bad.yaml", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(error(Replace(with, "bodies/b.json", "bodies/none.json")),
+             Catch::Contains("bad.yaml:4: neural.pretrained: ") &&
+                 Catch::Contains("none.json: file not found"));
+  CHECK_THAT(error(Replace(with, "pretrained:", "inputs: motion\n  pretrained:")),
+             Catch::Contains("bad.yaml:5: neural.pretrained: ") &&
+                 Catch::Contains("reads the 'paper' inputs; neural.inputs is 'motion'"));
+  CHECK_THAT(error(Replace(with, "pretrained:", "fine_tune: some\n  pretrained:")),
+             Catch::Contains("bad.yaml:4: neural.fine_tune: expected one of head, all"));
 }
