@@ -39,26 +39,29 @@ std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& sc
   return states;
 }
 
-std::vector<std::pair<std::string, std::vector<LabeledPair>>> SimulatedStyleLabels(
-    const std::vector<std::string>& styles, int labels, uint64_t seed) {
+LabelPool TrainingLabelPool(int labels, uint64_t seed) {
   const auto scenes =
       LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, seed);
   size_t instances = 0;
   for (const TrainingScene& sc : scenes) instances += sc.train.size();
   const int vars = std::max<int>(1, std::ceil(labels / std::max<double>(1, instances)));
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<TrackedMotion> tracked;
-  const auto states = PaperPoolStates(scenes, vars, seed ^ 0x9e7aULL, &pairs, &tracked);
+  LabelPool pool;
+  pool.states = PaperPoolStates(scenes, vars, seed ^ 0x9e7aULL, &pool.pairs, &pool.tracked);
+  if (static_cast<int>(pool.pairs.size()) > labels) pool.pairs.resize(labels);
+  return pool;
+}
+
+std::vector<std::pair<std::string, std::vector<LabeledPair>>> SimulatedStyleLabels(
+    const LabelPool& pool, const std::vector<std::string>& styles, uint64_t seed) {
   std::vector<std::pair<std::string, std::vector<LabeledPair>>> out;
   for (const std::string& style : styles) {
     const SimulatedRater rater(style, 5, 0.05, seed);
     std::mt19937_64 rng(seed ^ std::hash<std::string>()(style));
     std::uniform_real_distribution<double> u(0, 1);
     std::vector<LabeledPair> ps;
-    for (const auto& [i, j] : pairs) {
-      if (static_cast<int>(ps.size()) >= labels) break;
-      const bool a = u(rng) < rater.ProbabilityA(tracked[i], tracked[j]);
-      ps.push_back({states[i], states[j], a ? Choice::kA : Choice::kB});
+    for (const auto& [i, j] : pool.pairs) {
+      const bool a = u(rng) < rater.ProbabilityA(pool.tracked[i], pool.tracked[j]);
+      ps.push_back({pool.states[i], pool.states[j], a ? Choice::kA : Choice::kB});
     }
     out.push_back({style, std::move(ps)});
   }

@@ -18,10 +18,17 @@ std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& sc
                                             uint64_t seed, std::vector<std::pair<int, int>>* pairs,
                                             std::vector<TrackedMotion>* tracked);
 
-// Each style's answers to one pool of the paper's queries on the training instances (about
-// `labels` pairs), from the built-in simulated rater of that style (beta 5, lapse 0.05, as the
-// benchmark's learners get): what a lab that has labelled other styles holds.
+// One pool of the paper's queries on the training instances (about `labels` pairs), executed.
+struct LabelPool {
+  std::vector<WaypointStates> states;
+  std::vector<TrackedMotion> tracked;
+  std::vector<std::pair<int, int>> pairs;
+};
+LabelPool TrainingLabelPool(int labels, uint64_t seed);
+
+// Each style's answers to the pool from its built-in simulated rater (beta 5, lapse 0.05, as the
+// benchmark's learners get), drawn from `seed`: what a lab that has labelled other styles holds.
 std::vector<std::pair<std::string, std::vector<LabeledPair>>> SimulatedStyleLabels(
-    const std::vector<std::string>& styles, int labels, uint64_t seed);
+    const LabelPool& pool, const std::vector<std::string>& styles, uint64_t seed);
 
 }  // namespace stylecost

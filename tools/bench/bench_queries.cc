@@ -42,10 +42,11 @@ namespace {
 
 const std::vector<std::string> kTasks{"carry", "place", "handover"};
 
-// OUT/bodies/INPUTS-for-STYLE.json: the body a "+pretrained" learner of `style` starts from.
-std::string BodyPath(const BenchQueriesArgs& a, const std::string& inputs,
-                     const std::string& style) {
-  return a.out + "/bodies/" + inputs + "-for-" + style + ".json";
+// OUT/bodies/INPUTS-for-STYLE-SEED.json: the body a "+pretrained" learner of `style` starts from
+// in run `seed` (each run its own body, from its own draw of the other styles' answers).
+std::string BodyPath(const BenchQueriesArgs& a, const std::string& inputs, const std::string& style,
+                     int seed) {
+  return a.out + "/bodies/" + inputs + "-for-" + style + "-" + std::to_string(seed) + ".json";
 }
 
 std::vector<std::string> SettingFeatures(const std::string& s) {
@@ -175,7 +176,8 @@ json LearnerRun(const BenchQueriesArgs& a, const Run& run) {
   c = a.base;  // the shared options; then this run's
   c.style = style;
   learner.Apply(&c);
-  if (learner.pretrained) NeuralOptions(c).pretrained = BodyPath(a, NeuralOptions(c).inputs, style);
+  if (learner.pretrained)
+    NeuralOptions(c).pretrained = BodyPath(a, NeuralOptions(c).inputs, style, run.seed);
   c.labels = *std::max_element(a.neural_budgets.begin(), a.neural_budgets.end());
   c.seed = s;
   c.model_seed = s ^ 0x9e37ULL;
@@ -262,51 +264,70 @@ namespace {
 
 // Pretrains the bodies the runs need (each style's from the other pretrain styles), once.
 void PrepareBodies(const BenchQueriesArgs& a, const std::vector<std::string>& styles) {
-  std::vector<std::pair<std::string, std::string>> need;  // inputs, style
+  struct Need {
+    std::string inputs, style;
+    int seed;
+  };
+  std::vector<Need> need;
   for (const std::string& spec : a.learners) {
     const Learner l = ParseLearner(spec, "--learners");
     if (!l.pretrained) continue;
     TrainConfig c = a.base;
     l.Apply(&c);
     for (const std::string& s : styles)
-      if (!PathExists(BodyPath(a, NeuralOptions(c).inputs, s)))
-        need.push_back({NeuralOptions(c).inputs, s});
+      for (int i = 0; i < a.neural_seeds; ++i)
+        if (!PathExists(BodyPath(a, NeuralOptions(c).inputs, s, i)))
+          need.push_back({NeuralOptions(c).inputs, s, i});
   }
   if (need.empty()) return;
   for (const std::string& s : a.pretrain_styles)
     if (!HasBuiltinRater(s))
       throw InputError("--pretrain-styles: expected built-in styles, got '" + s + "'");
+  for (const Need& n : need)
+    if (std::all_of(a.pretrain_styles.begin(), a.pretrain_styles.end(),
+                    [&](const std::string& s) { return s == n.style; }))
+      throw InputError("--pretrain-styles: no style other than '" + n.style + "' to pretrain on");
   std::printf("pretraining %zu bodies on %d simulated labels a style...\n", need.size(),
               a.pretrain_labels);
   std::fflush(stdout);
-  const auto labels =
-      SimulatedStyleLabels(a.pretrain_styles, a.pretrain_labels, a.seed ^ 0xb0d1ULL);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LabelPool pool = TrainingLabelPool(a.pretrain_labels, a.seed ^ 0xb0d1ULL);
   const auto robot = std::make_shared<RobotModel>(
       LoadTrainingScenes({"carry"}, {}, PlannerOptions{}, a.seed).front().model->world().robot);
   MakeDirectories(a.out + "/bodies");
-  for (const auto& [inputs, style] : need) {
-    std::vector<std::pair<std::string, std::vector<LabeledPair>>> others;
-    for (const auto& l : labels)
-      if (l.first != style) others.push_back(l);
-    if (others.empty())
-      throw InputError("--pretrain-styles: no style other than '" + style + "' to pretrain on");
-    NeuralTrainOptions o = NeuralOptions(a.base);
-    o.inputs = inputs;
-    o.pretrained.clear();
-    o.steps = a.pretrain_steps;
-    o.seed = Fnv1a(a.seed, "body/" + inputs + "/" + style);
-    FitReport r;
-    const NeuralBody body = PretrainNeural(robot, others, o, &r);
-    json about = {{"pretrain_labels", a.pretrain_labels},
-                  {"steps", o.steps},
-                  {"seed", o.seed},
-                  {"loss", r.loss}};
-    WriteNeuralBody(body, BodyPath(a, inputs, style), about);
-    std::printf("  %s: %s inputs, styles", BodyPath(a, inputs, style).c_str(), inputs.c_str());
-    for (const auto& s : body.styles) std::printf(" %s", s.c_str());
-    std::printf("; %s\n", r.Describe().c_str());
-    std::fflush(stdout);
-  }
+  std::vector<PoolJob> jobs;
+  for (size_t k = 0; k < need.size(); ++k)
+    jobs.push_back({std::to_string(k), BodyPath(a, need[k].inputs, need[k].style, need[k].seed)});
+  JobPoolOptions po;
+  po.parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  po.error_file = [&](const std::string& key) { return a.out + "/bodies/" + key + ".error"; };
+  RunJobPool(
+      jobs,
+      [&](size_t k) {
+        const Need& n = need[k];
+        std::vector<std::string> others;
+        for (const std::string& s : a.pretrain_styles)
+          if (s != n.style) others.push_back(s);
+        const uint64_t seed = Fnv1a(a.seed, "body/" + std::to_string(n.seed));
+        NeuralTrainOptions o = NeuralOptions(a.base);
+        o.inputs = n.inputs;
+        o.pretrained.clear();
+        o.steps = a.pretrain_steps;
+        o.seed = seed;
+        FitReport r;
+        const NeuralBody body =
+            PretrainNeural(robot, SimulatedStyleLabels(pool, others, seed), o, &r);
+        WriteNeuralBody(body, BodyPath(a, n.inputs, n.style, n.seed),
+                        {{"pretrain_labels", pool.pairs.size()},
+                         {"steps", o.steps},
+                         {"seed", seed},
+                         {"loss", r.loss},
+                         {"training_accuracy", r.accuracy}});
+      },
+      po);
+  std::printf("  %zu bodies in %s/bodies (%.0f s)\n", need.size(), a.out.c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::fflush(stdout);
 }
 
 }  // namespace
