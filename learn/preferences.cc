@@ -438,22 +438,25 @@ NeuralBody PretrainNeural(std::shared_ptr<const RobotModel> robot,
   return body;
 }
 
+std::string BodyMismatch(const NeuralBody& body, const NeuralTrainOptions& o) {
+  if (o.inputs != body.inputs)
+    return "the body reads the '" + body.inputs + "' inputs; neural.inputs is '" + o.inputs + "'";
+  if (o.context != body.context)
+    return "the body reads " + std::to_string(body.context) +
+           " waypoints per input; neural.context is " + std::to_string(o.context);
+  if (o.differences)
+    return "the body reads the inputs as they are; neural.differences must be false";
+  return "";
+}
+
 NeuralCost FitNeuralFrom(const NeuralBody& body, std::shared_ptr<const RobotModel> robot,
                          const std::vector<LabeledPair>& pairs, const NeuralTrainOptions& o,
                          FitReport* report) {
   const auto t0 = std::chrono::steady_clock::now();
   if (pairs.empty()) throw std::invalid_argument("FitNeuralFrom: no pairs");
   CheckNeuralOptions(o);
-  if (o.inputs != body.inputs)
-    throw InputError("neural.inputs: the pretrained body reads the '" + body.inputs +
-                     "' inputs, got '" + o.inputs + "'");
-  if (o.context != body.context)
-    throw InputError("neural.context: the pretrained body reads " + std::to_string(body.context) +
-                     " waypoints per input, got " + std::to_string(o.context));
-  if (o.differences)
-    throw InputError(
-        "neural.differences: a pretrained body's first layer reads the inputs as they are; set "
-        "differences false");
+  if (const std::string e = BodyMismatch(body, o); !e.empty())
+    throw InputError("neural.pretrained: " + e);
   if (o.fine_tune != "head" && o.fine_tune != "all")
     throw InputError("neural.fine_tune: expected head or all, got '" + o.fine_tune + "'");
   const int nin = NeuralInputSize(robot->dof(), o.context, o.motion());

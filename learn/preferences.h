@@ -142,6 +142,10 @@ NeuralBody PretrainNeural(std::shared_ptr<const RobotModel> robot,
 // Style k's network of a body: the shared hidden layers and head k (outputs rows).
 Mlp NeuralHead(const NeuralBody& body, int k);
 
+// "" when a network with options o can start from the body, else what does not fit ("the body
+// reads the 'paper' inputs; neural.inputs is 'motion'").
+std::string BodyMismatch(const NeuralBody& body, const NeuralTrainOptions& o);
+
 // FitNeural from a body (o.pretrained is not read: the caller loaded `body`): the hidden layers
 // and input normalization are the body's, the output layer fresh; o.fine_tune says which layers
 // train. Throws InputError when the body does not fit the robot or o's inputs and context.

@@ -32,15 +32,8 @@ class NeuralKind final : public LearnedCostKind {
       } catch (const InputError& e) {
         return std::string("neural.pretrained: ") + e.what();
       }
-      if (body.inputs != n.inputs)
-        return "neural.pretrained: " + n.pretrained + " reads the '" + body.inputs +
-               "' inputs, the network's are '" + n.inputs + "' (neural.inputs)";
-      if (body.context != n.context)
-        return "neural.pretrained: " + n.pretrained + " reads " + std::to_string(body.context) +
-               " waypoints per input, the network " + std::to_string(n.context) +
-               " (neural.context)";
-      if (n.differences)
-        return "neural.differences: a pretrained body reads the inputs as they are; set false";
+      if (const std::string e = BodyMismatch(body, n); !e.empty())
+        return "neural.pretrained: " + n.pretrained + ": " + e;
     }
     return "";
   }

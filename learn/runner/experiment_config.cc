@@ -3,11 +3,13 @@
 #include "learn/runner/experiment_config.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/names.h"
 #include "core/style_features.h"
 #include "core/trajectory.h"
@@ -406,16 +408,8 @@ void CheckPretrainedBody(const YamlReader& r, TrainConfig* t) {
   } catch (const InputError& e) {
     r.Fail(at, "neural.pretrained", e.what());
   }
-  if (body.inputs != n.inputs)
-    r.Fail(at, "neural.pretrained",
-           n.pretrained + " reads the '" + body.inputs + "' inputs; neural.inputs is '" + n.inputs +
-               "'");
-  if (body.context != n.context)
-    r.Fail(at, "neural.pretrained",
-           n.pretrained + " reads " + std::to_string(body.context) +
-               " waypoints per input; neural.context is " + std::to_string(n.context));
-  if (n.differences)
-    r.Fail(at, "neural.differences", "a pretrained body reads the inputs as they are; set false");
+  if (const std::string e = BodyMismatch(body, n); !e.empty())
+    r.Fail(at, "neural.pretrained", n.pretrained + ": " + e);
 }
 
 }  // namespace
@@ -484,11 +478,22 @@ json ToJson(const ExperimentConfig& config) {
   return out.json();
 }
 
+std::string PretrainedBodyHash(const ExperimentConfig& c) {
+  const std::string& body = NeuralOptions(c.train).pretrained;
+  if (body.empty() || !PathExists(body)) return "";
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(Fnv1a(0, ReadFile(body))));
+  return hex;
+}
+
 std::string Fingerprint(const ExperimentConfig& c) {
   json j = ToJson(c);
   j.erase("jobs");
   j["output"].erase("dir");
   j.erase("video");
+  // A resumed run whose body file changed is another run.
+  if (const std::string h = PretrainedBodyHash(c); !h.empty()) j["neural_body_fnv1a"] = h;
   return j.dump();
 }
 

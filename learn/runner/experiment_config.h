@@ -119,8 +119,11 @@ ExperimentConfig LoadExperiment(const YamlReader& r);
 // records it: itself a valid experiment file (JSON is YAML) with the same fingerprint.
 nlohmann::json ToJson(const ExperimentConfig& c);
 
+// FNV-1a of neural.pretrained's file (16 hex digits), "" without one: the manifest records it.
+std::string PretrainedBodyHash(const ExperimentConfig& c);
+
 // The configuration that decides the results (ToJson without jobs, video and output
-// directory): what a resumed run must share with the first.
+// directory; the pretrained body's hash): what a resumed run must share with the first.
 std::string Fingerprint(const ExperimentConfig& c);
 
 }  // namespace stylecost

@@ -10,6 +10,7 @@
 
 #include "core/file_util.h"
 #include "core/process.h"
+#include "learn/kinds/neural.h"
 
 namespace stylecost {
 namespace {
@@ -47,6 +48,8 @@ void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestS
   m["config"] = ToJson(c);
   m["config"]["output"]["dir"] = run.dir();
   m["fingerprint"] = Fingerprint(c);
+  if (const std::string h = PretrainedBodyHash(c); !h.empty())
+    m["neural_body"] = {{"path", NeuralOptions(c.train).pretrained}, {"fnv1a", h}};
   m["seed"] = c.seed;
   m["started"] = s.started;
   if (s.status != "running") m["finished"] = Iso8601Now();

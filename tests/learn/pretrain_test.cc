@@ -100,16 +100,18 @@ TEST_CASE("A head-only fine-tune from a body keeps its hidden layers and learns 
   // A body that does not fit the options.
   NeuralTrainOptions bad;
   bad.inputs = "motion";
-  CHECK_THROWS_WITH(FitNeuralFrom(body, robot, train, bad, nullptr),
-                    Catch::Contains("neural.inputs: the pretrained body reads the 'paper' inputs"));
+  CHECK_THROWS_WITH(
+      FitNeuralFrom(body, robot, train, bad, nullptr),
+      Catch::Contains(
+          "neural.pretrained: the body reads the 'paper' inputs; neural.inputs is 'motion'"));
   bad = NeuralTrainOptions{};
   bad.context = 3;
   CHECK_THROWS_WITH(FitNeuralFrom(body, robot, train, bad, nullptr),
-                    Catch::Contains("neural.context"));
+                    Catch::Contains("neural.context is 3"));
   bad = NeuralTrainOptions{};
   bad.differences = true;
   CHECK_THROWS_WITH(FitNeuralFrom(body, robot, train, bad, nullptr),
-                    Catch::Contains("neural.differences"));
+                    Catch::Contains("neural.differences must be false"));
 }
 
 TEST_CASE("A body file round-trips and bad body files name the file and field") {

@@ -194,6 +194,12 @@ TEST_CASE("experiment files: neural.pretrained is relative to the file and check
   CHECK(NeuralOptions(c.train).pretrained == (d / "bodies" / "b.json").lexically_normal().string());
   CHECK(NeuralOptions(TrainConfigFor(c, 0, "neural")).pretrained ==
         NeuralOptions(c.train).pretrained);
+  // The body's bytes are part of the configuration: a resumed run with another body is refused.
+  const std::string before = Fingerprint(c);
+  CHECK(PretrainedBodyHash(c).size() == 16);
+  b.net = Mlp({21, 42, 21, 42}, 2);
+  WriteNeuralBody(b, (d / "bodies" / "b.json").string(), {});
+  CHECK(Fingerprint(c) != before);
   const auto error = [&](const std::string& text) {
     try {
       LoadExperiment(test::WriteText(d, "bad.yaml", text));
