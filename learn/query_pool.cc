@@ -1,6 +1,7 @@
 #include "learn/query_pool.h"
 
 #include <chrono>
+#include <map>
 
 #include "core/error.h"
 #include "learn/fnv.h"
@@ -147,6 +148,24 @@ BatchPlan ActiveBatch(const BatchInput& in, const QueryStrategy& s, std::mt19937
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda) {
   WeightedSumCost c;
   if (style) c.AddCost("style", style->cost(), 1.0);
+  c.AddCost("ssd", std::make_shared<SsdCost>(), lambda, /*base=*/true);
+  return c;
+}
+
+WeightedSumCost BlendedCost(const std::vector<std::pair<const StyleCost*, double>>& styles,
+                            double lambda, std::vector<std::string>* terms) {
+  if (styles.empty()) return PlanningCost(nullptr, 1.0);
+  WeightedSumCost c;
+  std::map<std::string, int> seen;
+  for (const auto& [style, weight] : styles) {
+    std::string term = "style";
+    if (styles.size() > 1) {
+      term = style->style.empty() || style->style == "ssd" ? "style" : style->style;
+      if (const int k = ++seen[term]; k > 1) term += "_" + std::to_string(k);
+    }
+    c.AddCost(term, style->cost(), weight);
+    if (terms) terms->push_back(term);
+  }
   c.AddCost("ssd", std::make_shared<SsdCost>(), lambda, /*base=*/true);
   return c;
 }

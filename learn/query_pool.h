@@ -70,4 +70,10 @@ BatchPlan MakeBatch(const BatchInput& in, std::mt19937_64* rng, BatchLog* log);
 // C_style + lambda C_ssd as the planner's cost (SSD alone when style is null).
 WeightedSumCost PlanningCost(const StyleCost* style, double lambda);
 
+// A blend sum_i a_i C_i + lambda C_ssd (a_i >= 0; SSD alone when empty). One style keeps the term
+// name "style" (as PlanningCost); several are named by their styles ("happy", "hesitant";
+// "happy_2" for a second happy). `terms` receives the names.
+WeightedSumCost BlendedCost(const std::vector<std::pair<const StyleCost*, double>>& styles,
+                            double lambda, std::vector<std::string>* terms = nullptr);
+
 }  // namespace stylecost

@@ -361,3 +361,45 @@ TEST_CASE("stylecost pretrain learns a body from label logs that train starts fr
     CHECK_FALSE(fs::exists(d + "/n.json.labels.jsonl"));
   }
 }
+
+TEST_CASE("stylecost plan blends learned costs with weights") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_blend_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string data = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+  const std::string hes = data + "trajectory_hesitant_bench11.cost.json",
+                    sad = data + "neural_motion_sad_bench11.cost.json";
+  const std::string plan = "plan handover --instance table_near_to_person -o ";
+  Run r = Sh(plan + (dir / "blend.json").string() + " --cost " + hes + ":0.7 --cost " + sad +
+             ":0.3 --lambda 2");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const TrajectoryFile f = ReadTrajectoryFile((dir / "blend.json").string());
+  CHECK(f.provenance["cost"] == "0.7 * hesitant + 0.3 * sad + 2 * ssd");
+  REQUIRE(f.provenance["cost_files"].size() == 2);
+  CHECK(f.provenance["cost_files"][1]["weight"] == 0.3);
+  CHECK(f.provenance["cost_files"][1]["style"] == "sad");
+  const auto& t = f.provenance["result"]["cost_terms"];
+  CHECK(std::abs(f.provenance["result"]["cost"].get<double>() -
+                 (0.7 * t["hesitant"].get<double>() + 0.3 * t["sad"].get<double>() +
+                  2 * t["ssd"].get<double>())) < 1e-9);
+  // One file with weight 1 is the plain cost file, bit for bit.
+  r = Sh(plan + (dir / "one.json").string() + " --cost " + hes + ":1");
+  REQUIRE(r.code == 0);
+  r = Sh(plan + (dir / "plain.json").string() + " --cost " + hes);
+  REQUIRE(r.code == 0);
+  CHECK(ReadTrajectoryFile((dir / "one.json").string()).trajectory.waypoints ==
+        ReadTrajectoryFile((dir / "plain.json").string()).trajectory.waypoints);
+  CHECK(ReadTrajectoryFile((dir / "plain.json").string()).provenance["cost_file"] == hes);
+  for (const auto& [flags, what] : std::vector<std::pair<std::string, std::string>>{
+           {" --cost " + hes + ":-1", "expected FILE.json:WEIGHT with a weight >= 0, got '-1'"},
+           {" --cost " + hes + ":much", "got 'much'"},
+           {" --cost ssd --cost " + hes, "ssd is the base term"},
+           {" --cost " + data + "none.json:0.5", "none.json"}}) {
+    r = Sh(plan + (dir / "bad.json").string() + flags);
+    INFO(flags << "\n" << r.out);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains(what));
+    CHECK_FALSE(fs::exists(dir / "bad.json"));
+  }
+}

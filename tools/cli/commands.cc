@@ -42,9 +42,10 @@ void PrintRow(const std::string& task, const Instance& i, const SolveResult& r) 
 }
 
 // Plans the instances of one task; writes trajectories into out (file or directory).
-int PlanTask(const std::string& task_path, const std::string& only, const std::string& cost_name,
-             int T_override, double duration_override, const std::string& out, uint64_t seed,
-             double lambda, const PlannerOptions& popt, bool print_messages, bool header,
+int PlanTask(const std::string& task_path, const std::string& only,
+             const std::vector<std::string>& cost_specs, int T_override, double duration_override,
+             const std::string& out, uint64_t seed, double lambda, const PlannerOptions& popt,
+             bool print_messages, bool header,
              std::vector<std::pair<std::string, std::string>>* written = nullptr) {
   const Task task = LoadTask(task_path);
   const auto model = MujocoModel::Load(task.scene_path);
@@ -52,7 +53,8 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
   const auto instances = ResolveInstances(task, world, seed);
   const int T = T_override > 0 ? T_override : task.T;
   const double duration = duration_override > 0 ? duration_override : task.duration;
-  WeightedSumCost cost = MakeCost(cost_name, world.robot, lambda, T);
+  const CostBlend blend = MakeCostBlend(cost_specs, world.robot, lambda, T);
+  const WeightedSumCost& cost = blend.cost;
   Planner planner(world, popt);
   bool found = only.empty();
   int failures = 0;
@@ -86,10 +88,9 @@ int PlanTask(const std::string& task_path, const std::string& only, const std::s
                       {"cost", cost.Describe()},
                       {"seed", seed},
                       {"result", ToJson(r)}};
-      if (cost_name != "ssd") {
-        f.provenance["cost_file"] = cost_name;
-        f.provenance["lambda"] = lambda;
-      }
+      if (blend.files.size() == 1) f.provenance["cost_file"] = blend.files[0]["file"];
+      if (blend.files.size() > 1) f.provenance["cost_files"] = blend.files;
+      if (!blend.files.empty()) f.provenance["lambda"] = lambda;
       WriteTrajectoryFile(path, f);
       if (written && r.ok()) written->push_back({path, inst.split});
     }
@@ -195,7 +196,7 @@ int RunRender(const RenderArgs& a) {
 }
 
 int RunPlan(const PlanArgs& a) {
-  return PlanTask(ResolveTaskPath(a.task), a.instance, a.cost, a.T, a.duration, a.out, a.seed,
+  return PlanTask(ResolveTaskPath(a.task), a.instance, a.costs, a.T, a.duration, a.out, a.seed,
                   a.lambda, a.planner, !a.quiet, true);
 }
 
@@ -205,7 +206,7 @@ int RunDemo(const DemoArgs& a) {
   bool header = true;
   std::vector<std::pair<std::string, std::string>> written;  // trajectory file, split
   for (const char* t : {"carry", "place", "handover"}) {
-    failures += PlanTask(ResolveTaskPath(t), "", "ssd", 0, 0, a.out, 1, 1.0, a.planner, false,
+    failures += PlanTask(ResolveTaskPath(t), "", {"ssd"}, 0, 0, a.out, 1, 1.0, a.planner, false,
                          header, &written);
     header = false;
   }

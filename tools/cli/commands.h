@@ -18,11 +18,12 @@ namespace stylecost {
 struct PlanArgs {
   std::string task = "carry";  // name or path of a task file
   std::string instance;        // empty: all instances
-  std::string cost = "ssd";    // "ssd" or a learned cost file (.json)
-  double lambda = 1.0;         // C_style + lambda C_ssd
-  int T = 0;                   // 0: the task's
-  double duration = 0;         // 0: the task's
-  std::string out;             // a .json file (one instance) or a directory
+  // "ssd", or learned cost files "FILE.json[:WEIGHT]": C = sum_i a_i C_i + lambda C_ssd
+  std::vector<std::string> costs{"ssd"};
+  double lambda = 1.0;
+  int T = 0;            // 0: the task's
+  double duration = 0;  // 0: the task's
+  std::string out;      // a .json file (one instance) or a directory
   uint64_t seed = 1;
   PlannerOptions planner;
   bool quiet = false;

@@ -15,7 +15,10 @@ Subcommand AddPlan(CLI::App* app) {
   auto* p = app->add_subcommand("plan", "Plan task instances and write trajectories as JSON");
   p->add_option("task", plan->task, "Task name (carry, place, handover) or task file")->required();
   p->add_option("--instance", plan->instance, "Instance name (default: all)");
-  p->add_option("--cost", plan->cost, "Cost to minimize: ssd, or a learned cost file (.json)");
+  p->add_option("--cost", plan->costs,
+                "Cost to minimize: ssd, or learned cost files blended as FILE.json[:WEIGHT] "
+                "(repeat the flag: --cost happy.json:0.7 --cost hesitant.json:0.3; weight 1 "
+                "when left out), each beside --lambda times SSD");
   p->add_option("--lambda", plan->lambda, "Weight of SSD beside a style cost")
       ->check(RuleCheck(Rule::NonNegative()));
   p->add_option("--T", plan->T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));

@@ -165,9 +165,27 @@ PyCost LoadCost(const std::string& path, const PyTask& task) {
   return c;
 }
 
-// The planning cost of the CLI (tools/cli/command_util.cc MakeCost): style + lambda SSD.
+// The planning cost of the CLI (tools/cli/command_util.cc MakeCostBlend): style + lambda SSD, or
+// a blend [(cost, weight), ...] of learned costs + lambda SSD.
 WeightedSumCost PlanCost(const py::object& cost, double lambda) {
   CheckArg("lam", lambda, Rule::NonNegative());
+  if (py::isinstance<py::list>(cost)) {
+    std::vector<std::pair<const StyleCost*, double>> blend;
+    const py::list items = cost.cast<py::list>();
+    for (size_t i = 0; i < items.size(); ++i) {
+      const std::string at = "cost[" + std::to_string(i) + "]";
+      if (!py::isinstance<py::tuple>(items[i]) || py::len(items[i]) != 2)
+        throw py::value_error(at + ": expected a (cost, weight) tuple");
+      const py::tuple t = items[i].cast<py::tuple>();
+      const PyCost* pc = CostArg(py::object(t[0]), at.c_str());
+      if (!pc || !pc->style)
+        throw py::value_error(at + ": expected a learned cost (load_cost, train) and a weight");
+      const double w = t[1].cast<double>();
+      CheckArg((at + " weight").c_str(), w, Rule::NonNegative());
+      blend.push_back({&*pc->style, w});
+    }
+    return BlendedCost(blend, lambda);
+  }
   const PyCost* pc = CostArg(cost);
   if (!pc) return PlanningCost(nullptr, 1.0);
   const PyCost& c = *pc;
@@ -513,7 +531,8 @@ void Register(py::module_& m) {
         py::arg("T") = 0, py::arg("duration") = 0.0, py::arg("lam") = 1.0,
         py::arg("max_iterations") = 0, py::arg("initial") = py::none(),
         "Plans an instance (name, index or Instance) of the task under cost + lam * SSD (SSD "
-        "alone when cost is None or ssd()), with T waypoints over duration s (0: the task's), "
+        "alone when cost is None or ssd(); a list [(cost, weight), ...] blends learned costs: "
+        "sum of weight * cost + lam * SSD), with T waypoints over duration s (0: the task's), "
         "as `stylecost plan`. Returns (waypoints ndarray[T, D] in rad, result) with the result's "
         "status, ok, iterations, wall_time_s, cost, cost_terms, min_clearance_m and message.");
 

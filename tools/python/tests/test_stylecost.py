@@ -316,3 +316,25 @@ def test_planning_releases_the_gil(carry):
     # Released: ~0.98 on two cores. Held: ~0.1 (one 5 ms slice per call).
     assert bins >= 40, (t1 - t0)
     assert coverage > 0.5, (coverage, bins)
+
+
+def test_blended_costs_plan_as_the_cli(tmp_path):
+    """plan(task, instance, [(cost, weight), ...]) blends learned costs as `plan --cost F:W`."""
+    task = sc.load_task("handover")
+    data = os.path.join(HERE, "..", "..", "..", "tests", "data", "learned_costs")
+    files = [os.path.join(data, f) for f in ("trajectory_hesitant_bench11.cost.json",
+                                             "neural_motion_sad_bench11.cost.json")]
+    a, b = (sc.load_cost(f, task) for f in files)
+    got, r = sc.plan(task, "table_near_to_person", [(a, 0.7), (b, 0.3)])
+    assert r["ok"], r["message"]
+    assert set(r["cost_terms"]) == {"hesitant", "sad", "ssd"}
+    t = r["cost_terms"]
+    assert abs(r["cost"] - (0.7 * t["hesitant"] + 0.3 * t["sad"] + t["ssd"])) < 1e-9
+    out = tmp_path / "blend.json"
+    cli("plan", "handover", "--instance", "table_near_to_person", "--cost", files[0] + ":0.7",
+        "--cost", files[1] + ":0.3", "-o", str(out))
+    assert np.max(np.abs(got - np.array(json.load(open(out))["waypoints_rad"]))) <= 1e-12
+    with pytest.raises(ValueError, match=r"cost\[1\] weight: expected a finite number >= 0"):
+        sc.plan(task, 0, [(a, 1.0), (b, -0.5)])
+    with pytest.raises(ValueError, match=r"cost\[0\]: expected a \(cost, weight\) tuple"):
+        sc.plan(task, 0, [a])
