@@ -341,6 +341,24 @@ TEST_CASE("stylecost pretrain learns a body from label logs that train starts fr
   for (size_t i = 0; i < hidden; ++i) same = same && c["params"][i] == b["params"][i];
   CHECK(same);
   CHECK(c["input_mean"] == b["input_mean"]);
+  // bench-queries' "+pretrained" learners: each run's body never saw the style it learns.
+  r =
+      Sh("bench-queries --seeds 0 --neural-seeds 1 --learners neural:paper+pretrained "
+         "--neural-styles sad --neural-budgets 4 --heldout-pairs 12 --pretrain-styles "
+         "happy,sad,nervous --pretrain-labels 16 --pretrain-steps 20 --nn-steps 20 --no-plots -o " +
+         d + "/bq");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const nlohmann::json pre = nlohmann::json::parse(ReadFile(d + "/bq/bodies/paper-for-sad-0.json"));
+  CHECK(pre["styles"] == nlohmann::json({"happy", "nervous"}));
+  CHECK(nlohmann::json::parse(
+            ReadFile(d + "/bq/runs/neural_paper+pretrained-sad-random-0.json"))["pretrained"] ==
+        d + "/bq/bodies/paper-for-sad-0.json");
+  r = Sh(
+      "bench-queries --seeds 0 --neural-seeds 1 --learners trajectory+pretrained --no-plots -o " +
+      d + "/bq2");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("only neural learners start from a pretrained body"));
   // Bad requests: exit 2, the file and what was wrong, before any label is asked.
   r = Sh("pretrain " + d + "/missing.jsonl -o " + d + "/b2.json");
   CHECK(r.code == 2);
