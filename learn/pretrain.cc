@@ -196,4 +196,30 @@ LoggedPairs LoggedStylePairs(
   return result;
 }
 
+PretrainResult PretrainFromLogs(
+    const std::vector<std::string>& logs, const std::vector<std::string>& styles,
+    const NeuralTrainOptions& o, const std::string& out,
+    const std::function<void(const std::string& log, size_t pairs)>& progress) {
+  if (!o.pretrained.empty())
+    throw InputError("neural.pretrained: a body is learned from a fresh network; leave it out");
+  if (out.empty()) throw InputError("out: give the body file to write (.json)");
+  const LoggedPairs logged = LoggedStylePairs(logs, styles, progress);
+  if (logged.styles.empty())
+    throw InputError("the label logs hold no answered query with its motions");
+  PretrainResult r;
+  r.skipped = logged.skipped;
+  r.body = PretrainNeural(logged.robot, logged.styles, o, &r.fit);
+  const nlohmann::json about = {{"label_logs", logs},
+                                {"seed", o.seed},
+                                {"steps", o.steps},
+                                {"learning_rate", o.learning_rate},
+                                {"l2", o.l2},
+                                {"dropout", o.dropout},
+                                {"rotations", o.rotations},
+                                {"loss", r.fit.loss},
+                                {"seconds", r.fit.seconds}};
+  WriteNeuralBody(r.body, out, about);
+  return r;
+}
+
 }  // namespace stylecost

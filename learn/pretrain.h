@@ -36,4 +36,17 @@ LoggedPairs LoggedStylePairs(
     const std::vector<std::string>& logs, const std::vector<std::string>& styles,
     const std::function<void(const std::string& log, size_t pairs)>& progress = nullptr);
 
+// What `stylecost pretrain` and Python's pretrain() do: the logs' pairs (LoggedStylePairs), a
+// body learned from them with options o (PretrainNeural), written to `out`. InputError when the
+// logs hold no answered query with its motions, or o names a body of its own.
+struct PretrainResult {
+  NeuralBody body;
+  FitReport fit;
+  int skipped = 0;  // answers without motions
+};
+PretrainResult PretrainFromLogs(
+    const std::vector<std::string>& logs, const std::vector<std::string>& styles,
+    const NeuralTrainOptions& o, const std::string& out,
+    const std::function<void(const std::string& log, size_t pairs)>& progress = nullptr);
+
 }  // namespace stylecost

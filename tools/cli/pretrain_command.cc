@@ -22,37 +22,23 @@ struct PretrainArgs {
 };
 
 int RunPretrain(const PretrainArgs& a) {
-  if (a.neural.pretrained.size())
-    throw InputError("--neural-pretrained: a body is learned from a fresh network; leave it out");
-  const LoggedPairs logged =
-      LoggedStylePairs(a.logs, a.styles, [](const std::string& log, size_t n) {
+  NeuralTrainOptions o = a.neural;
+  o.seed = a.seed;
+  std::printf("pretraining a %s-input body from %zu label logs\n", o.inputs.c_str(), a.logs.size());
+  const PretrainResult r =
+      PretrainFromLogs(a.logs, a.styles, o, a.out, [](const std::string& log, size_t n) {
         std::printf("  %s: %zu answered pairs\n", log.c_str(), n);
         std::fflush(stdout);
       });
-  const auto& data = logged.styles;
-  if (data.empty()) throw InputError("the label logs hold no answered query with its motions");
-  if (logged.skipped)
+  if (r.skipped)
     std::printf("  skipped %d answers without motions (logs from before motions were logged)\n",
-                logged.skipped);
-  NeuralTrainOptions o = a.neural;
-  o.seed = a.seed;
-  std::printf("pretraining a %s-input body on %zu styles:", o.inputs.c_str(), data.size());
-  for (const auto& [s, p] : data) std::printf(" %s (%zu pairs)", s.c_str(), p.size());
-  std::printf("\n");
-  FitReport r;
-  const NeuralBody body = PretrainNeural(logged.robot, data, o, &r);
-  nlohmann::json about = {{"label_logs", a.logs},
-                          {"seed", a.seed},
-                          {"steps", o.steps},
-                          {"learning_rate", o.learning_rate},
-                          {"l2", o.l2},
-                          {"dropout", o.dropout},
-                          {"rotations", o.rotations},
-                          {"loss", r.loss},
-                          {"seconds", r.seconds}};
-  WriteNeuralBody(body, a.out, about);
-  std::printf("%s\nwrote %s (hidden layers", r.Describe().c_str(), a.out.c_str());
-  for (size_t l = 1; l + 1 < body.net.sizes().size(); ++l) std::printf(" %d", body.net.sizes()[l]);
+                r.skipped);
+  std::printf("styles:");
+  for (size_t k = 0; k < r.body.styles.size(); ++k)
+    std::printf(" %s (%d pairs)", r.body.styles[k].c_str(), r.body.pairs[k]);
+  std::printf("\n%s\nwrote %s (hidden layers", r.fit.Describe().c_str(), a.out.c_str());
+  for (size_t l = 1; l + 1 < r.body.net.sizes().size(); ++l)
+    std::printf(" %d", r.body.net.sizes()[l]);
   std::printf("; use it as neural.pretrained)\n");
   return 0;
 }

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/people/rater_factory.h"
+#include "learn/pretrain.h"
 #include "learn/runner/experiment.h"
 #include "learn/runner/manifest.h"
 #include "learn/trainer.h"
@@ -209,6 +210,39 @@ void RegisterLearning(py::module_& m) {
       "(or lambda), strategy=\"\" (the kind's), ensemble=1, neural={...}, queries={...}, "
       "featurized={...}. A rater that raises stops training with its exception. Returns "
       "{cost, labels, seconds, batches}.");
+
+  m.def(
+      "pretrain",
+      [](const std::vector<std::string>& logs, const std::string& out,
+         const std::vector<std::string>& styles, uint64_t seed, const py::kwargs& config) {
+        NeuralTrainOptions o;
+        PyKwargsIn in{py::dict(config)};
+        o.Visit(in);
+        in.Finish();
+        o.seed = seed;
+        PretrainResult r;
+        {
+          py::gil_scoped_release release;
+          r = PretrainFromLogs(logs, styles, o, out);
+        }
+        py::dict d;
+        d["out"] = out;
+        d["styles"] = r.body.styles;
+        d["pairs"] = r.body.pairs;
+        d["skipped"] = r.skipped;
+        d["training_accuracy"] = r.fit.accuracy;
+        d["loss"] = r.fit.loss;
+        d["seconds"] = r.fit.seconds;
+        return d;
+      },
+      py::arg("logs"), py::arg("out"), py::arg("styles") = std::vector<std::string>{},
+      py::arg("seed") = 1,
+      "Learns a neural body (hidden layers shared by styles, one output layer each) from label "
+      "logs, as `stylecost pretrain`, and writes it to out; a new style's network starts from "
+      "it with train(..., neural={\"pretrained\": out}). styles: only these (default: every "
+      "style in the logs). The other keyword arguments are the network's training options "
+      "(neural={...} of an experiment file: steps=400, inputs=\"paper\", hidden=[42, 21], ...). "
+      "Returns {out, styles, pairs, skipped, training_accuracy, loss, seconds}.");
 
   // Experiments.
   m.def(

@@ -338,3 +338,27 @@ def test_blended_costs_plan_as_the_cli(tmp_path):
         sc.plan(task, 0, [(a, 1.0), (b, -0.5)])
     with pytest.raises(ValueError, match=r"cost\[0\]: expected a \(cost, weight\) tuple"):
         sc.plan(task, 0, [a])
+
+
+def test_pretrain_from_label_logs(tmp_path):
+    """pretrain() learns a body from other styles' label logs; train() starts from it."""
+    logs = []
+    for style in ("happy", "sad"):
+        log = str(tmp_path / (style + ".jsonl"))
+        sc.train(style, kind="neural", labels=4, batch=4, tasks=["handover"], label_log=log,
+                 neural={"steps": 20})
+        logs.append(log)
+    body = str(tmp_path / "body.json")
+    r = sc.pretrain(logs, body, steps=60)
+    assert r["styles"] == ["happy", "sad"] and r["pairs"] == [4, 4] and r["skipped"] == 0
+    cost_file = str(tmp_path / "hesitant.json")
+    sc.train("hesitant", kind="neural", labels=4, batch=4, tasks=["handover"], out=cost_file,
+             neural={"steps": 20, "pretrained": body})
+    b, c = json.load(open(body)), json.load(open(cost_file))
+    hidden = 21 * 42 + 42 + 42 * 21 + 21  # the hidden layers' parameters come first
+    assert c["params"][:hidden] == b["params"][:hidden]
+    assert c["training"]["pretrained"]["styles"] == ["happy", "sad"]
+    with pytest.raises(ValueError, match="no such label log"):
+        sc.pretrain([str(tmp_path / "none.jsonl")], str(tmp_path / "x.json"))
+    with pytest.raises(TypeError, match="unexpected argument 'stepz'"):
+        sc.pretrain(logs, str(tmp_path / "x.json"), stepz=3)
