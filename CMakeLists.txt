@@ -34,6 +34,7 @@ find_package(fcl 0.7 REQUIRED)          # target: fcl (do not use pkg-config fcl
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)  # banded Cholesky of the KKT system
 find_package(mujoco 2.2 REQUIRED)
+find_package(tinyxml2 REQUIRED)          # composes robots into scenes (sim/scene_compose.cc)
 # Debian's mujoco target names a missing qhull include dir; drop it so generation succeeds.
 get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _mj_inc EXCLUDE REGEX "qhull")

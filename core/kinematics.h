@@ -34,6 +34,7 @@ struct Body {
 };
 
 struct RobotModel {
+  std::string name;          // the robot ("jaco7"), or the model's name for a scene with its arm
   std::vector<Body> bodies;  // parents before children
   std::vector<std::string> joint_names;
   Eigen::VectorXd lower, upper;  // joint limits (radians); +/- infinity when unlimited

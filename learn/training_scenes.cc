@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "tasks/robot_file.h"
 
 namespace stylecost {
 
@@ -21,7 +22,7 @@ std::vector<TrainingScene> LoadTrainingScenes(
     TrainingScene s;
     s.task = task.name;
     s.source = tasks[k];
-    s.model = MujocoModel::Load(task.scene_path);
+    s.model = LoadScene(task.scene_path);
     s.planner = std::make_shared<Planner>(s.model->world(), planner);
     const std::vector<Instance> all = ResolveInstances(task, s.model->world(), seed);
     const auto chosen = train_instances.find(task.name);

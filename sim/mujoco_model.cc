@@ -84,6 +84,7 @@ int ContactFilter(const mjModel* m, mjData* d, int g1, int g2) {
         (m->geom_contype[g2] & m->geom_conaffinity[g1])))
     return 1;
   const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (w1 == w2) return 1;  // one body, or bodies welded together (a payload on the hand)
   if (!(m->opt.disableflags & mjDSBL_FILTERPARENT) && w1 && w2) {
     const int p1 = m->body_weldid[m->body_parentid[w1]];
     const int p2 = m->body_weldid[m->body_parentid[w2]];
@@ -141,6 +142,48 @@ std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& path) {
   return out;
 }
 
+std::shared_ptr<const MujocoModel> MujocoModel::Load(const std::string& scene_path,
+                                                     const RobotSpec& robot) {
+  InstallMujocoHandlers();
+  if (!PathExists(scene_path)) throw InputError(scene_path + ": scene file not found");
+  const std::string xml = ComposeScene(scene_path, robot);
+  // MuJoCo 2.2.2 loads only files: the composed text goes into a virtual file system (every
+  // path in it is absolute). mjVFS is ~2 MB: on the heap.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const std::string vname = "stylecost_composed.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), vname.c_str(), static_cast<int>(xml.size())) != 0)
+    throw std::runtime_error("MuJoCo's virtual file system refused the composed model");
+  std::memcpy(vfs->filedata[vfs->nfile - 1], xml.data(), xml.size());
+  char err[1024] = "";
+  mjModel* m = nullptr;
+  const std::string what = "robot " + robot.name + " (" + robot.file + ") in scene " + scene_path;
+  try {
+    m = mj_loadXML(vname.c_str(), vfs.get(), err, sizeof err);
+  } catch (const MujocoError& e) {
+    mj_deleteVFS(vfs.get());
+    throw InputError(what + ": " + e.what());
+  }
+  mj_deleteVFS(vfs.get());
+  if (!m) throw InputError(what + ": MuJoCo could not load the composed model: " + err);
+  std::shared_ptr<MujocoModel> out(new MujocoModel);
+  out->m_ = m;
+  out->path_ = scene_path;
+  out->robot_ = robot;
+  out->Build();
+  return out;
+}
+
+std::vector<std::string> MujocoModel::JointsWithoutMotor() const {
+  std::vector<bool> driven(m_->njnt, false);
+  for (int a = 0; a < m_->nu; ++a)
+    if (m_->actuator_trntype[a] == mjTRN_JOINT) driven[m_->actuator_trnid[2 * a]] = true;
+  std::vector<std::string> out;
+  for (int j = 0; j < m_->njnt; ++j)
+    if (!driven[j]) out.push_back(MjName(m_, mjOBJ_JOINT, j));
+  return out;
+}
+
 MujocoModel::~MujocoModel() {
   if (m_) mj_deleteModel(m_);
 }
@@ -191,7 +234,8 @@ void MujocoModel::Build() {
   auto bad = [&](const std::string& what) { throw InputError(path_ + ": " + what); };
   // The same, at the named element's line when the files show it ("FILE:LINE: geom x: ...").
   auto bad_at = [&](const std::string& element, const std::string& name, const std::string& what) {
-    const std::string where = ElementLine(path_, name);
+    std::string where = robot_.model.empty() ? "" : ElementLine(robot_.model, name);
+    if (where.empty()) where = ElementLine(path_, name);
     throw InputError((where.empty() ? path_ : where) + ": " + element + " " + name + ": " + what);
   };
   MjDataPtr d(mj_makeData(m));
@@ -216,16 +260,27 @@ void MujocoModel::Build() {
     r.lower[j] = m->jnt_limited[j] ? m->jnt_range[2 * j] : -INFINITY;
     r.upper[j] = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] : INFINITY;
   }
+  // A body welded to a moving parent (a payload on the hand, a tool flange) is folded into that
+  // parent: its shapes and sites move with it, and forward kinematics has one body less.
+  // in_body[b]: body b's frame in the frame of RobotModel body body_index[b].
+  std::vector<Eigen::Isometry3d> in_body(m->nbody, Eigen::Isometry3d::Identity());
   for (int b = 1; b < m->nbody; ++b) {
     if (m->body_weldid[b] == 0) continue;  // static
     if (m->body_jntnum[b] > 1)
       bad_at("body", MjName(m, mjOBJ_BODY, b), "more than one joint per body is not supported");
+    const int p = m->body_parentid[b];
+    const Eigen::Isometry3d local = Pose(m->body_pos + 3 * b, m->body_quat + 4 * b);
+    if (m->body_jntnum[b] == 0 && m->body_weldid[p] != 0) {
+      body_index[b] = body_index[p];
+      in_body[b] = in_body[p] * local;
+      continue;
+    }
     Body body;
     body.name = MjName(m, mjOBJ_BODY, b);
-    const int p = m->body_parentid[b];
-    body.pose_in_parent = Pose(m->body_pos + 3 * b, m->body_quat + 4 * b);
+    body.pose_in_parent = local;
     if (m->body_weldid[p] != 0) {
       body.parent = body_index[p];
+      body.pose_in_parent = in_body[p] * local;
     } else {
       body.pose_in_parent = PoseXmat(d->xpos + 3 * p, d->xmat + 9 * p) * body.pose_in_parent;
     }
@@ -245,7 +300,7 @@ void MujocoModel::Build() {
   if (ee < 0) bad("no site named 'ee' (the end effector; its z axis is where the hand points)");
   r.ee_body = body_index[m->site_bodyid[ee]];
   if (r.ee_body < 0) bad("site 'ee' must be on a moving body of the arm");
-  r.ee_in_body = Pose(m->site_pos + 3 * ee, m->site_quat + 4 * ee);
+  r.ee_in_body = in_body[m->site_bodyid[ee]] * Pose(m->site_pos + 3 * ee, m->site_quat + 4 * ee);
   const int base = mj_name2id(m, mjOBJ_SITE, "base");
   if (base >= 0) {
     r.base_position = Eigen::Vector3d(d->site_xpos[3 * base], d->site_xpos[3 * base + 1],
@@ -257,7 +312,15 @@ void MujocoModel::Build() {
   r.home = home >= 0
                ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(m->key_qpos + home * m->nq, D))
                : Eigen::VectorXd::Zero(D);
+  if (robot_.home.size() > 0) {
+    if (robot_.home.size() != D)
+      throw InputError(robot_.file + ": home: expected " + std::to_string(D) +
+                       " joint angles (the model's joints), got " +
+                       std::to_string(robot_.home.size()));
+    r.home = robot_.home;
+  }
   r.home = r.home.cwiseMax(r.lower).cwiseMin(r.upper);
+  r.name = robot_.name;  // empty: the scene holds its own arm
 
   // Collision shapes: every geom that takes part in contacts.
   std::vector<int> shape_geom;  // shape index -> geom id (arm shapes first, then obstacles)
@@ -299,7 +362,7 @@ void MujocoModel::Build() {
                "visual geom");
       if (arm) {
         s.body = body_index[b];
-        s.pose = Pose(m->geom_pos + 3 * g, m->geom_quat + 4 * g);
+        s.pose = in_body[b] * Pose(m->geom_pos + 3 * g, m->geom_quat + 4 * g);
         r.shapes.push_back(s);
       } else {
         s.body = -1;

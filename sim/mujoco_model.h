@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/world.h"
+#include "sim/scene_compose.h"
 
 struct mjModel_;
 
@@ -28,6 +29,11 @@ class MujocoModel {
   // when it does not load, or when it is not an arm stylecost can use (hinge joints only, an
   // `ee` site, supported collision shapes).
   static std::shared_ptr<const MujocoModel> Load(const std::string& path);
+  // Composes `robot` into a scene that takes one (sim/scene_compose.h) and loads the result.
+  // Errors name the robot file, the scene or the model file and line. The robot's home (when
+  // given) replaces the model's keyframe.
+  static std::shared_ptr<const MujocoModel> Load(const std::string& scene_path,
+                                                 const RobotSpec& robot);
   ~MujocoModel();
   MujocoModel(const MujocoModel&) = delete;
   MujocoModel& operator=(const MujocoModel&) = delete;
@@ -35,6 +41,11 @@ class MujocoModel {
   const mjModel_* model() const { return m_; }
   const std::string& path() const { return path_; }
   const std::string& name() const { return name_; }
+  // Joints no motor drives (execution needs one on each; a URDF's robot file gives
+  // torque_limits).
+  std::vector<std::string> JointsWithoutMotor() const;
+  // The robot composed into the scene (empty name: the scene holds its own arm).
+  const RobotSpec& robot_spec() const { return robot_; }
   // Arm kinematics, obstacles and the shape pairs MuJoCo would collide (contype/conaffinity,
   // same-weld and parent filters, <exclude>), in core's terms.
   const CollisionWorld& world() const { return world_; }
@@ -44,6 +55,7 @@ class MujocoModel {
   void Build();
   mjModel_* m_ = nullptr;
   std::string path_, name_;
+  RobotSpec robot_;
   CollisionWorld world_;
 };
 

@@ -81,7 +81,14 @@ PoseSpec ParsePose(const YamlReader& y, const YAML::Node& n, const std::string& 
   p.where = y.path() + ":" + std::to_string(n.Mark().line + 1) + ": " + key;
   if (y.Has(n, "joints") == y.Has(n, "ee"))
     y.Fail(n, key, "expected exactly one of 'joints' (radians) or 'ee' (end-effector pose)");
-  if (y.Has(n, "joints")) {
+  if (y.Has(n, "joints") && n["joints"].IsMap()) {
+    for (const auto& kv : n["joints"]) {
+      const std::string robot = kv.first.as<std::string>();
+      p.joints_by_robot[robot] = y.Vector(kv.second, key + ".joints." + robot);
+    }
+    if (p.joints_by_robot.empty())
+      y.Fail(n["joints"], key + ".joints", "expected joint angles for at least one robot");
+  } else if (y.Has(n, "joints")) {
     p.joints = y.Vector(n["joints"], key + ".joints");
   } else {
     const YAML::Node e = n["ee"];
@@ -98,7 +105,7 @@ PoseSpec ParsePose(const YamlReader& y, const YAML::Node& n, const std::string& 
 Task LoadTask(const std::string& path, const std::string& assets_dir) {
   YamlReader y(path);
   const YAML::Node& r = y.root();
-  y.ExpectMap(r, "", {"scene", "T", "duration", "instances", "generator", "description"});
+  y.ExpectMap(r, "", {"scene", "robot", "T", "duration", "instances", "generator", "description"});
   Task task;
   task.file = path;
   task.name = fs::path(path).stem().string();
@@ -116,6 +123,10 @@ Task LoadTask(const std::string& path, const std::string& assets_dir) {
     y.Fail(scene, "scene",
            "no scene '" + Excerpt(task.scene) + "' (looked for " + Excerpt(task.scene_path, 200) +
                "); expected carry, place, handover or a path to an .xml file");
+  if (y.Has(r, "robot")) {
+    task.robot = y.String(r["robot"], "robot");
+    if (task.robot.empty()) y.Fail(r["robot"], "robot", "expected a robot's name");
+  }
   if (y.Has(r, "T")) {
     task.T = y.Integer(r["T"], "T");
     if (task.T < 3 || task.T > kMaxWaypoints)
@@ -182,23 +193,49 @@ Task LoadTask(const std::string& path, const std::string& assets_dir) {
 
 namespace {
 
+// The joint angles a pose gives for this robot: a plain list is the task's robot's (or any arm
+// a scene holds itself: robot.name empty), a map names each robot.
+std::optional<Eigen::VectorXd> JointsFor(const PoseSpec& p, const RobotModel& robot,
+                                         const std::string& task_robot, std::string* where) {
+  *where = p.where + ".joints";
+  if (!p.joints_by_robot.empty()) {
+    const auto it = p.joints_by_robot.find(robot.name);
+    if (it == p.joints_by_robot.end()) {
+      std::string given;
+      for (const auto& kv : p.joints_by_robot) given += (given.empty() ? "" : ", ") + kv.first;
+      throw InputError(p.where + ".joints: no joint angles for robot " + robot.name +
+                       " (given for " + given + "); add " + robot.name +
+                       ": [...] or give an ee pose");
+    }
+    *where += "." + robot.name;
+    return it->second;
+  }
+  if (!p.joints) return std::nullopt;
+  if (!robot.name.empty() && robot.name != task_robot)
+    throw InputError(p.where + ".joints: these joint angles are robot " + task_robot +
+                     "'s (the task's robot); for robot " + robot.name + " write joints: {" +
+                     task_robot + ": [...], " + robot.name + ": [...]} or give an ee pose");
+  return p.joints;
+}
+
 Eigen::VectorXd ResolvePose(const PoseSpec& p, CollisionChecker* checker,
-                            const Eigen::VectorXd& seed, std::mt19937_64* rng,
-                            const IkOptions& ik) {
+                            const Eigen::VectorXd& seed, std::mt19937_64* rng, const IkOptions& ik,
+                            const std::string& task_robot) {
   const RobotModel& robot = checker->world().robot;
-  if (p.joints) {
-    if (p.joints->size() != robot.dof())
-      throw InputError(p.where + ".joints: expected " + std::to_string(robot.dof()) +
-                       " joint values, got " + std::to_string(p.joints->size()));
-    robot.CheckLimits(*p.joints, p.where + ".joints");
-    checker->SetConfiguration(*p.joints);
+  std::string where;
+  if (const std::optional<Eigen::VectorXd> q = JointsFor(p, robot, task_robot, &where)) {
+    if (q->size() != robot.dof())
+      throw InputError(where + ": expected " + std::to_string(robot.dof()) + " joint values, got " +
+                       std::to_string(q->size()));
+    robot.CheckLimits(*q, where);
+    checker->SetConfiguration(*q);
     const auto close = checker->PairsCloserThan(0.0);
     if (!close.empty()) {
-      std::string m = p.where + ".joints: configuration is in collision:";
+      std::string m = where + ": configuration is in collision:";
       for (const auto& c : close) m += " " + c + ";";
       throw InputError(m);
     }
-    return *p.joints;
+    return *q;
   }
   const IkResult r = SolveIk(checker, *p.ee, seed, rng, ik);
   if (!r.success) throw InputError(p.where + ".ee: " + r.message);
@@ -217,8 +254,8 @@ std::vector<Instance> ResolveInstances(const Task& task, const CollisionWorld& w
     Instance inst;
     inst.name = s.name;
     inst.split = s.split;
-    inst.start = ResolvePose(s.start, &checker, world.robot.home, &rng, ik);
-    inst.goal = ResolvePose(s.goal, &checker, inst.start, &rng, ik);
+    inst.start = ResolvePose(s.start, &checker, world.robot.home, &rng, ik, task.robot);
+    inst.goal = ResolvePose(s.goal, &checker, inst.start, &rng, ik, task.robot);
     out.push_back(inst);
   }
   return out;
@@ -270,6 +307,7 @@ void WriteTaskFile(const std::string& path, const Task& task, const std::vector<
   const bool is_path = task.scene.size() > 4 && task.scene.substr(task.scene.size() - 4) == ".xml";
   e << YAML::Key << "scene" << YAML::Value
     << (is_path ? fs::absolute(task.scene_path).string() : task.scene);
+  e << YAML::Key << "robot" << YAML::Value << task.robot;  // whose joints the lists are
   e << YAML::Key << "T" << YAML::Value << task.T;
   e << YAML::Key << "duration" << YAML::Value << task.duration;
   e << YAML::Key << "instances" << YAML::Value << YAML::BeginMap;

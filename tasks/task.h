@@ -1,12 +1,14 @@
 // Task files: a scene and start/goal instances, split into train and held_out.
 //
 //   scene: carry              # assets/scenes/<name>/scene.xml, or a path to an .xml file
+//   robot: jaco7              # whose joints `joints: [...]` lists are (optional, default jaco7)
 //   T: 10                     # waypoints (optional, default 10)
 //   duration: 3.0             # seconds (optional, default 3)
 //   instances:
 //     train:
 //       - name: left_to_right
-//         start: {joints: [0, 0.6, 0, 1.6, 0, 0.9, 0]}            # radians
+//         start: {joints: [0, 0.6, 0, 1.6, 0, 0.9, 0]}            # radians, the task's robot
+//         start: {joints: {jaco7: [...], panda: [...]}}          # or per robot
 //         goal: {ee: {position: [0.4, -0.4, 0.95], direction: [1, 0, 0]}}
 //     held_out: [...]
 //   generator:                # region for random instances
@@ -20,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,7 +34,8 @@
 namespace stylecost {
 
 struct PoseSpec {
-  std::optional<Eigen::VectorXd> joints;  // radians
+  std::optional<Eigen::VectorXd> joints;  // radians, for the task's robot (Task::robot)
+  std::map<std::string, Eigen::VectorXd> joints_by_robot;  // joints: {jaco7: [...], panda: [...]}
   std::optional<EeTarget> ee;
   std::string where;  // "tasks/data/carry.yaml:12: instances.train[0].goal"
 };
@@ -50,10 +54,11 @@ struct GeneratorSpec {
 };
 
 struct Task {
-  std::string name;        // file stem ("carry")
-  std::string file;        // path of the task file
-  std::string scene;       // scene name as written
-  std::string scene_path;  // resolved MJCF path
+  std::string name;             // file stem ("carry")
+  std::string file;             // path of the task file
+  std::string scene;            // scene name as written
+  std::string scene_path;       // resolved MJCF path
+  std::string robot = "jaco7";  // whose joints a plain `joints: [...]` list gives
   int T = 10;
   double duration = 3.0;
   std::vector<InstanceSpec> instances;  // train first, then held_out

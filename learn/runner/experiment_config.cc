@@ -19,6 +19,7 @@
 #include "learn/runner/config_io.h"
 #include "learn/style_cost.h"
 #include "learn/styles.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 
 namespace stylecost {
@@ -197,12 +198,19 @@ Task ReadTaskFile(const YamlReader& r, const YAML::Node& at, const std::string& 
   }
   tc->task = ResolveTaskPath(resolved);
   tc->name = task.name;
-  std::ifstream in(task.scene_path);
-  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (xml.find("robots/" + robot + ".xml") == std::string::npos)
-    r.Fail(robot_node.IsDefined() ? robot_node : at, "robot",
-           "the scene of task '" + tc->name + "' (" + task.scene_path + ") does not hold robot '" +
-               robot + "' (assets/robots/" + robot + ".xml)");
+  // The robot must be a robot file and the scene must take it (or hold its own arm, when the
+  // robot is the default).
+  try {
+    if (SceneTakesRobot(task.scene_path)) {
+      ReadRobotFile(ResolveRobotPath(robot, r.path()));
+    } else if (fs::path(robot).stem() != kDefaultRobot) {
+      throw InputError("the scene of task '" + tc->name + "' (" + task.scene_path +
+                       ") holds its own arm (it has no robot_mount body): robot '" + robot +
+                       "' cannot be placed in it");
+    }
+  } catch (const InputError& e) {
+    r.Fail(robot_node.IsDefined() ? robot_node : at, "robot", e.what());
+  }
   return task;
 }
 
@@ -494,6 +502,11 @@ std::string Fingerprint(const ExperimentConfig& c) {
   j.erase("video");
   // A resumed run whose body file changed is another run.
   if (const std::string h = PretrainedBodyHash(c); !h.empty()) j["neural_body_fnv1a"] = h;
+  // And so is one whose robot file or model changed.
+  try {
+    j["robot_fnv1a"] = RobotHash(ReadRobotFile(ResolveRobotPath(c.robot, c.file)));
+  } catch (const InputError&) {
+  }
   return j.dump();
 }
 

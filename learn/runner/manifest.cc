@@ -11,6 +11,7 @@
 #include "core/file_util.h"
 #include "core/process.h"
 #include "learn/kinds/neural.h"
+#include "tasks/robot_file.h"
 
 namespace stylecost {
 namespace {
@@ -50,6 +51,15 @@ void WriteManifest(const RunDir& run, const ExperimentConfig& c, const ManifestS
   m["fingerprint"] = Fingerprint(c);
   if (const std::string h = PretrainedBodyHash(c); !h.empty())
     m["neural_body"] = {{"path", NeuralOptions(c.train).pretrained}, {"fnv1a", h}};
+  try {
+    const RobotSpec robot = ReadRobotFile(ResolveRobotPath(c.robot, c.file));
+    m["robot"] = {{"name", robot.name},
+                  {"file", robot.file},
+                  {"model", robot.model},
+                  {"fnv1a", RobotHash(robot)}};
+  } catch (const InputError&) {
+    m["robot"] = {{"name", c.robot}};  // a scene with its own arm
+  }
   m["seed"] = c.seed;
   m["started"] = s.started;
   if (s.status != "running") m["finished"] = Iso8601Now();

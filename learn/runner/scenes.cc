@@ -1,6 +1,7 @@
 #include "learn/runner/scenes.h"
 
 #include "core/error.h"
+#include "tasks/robot_file.h"
 
 namespace stylecost {
 namespace {
@@ -22,7 +23,7 @@ RunScenes LoadScenes(const ExperimentConfig& c) {
     RunScene s;
     s.cfg = tc;
     s.task = LoadTask(tc.task);
-    s.model = MujocoModel::Load(s.task.scene_path);
+    s.model = LoadScene(s.task.scene_path, ResolveRobotPath(c.robot, c.file));
     s.planner = std::make_shared<Planner>(s.model->world(), c.planner);
     const std::vector<Instance> all = ResolveInstances(s.task, s.model->world(), c.seed);
     s.train = Pick(all, tc.train);

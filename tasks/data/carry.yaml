@@ -20,7 +20,7 @@ instances:
       start: {ee: {position: [0.50, 0.32, 0.90], quat: [0, 0.7071068, 0, 0.7071068]}}
       goal: {ee: {position: [0.38, -0.40, 0.94], quat: [0, 0.7071068, 0, 0.7071068]}}
     - name: held_out_home_to_right
-      start: {joints: [0.9, 0.6, 0, 1.6, 0, 0.9, 0]}
+      start: {joints: {jaco7: [0.9, 0.6, 0, 1.6, 0, 0.9, 0], panda: [0.9, -0.785, 0, -2.356, 0, 1.571, 0.785]}}
       goal: {ee: {position: [0.50, -0.35, 0.90], quat: [0, 0.7071068, 0, 0.7071068]}}
 generator:
   start: {min: [0.30, 0.22, 0.86], max: [0.60, 0.45, 1.00]}

@@ -13,6 +13,7 @@
 #include "learn/posterior.h"
 #include "learn/query_selection.h"
 #include "learn/trainer.h"
+#include "tasks/robot_file.h"
 #include "tests/learn/learn_test_util.h"
 
 using namespace stylecost;
@@ -38,7 +39,7 @@ TEST_CASE("The optimizer with each style cost returns collision-free trajectorie
                    std::make_shared<NeuralCost>(robot, Mlp({21, 42, 21, 21}, 3), mean, scale))));
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     Planner planner(model->world(), PlannerOptions{});
     const auto inst = ResolveInstances(task, model->world());
     for (const StyleCost& c : costs)

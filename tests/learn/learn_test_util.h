@@ -13,12 +13,13 @@
 #include "learn/preferences.h"
 #include "learn/queries.h"
 #include "learn/query_pool.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 namespace stylecost::test {
 
 inline std::shared_ptr<const MujocoModel> Model() {
-  static const auto m = MujocoModel::Load(test::ScenePath("carry"));
+  static const auto m = LoadScene(test::ScenePath("carry"));
   return m;
 }
 inline std::shared_ptr<const RobotModel> Robot() {

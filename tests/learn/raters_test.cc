@@ -13,6 +13,7 @@
 #include "learn/posterior.h"
 #include "learn/query_selection.h"
 #include "learn/trainer.h"
+#include "tasks/robot_file.h"
 #include "tests/learn/learn_test_util.h"
 
 using namespace stylecost;
@@ -20,7 +21,7 @@ using namespace stylecost::test;
 namespace fs = std::filesystem;
 
 TEST_CASE("Simulated raters see lifted, drooping, slow and hesitant motion") {
-  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  const auto model = LoadScene(test::ScenePath("handover"));
   const RobotModel& r = model->world().robot;
   Eigen::VectorXd a = r.home, b = r.home;
   a[0] = 0.8;
@@ -70,7 +71,7 @@ TEST_CASE("Simulated raters see lifted, drooping, slow and hesitant motion") {
 }
 
 TEST_CASE("External raters: the protocol, a crash, garbage, a timeout") {
-  const auto model = MujocoModel::Load(test::ScenePath("handover"));
+  const auto model = LoadScene(test::ScenePath("handover"));
   const RobotModel& r = model->world().robot;
   Eigen::VectorXd a = r.home, b = r.home;
   b[0] = 0.5;

@@ -13,6 +13,7 @@
 #include "learn/runner/experiment.h"
 #include "learn/style_cost.h"
 #include "learn/train_config.h"
+#include "tasks/robot_file.h"
 #include "tests/learn/toys/toys.h"
 #include "tests/test_util.h"
 #include "tools/cli/commands.h"
@@ -94,7 +95,7 @@ output:
   CHECK_THAT(ReadJsonFile((d / "run/metrics.json").string())["study1"]["design"].get<std::string>(),
              Catch::Contains("groups {toy_height, featurized, ssd}"));
   const auto robot =
-      std::make_shared<RobotModel>(MujocoModel::Load(test::ScenePath("handover"))->world().robot);
+      std::make_shared<RobotModel>(LoadScene(test::ScenePath("handover"))->world().robot);
   const StyleCost cost = LoadStyleCost((d / "run/costs/sad_toy_height.cost.json").string(), robot);
   CHECK(cost.kind_name() == "toy_height");
   // The simulated sad rater prefers the lower hand: the vote makes height costly.

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/planning/optimizer.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -29,7 +30,7 @@ constexpr double kMaxEeError = 2e-3;     // m
 
 Trajectory PlanFirst(const std::string& task_name, std::shared_ptr<const MujocoModel>* model) {
   const Task task = LoadTask(ResolveTaskPath(task_name));
-  *model = MujocoModel::Load(task.scene_path);
+  *model = LoadScene(task.scene_path);
   const auto inst = ResolveInstances(task, (*model)->world());
   Planner planner((*model)->world(), PlannerOptions{});
   Trajectory traj;
@@ -44,7 +45,7 @@ Trajectory PlanFirst(const std::string& task_name, std::shared_ptr<const MujocoM
 TEST_CASE("Every planned task trajectory tracks within the stated bounds, without contact") {
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto instances = ResolveInstances(task, model->world());
     Planner planner(model->world(), PlannerOptions{});
     for (const Instance& inst : instances) {
@@ -95,7 +96,7 @@ TEST_CASE("Tracking without the inertia feedforward is worse but stable") {
 }
 
 TEST_CASE("A trajectory through the table is reported as colliding") {
-  const auto model = MujocoModel::Load(test::ScenePath("handover"));  // home is clear there
+  const auto model = LoadScene(test::ScenePath("handover"));  // home is clear there
   const RobotModel& robot = model->world().robot;
   Eigen::VectorXd goal = robot.home;
   goal[1] = 2.0;  // shoulder pitched forward: the upper arm points down into the table top
@@ -187,7 +188,7 @@ TEST_CASE("Tracked motion files round-trip and bad ones name the field") {
 }
 
 TEST_CASE("Execute rejects a trajectory that does not fit the model") {
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = LoadScene(test::ScenePath("carry"));
   Trajectory six{Eigen::MatrixXd::Zero(6, 10), 3.0};
   CHECK_THROWS_WITH(Execute(*model, six), Catch::Contains("has 6 joints but model"));
   Trajectory bad{Eigen::MatrixXd::Zero(7, 10), -1.0};
@@ -201,7 +202,7 @@ TEST_CASE("The contact filter finds exactly MuJoCo's own contacts") {
   std::mt19937_64 rng(7);
   int compared = 0, with_contacts = 0;
   for (const char* scene : {"carry", "place", "handover"}) {
-    const auto model = MujocoModel::Load(test::ScenePath(scene));  // installs the filter
+    const auto model = LoadScene(test::ScenePath(scene));  // installs the filter
     const mjModel* m = model->model();
     mjData* d = mj_makeData(m);
     for (int n = 0; n < 300; ++n) {

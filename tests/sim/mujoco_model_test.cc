@@ -4,13 +4,14 @@
 
 #include "core/error.h"
 #include "core/world_io.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
 
 TEST_CASE("Shipped scenes load with the 7-DOF arm, obstacles and self-collision pairs") {
   for (const char* s : {"carry", "place", "handover"}) {
-    const auto model = MujocoModel::Load(test::ScenePath(s));
+    const auto model = LoadScene(test::ScenePath(s));
     const CollisionWorld& w = model->world();
     CHECK(w.robot.dof() == 7);
     CHECK(w.robot.base_position.z() == Approx(0.75));
@@ -24,7 +25,7 @@ TEST_CASE("Shipped scenes load with the 7-DOF arm, obstacles and self-collision 
 }
 
 TEST_CASE("FCL and MuJoCo agree on which configurations collide") {
-  const auto model = MujocoModel::Load(test::ScenePath("place"));
+  const auto model = LoadScene(test::ScenePath("place"));
   CollisionChecker checker(model->world());
   std::mt19937_64 rng(9);
   int agree = 0, n = 0, colliding = 0;
@@ -47,17 +48,19 @@ TEST_CASE("Model errors name the file and what is wrong, and write no log file")
   const std::string data = STYLECOST_TEST_DATA;
   CHECK_THROWS_WITH(MujocoModel::Load(data + "/missing.xml"),
                     Catch::Contains("missing.xml: model file not found"));
+  CHECK_THROWS_WITH(LoadScene(data + "/broken.xml"),
+                    Catch::Contains("broken.xml:4: not a valid XML file"));
   CHECK_THROWS_WITH(MujocoModel::Load(data + "/broken.xml"),
                     Catch::Contains("broken.xml: MuJoCo could not load the model") &&
                         Catch::Contains("Line number=4"));
-  CHECK_THROWS_WITH(MujocoModel::Load(data + "/box_arm.xml"),
+  CHECK_THROWS_WITH(LoadScene(data + "/box_arm.xml"),
                     Catch::Contains("box_arm.xml:6: geom boxy: collision shapes on the arm must "
                                     "be capsules"));
   CHECK_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
 }
 
 TEST_CASE("Core forward kinematics agrees with MuJoCo's") {
-  const auto model = MujocoModel::Load(test::ScenePath("place"));
+  const auto model = LoadScene(test::ScenePath("place"));
   const RobotModel& r = model->world().robot;
   KinematicsData kin;
   std::mt19937_64 rng(2);
@@ -74,7 +77,7 @@ TEST_CASE("The world files of core's tests equal the worlds sim builds from the 
   // tests/data/worlds/*.json: regenerate with `stylecost check SCENE --save-world FILE`.
   for (const char* scene : {"carry", "place", "handover"}) {
     INFO(scene);
-    const auto model = MujocoModel::Load(test::ScenePath(scene));
+    const auto model = LoadScene(test::ScenePath(scene));
     const CollisionWorld file =
         ReadWorldFile(std::string(STYLECOST_TEST_DATA) + "/worlds/" + scene + ".json");
     CHECK(ToJson(file) == ToJson(model->world()));
@@ -82,7 +85,7 @@ TEST_CASE("The world files of core's tests equal the worlds sim builds from the 
     CHECK(WorldFromJson(ToJson(model->world()), scene).robot.bodies[2].pose_in_parent.matrix() ==
           model->world().robot.bodies[2].pose_in_parent.matrix());
   }
-  nlohmann::json bad = ToJson(MujocoModel::Load(test::ScenePath("carry"))->world());
+  nlohmann::json bad = ToJson(LoadScene(test::ScenePath("carry"))->world());
   bad["robot"]["shapes"][1]["type"] = "torus";
   CHECK_THROWS_WITH(WorldFromJson(bad, "w.json"),
                     Catch::Contains("w.json.robot.shapes[1].type: expected sphere, capsule"));
@@ -101,13 +104,16 @@ TEST_CASE("Unnamed bodies and geoms on the arm get generated names, not a crash"
   std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const size_t at = xml.find("<mujoco>");
   REQUIRE(at != std::string::npos);
-  xml.insert(at + 8, "<body/><geom type=\"sphere\" size=\"0.01\" pos=\"0 0 0.3\" group=\"3\"/>");
+  xml.insert(at + 8,
+             "<body/><geom type=\"sphere\" size=\"0.01\" pos=\"0 0 0.3\" group=\"3\"/>"
+             "<body><geom type=\"sphere\" size=\"0.01\" pos=\"0 0 0.3\" group=\"3\"/></body>");
   std::ofstream(payload) << xml;
-  const auto model = MujocoModel::Load((dir / "assets/scenes/carry/scene.xml").string());
+  const auto model = LoadScene((dir / "assets/scenes/carry/scene.xml").string());
   const CollisionWorld& w = model->world();
   CHECK(w.robot.dof() == 7);
   bool generated_body = false, generated_geom = false;
-  for (const auto& b : w.robot.bodies) generated_body |= b.name.rfind("body#", 0) == 0;
+  // Welded to the hand, the unnamed body is folded into it: its geom names it.
+  for (const auto& s : w.robot.shapes) generated_body |= s.body_name.rfind("body#", 0) == 0;
   for (const auto& s : w.robot.shapes) generated_geom |= s.name.rfind("geom#", 0) == 0;
   CHECK(generated_body);
   CHECK(generated_geom);

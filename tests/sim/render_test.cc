@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "sim/video.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -65,7 +66,7 @@ TrackedMotion ShortMotion(const MujocoModel& model, double duration, double turn
 
 TEST_CASE("Rendered frames are real images of the arm, with DISPLAY unset") {
   unsetenv("DISPLAY");
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = LoadScene(test::ScenePath("carry"));
   const RobotModel& robot = model->world().robot;
   Renderer fast(*model, 320, 240, 1, RenderPreset::kFast, "front");
   CHECK_THAT(fast.gl_renderer(), Catch::Contains("llvmpipe") || Catch::Contains("softpipe"));
@@ -109,7 +110,7 @@ TEST_CASE("Rendered frames are real images of the arm, with DISPLAY unset") {
 
 TEST_CASE("Side-by-side panels carry their letters and each shows its own motion") {
   unsetenv("DISPLAY");
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = LoadScene(test::ScenePath("carry"));
   const RobotModel& robot = model->world().robot;
   Renderer one(*model, 320, 240, 1, RenderPreset::kFast, "front");
   Renderer two(*model, 320, 240, 2, RenderPreset::kFast, "front");
@@ -146,7 +147,7 @@ TEST_CASE("Side-by-side panels carry their letters and each shows its own motion
 
 TEST_CASE("Written videos decode back with the expected frames, size and duration") {
   unsetenv("DISPLAY");
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = LoadScene(test::ScenePath("carry"));
   const TrackedMotion m = ShortMotion(*model, 1.0, 0.6);
   const TrackedMotion m2 = ShortMotion(*model, 1.2, -0.6);
   const fs::path dir = test::TempDir("stylecost_video_test");
@@ -196,7 +197,7 @@ TEST_CASE("Written videos decode back with the expected frames, size and duratio
 
 TEST_CASE("Bad video requests fail clearly and leave no partial file") {
   unsetenv("DISPLAY");
-  const auto model = MujocoModel::Load(test::ScenePath("carry"));
+  const auto model = LoadScene(test::ScenePath("carry"));
   const fs::path dir = test::TempDir("stylecost_video_bad_test");
   CHECK_THROWS_WITH(VideoWriter((dir / "a.avi").string(), 64, 64, 30, VideoQuality::kFast),
                     Catch::Contains("a.avi: unknown video type '.avi'"));

@@ -9,6 +9,7 @@
 #include "core/planning/optimizer.h"
 #include "learn/style_cost.h"
 #include "learn/trainer.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -18,7 +19,7 @@ using test::Ssd;
 TEST_CASE("Every task instance plans collision-free (MuJoCo's own check) and within limits") {
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto instances = ResolveInstances(task, model->world());
     Planner planner(model->world(), PlannerOptions{});
     const WeightedSumCost cost = Ssd();
@@ -41,7 +42,7 @@ TEST_CASE("Every task instance plans collision-free (MuJoCo's own check) and wit
 
 TEST_CASE("The carry task needs collision avoidance: the straight line hits the vase") {
   const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto inst = ResolveInstances(task, model->world());
   const MujocoPathCheck m =
       CheckPathWithMujoco(*model, StraightLine(inst[0].start, inst[0].goal, task.T), 50);
@@ -53,7 +54,7 @@ TEST_CASE("Path checks that skip far pairs find exactly what checking every pair
   int compared = 0;
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     PlannerOptions all;
     all.check_skipping = false;
     Planner skip(model->world(), PlannerOptions{}), full(model->world(), all);
@@ -85,7 +86,7 @@ TEST_CASE("The condensed KKT solver and MUMPS plan the same trajectories") {
   int compared = 0;
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     PlannerOptions mumps;
     mumps.linear_solver = "mumps";
     REQUIRE(PlannerOptions{}.linear_solver == "condensed");
@@ -110,7 +111,7 @@ TEST_CASE("The condensed KKT solver and MUMPS plan the same trajectories") {
 
 TEST_CASE("Planning is deterministic") {
   const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto inst = ResolveInstances(task, model->world());
   Planner p1(model->world(), {}), p2(model->world(), {});
   Trajectory a, b;
@@ -129,7 +130,7 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
       {"sad_neural_seed3.cost.json", "handover", "held_out_table_to_person"}};
   for (const auto& [file, task_name, instance] : cases) {
     const Task task = LoadTask(ResolveTaskPath(task_name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto robot = std::make_shared<RobotModel>(model->world().robot);
     const StyleCost style = LoadStyleCost(dir + file, robot);
     const WeightedSumCost cost = PlanningCost(&style, 1.0);
@@ -184,7 +185,7 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   const std::string file =
       std::string(STYLECOST_TEST_DATA) + "/learned_costs/sad_neural_bench13.cost.json";
   const Task task = LoadTask(ResolveTaskPath("place"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
   const StyleCost style = LoadStyleCost(file, robot);
   const WeightedSumCost cost = PlanningCost(&style, 1.0);
@@ -224,7 +225,7 @@ TEST_CASE(
   const nlohmann::json ref = nlohmann::json::parse(
       std::ifstream(dir + "sad_neural_seed2.carry_held_out_left_to_right.plan.json"));
   const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
   const StyleCost style = LoadStyleCost(dir + "sad_neural_seed2.cost.json", robot);
   const auto* neural = dynamic_cast<const NeuralCost*>(style.cost().get());
@@ -280,7 +281,7 @@ class BandedOnly final : public Cost {
 // collision-free) and with only its banded one; returns the iterations of both.
 std::pair<int, int> DenseAndBanded(const std::string& file) {
   const Task task = LoadTask(ResolveTaskPath("carry"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
   const StyleCost style =
       LoadStyleCost(std::string(STYLECOST_TEST_DATA) + "/learned_costs/" + file, robot);

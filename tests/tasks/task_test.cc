@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "tasks/robot_file.h"
 #include "tests/test_util.h"
 
 using namespace stylecost;
@@ -14,7 +15,7 @@ const std::string kData = STYLECOST_TEST_DATA;
 TEST_CASE("Shipped tasks split instances into train and held_out and resolve by IK") {
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto inst = ResolveInstances(task, model->world());
     int train = 0, held = 0;
     KinematicsData kin;
@@ -39,12 +40,12 @@ TEST_CASE("Task file errors name the file, the line and the field") {
                     Catch::Contains("wrong_type.yaml:2: T: expected an integer, got 'ten'"));
   CHECK_THROWS_WITH(LoadTask(kData + "/nope.yaml"), Catch::Contains("nope.yaml: file not found"));
   const Task bad = LoadTask(kData + "/bad_joints.yaml");
-  const auto model = MujocoModel::Load(bad.scene_path);
+  const auto model = LoadScene(bad.scene_path);
   CHECK_THROWS_WITH(ResolveInstances(bad, model->world()),
                     Catch::Contains("bad_joints.yaml:5: instances.held_out[0].start.joints: "
                                     "expected 7 joint values, got 3"));
   const Task far = LoadTask(kData + "/unreachable.yaml");
-  const auto m2 = MujocoModel::Load(far.scene_path);
+  const auto m2 = LoadScene(far.scene_path);
   CHECK_THROWS_WITH(ResolveInstances(far, m2->world()),
                     Catch::Contains("unreachable.yaml:6: instances.train[0].goal.ee: unreachable"));
   // The document itself (found by tools/fuzz/fuzz.sh's message audit: it was "FILE:1: : ...").
@@ -60,7 +61,7 @@ TEST_CASE("Task file errors name the file, the line and the field") {
 
 TEST_CASE("The generator is reproducible from its seed and yields collision-free instances") {
   const Task task = LoadTask(ResolveTaskPath("place"));
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path);
   const auto a = GenerateInstances(task, model->world(), 8, 42);
   const auto b = GenerateInstances(task, model->world(), 8, 42);
   const auto c = GenerateInstances(task, model->world(), 8, 43);

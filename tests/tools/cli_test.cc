@@ -155,7 +155,7 @@ TEST_CASE("simulate and render reject bad input with a message and write nothing
       {nan, "nan.json: not valid JSON"},
       {neg, "neg.json: duration_s: expected a positive number of seconds, got -2"},
       {noscene, "noscene.json: no \"scene\" field naming the model; give --model"},
-      {traj + " --model " + broken, "broken.xml: MuJoCo could not load the model"},
+      {traj + " --model " + broken, "broken.xml:4: not a valid XML file"},
   };
   for (const char* cmd : {"simulate", "render"})
     for (const Case& c : cases) {

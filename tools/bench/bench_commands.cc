@@ -15,6 +15,7 @@
 #include "core/trajectory_io.h"
 #include "learn/styles.h"
 #include "learn/trainer.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 #include "tools/cli/command_util.h"
 #include "tools/cli/commands.h"
@@ -29,6 +30,7 @@ int RunBench(const BenchArgs& a) {
                            {"seed", a.seed},
                            {"count", a.count},
                            {"cost", a.cost},
+                           {"robot", a.robot.empty() ? std::string(kDefaultRobot) : a.robot},
                            {"lambda", a.lambda},
                            {"margin_m", a.planner.path.margin},
                            {"samples_per_segment", a.planner.path.samples_per_segment},
@@ -39,7 +41,7 @@ int RunBench(const BenchArgs& a) {
   std::map<int, int> pooled_ok;
   for (const std::string& name : a.tasks) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path, a.robot);
     const auto g0 = std::chrono::steady_clock::now();
     const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
     const double gen_s =
@@ -118,7 +120,7 @@ int RunBenchSim(const BenchSimArgs& a) {
   std::shared_ptr<const MujocoModel> carry_model;
   for (const std::string& name : a.tasks) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto instances = ResolveInstances(task, model->world(), 1);
     WeightedSumCost cost = MakeCost("ssd", model->world().robot);
     Planner planner(model->world(), PlannerOptions{});
@@ -240,7 +242,7 @@ int RunBenchSim(const BenchSimArgs& a) {
 int RunBenchLearn(const BenchLearnArgs& a) {
   nlohmann::json report = {{"benchmark", "learn"}, {"seed", a.seed}};
   const Task carry = LoadTask(ResolveTaskPath("carry"));
-  const auto carry_model = MujocoModel::Load(carry.scene_path);
+  const auto carry_model = LoadScene(carry.scene_path);
   const auto robot = std::make_shared<RobotModel>(carry_model->world().robot);
   std::mt19937_64 rng(a.seed);
   // Random labelled pairs of random smooth motions (states by forward kinematics).
@@ -351,7 +353,7 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   nlohmann::json failures = nlohmann::json::array();
   for (const char* name : {"carry", "place", "handover"}) {
     const Task task = LoadTask(ResolveTaskPath(name));
-    const auto model = MujocoModel::Load(task.scene_path);
+    const auto model = LoadScene(task.scene_path);
     const auto inst = GenerateInstances(task, model->world(), a.count, a.seed);
     Planner planner(model->world(), PlannerOptions{});
     auto run = [&](const WeightedSumCost& cost, const std::string& label, double* rate,
@@ -440,6 +442,9 @@ Subcommand AddBenchPlan(CLI::App* app) {
   auto* b = app->add_subcommand(
       "bench-plan", "Benchmark planning: median solve time and success rate on random instances");
   b->add_option("--tasks", bench->tasks, "Tasks")->delimiter(',');
+  b->add_option("--robot", bench->robot,
+                "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default "
+                "jaco7");
   b->add_option("--T", bench->T, "Waypoint counts")->delimiter(',')->check(CLI::Range(3, 1000));
   b->add_option("-n,--count", bench->count, "Instances per task")->check(CLI::Range(1, 100000));
   b->add_option("--seed", bench->seed, "Random seed");

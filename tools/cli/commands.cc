@@ -20,6 +20,7 @@
 #include "learn/people/rater_factory.h"
 #include "learn/runner/manifest.h"
 #include "learn/trainer.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 #include "tools/cli/command_util.h"
 #include "tools/cli/report_script.h"
@@ -45,10 +46,10 @@ void PrintRow(const std::string& task, const Instance& i, const SolveResult& r) 
 int PlanTask(const std::string& task_path, const std::string& only,
              const std::vector<std::string>& cost_specs, int T_override, double duration_override,
              const std::string& out, uint64_t seed, double lambda, const PlannerOptions& popt,
-             bool print_messages, bool header,
+             bool print_messages, bool header, const std::string& robot,
              std::vector<std::pair<std::string, std::string>>* written = nullptr) {
   const Task task = LoadTask(task_path);
-  const auto model = MujocoModel::Load(task.scene_path);
+  const auto model = LoadScene(task.scene_path, robot);
   const CollisionWorld& world = model->world();
   const auto instances = ResolveInstances(task, world, seed);
   const int T = T_override > 0 ? T_override : task.T;
@@ -83,6 +84,7 @@ int PlanTask(const std::string& task_path, const std::string& only,
       f.provenance = {{"task", task.name},
                       {"task_file", task.file},
                       {"scene", SceneReference(task.scene_path, path)},
+                      {"robot", RobotReference(model->robot_spec(), path)},
                       {"instance", inst.name},
                       {"split", inst.split},
                       {"cost", cost.Describe()},
@@ -110,9 +112,22 @@ struct Loaded {
   TrajectoryFile file;
   std::shared_ptr<const MujocoModel> model;
 };
-Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_override) {
+Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_override,
+                              const std::string& robot_override) {
   Loaded l;
   l.file = ReadTrajectoryFile(path);
+  // The robot: --robot, else the file's (relative to it), else the default.
+  std::string robot = robot_override;
+  if (robot.empty()) {
+    const auto it = l.file.provenance.find("robot");
+    if (it != l.file.provenance.end() && it->is_string() && !it->get<std::string>().empty()) {
+      try {
+        robot = ResolveRobotPath(it->get<std::string>(), path);
+      } catch (const InputError& e) {
+        throw InputError(path + ": robot: " + e.what() + " (give --robot to use another)");
+      }
+    }
+  }
   std::string model_path = model_override;
   if (model_path.empty()) {
     const auto it = l.file.provenance.find("scene");
@@ -121,7 +136,7 @@ Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_
     model_path = ResolveSceneReference(it->get<std::string>(), path);
   }
   try {
-    l.model = MujocoModel::Load(model_path);
+    l.model = LoadScene(model_path, robot);
   } catch (const InputError& e) {
     throw InputError(model_override.empty()
                          ? path + ": scene: " + e.what() + " (give --model to use another scene)"
@@ -141,7 +156,7 @@ Loaded LoadTrajectoryAndModel(const std::string& path, const std::string& model_
 }  // namespace
 
 int RunSimulate(const SimulateArgs& a) {
-  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model);
+  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model, a.robot);
   const TrackedMotion m = Execute(*l.model, l.file.trajectory, a.tracking);
   std::printf("%s\n", m.report.Summary().c_str());
   std::printf("  %d steps in %.1f ms: %.2f us/step, real-time factor %.0f\n", m.report.steps,
@@ -157,10 +172,11 @@ int RunSimulate(const SimulateArgs& a) {
 }
 
 int RunRender(const RenderArgs& a) {
-  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model);
+  const Loaded l = LoadTrajectoryAndModel(a.trajectory, a.model, a.robot);
   std::optional<Loaded> other;
   if (!a.other.empty()) {
-    other = LoadTrajectoryAndModel(a.other, a.model.empty() ? l.model->path() : a.model);
+    other = LoadTrajectoryAndModel(a.other, a.model.empty() ? l.model->path() : a.model,
+                                   a.robot.empty() ? l.model->robot_spec().file : a.robot);
   }
   ClipOptions clip = a.clip;
   clip.preset = ParseRenderPreset(a.preset);
@@ -197,7 +213,7 @@ int RunRender(const RenderArgs& a) {
 
 int RunPlan(const PlanArgs& a) {
   return PlanTask(ResolveTaskPath(a.task), a.instance, a.costs, a.T, a.duration, a.out, a.seed,
-                  a.lambda, a.planner, !a.quiet, true);
+                  a.lambda, a.planner, !a.quiet, true, a.robot);
 }
 
 int RunDemo(const DemoArgs& a) {
@@ -207,7 +223,7 @@ int RunDemo(const DemoArgs& a) {
   std::vector<std::pair<std::string, std::string>> written;  // trajectory file, split
   for (const char* t : {"carry", "place", "handover"}) {
     failures += PlanTask(ResolveTaskPath(t), "", {"ssd"}, 0, 0, a.out, 1, 1.0, a.planner, false,
-                         header, &written);
+                         header, a.robot, &written);
     header = false;
   }
   // Execute every planned trajectory in MuJoCo; render the held-out ones (what a study shows).
@@ -223,7 +239,7 @@ int RunDemo(const DemoArgs& a) {
   for (const auto& [path, split] : written) {
     const TrajectoryFile f = ReadTrajectoryFile(path);
     const std::string scene = ResolveSceneReference(f.provenance["scene"].get<std::string>(), path);
-    if (!models.count(scene)) models[scene] = MujocoModel::Load(scene);
+    if (!models.count(scene)) models[scene] = LoadScene(scene, a.robot);
     const MujocoModel& model = *models[scene];
     const TrackedMotion m = Execute(model, f.trajectory, track);
     const std::string stem = fs::path(path).stem().string();

@@ -17,6 +17,7 @@ namespace stylecost {
 
 struct PlanArgs {
   std::string task = "carry";  // name or path of a task file
+  std::string robot;           // a shipped robot or a robot file; empty: jaco7
   std::string instance;        // empty: all instances
   // "ssd", or learned cost files "FILE.json[:WEIGHT]": C = sum_i a_i C_i + lambda C_ssd
   std::vector<std::string> costs{"ssd"};
@@ -35,6 +36,7 @@ int RunPlan(const PlanArgs& a);
 // held-out ones, and prints tables. Returns the number of failed plans and executions.
 struct DemoArgs {
   std::string out = "out/demo";
+  std::string robot;
   std::string video = "held_out";  // none, held_out, all
   PlannerOptions planner;
 };
@@ -42,6 +44,7 @@ int RunDemo(const DemoArgs& a);
 
 struct BenchArgs {
   std::vector<std::string> tasks{"carry", "place", "handover"};
+  std::string robot;
   std::vector<int> T{10, 25};
   int count = 100;
   uint64_t seed = 1;
@@ -56,6 +59,7 @@ struct SimulateArgs {
   std::string trajectory;  // a stylecost.trajectory file
   std::string out;         // a stylecost.tracked file (optional)
   std::string model;       // MJCF; default: the trajectory's "scene"
+  std::string robot;       // default: the trajectory's "robot"
   TrackingOptions tracking;
 };
 // Executes a trajectory in MuJoCo, prints the tracking report, writes the tracked motion.
@@ -66,6 +70,7 @@ struct RenderArgs {
   std::string trajectory, other;  // other: --side-by-side
   std::string out;                // .mp4, .webm or .png
   std::string model;
+  std::string robot;  // default: the trajectory's "robot"
   std::string preset = "fast";
   ClipOptions clip;
   double hold_s = 0.5;  // the robot holds its goal this long at the end of the clip (s)

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/world_io.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/subcommand.h"
@@ -15,6 +16,9 @@ Subcommand AddPlan(CLI::App* app) {
   auto* p = app->add_subcommand("plan", "Plan task instances and write trajectories as JSON");
   p->add_option("task", plan->task, "Task name (carry, place, handover) or task file")->required();
   p->add_option("--instance", plan->instance, "Instance name (default: all)");
+  p->add_option(
+      "--robot", plan->robot,
+      "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default jaco7");
   p->add_option("--cost", plan->costs,
                 "Cost to minimize: ssd, or learned cost files blended as FILE.json[:WEIGHT] "
                 "(repeat the flag: --cost happy.json:0.7 --cost hesitant.json:0.3; weight 1 "
@@ -37,6 +41,9 @@ Subcommand AddDemo(CLI::App* app) {
                                 "Plan every instance of every shipped task with the SSD cost, "
                                 "execute each in MuJoCo and render the held-out ones");
   d->add_option("-o,--out", demo->out, "Output directory");
+  d->add_option(
+      "--robot", demo->robot,
+      "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default jaco7");
   d->add_option("--video", demo->video, "Which executions to render: none, held_out, all")
       ->check(CLI::IsMember({"none", "held_out", "all"}));
   AddPlannerOptions(d, &demo->planner);
@@ -45,7 +52,7 @@ Subcommand AddDemo(CLI::App* app) {
 
 Subcommand AddGenerate(CLI::App* app) {
   struct Args {
-    std::string task, out;
+    std::string task, out, robot;
     int count = 10;
     uint64_t seed = 1;
   };
@@ -54,11 +61,15 @@ Subcommand AddGenerate(CLI::App* app) {
   g->add_option("task", a->task, "Task name or file")->required();
   g->add_option("-n,--count", a->count, "Number of instances")->check(CLI::Range(1, 100000));
   g->add_option("--seed", a->seed, "Random seed");
+  g->add_option(
+      "--robot", a->robot,
+      "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default jaco7");
   g->add_option("-o,--out", a->out, "Output task file (.yaml)")->required();
   return {g, [a] {
-            const Task task = LoadTask(ResolveTaskPath(a->task));
-            const auto model = MujocoModel::Load(task.scene_path);
+            Task task = LoadTask(ResolveTaskPath(a->task));
+            const auto model = LoadScene(task.scene_path, a->robot);
             const auto inst = GenerateInstances(task, model->world(), a->count, a->seed);
+            if (!model->robot_spec().name.empty()) task.robot = model->robot_spec().name;
             WriteTaskFile(a->out, task, inst, model->world().robot.joint_names);
             std::cout << "wrote " << inst.size() << " instances of " << task.name << " (seed "
                       << a->seed << ") to " << a->out << "\n";
@@ -66,21 +77,40 @@ Subcommand AddGenerate(CLI::App* app) {
           }};
 }
 
+const char* ShapeKind(Shape::Type t) {
+  switch (t) {
+    case Shape::Type::kSphere:
+      return "sphere";
+    case Shape::Type::kCapsule:
+      return "capsule";
+    case Shape::Type::kCylinder:
+      return "cylinder";
+    case Shape::Type::kBox:
+      return "box";
+  }
+  return "?";
+}
+
 Subcommand AddCheckModel(CLI::App* app) {
   struct Args {
-    std::string path, save_world;
+    std::string path, save_world, robot;
   };
   auto a = std::make_shared<Args>();
-  auto* c =
-      app->add_subcommand("check-model", "Load a scene model and describe its arm and obstacles");
+  auto* c = app->add_subcommand(
+      "check-model",
+      "Load a scene (with a robot) and describe the arm: joints, limits, end effector, collision "
+      "shapes and their kinds, motors, obstacles, and what is missing");
   c->add_option("model", a->path, "MJCF file or scene name")->required();
+  c->add_option("--robot", a->robot,
+                "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default "
+                "jaco7");
   c->add_option("--save-world", a->save_world,
                 "Write its collision world (stylecost.world JSON, for MuJoCo-free use) to FILE");
   return {c, [a] {
             std::string path = a->path;
             if (path.find(".xml") == std::string::npos)
               path = DefaultAssetsDir() + "/scenes/" + path + "/scene.xml";
-            const auto model = MujocoModel::Load(path);
+            const auto model = LoadScene(path, a->robot);
             const CollisionWorld& w = model->world();
             if (!a->save_world.empty()) {
               WriteWorldFile(a->save_world, w);
@@ -89,10 +119,31 @@ Subcommand AddCheckModel(CLI::App* app) {
             std::cout << path << ": " << w.robot.dof() << " joints, " << w.robot.shapes.size()
                       << " arm shapes, " << w.obstacles.size() << " obstacles, " << w.pairs.size()
                       << " checked pairs\n";
+            const RobotSpec& rs = model->robot_spec();
+            if (rs.name.empty())
+              std::cout << "robot: the scene's own arm\n";
+            else
+              std::cout << "robot: " << rs.name << " (" << rs.file << "; model " << rs.model
+                        << ", fnv1a " << RobotHash(rs) << ")\n";
             for (int j = 0; j < w.robot.dof(); ++j)
               std::cout << "  " << w.robot.joint_names[j] << " [" << w.robot.lower[j] << ", "
-                        << w.robot.upper[j] << "] rad\n";
-            for (const auto& o : w.obstacles) std::cout << "  obstacle " << o.name << "\n";
+                        << w.robot.upper[j] << "] rad, home " << w.robot.home[j] << "\n";
+            const Eigen::Vector3d ee = w.robot.ee_in_body.translation();
+            std::cout << "end effector: on body " << w.robot.bodies[w.robot.ee_body].name << " at ("
+                      << ee.transpose() << ") m in its frame; base at ("
+                      << w.robot.base_position.transpose() << ") m\n";
+            for (const Shape& s : w.robot.shapes)
+              std::cout << "  arm shape " << s.name << " (" << ShapeKind(s.type) << ", body "
+                        << s.body_name << ")\n";
+            for (const auto& o : w.obstacles)
+              std::cout << "  obstacle " << o.name << " (" << ShapeKind(o.type) << ")\n";
+            const std::vector<std::string> unmotored = model->JointsWithoutMotor();
+            for (const std::string& j : unmotored)
+              std::cout << "missing: a motor on joint " << j
+                        << " (execution needs one; give torque_limits in the robot file)\n";
+            if (w.robot.shapes.empty())
+              std::cout << "missing: collision shapes on the arm (planning cannot avoid "
+                           "obstacles)\n";
             return 0;
           }};
 }
@@ -103,6 +154,7 @@ Subcommand AddSimulate(CLI::App* app) {
   s->add_option("trajectory", sim->trajectory, "Trajectory file (.json)")->required();
   s->add_option("-o,--out", sim->out, "Write the tracked motion here (.json)");
   s->add_option("--model", sim->model, "MJCF model (default: the trajectory's scene)");
+  s->add_option("--robot", sim->robot, "Robot (default: the trajectory's)");
   s->add_option("--hold", sim->tracking.hold_s,
                 "Keep tracking the goal this long after the end (s)")
       ->check(RuleCheck(Rule::NonNegative()));
@@ -120,6 +172,7 @@ Subcommand AddRender(CLI::App* app) {
       ->required();
   r->add_option("--side-by-side", ren->other, "Second trajectory: a query clip, A left, B right");
   r->add_option("--model", ren->model, "MJCF model (default: the trajectory's scene)");
+  r->add_option("--robot", ren->robot, "Robot (default: the trajectory's)");
   r->add_option("--preset", ren->preset, "fast (labeling) or study (full quality)")
       ->check(CLI::IsMember({"fast", "study"}));
   r->add_option("--width", ren->clip.width, "Width of one panel (pixels)")

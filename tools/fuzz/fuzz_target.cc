@@ -35,6 +35,7 @@
 #include "learn/style_cost.h"
 #include "learn/trainer.h"
 #include "sim/mujoco_model.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 
 #ifndef STYLECOST_FUZZ_TARGET
@@ -108,7 +109,7 @@ void Check(const std::string& path, F&& load) {
 std::shared_ptr<const RobotModel> Robot() {
   static const auto robot = [] {
     const Task t = LoadTask(ResolveTaskPath("carry"));
-    return std::make_shared<const RobotModel>(MujocoModel::Load(t.scene_path)->world().robot);
+    return std::make_shared<const RobotModel>(LoadScene(t.scene_path)->world().robot);
   }();
   return robot;
 }
@@ -231,7 +232,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string p = dir + "/input_scene.xml";
   std::ofstream(p, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  Check(p, [&] { MujocoModel::Load(p); });
+  Check(p, [&] { LoadScene(p); });
 #elif STYLECOST_FUZZ_TARGET == 6
   const std::string p = WriteInput("input_labels.jsonl", data, size);
   Check(p, [&] { ReadLabelLog(p); });

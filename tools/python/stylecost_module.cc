@@ -22,6 +22,7 @@
 #include "learn/trainer.h"
 #include "sim/render.h"
 #include "sim/video.h"
+#include "tasks/robot_file.h"
 #include "tasks/task.h"
 #include "tools/python/bindings.h"
 
@@ -71,7 +72,7 @@ struct PyTask {
 std::shared_ptr<PyTask> LoadPyTask(const std::string& name_or_path, uint64_t seed) {
   auto t = std::make_shared<PyTask>();
   t->task = LoadTask(ResolveTaskPath(name_or_path));
-  t->model = MujocoModel::Load(t->task.scene_path);
+  t->model = LoadScene(t->task.scene_path);
   t->instances = ResolveInstances(t->task, t->model->world(), seed);
   t->seed = seed;
   return t;

@@ -7,7 +7,7 @@ BUILD="${STYLECOST_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(build-essential cmake ccache pkg-config libeigen3-dev libmujoco-dev
   coinor-libipopt-dev liblapack-dev libfcl-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
-  python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev
+  python3 python3-matplotlib python3-scipy libsqlite3-dev libcpp-httplib-dev libtinyxml2-dev
   pybind11-dev python3-dev python3-numpy
   )
 # The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver),

@@ -1,6 +1,5 @@
 <!-- Handover: hand a bottle to a person standing at the far side of the table. -->
 <mujoco model="handover">
-  <include file="../../robots/jaco7_defaults.xml"/>
   <include file="../assets.xml"/>
   <worldbody>
     <include file="../common.xml"/>
@@ -14,6 +13,11 @@
     <!-- Stimulus camera: the arm and the person, from the side of the table. -->
     <body name="front_target" pos="0.6 -0.1 1.05"/>
     <camera name="front" pos="0.75 1.9 1.6" mode="targetbody" target="front_target" fovy="45"/>
-    <include file="../../robots/jaco7.xml"/>
+    <!-- The robot stands here (the table top); the payload is held at its end effector
+         (frame: z where the hand points). -->
+    <body name="robot_mount" pos="0 0 0.75"/>
+    <body name="payload">
+      <include file="payload.xml"/>
+    </body>
   </worldbody>
 </mujoco>

@@ -1,6 +1,5 @@
 <!-- Place: put a box into the upper compartment of a cabinet standing on the table. -->
 <mujoco model="place">
-  <include file="../../robots/jaco7_defaults.xml"/>
   <include file="../assets.xml"/>
   <worldbody>
     <include file="../common.xml"/>
@@ -13,6 +12,11 @@
     <!-- Stimulus camera: the arm and the cabinet opening, from behind the robot on its left. -->
     <body name="front_target" pos="0.4 -0.12 1.02"/>
     <camera name="front" pos="-0.55 1.35 1.75" mode="targetbody" target="front_target" fovy="45"/>
-    <include file="../../robots/jaco7.xml"/>
+    <!-- The robot stands here (the table top); the payload is held at its end effector
+         (frame: z where the hand points). -->
+    <body name="robot_mount" pos="0 0 0.75"/>
+    <body name="payload">
+      <include file="payload.xml"/>
+    </body>
   </worldbody>
 </mujoco>

@@ -100,8 +100,10 @@ TEST_CASE("experiment files: bad configurations fail before any work, naming fil
              Catch::Contains("evaluation.participants.beta: expected [min, max]"));
   CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nvideo: hd")),
              Catch::Contains("bad.yaml:2: video: expected one of off, fast, study, got 'hd'"));
-  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nrobot: ur5")),
-             Catch::Contains("robot: the scene of task 'handover'"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nrobot: ur3")),
+             Catch::Contains("bad.yaml:2: robot: robot 'ur3' is not a shipped robot (jaco7"));
+  CHECK_THAT(ConfigError(Replace(kSmall, "name: small", "name: small\nrobot: arms/none.yaml")),
+             Catch::Contains("bad.yaml:2: robot: ") && Catch::Contains("robot file not found"));
   CHECK_THAT(ConfigError(Replace(kSmall, "labels: 8", "labels: 8\n  - name: sad")),
              Catch::Contains("styles[1].name: style 'sad' is listed twice"));
   CHECK_THAT(ConfigError("name: [1, 2\n"), Catch::Contains("bad.yaml:"));

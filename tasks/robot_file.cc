@@ -1,0 +1,149 @@
+#include "tasks/robot_file.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/file_util.h"
+#include "tasks/task.h"
+#include "tasks/yaml_util.h"
+
+namespace fs = std::filesystem;
+
+namespace stylecost {
+namespace {
+
+RobotFrame ReadFrame(const YamlReader& y, const YAML::Node& n, const std::string& key) {
+  y.ExpectMap(n, key, {"site", "body", "pos", "quat"});
+  RobotFrame f;
+  if (y.Has(n, "site") == y.Has(n, "body"))
+    y.Fail(n, key, "expected one of site (a site of the model) or body (with pos and quat)");
+  if (y.Has(n, "site")) {
+    if (y.Has(n, "pos") || y.Has(n, "quat"))
+      y.Fail(n, key, "pos and quat go with body, not with site (a site has its own pose)");
+    f.site = y.String(n["site"], key + ".site");
+  } else {
+    f.body = y.String(n["body"], key + ".body");
+    if (y.Has(n, "pos")) f.pos = y.Vector(n["pos"], key + ".pos", 3);
+    if (y.Has(n, "quat")) {
+      const Eigen::VectorXd q = y.Vector(n["quat"], key + ".quat", 4);
+      if (q.norm() < 1e-9) y.Fail(n["quat"], key + ".quat", "expected a non-zero quaternion");
+      f.quat = q.normalized();
+    }
+  }
+  return f;
+}
+
+uint64_t Fnv(uint64_t h, const std::string& s) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+}  // namespace
+
+std::vector<std::string> ShippedRobots() {
+  std::vector<std::string> out;
+  const fs::path dir = DefaultAssetsDir() + "/robots";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string ResolveRobotPath(const std::string& ref, const std::string& relative_to) {
+  if (ref.empty()) return ResolveRobotPath(kDefaultRobot);
+  const bool path = ref.find('/') != std::string::npos ||
+                    (ref.size() > 5 && ref.substr(ref.size() - 5) == ".yaml");
+  if (path) {
+    fs::path p(ref);
+    if (p.is_relative() && !relative_to.empty()) p = fs::absolute(relative_to).parent_path() / p;
+    return p.lexically_normal().string();
+  }
+  const std::string shipped = DefaultAssetsDir() + "/robots/" + ref + ".yaml";
+  if (IsRegularFile(shipped)) return shipped;
+  std::string names;
+  for (const std::string& n : ShippedRobots()) names += (names.empty() ? "" : ", ") + n;
+  throw InputError("robot '" + Excerpt(ref) + "' is not a shipped robot (" + names +
+                   ") or a robot file (a path to a .yaml file)");
+}
+
+RobotSpec ReadRobotFile(const std::string& path) {
+  if (!PathExists(path)) throw InputError(path + ": robot file not found");
+  YamlReader y(path);
+  const YAML::Node& root = y.root();
+  y.ExpectMap(root, "",
+              {"name", "model", "source", "end_effector", "base", "home", "ignore_collisions",
+               "torque_limits"});
+  RobotSpec r;
+  r.file = path;
+  r.name = y.Has(root, "name") ? y.String(root["name"], "name") : fs::path(path).stem().string();
+  if (r.name.empty()) y.Fail(root["name"], "name", "expected a non-empty name");
+  const YAML::Node model = y.Required(root, "", "model");
+  fs::path m(y.String(model, "model"));
+  if (m.is_relative()) m = fs::absolute(path).parent_path() / m;
+  r.model = m.lexically_normal().string();
+  if (!IsRegularFile(r.model))
+    y.Fail(model, "model", "file not found: " + r.model + " (an MJCF .xml or a URDF .urdf)");
+  const std::string ext = m.extension().string();
+  if (ext != ".xml" && ext != ".urdf" && ext != ".mjcf")
+    y.Fail(model, "model", "expected an MJCF (.xml) or URDF (.urdf) file, got '" + ext + "'");
+  if (y.Has(root, "source")) y.String(root["source"], "source");
+  if (y.Has(root, "end_effector")) r.ee = ReadFrame(y, root["end_effector"], "end_effector");
+  if (y.Has(root, "base")) r.base = ReadFrame(y, root["base"], "base");
+  if (y.Has(root, "home")) r.home = y.Vector(root["home"], "home");
+  if (y.Has(root, "torque_limits")) {
+    r.torque_limits = y.Vector(root["torque_limits"], "torque_limits");
+    if ((r.torque_limits.array() <= 0).any())
+      y.Fail(root["torque_limits"], "torque_limits", "expected positive torques (N m)");
+  }
+  if (y.Has(root, "ignore_collisions")) {
+    const YAML::Node ig = root["ignore_collisions"];
+    if (!ig.IsSequence())
+      y.Fail(ig, "ignore_collisions", "expected a list of body pairs ([[a, b], ...])");
+    for (size_t i = 0; i < ig.size(); ++i) {
+      const std::string k = "ignore_collisions[" + std::to_string(i) + "]";
+      if (!ig[i].IsSequence() || ig[i].size() != 2)
+        y.Fail(ig[i], k, "expected a pair of body names [a, b]");
+      r.ignore.emplace_back(y.String(ig[i][0], k), y.String(ig[i][1], k));
+    }
+  }
+  return r;
+}
+
+std::shared_ptr<const MujocoModel> LoadScene(const std::string& scene_path,
+                                             const std::string& robot) {
+  if (IsRegularFile(scene_path) && !SceneTakesRobot(scene_path)) {
+    if (!robot.empty() && fs::path(ResolveRobotPath(robot)).stem() != kDefaultRobot &&
+        robot != kDefaultRobot)
+      throw InputError(scene_path +
+                       ": the scene holds its own arm (it has no robot_mount body); "
+                       "robot '" +
+                       Excerpt(robot) + "' cannot be placed in it");
+    return MujocoModel::Load(scene_path);
+  }
+  return MujocoModel::Load(scene_path, ReadRobotFile(ResolveRobotPath(robot)));
+}
+
+std::string RobotReference(const RobotSpec& robot, const std::string& file_path) {
+  if (robot.file.empty()) return "";
+  const fs::path f = fs::absolute(robot.file).lexically_normal();
+  const fs::path shipped = fs::absolute(DefaultAssetsDir() + "/robots").lexically_normal();
+  if (f.parent_path() == shipped) return f.stem().string();
+  return f.lexically_relative(fs::absolute(file_path).parent_path()).string();
+}
+
+std::string RobotHash(const RobotSpec& robot) {
+  uint64_t h = 1469598103934665603ULL;
+  if (!robot.file.empty()) h = Fnv(h, ReadFile(robot.file));
+  if (!robot.model.empty()) h = Fnv(h, ReadFile(robot.model));
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace stylecost
