@@ -265,6 +265,14 @@ std::string ComposeScene(const std::string& scene_path, const RobotSpec& spec) {
        c = c->NextSiblingElement())
     root->InsertEndChild(c->DeepClone(&out));
   XMLElement* mount = FindNamed(root, "body", "robot_mount");
+  if (spec.mount_pos != Eigen::Vector3d::Zero() || spec.mount_quat != Eigen::Vector4d(1, 0, 0, 0)) {
+    XMLElement* offset = out.NewElement("body");  // static: welded to the world
+    offset->SetAttribute("name", "robot_mount_offset");
+    offset->SetAttribute("pos", Vec(spec.mount_pos).c_str());
+    offset->SetAttribute("quat", Vec(spec.mount_quat).c_str());
+    mount->InsertEndChild(offset);
+    mount = offset;
+  }
   for (const XMLElement* b : robot_bodies) mount->InsertEndChild(b->DeepClone(&out));
 
   XMLElement* frame = out.NewElement("body");  // holds the end effector's frame attributes

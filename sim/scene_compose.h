@@ -39,6 +39,10 @@ struct RobotSpec {
   RobotFrame base;       // the radius and height reference (default: the first body's origin)
   Eigen::VectorXd home;  // radians; empty: the model's "home" keyframe, else zeros
   std::vector<std::pair<std::string, std::string>> ignore;  // body pairs never collided
+  // Where the base stands relative to the scene's robot_mount (an adapter plate, a pedestal):
+  // m and w, x, y, z.
+  Eigen::Vector3d mount_pos = Eigen::Vector3d::Zero();
+  Eigen::Vector4d mount_quat = Eigen::Vector4d(1, 0, 0, 0);
   // Joint torque limits (N m) for models without motors (URDFs): one motor per hinge joint.
   Eigen::VectorXd torque_limits;
 };

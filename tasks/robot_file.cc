@@ -78,7 +78,7 @@ RobotSpec ReadRobotFile(const std::string& path) {
   const YAML::Node& root = y.root();
   y.ExpectMap(root, "",
               {"name", "model", "source", "end_effector", "base", "home", "ignore_collisions",
-               "torque_limits"});
+               "torque_limits", "mount"});
   RobotSpec r;
   r.file = path;
   r.name = y.Has(root, "name") ? y.String(root["name"], "name") : fs::path(path).stem().string();
@@ -96,6 +96,16 @@ RobotSpec ReadRobotFile(const std::string& path) {
   if (y.Has(root, "end_effector")) r.ee = ReadFrame(y, root["end_effector"], "end_effector");
   if (y.Has(root, "base")) r.base = ReadFrame(y, root["base"], "base");
   if (y.Has(root, "home")) r.home = y.Vector(root["home"], "home");
+  if (y.Has(root, "mount")) {
+    const YAML::Node n = root["mount"];
+    y.ExpectMap(n, "mount", {"pos", "quat"});
+    if (y.Has(n, "pos")) r.mount_pos = y.Vector(n["pos"], "mount.pos", 3);
+    if (y.Has(n, "quat")) {
+      const Eigen::VectorXd q = y.Vector(n["quat"], "mount.quat", 4);
+      if (q.norm() < 1e-9) y.Fail(n["quat"], "mount.quat", "expected a non-zero quaternion");
+      r.mount_quat = q.normalized();
+    }
+  }
   if (y.Has(root, "torque_limits")) {
     r.torque_limits = y.Vector(root["torque_limits"], "torque_limits");
     if ((r.torque_limits.array() <= 0).any())

@@ -8,6 +8,8 @@
 //   home: [0, -0.3, 0, -2.2, 0, 2.0, 0.8]   # radians; default: the model's "home" keyframe
 //   ignore_collisions: [[link0, link1]]  # body pairs never collided
 //   torque_limits: [87, 87, ...]         # N m, for a model without motors (a URDF)
+//   mount: {pos: [-0.1, 0, 0], quat: [1, 0, 0, 0]}   # the base relative to the scene's
+//                                        # robot_mount (an adapter plate); default none
 //
 // A robot is named by its file's stem in DefaultAssetsDir()/robots ("panda"), or by a path.
 #pragma once
