@@ -214,6 +214,20 @@ RobotModelText RobotModelXml(const RobotSpec& robot) {
   }
   XMLDocument doc;
   LoadModelDoc(robot.model, text, &doc);
+  // Hinge joints only (a free joint would also stop the composition: it must be top level).
+  for (int j = 0; j < m->njnt; ++j)
+    if (m->jnt_type[j] != mjJNT_HINGE) {
+      static const char* const kinds[] = {"free", "ball", "slide", "hinge"};
+      const std::string name = out.joints[j];
+      XMLElement* e = nullptr;
+      for (const char* tag : {"joint", "freejoint"})
+        if (!e) e = FindNamed(doc.RootElement(), tag, name);
+      throw InputError((ext == ".urdf" ? robot.model : Where(robot.model, e)) + ": joint " + name +
+                       ": only hinge joints are supported (this one is " +
+                       kinds[m->jnt_type[j] & 3] +
+                       "); a free or ball joint, or a slide, is not "
+                       "an arm joint stylecost can plan");
+    }
   tinyxml2::XMLPrinter p;
   doc.Print(&p);
   out.xml = p.CStr();

@@ -28,7 +28,7 @@ add_executable(stylecost_tests
   learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
   learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc
   learn/people/human_study_test.cc
-  sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc
+  sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc sim/robots_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc
   test_binary.cc)
 # The program's path goes into test_binary.cc alone (it is the one flag build/ and build-mumps/
