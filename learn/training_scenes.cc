@@ -10,7 +10,8 @@ namespace stylecost {
 std::vector<TrainingScene> LoadTrainingScenes(
     const std::vector<std::string>& tasks,
     const std::map<std::string, std::vector<std::string>>& train_instances,
-    const PlannerOptions& planner, uint64_t seed, const std::string& field) {
+    const PlannerOptions& planner, uint64_t seed, const std::string& field,
+    const std::string& robot) {
   std::vector<TrainingScene> scenes;
   for (size_t k = 0; k < tasks.size(); ++k) {
     Task task;
@@ -22,7 +23,7 @@ std::vector<TrainingScene> LoadTrainingScenes(
     TrainingScene s;
     s.task = task.name;
     s.source = tasks[k];
-    s.model = LoadScene(task.scene_path);
+    s.model = LoadScene(task.scene_path, robot);
     s.planner = std::make_shared<Planner>(s.model->world(), planner);
     const std::vector<Instance> all = ResolveInstances(task, s.model->world(), seed);
     const auto chosen = train_instances.find(task.name);

@@ -28,6 +28,7 @@ struct TrainingScene {
 std::vector<TrainingScene> LoadTrainingScenes(
     const std::vector<std::string>& tasks,
     const std::map<std::string, std::vector<std::string>>& train_instances,
-    const PlannerOptions& planner, uint64_t seed, const std::string& field = "--tasks");
+    const PlannerOptions& planner, uint64_t seed, const std::string& field = "--tasks",
+    const std::string& robot = "");  // a shipped robot or a robot file; empty: the default
 
 }  // namespace stylecost

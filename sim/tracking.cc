@@ -29,12 +29,9 @@ PdController::PdController(const mjModel* m, const mjData* d, const RobotModel& 
     lo_[j] = std::min(gear_[j] * c0, gear_[j] * c1);
     hi_[j] = std::max(gear_[j] * c0, gear_[j] * c1);
   }
-  Eigen::MatrixXd M(D_, D_);
-  mj_fullM(m, M.data(), d->qM);  // symmetric: row/column order does not matter
   const double w = 2 * M_PI * o.frequency_hz;
-  const Eigen::VectorXd I = M.diagonal();
-  kp_ = w * w * I;
-  kd_ = 2 * o.damping_ratio * w * I;
+  kp_ = w * w;
+  kd_ = 2 * o.damping_ratio * w;
   qdd_full_.resize(m->nv);
   Mqdd_.resize(m->nv);
 }
@@ -42,14 +39,12 @@ PdController::PdController(const mjModel* m, const mjData* d, const RobotModel& 
 void PdController::Apply(const mjModel* m, mjData* d, const PathState& ref, Eigen::VectorXd* tau,
                          TrackingReport* r) {
   Eigen::Map<const Eigen::VectorXd> q(d->qpos, D_), qd(d->qvel, D_);
-  *tau = kp_.cwiseProduct(ref.q - q) + kd_.cwiseProduct(ref.qd - qd);
+  qdd_full_.setZero();
+  qdd_full_.head(D_) = kp_ * (ref.q - q) + kd_ * (ref.qd - qd);
+  if (feedforward_) qdd_full_.head(D_) += ref.qdd;
+  mj_mulM(m, d, Mqdd_.data(), qdd_full_.data());
+  *tau = Mqdd_.head(D_);
   for (int j = 0; j < D_; ++j) (*tau)[j] += d->qfrc_bias[j] - d->qfrc_passive[j];
-  if (feedforward_) {
-    qdd_full_.setZero();
-    qdd_full_.head(D_) = ref.qdd;
-    mj_mulM(m, d, Mqdd_.data(), qdd_full_.data());
-    *tau += Mqdd_.head(D_);
-  }
   bool sat = false;
   for (int j = 0; j < D_; ++j) {
     const double c = std::clamp((*tau)[j], lo_[j], hi_[j]);

@@ -15,9 +15,11 @@
 
 namespace stylecost {
 
-// tau = kp (q_ref - q) + kd (qd_ref - qd) + bias - passive [+ M qdd_ref], clamped to the motors'
-// ranges; gains from the joint-space inertia at the start (diagonal, with armature):
-// kp = w^2 I, kd = 2 zeta w I, w = 2 pi frequency_hz.
+// Computed-torque PD: tau = M(q) ([qdd_ref +] w^2 (q_ref - q) + 2 zeta w (qd_ref - qd)) + bias -
+// passive, clamped to the motors' ranges; M(q) the joint-space inertia (with armature) at every
+// step, w = 2 pi frequency_hz. Every joint-space mode then has bandwidth w: gains from the
+// diagonal of M alone drove the Panda's coupled joints 1 and 3 unstable under explicit Euler
+// (their counter-rotation moves little inertia: 87 N m chatter within 0.1 s).
 class PdController {
  public:
   // d must hold the start configuration after mj_forward. Throws InputError for a joint without
@@ -34,7 +36,7 @@ class PdController {
   bool feedforward_;
   std::vector<int> motor_;          // actuator of each joint
   Eigen::VectorXd lo_, hi_, gear_;  // joint torque limits (N m), gears
-  Eigen::VectorXd kp_, kd_;
+  double kp_ = 0, kd_ = 0;  // w^2 (1/s^2), 2 zeta w (1/s)
   Eigen::VectorXd qdd_full_, Mqdd_;
 };
 

@@ -30,6 +30,7 @@ add_executable(stylecost_tests
   learn/people/human_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc sim/robots_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc
+  tools/robots_cli_test.cc
   test_binary.cc)
 # The program's path goes into test_binary.cc alone (it is the one flag build/ and build-mumps/
 # differ in, so ccache shares every other test file between them).

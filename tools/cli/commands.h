@@ -92,6 +92,7 @@ struct BenchSimArgs {
 int RunBenchSim(const BenchSimArgs& a);
 
 struct TrainArgs {
+  std::string robot;  // a shipped robot or a robot file; empty: jaco7
   TrainConfig config;     // its flags come from TrainConfig::Visit (TrainFlagNames)
   std::string label_log;  // default: OUT.labels.jsonl
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances

@@ -63,7 +63,8 @@ int RunTrain(const TrainArgs& a) {
   rs.style = c.style;
   rs.seed = c.seed;
   if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(c.style);
-  const std::vector<TrainingScene> scenes = LoadTrainingScenes(a.tasks, {}, a.planner, c.seed);
+  const std::vector<TrainingScene> scenes =
+      LoadTrainingScenes(a.tasks, {}, a.planner, c.seed, "--tasks", a.robot);
   std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
               c.kind.c_str(), c.style.c_str(), c.labels, c.batch, rater->Describe().c_str());
@@ -95,6 +96,9 @@ Subcommand AddTrain(CLI::App* app) {
   CliFlags flags(t, &TrainFlagNames());
   tr->config.Visit(flags);
   t->add_option("--tasks", tr->tasks, "Tasks whose train instances are used")->delimiter(',');
+  t->add_option("--robot", tr->robot,
+                "Robot: a shipped robot (jaco7, panda, ur5e) or a robot file (.yaml); default "
+                "jaco7");
   t->add_option("--rater", tr->rater, "simulated or external")
       ->check(CLI::IsMember({"simulated", "external"}));
   t->add_option("--rater-command", tr->command, "External rater program (run by /bin/sh)");

@@ -110,7 +110,8 @@ void RegisterLearning(py::module_& m) {
       "train",
       [](const std::string& style, const std::string& kind, const py::object& rater,
          const std::vector<std::string>& tasks, const std::string& label_log, bool resume,
-         const std::string& out, const py::object& progress, const py::kwargs& config) {
+         const std::string& out, const py::object& progress, const std::string& robot,
+         const py::kwargs& config) {
         TrainOptions o;
         TrainConfig& c = o.config;
         c.style = style;
@@ -160,7 +161,7 @@ void RegisterLearning(py::module_& m) {
               "\"A\" | \"B\" | \"tie\"");
         }
         std::vector<TrainingScene> scenes =
-            LoadTrainingScenes(tasks, {}, PlannerOptions(), c.seed, "tasks");
+            LoadTrainingScenes(tasks, {}, PlannerOptions(), c.seed, "tasks", robot);
         TrainResult res;
         try {
           py::gil_scoped_release release;
@@ -199,8 +200,9 @@ void RegisterLearning(py::module_& m) {
       py::arg("style"), py::arg("kind") = "featurized", py::arg("rater") = "simulated",
       py::arg("tasks") = std::vector<std::string>{"carry", "place", "handover"},
       py::arg("label_log") = "", py::arg("resume") = false, py::arg("out") = "",
-      py::arg("progress") = py::none(),
-      "Learns a style cost from pairwise answers, as `stylecost train`. rater: \"simulated\" "
+      py::arg("progress") = py::none(), py::arg("robot") = "",
+      "Learns a style cost from pairwise answers, as `stylecost train` (robot: a shipped robot "
+      "or a robot file, default jaco7). rater: \"simulated\" "
       "(the style's built-in rater), a SimulatedRater, or a callable taking a query dict (id, "
       "style, question, task, instance, batch, and a and b: the motions as simulate returns "
       "them plus waypoints[T, D] and video) and returning \"A\", \"B\" or \"tie\". Every answer "

@@ -69,10 +69,11 @@ struct PyTask {
   }
 };
 
-std::shared_ptr<PyTask> LoadPyTask(const std::string& name_or_path, uint64_t seed) {
+std::shared_ptr<PyTask> LoadPyTask(const std::string& name_or_path, uint64_t seed,
+                                   const std::string& robot) {
   auto t = std::make_shared<PyTask>();
   t->task = LoadTask(ResolveTaskPath(name_or_path));
-  t->model = LoadScene(t->task.scene_path);
+  t->model = LoadScene(t->task.scene_path, robot);
   t->instances = ResolveInstances(t->task, t->model->world(), seed);
   t->seed = seed;
   return t;
@@ -290,6 +291,9 @@ void Register(py::module_& m) {
       .def_property_readonly(
           "duration", [](const PyTask& t) { return t.task.duration; }, "s")
       .def_property_readonly("dof", &PyTask::dof, "D, the arm's joints")
+      .def_property_readonly(
+          "robot", [](const PyTask& t) { return t.model->world().robot.name; },
+          "the robot's name (empty for a scene with its own arm)")
       .def_property_readonly("joint_names",
                              [](const PyTask& t) { return t.model->world().robot.joint_names; })
       .def_property_readonly(
@@ -309,8 +313,10 @@ void Register(py::module_& m) {
       });
 
   m.def("load_task", &LoadPyTask, py::arg("name_or_path"), py::arg("seed") = 1,
-        "Loads a shipped task (\"carry\", \"place\", \"handover\") or a task file, and solves its "
-        "instances (IK seeded by seed, as `stylecost plan --seed`).");
+        py::arg("robot") = "",
+        "Loads a shipped task (\"carry\", \"place\", \"handover\") or a task file with a robot "
+        "(a shipped robot: \"jaco7\" (default), \"panda\", \"ur5e\", or a robot file), and "
+        "solves its instances (IK seeded by seed, as `stylecost plan --seed`).");
   m.def(
       "generate",
       [](const PyTask& t, int count, uint64_t seed) {

@@ -1,0 +1,120 @@
+// --robot across the program (issue 26): plans, videos, check-model, generated tasks and a
+// 6-DOF neural cost on the shipped arms, and the errors a user meets.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/file_util.h"
+#include "core/trajectory_io.h"
+#include "tests/test_util.h"
+
+using namespace stylecost;
+namespace fs = std::filesystem;
+using test::Sh;
+
+TEST_CASE("stylecost plans renders and describes each shipped robot with --robot") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_robots";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string traj = (dir / "p.json").string();
+  auto r = Sh("plan carry --robot panda --instance left_to_right -o " + traj);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const TrajectoryFile f = ReadTrajectoryFile(traj);
+  CHECK(f.joint_names.front() == "joint1");
+  CHECK(f.provenance["robot"] == "panda");
+  // simulate and render take the robot from the file.
+  r = Sh("simulate " + traj);
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("tracked"));
+  r = Sh("render " + traj + " -o " + (dir / "p.png").string() + " -q");
+  CHECK(r.code == 0);
+  CHECK(fs::file_size(dir / "p.png") > 1000);
+  // Another robot than the trajectory's is refused by its joints.
+  r = Sh("simulate " + traj + " --robot ur5e");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("joint_names"));
+
+  r = Sh("check-model place --robot ur5e");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("6 joints") && Catch::Contains("robot: ur5e") &&
+                        Catch::Contains("arm shape upper_arm_g (capsule, body upper_arm_link)") &&
+                        Catch::Contains("end effector: on body wrist_3_link"));
+  CHECK_THAT(r.out, !Catch::Contains("missing:"));
+
+  // generate records the robot whose joint angles it writes; the file plans on it.
+  const std::string gen = (dir / "gen.yaml").string();
+  r = Sh("generate handover -n 2 --robot ur5e -o " + gen);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(ReadFile(gen), Catch::Contains("robot: ur5e"));
+  r = Sh("plan " + gen + " --robot ur5e -q");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  r = Sh("plan " + gen + " -q");  // the Jaco: the lists are the UR5e's
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("these joint angles are robot ur5e's"));
+
+  // Errors: exit 2, what is wrong.
+  r = Sh("plan carry --robot ur3");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("robot 'ur3' is not a shipped robot (jaco7, panda, ur5e)"));
+  std::ofstream(dir / "bad.yaml") << "model: panda.xml\nhands: 2\n";
+  r = Sh("check-model carry --robot " + (dir / "bad.yaml").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("bad.yaml:2: hands: unknown key"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("check-model reports the motors a URDF robot is missing") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_urdf";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "arm.urdf") << R"(<?xml version="1.0"?>
+<robot name="two">
+  <link name="base_link"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.2"/><geometry><sphere radius="0.04"/></geometry></collision></link>
+  <joint name="a1" type="revolute"><parent link="base_link"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="40" velocity="2"/></joint>
+  <joint name="a2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="40" velocity="2"/></joint>
+</robot>
+)";
+  std::ofstream(dir / "arm.yaml")
+      << "model: arm.urdf\nend_effector: {body: l2, pos: [0, 0, 0.3]}\n";
+  const auto r = Sh("check-model carry --robot " + (dir / "arm.yaml").string());
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("2 joints") &&
+                        Catch::Contains("missing: a motor on joint a1") &&
+                        Catch::Contains("arm shape") && Catch::Contains("(sphere, body l1)"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A 6-DOF neural cost trains saves loads and plans") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_ur5e_neural";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cost = (dir / "sad.json").string();
+  auto r =
+      Sh("train --style sad --cost neural --labels 8 --robot ur5e --tasks handover -o " + cost);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  r = Sh("plan handover --robot ur5e --cost " + cost + " --instance held_out_table_to_person -o " +
+         (dir / "t.json").string());
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("success"));
+  const TrajectoryFile f = ReadTrajectoryFile((dir / "t.json").string());
+  CHECK(f.trajectory.waypoints.rows() == 6);
+  // On the Jaco it is refused: the cost names its joints.
+  r = Sh("plan handover --cost " + cost);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("this cost was learned for joints [\"shoulder_pan\""));
+  fs::remove_all(dir);
+}
