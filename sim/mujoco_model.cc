@@ -397,6 +397,18 @@ void MujocoModel::Build() {
     }
 }
 
+std::vector<MujocoContact> MujocoContactList(const MujocoModel& model, const Eigen::VectorXd& q) {
+  const mjModel* m = model.model();
+  MjDataPtr d(mj_makeData(m));
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
+  mj_fwdPosition(m, d.get());
+  std::vector<MujocoContact> out;
+  for (int c = 0; c < d->ncon; ++c)
+    out.push_back({MjName(m, mjOBJ_GEOM, d->contact[c].geom1),
+                   MjName(m, mjOBJ_GEOM, d->contact[c].geom2), d->contact[c].dist});
+  return out;
+}
+
 std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::VectorXd& q) {
   const mjModel* m = model.model();
   MjDataPtr d(mj_makeData(m));

@@ -68,6 +68,12 @@ struct MujocoPathCheck {
 };
 MujocoPathCheck CheckPathWithMujoco(const MujocoModel& model, const Eigen::MatrixXd& x,
                                     int per_segment);
+// MuJoCo's contacts at one configuration (with the model's margins), by geom name; dist in m.
+struct MujocoContact {
+  std::string geom1, geom2;
+  double dist = 0;
+};
+std::vector<MujocoContact> MujocoContactList(const MujocoModel& model, const Eigen::VectorXd& q);
 // Penetrating contacts at one configuration ("geom1 / geom2 (-0.01 m)").
 std::vector<std::string> MujocoContacts(const MujocoModel& model, const Eigen::VectorXd& q);
 // End-effector pose from MuJoCo (for cross-checks against core's forward kinematics).

@@ -262,7 +262,10 @@ std::vector<Instance> ResolveInstances(const Task& task, const CollisionWorld& w
 }
 
 std::vector<Instance> GenerateInstances(const Task& task, const CollisionWorld& world, int n,
-                                        uint64_t seed, const IkOptions& ik_in) {
+                                        uint64_t seed, const IkOptions& ik_in,
+                                        GenerateStats* stats) {
+  GenerateStats local;
+  GenerateStats& st = stats ? *stats : local;
   if (!task.generator.defined)
     throw InputError(task.file + ": generator: the task has no generator region");
   CollisionChecker checker(world);
@@ -285,11 +288,21 @@ std::vector<Instance> GenerateInstances(const Task& task, const CollisionWorld& 
     EeTarget ts = g.orientation, tg = g.orientation;
     ts.position = draw(g.start_min, g.start_max);
     tg.position = draw(g.goal_min, g.goal_max);
-    if ((ts.position - tg.position).norm() < 0.15) continue;
+    ++st.draws;
+    if ((ts.position - tg.position).norm() < 0.15) {
+      ++st.too_close;
+      continue;
+    }
     const IkResult rs = SolveIk(&checker, ts, world.robot.home, &rng, ik);
-    if (!rs.success) continue;
+    if (!rs.success) {
+      ++st.unreachable;
+      continue;
+    }
     const IkResult rg = SolveIk(&checker, tg, rs.q, &rng, ik);
-    if (!rg.success) continue;
+    if (!rg.success) {
+      ++st.unreachable;
+      continue;
+    }
     Instance inst;
     inst.name = task.name + "_gen_" + std::to_string(out.size());
     inst.split = "train";

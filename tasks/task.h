@@ -99,8 +99,15 @@ std::vector<Instance> ResolveInstances(const Task& task, const CollisionWorld& w
 // N random instances: start and goal positions uniform in the generator's boxes, orientation
 // as given, solved by IK (seeded), collision-free with the IK clearance, start and goal at least
 // 0.15 m apart. Reproducible from the seed. Throws InputError when the task has no generator.
+// What the generator drew on the way (GenerateInstances' *stats).
+struct GenerateStats {
+  int draws = 0;        // start/goal position pairs drawn
+  int too_close = 0;    // start and goal nearer than 0.15 m
+  int unreachable = 0;  // a start or goal IK could not reach collision-free within limits
+};
 std::vector<Instance> GenerateInstances(const Task& task, const CollisionWorld& world, int n,
-                                        uint64_t seed, const IkOptions& ik = {});
+                                        uint64_t seed, const IkOptions& ik = {},
+                                        GenerateStats* stats = nullptr);
 
 // Writes a task file with the given joint-space instances (atomic).
 void WriteTaskFile(const std::string& path, const Task& task, const std::vector<Instance>& inst,

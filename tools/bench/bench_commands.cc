@@ -35,15 +35,18 @@ int RunBench(const BenchArgs& a) {
                            {"margin_m", a.planner.path.margin},
                            {"samples_per_segment", a.planner.path.samples_per_segment},
                            {"results", nlohmann::json::array()}};
-  std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %8s %8s %8s %7s\n", "task", "T", "n", "success",
-              "median_ms", "p90_ms", "max_ms", "med_iter", "eval_ms", "check_ms", "fcl_k", "gen_s");
+  std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %8s %8s %8s %7s %7s\n", "task", "T", "n",
+              "success", "median_ms", "p90_ms", "max_ms", "med_iter", "eval_ms", "check_ms",
+              "fcl_k", "gen_s", "unreach");
   std::map<int, std::vector<double>> pooled;  // solve times over all tasks, by T
   std::map<int, int> pooled_ok;
   for (const std::string& name : a.tasks) {
     const Task task = LoadTask(ResolveTaskPath(name));
     const auto model = LoadScene(task.scene_path, a.robot);
     const auto g0 = std::chrono::steady_clock::now();
-    const auto instances = GenerateInstances(task, model->world(), a.count, a.seed);
+    // Instances are drawn until `count` are reachable; the unreachable draws are reported.
+    GenerateStats gen;
+    const auto instances = GenerateInstances(task, model->world(), a.count, a.seed, {}, &gen);
     const double gen_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
     const bool tty = isatty(fileno(stderr));
@@ -76,10 +79,11 @@ int RunBench(const BenchArgs& a) {
       }
       if (tty) std::fprintf(stderr, "\r%*s\r", 40, "");
       const double rate = ok / static_cast<double>(instances.size());
-      std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %8.2f %7.2f\n",
+      std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %8.2f %7.2f %7d\n",
                   name.c_str(), T, instances.size(), 100 * rate, Median(times),
                   Quantile(times, 0.9), *std::max_element(times.begin(), times.end()),
-                  Median(iters), Median(evals), Median(checks), 1e-3 * Median(queries), gen_s);
+                  Median(iters), Median(evals), Median(checks), 1e-3 * Median(queries), gen_s,
+                  gen.unreachable);
       report["results"].push_back({{"task", name},
                                    {"T", T},
                                    {"n", instances.size()},
@@ -92,6 +96,8 @@ int RunBench(const BenchArgs& a) {
                                    {"median_check_ms", Median(checks)},
                                    {"median_fcl_queries", Median(queries)},
                                    {"statuses", statuses},
+                                   {"generator_draws", gen.draws},
+                                   {"unreachable_draws", gen.unreachable},
                                    {"times_ms", times}});
     }
   }

@@ -22,6 +22,7 @@
 #include "learn/trainer.h"
 #include "tasks/robot_file.h"
 #include "tasks/task.h"
+#include "tasks/yaml_util.h"
 #include "tools/cli/command_util.h"
 #include "tools/cli/report_script.h"
 
@@ -267,7 +268,18 @@ int RunDemo(const DemoArgs& a) {
 }
 
 int RunExperimentCommand(const RunArgs& a) {
-  const ExperimentConfig c = LoadExperiment(a.file);
+  ExperimentConfig c;
+  if (a.robot.empty()) {
+    c = LoadExperiment(a.file);
+  } else {
+    // As if the file said robot: ROBOT (a path is the caller's, so made absolute here).
+    const YamlReader r(a.file);
+    YAML::Node root = YAML::Clone(r.root());
+    const bool path =
+        a.robot.find('/') != std::string::npos || fs::path(a.robot).extension() == ".yaml";
+    root["robot"] = path ? fs::absolute(a.robot).lexically_normal().string() : a.robot;
+    c = LoadExperiment(YamlReader(a.file, root));
+  }
   if (a.check_only) {
     std::printf("%s: valid (%zu styles, %zu costs, %zu tasks)\n", a.file.c_str(), c.styles.size(),
                 c.costs.size(), c.tasks.size());

@@ -112,6 +112,7 @@ struct RunArgs {
   std::string file;
   RunOptions options;
   std::string video;  // --video: off, fast or study (empty: the file's)
+  std::string robot;  // --robot: replaces the file's robot (empty: the file's)
   bool check_only = false;
 };
 // `stylecost run`: the run, then tools/cli/report.py's plots and report. 0 when every plan

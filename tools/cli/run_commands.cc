@@ -17,6 +17,9 @@ void AddRunOptions(CLI::App* c, RunArgs* a) {
       ->check(CLI::Range(0, 256));
   c->add_option("--video", a->video, "Override the file's video: off, fast, study")
       ->check(CLI::IsMember({"off", "fast", "study"}));
+  c->add_option("--robot", a->robot,
+                "Replace the file's robot: a shipped robot (jaco7, panda, ur5e) or a robot file "
+                "(.yaml); give -o too, the run is another run");
   c->add_flag("--fresh", a->options.fresh,
               "Replace an earlier run in the output directory instead of resuming it");
   c->add_flag("-q,--quiet", a->options.quiet, "No progress lines");

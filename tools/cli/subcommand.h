@@ -47,5 +47,6 @@ Subcommand AddBenchPlan(CLI::App* app);
 Subcommand AddBenchSim(CLI::App* app);
 Subcommand AddBenchLearn(CLI::App* app);
 Subcommand AddBenchQueries(CLI::App* app);
+Subcommand AddBenchDistances(CLI::App* app);
 
 }  // namespace stylecost

@@ -9,9 +9,9 @@ namespace stylecost {
 
 const std::vector<AddSubcommand>& Subcommands() {
   static const std::vector<AddSubcommand> table{
-      AddPlan,        AddDemo,     AddGenerate, AddBenchPlan,  AddCheckModel,  AddSimulate,
-      AddRender,      AddBenchSim, AddTrain,    AddPretrain,   AddRun,         AddSweep,
-      AddSweepReport, AddLabel,    AddStudy,    AddBenchLearn, AddBenchQueries};
+      AddPlan,        AddDemo,     AddGenerate, AddBenchPlan,  AddCheckModel,   AddSimulate,
+      AddRender,      AddBenchSim, AddTrain,    AddPretrain,   AddRun,          AddSweep,
+      AddSweepReport, AddLabel,    AddStudy,    AddBenchLearn, AddBenchQueries, AddBenchDistances};
   return table;
 }
 
