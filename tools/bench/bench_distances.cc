@@ -41,8 +41,9 @@ int RunDistances(const DistanceArgs& a) {
                         {"seed", a.seed},
                         {"cap_m", a.cap},
                         {"results", nlohmann::json::array()}};
-  std::printf("%-8s %-9s %8s %9s %10s %10s %9s %10s %10s\n", "robot", "scene", "contacts",
-              "unmatched", "med_mm", "max_mm", "bounds", "bound_viol", "min_gap_mm");
+  std::printf("%-8s %-9s %8s %8s %7s %9s %9s %8s %9s %9s %11s\n", "robot", "scene", "contacts",
+              "shallow", "in_1mm", "med_mm", "p99_mm", "deep_mm", "bounds", "bound_viol",
+              "max_viol_mm");
   for (const std::string& robot : robots)
     for (const std::string& scene : a.scenes) {
       const auto model = LoadScene(DefaultAssetsDir() + "/scenes/" + scene + "/scene.xml", robot);
@@ -54,9 +55,12 @@ int RunDistances(const DistanceArgs& a) {
         pair_of[{s1, s2}] = pair_of[{s2, s1}] = static_cast<int>(p);
       }
       std::mt19937_64 rng(a.seed);
-      std::vector<double> diff;
+      // |FCL - MuJoCo| for shallow contacts (MuJoCo's depth under 1 cm) and for deep ones: for
+      // deep ones the two measure penetration differently (MuJoCo 2.2.2's capsule-box and
+      // convex tests), so only the shallow ones are held to 1 mm.
+      std::vector<double> shallow, deep;
       int contacts = 0, unmatched = 0, bounds = 0, violations = 0;
-      double min_gap = INFINITY;  // smallest (distance - lower bound) over capped pairs, m
+      double max_violation = 0;  // largest (lower bound - distance) over capped pairs, m
       for (int i = 0; i < a.count; ++i) {
         Eigen::VectorXd q(w.robot.dof());
         for (int j = 0; j < q.size(); ++j) {
@@ -65,14 +69,22 @@ int RunDistances(const DistanceArgs& a) {
           q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
         }
         checker.SetConfiguration(q);
+        // MuJoCo may report several contacts for one pair (a capsule on a box: both ends);
+        // FCL's signed distance is the pair's deepest point: compare with the smallest.
+        std::map<int, double> deepest;
         for (const MujocoContact& c : MujocoContactList(*model, q)) {
           const auto it = pair_of.find({c.geom1, c.geom2});
           if (it == pair_of.end()) {
             ++unmatched;  // a pair the planner does not check
             continue;
           }
+          auto [at, fresh] = deepest.emplace(it->second, c.dist);
+          if (!fresh) at->second = std::min(at->second, c.dist);
+        }
+        for (const auto& [pair, dist] : deepest) {
           ++contacts;
-          diff.push_back(std::abs(checker.Distance(it->second).distance - c.dist));
+          const double e = std::abs(checker.Distance(pair).distance - dist);
+          (dist > -0.01 ? shallow : deep).push_back(e);
         }
         for (size_t p = 0; p < w.pairs.size(); ++p) {
           double lb = 0;
@@ -80,24 +92,32 @@ int RunDistances(const DistanceArgs& a) {
           if (!capped.capped) continue;
           ++bounds;
           const double exact = checker.Distance(static_cast<int>(p)).distance;
-          violations += lb > exact + 1e-12;
-          min_gap = std::min(min_gap, exact - lb);
+          violations += lb > exact + 1e-8;  // beyond rounding
+          max_violation = std::max(max_violation, lb - exact);
         }
       }
-      const double med = 1e3 * Median(diff);
-      const double mx = diff.empty() ? 0 : 1e3 * *std::max_element(diff.begin(), diff.end());
-      std::printf("%-8s %-9s %8d %9d %10.4f %10.4f %9d %10d %10.3f\n", robot.c_str(), scene.c_str(),
-                  contacts, unmatched, med, mx, bounds, violations,
-                  std::isfinite(min_gap) ? 1e3 * min_gap : 0.0);
+      const int within = static_cast<int>(
+          std::count_if(shallow.begin(), shallow.end(), [](double e) { return e <= 1e-3; }));
+      const double in_1mm = shallow.empty() ? 1.0 : within / static_cast<double>(shallow.size());
+      std::vector<double> s99 = shallow;
+      std::sort(s99.begin(), s99.end());
+      const double p99 = s99.empty() ? 0 : 1e3 * s99[static_cast<size_t>(0.99 * (s99.size() - 1))];
+      const double deep_max = deep.empty() ? 0 : 1e3 * *std::max_element(deep.begin(), deep.end());
+      std::printf("%-8s %-9s %8d %8zu %6.1f%% %9.4f %9.4f %8.1f %9d %9d %11.2e\n", robot.c_str(),
+                  scene.c_str(), contacts, shallow.size(), 100 * in_1mm, 1e3 * Median(shallow), p99,
+                  deep_max, bounds, violations, 1e3 * max_violation);
       out["results"].push_back({{"robot", robot},
                                 {"scene", scene},
                                 {"contacts", contacts},
                                 {"unmatched_contacts", unmatched},
-                                {"median_abs_diff_mm", med},
-                                {"max_abs_diff_mm", mx},
+                                {"shallow_contacts", shallow.size()},
+                                {"shallow_within_1mm", in_1mm},
+                                {"shallow_median_abs_diff_mm", 1e3 * Median(shallow)},
+                                {"shallow_p99_abs_diff_mm", p99},
+                                {"deep_max_abs_diff_mm", deep_max},
                                 {"capped_pairs", bounds},
                                 {"lower_bound_above_distance", violations},
-                                {"min_distance_minus_bound_mm", 1e3 * min_gap}});
+                                {"max_bound_minus_distance_mm", 1e3 * max_violation}});
     }
   if (!a.json.empty()) {
     WriteFileAtomic(a.json, out.dump(2) + "\n");
