@@ -362,3 +362,21 @@ def test_pretrain_from_label_logs(tmp_path):
         sc.pretrain([str(tmp_path / "none.jsonl")], str(tmp_path / "x.json"))
     with pytest.raises(TypeError, match="unexpected argument 'stepz'"):
         sc.pretrain(logs, str(tmp_path / "x.json"), stepz=3)
+
+
+def test_robots_plan_as_the_cli(tmp_path):
+    for robot, dof in (("panda", 7), ("ur5e", 6)):
+        t = sc.load_task("handover", robot=robot)
+        assert t.robot == robot and t.dof == dof and len(t.joint_names) == dof
+        out = tmp_path / (robot + ".json")
+        cli("plan", "handover", "--robot", robot, "--instance", "table_near_to_person", "-o",
+            str(out))
+        want = np.array(json.load(open(out))["waypoints_rad"])
+        got, result = sc.plan(t, "table_near_to_person")
+        assert result["ok"] and got.shape == (10, dof)
+        assert np.max(np.abs(got - want)) <= 1e-12
+        tracked = sc.simulate(t, got)
+        assert tracked["ok"], tracked["report"]
+        assert tracked["joints"].shape[1] == dof
+    with pytest.raises(ValueError, match="robot 'ur3' is not a shipped robot"):
+        sc.load_task("carry", robot="ur3")
