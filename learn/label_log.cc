@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "tasks/robot_file.h"
 
 namespace stylecost {
 namespace {
@@ -173,6 +174,9 @@ std::vector<Choice> AnswerQueries(const AnswerSetup& o, const std::vector<RaterQ
       // The paper's queries have no strategy field: logs written before strategies existed
       // read as random.
       if (o.strategy != "random") line["strategy"] = o.strategy;
+      // The arm the motions ran on (logs without it are the default robot's, jaco7).
+      if (q.model && !q.model->robot_spec().name.empty())
+        line["robot"] = RobotReference(q.model->robot_spec(), "/");
       log->Append(line);
     });
   std::vector<Choice> out;

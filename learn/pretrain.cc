@@ -13,6 +13,7 @@
 #include "learn/style_cost.h"
 #include "learn/training_scenes.h"
 #include "sim/executor.h"
+#include "tasks/robot_file.h"
 
 namespace stylecost {
 namespace {
@@ -137,8 +138,10 @@ LoggedPairs LoggedStylePairs(
     const std::function<void(const std::string& log, size_t pairs)>& progress) {
   LoggedPairs result;
   auto& out = result.styles;
-  std::map<std::string, std::shared_ptr<const MujocoModel>> scenes;  // by task name
+  // By task and robot (a line's "robot"; logs without one are the default robot's).
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const MujocoModel>> scenes;
   int dof = 0;
+  std::string arm;  // the first line's robot: a body is learned on one arm
   for (const std::string& log : logs) {
     if (!PathExists(log)) throw InputError(log + ": no such label log");
     size_t pairs = 0;
@@ -154,10 +157,15 @@ LoggedPairs LoggedStylePairs(
       }
       const std::string task = line.value("task", "");
       if (task.empty()) throw InputError(where + ": task: expected the task's name");
-      auto& model = scenes[task];
+      const std::string robot = line.value("robot", std::string(kDefaultRobot));
+      if (arm.empty()) arm = robot;
+      if (robot != arm)
+        throw InputError(where + ": robot: '" + robot + "', the logs before it '" + arm +
+                         "'; a body is learned on one arm");
+      auto& model = scenes[{task, robot}];
       if (!model) {
         try {
-          model = LoadTrainingScenes({task}, {}, PlannerOptions{}, 0, "task").front().model;
+          model = LoadTrainingScenes({task}, {}, PlannerOptions{}, 0, "task", robot).front().model;
         } catch (const InputError& e) {
           throw InputError(where + ": " + e.what());
         }

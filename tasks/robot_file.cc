@@ -144,6 +144,7 @@ std::string RobotReference(const RobotSpec& robot, const std::string& file_path)
   const fs::path f = fs::absolute(robot.file).lexically_normal();
   const fs::path shipped = fs::absolute(DefaultAssetsDir() + "/robots").lexically_normal();
   if (f.parent_path() == shipped) return f.stem().string();
+  if (file_path == "/") return f.string();
   return f.lexically_relative(fs::absolute(file_path).parent_path()).string();
 }
 

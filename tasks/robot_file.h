@@ -42,7 +42,8 @@ std::shared_ptr<const MujocoModel> LoadScene(const std::string& scene_path,
                                              const std::string& robot = "");
 
 // How a trajectory file names its robot: a shipped robot by name, another robot file by its
-// path relative to the file's folder; empty for a scene that holds its own arm.
+// path relative to the file's folder (file_path "/": absolute); empty for a scene that holds
+// its own arm.
 std::string RobotReference(const RobotSpec& robot, const std::string& file_path);
 
 // FNV-1a (64-bit, hex) of the robot file's and its model's bytes: the manifest's record of it.

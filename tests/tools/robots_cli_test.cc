@@ -118,3 +118,30 @@ TEST_CASE("A 6-DOF neural cost trains saves loads and plans") {
   CHECK_THAT(r.out, Catch::Contains("this cost was learned for joints [\"shoulder_pan\""));
   fs::remove_all(dir);
 }
+
+TEST_CASE("Label logs name their robot and pretrain executes them on it") {
+  const fs::path dir = fs::temp_directory_path() / "stylecost_cli_robot_logs";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string panda = (dir / "sad_panda.json").string();
+  const std::string jaco = (dir / "happy_jaco.json").string();
+  auto r = Sh("train --style sad --labels 4 --robot panda --tasks handover -o " + panda);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  r = Sh("train --style happy --labels 4 --tasks handover -o " + jaco);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(ReadFile(panda + ".labels.jsonl"), Catch::Contains("\"robot\":\"panda\""));
+  CHECK_THAT(ReadFile(jaco + ".labels.jsonl"), Catch::Contains("\"robot\":\"jaco7\""));
+  // One body per arm: the Panda's motions are not the Jaco's, though both have 7 joints.
+  r = Sh("pretrain " + panda + ".labels.jsonl " + jaco + ".labels.jsonl --neural-steps 20 -o " +
+         (dir / "body.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("a body is learned on one arm"));
+  CHECK_FALSE(fs::exists(dir / "body.json"));
+  r = Sh("pretrain " + panda + ".labels.jsonl --neural-steps 20 -o " +
+         (dir / "body.json").string());
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(dir / "body.json"));
+  fs::remove_all(dir);
+}
