@@ -100,6 +100,8 @@ Shape ReadShape(const json& j, const std::string& where, int num_bodies) {
 
 }  // namespace
 
+const char* ShapeTypeName(Shape::Type t) { return kTypes[static_cast<int>(t)]; }
+
 json ToJson(const CollisionWorld& w) {
   const RobotModel& r = w.robot;
   json bodies = json::array(), shapes = json::array(), obstacles = json::array();

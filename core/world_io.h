@@ -11,6 +11,9 @@
 
 namespace stylecost {
 
+// "sphere", "capsule", "cylinder" or "box": the names world files use.
+const char* ShapeTypeName(Shape::Type t);
+
 nlohmann::json ToJson(const CollisionWorld& w);
 // Throws InputError naming `what` and the field for a malformed world.
 CollisionWorld WorldFromJson(const nlohmann::json& j, const std::string& what);

@@ -4,7 +4,7 @@
 #include <map>
 
 #include "core/error.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/queries.h"
 #include "learn/style_cost.h"
 

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "core/error.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 
 namespace stylecost {
 namespace {

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/fnv.h"
 #include "tasks/task.h"
 #include "tasks/yaml_util.h"
 
@@ -33,14 +34,6 @@ RobotFrame ReadFrame(const YamlReader& y, const YAML::Node& n, const std::string
     }
   }
   return f;
-}
-
-uint64_t Fnv(uint64_t h, const std::string& s) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 }  // namespace
@@ -149,9 +142,12 @@ std::string RobotReference(const RobotSpec& robot, const std::string& file_path)
 }
 
 std::string RobotHash(const RobotSpec& robot) {
-  uint64_t h = 1469598103934665603ULL;
-  if (!robot.file.empty()) h = Fnv(h, ReadFile(robot.file));
-  if (!robot.model.empty()) h = Fnv(h, ReadFile(robot.model));
+  uint64_t h = kFnvOffset;
+  for (const std::string& f : {robot.file, robot.model})
+    if (!f.empty()) {
+      const std::string bytes = ReadFile(f);
+      h = Fnv1a(h, bytes.data(), bytes.size());
+    }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "core/error.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "sim/video.h"
 
 namespace stylecost {

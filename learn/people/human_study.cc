@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/people/label_db.h"
 #include "learn/styles.h"
 

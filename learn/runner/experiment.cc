@@ -1,7 +1,7 @@
 // The orchestrator: sequences the runner's steps, handing each its inputs and results.
 #include "learn/runner/experiment.h"
 
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/runner/evaluation.h"
 #include "learn/runner/heldout_pool.h"
 #include "learn/runner/learning_jobs.h"

@@ -13,7 +13,7 @@
 #include "core/names.h"
 #include "core/style_features.h"
 #include "core/trajectory.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/kinds/neural.h"
 #include "learn/pretrain.h"
 #include "learn/runner/config_io.h"

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "core/error.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/queries.h"
 #include "learn/runner/run_dir.h"
 

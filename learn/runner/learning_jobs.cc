@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/file_util.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/people/label_db.h"
 #include "learn/people/rater_factory.h"
 #include "learn/runner/job_pool.h"

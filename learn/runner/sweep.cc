@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/names.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/runner/manifest.h"
 #include "tasks/yaml_util.h"
 

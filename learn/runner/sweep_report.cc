@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/runner/manifest.h"
 #include "learn/runner/sweep.h"
 #include "tasks/yaml_util.h"

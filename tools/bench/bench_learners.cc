@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/kinds/neural.h"
 #include "learn/pretrain.h"
 #include "learn/raters.h"

@@ -18,7 +18,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "learn/fnv.h"
+#include "core/fnv.h"
 #include "learn/kinds/featurized.h"
 #include "learn/kinds/neural.h"
 #include "learn/linear_rater.h"

@@ -77,20 +77,6 @@ Subcommand AddGenerate(CLI::App* app) {
           }};
 }
 
-const char* ShapeKind(Shape::Type t) {
-  switch (t) {
-    case Shape::Type::kSphere:
-      return "sphere";
-    case Shape::Type::kCapsule:
-      return "capsule";
-    case Shape::Type::kCylinder:
-      return "cylinder";
-    case Shape::Type::kBox:
-      return "box";
-  }
-  return "?";
-}
-
 Subcommand AddCheckModel(CLI::App* app) {
   struct Args {
     std::string path, save_world, robot;
@@ -133,10 +119,10 @@ Subcommand AddCheckModel(CLI::App* app) {
                       << ee.transpose() << ") m in its frame; base at ("
                       << w.robot.base_position.transpose() << ") m\n";
             for (const Shape& s : w.robot.shapes)
-              std::cout << "  arm shape " << s.name << " (" << ShapeKind(s.type) << ", body "
+              std::cout << "  arm shape " << s.name << " (" << ShapeTypeName(s.type) << ", body "
                         << s.body_name << ")\n";
             for (const auto& o : w.obstacles)
-              std::cout << "  obstacle " << o.name << " (" << ShapeKind(o.type) << ")\n";
+              std::cout << "  obstacle " << o.name << " (" << ShapeTypeName(o.type) << ")\n";
             const std::vector<std::string> unmotored = model->JointsWithoutMotor();
             for (const std::string& j : unmotored)
               std::cout << "missing: a motor on joint " << j
