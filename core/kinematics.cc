@@ -1,5 +1,6 @@
 #include "core/kinematics.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,8 +18,64 @@ double Shape::BoundingRadius() const {
       return std::hypot(size[0], size[1]);
     case Type::kBox:
       return size.norm();
+    case Type::kConvex:
+      return hull->radius;
   }
   return 0.0;
+}
+
+void ConvexHull::Finish(const std::string& what) {
+  const int nv = static_cast<int>(vertices.size());
+  if (nv < 4)
+    throw InputError(what + ": a convex hull needs at least 4 vertices, got " + std::to_string(nv));
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : vertices) centroid += v / nv;
+  radius = 0;
+  for (const Eigen::Vector3d& v : vertices) radius = std::max(radius, v.norm());
+  normals.clear();
+  offsets.clear();
+  for (size_t f = 0; f < faces.size(); ++f) {
+    std::array<int, 3>& t = faces[f];
+    for (int i : t)
+      if (i < 0 || i >= nv)
+        throw InputError(what + ": face " + std::to_string(f) + " names vertex " +
+                         std::to_string(i) + " (the hull has " + std::to_string(nv) + ")");
+    Eigen::Vector3d n = (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+    if (n.norm() < 1e-14) continue;  // a sliver: its plane is carried by its neighbours
+    n.normalize();
+    if (n.dot(vertices[t[0]] - centroid) < 0) {
+      n = -n;
+      std::swap(t[1], t[2]);
+    }
+    const double off = n.dot(vertices[t[0]]);
+    for (int i = 0; i < nv; ++i)
+      if (n.dot(vertices[i]) > off + 1e-6)
+        throw InputError(what + ": vertex " + std::to_string(i) + " lies outside face " +
+                         std::to_string(f) + " (the hull is not convex)");
+    normals.push_back(n);
+    offsets.push_back(off);
+  }
+  if (normals.size() < 4) throw InputError(what + ": a convex hull needs at least 4 faces");
+  edges.clear();
+  for (const auto& t : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int i = std::min(t[k], t[(k + 1) % 3]), j = std::max(t[k], t[(k + 1) % 3]);
+      edges.push_back({i, j});
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+}
+
+double ConvexHull::PlaneDistance(const Eigen::Vector3d& p, Eigen::Vector3d* normal) const {
+  double best = -1e300;
+  for (size_t f = 0; f < normals.size(); ++f) {
+    const double d = normals[f].dot(p) - offsets[f];
+    if (d > best) {
+      best = d;
+      if (normal) *normal = normals[f];
+    }
+  }
+  return best;
 }
 
 std::vector<int> RobotModel::JointsMoving(int b) const {

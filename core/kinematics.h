@@ -6,22 +6,51 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace stylecost {
 
-// A primitive collision shape in MuJoCo's conventions: sphere size[0] = radius; capsule and
-// cylinder size = (radius, half-length along local z); box size = half-extents.
+// A convex polytope in its shape's frame (metres): MuJoCo's convex hull of a mesh geom.
+struct ConvexHull {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> faces;  // triangles, counter-clockwise seen from outside
+  // From Finish(): outward unit normal and offset of each face that is not a sliver
+  // (n . x <= offset inside), and the largest vertex norm (a sphere about the frame's origin
+  // enclosing the hull).
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  std::vector<std::array<int, 2>> edges;  // each undirected edge of the faces once
+  double radius = 0;
+  // Orients every face outward (about the vertices' centroid) and computes the fields above.
+  // Throws InputError (naming `what`) for fewer than 4 vertices or faces, an index out of range
+  // or a vertex outside a face's plane by more than 1e-6 m (not convex).
+  void Finish(const std::string& what);
+  // Signed distance from a point (shape frame) to the hull's boundary, exact inside (< 0) and
+  // a lower bound outside: the largest face-plane distance. *normal: that face's normal.
+  double PlaneDistance(const Eigen::Vector3d& p, Eigen::Vector3d* normal) const;
+};
+
+// A collision shape in MuJoCo's conventions: sphere size[0] = radius; capsule and cylinder size
+// = (radius, half-length along local z); box size = half-extents; convex: `hull` (size holds
+// the half-extents of a box about the shape frame's origin enclosing it).
 struct Shape {
-  enum class Type { kSphere, kCapsule, kCylinder, kBox };
+  enum class Type { kSphere, kCapsule, kCylinder, kBox, kConvex };
   std::string name;
   std::string body_name;  // the model body it belongs to ("world" for fixed scenery)
   Type type = Type::kSphere;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  int body = -1;  // RobotModel body index, or -1 for a static shape
+  std::shared_ptr<const ConvexHull> hull;  // kConvex only
+  int body = -1;                           // RobotModel body index, or -1 for a static shape
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // in the body frame (world if static)
   double BoundingRadius() const;  // radius of a sphere about pose.translation() enclosing it
+  // The ball swept about the shape's core (a point or a segment) that the checker subtracts:
+  // size[0] for spheres and capsules, 0 for shapes measured whole.
+  double CoreRadius() const {
+    return type == Type::kSphere || type == Type::kCapsule ? size[0] : 0.0;
+  }
 };
 
 struct Body {

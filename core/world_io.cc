@@ -10,7 +10,8 @@ namespace {
 
 using nlohmann::json;
 
-const char* kTypes[] = {"sphere", "capsule", "cylinder", "box"};
+const char* kTypes[] = {"sphere", "capsule", "cylinder", "box", "convex"};
+constexpr int kNumTypes = 5;
 
 json Pose(const Eigen::Isometry3d& p) {
   json j = json::array();
@@ -27,9 +28,19 @@ json Vec(const Eigen::VectorXd& v) {
 }
 
 json ShapeJson(const Shape& s) {
-  return {
+  json j = {
       {"name", s.name},      {"body_name", s.body_name}, {"type", kTypes[static_cast<int>(s.type)]},
       {"size", Vec(s.size)}, {"body", s.body},           {"pose", Pose(s.pose)}};
+  if (s.type == Shape::Type::kConvex) {  // flat [x y z ...] and [i j k ...]
+    json v = json::array(), f = json::array();
+    for (const Eigen::Vector3d& p : s.hull->vertices)
+      for (int i = 0; i < 3; ++i) v.push_back(p[i]);
+    for (const auto& t : s.hull->faces)
+      for (int i : t) f.push_back(i);
+    j["vertices"] = v;
+    j["faces"] = f;
+  }
+  return j;
 }
 
 // Reads fields of one object, naming them in errors ("what: field: expected ...").
@@ -88,10 +99,26 @@ Shape ReadShape(const json& j, const std::string& where, int num_bodies) {
   s.body_name = f.Str("body_name");
   const std::string type = f.Str("type");
   int t = 0;
-  while (t < 4 && type != kTypes[t]) ++t;
-  if (t == 4) f.Fail("type", "expected sphere, capsule, cylinder or box, got '" + type + "'");
+  while (t < kNumTypes && type != kTypes[t]) ++t;
+  if (t == kNumTypes)
+    f.Fail("type", "expected sphere, capsule, cylinder, box or convex, got '" + type + "'");
   s.type = static_cast<Shape::Type>(t);
   s.size = f.Vector("size", 3);
+  if (s.type == Shape::Type::kConvex) {
+    const Eigen::VectorXd v = f.Vector("vertices");
+    if (v.size() % 3 != 0) f.Fail("vertices", "expected x y z triples");
+    const json& fj = f.At("faces");
+    if (!fj.is_array() || fj.size() % 3 != 0) f.Fail("faces", "expected vertex index triples");
+    auto hull = std::make_shared<ConvexHull>();
+    for (int i = 0; i < v.size(); i += 3) hull->vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
+    for (size_t i = 0; i < fj.size(); i += 3) {
+      for (size_t k = 0; k < 3; ++k)
+        if (!fj[i + k].is_number_integer()) f.Fail("faces", "expected integers");
+      hull->faces.push_back({fj[i].get<int>(), fj[i + 1].get<int>(), fj[i + 2].get<int>()});
+    }
+    hull->Finish(where + ".faces");
+    s.hull = hull;
+  }
   s.body = f.Int("body");
   if (s.body < -1 || s.body >= num_bodies) f.Fail("body", "no such body");
   s.pose = f.Pose("pose");

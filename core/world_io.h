@@ -11,7 +11,8 @@
 
 namespace stylecost {
 
-// "sphere", "capsule", "cylinder" or "box": the names world files use.
+// "sphere", "capsule", "cylinder", "box" or "convex" (with "vertices" and "faces", flat): the
+// names world files use.
 const char* ShapeTypeName(Shape::Type t);
 
 nlohmann::json ToJson(const CollisionWorld& w);

@@ -2,6 +2,7 @@
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
@@ -38,8 +39,109 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const Shape& s, bool core)
       return std::make_shared<fcl::Cylinderd>(s.size[0], 2 * s.size[1]);
     case Shape::Type::kBox:
       return std::make_shared<fcl::Boxd>(2 * s.size[0], 2 * s.size[1], 2 * s.size[2]);
+    case Shape::Type::kConvex: {
+      auto v = std::make_shared<std::vector<Eigen::Vector3d>>(s.hull->vertices);
+      auto f = std::make_shared<std::vector<int>>();
+      for (const auto& t : s.hull->faces) f->insert(f->end(), {3, t[0], t[1], t[2]});
+      return std::make_shared<fcl::Convexd>(v, static_cast<int>(s.hull->faces.size()), f);
+    }
   }
   throw std::logic_error("unknown shape type");
+}
+
+// h(n) = max over the whole shape (radius included) of n . x, world frame; *at (may be null)
+// receives a point where it is attained.
+double Support(const Shape& s, const Eigen::Isometry3d& X, const Eigen::Vector3d& n,
+               Eigen::Vector3d* at) {
+  const Eigen::Vector3d c = X.translation(), nl = X.linear().transpose() * n;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // shape frame
+  switch (s.type) {
+    case Shape::Type::kSphere:
+      p = s.size[0] * nl;
+      break;
+    case Shape::Type::kCapsule:
+      p = Eigen::Vector3d(0, 0, nl.z() >= 0 ? s.size[1] : -s.size[1]) + s.size[0] * nl;
+      break;
+    case Shape::Type::kCylinder: {
+      const double rr = std::hypot(nl.x(), nl.y());
+      p = Eigen::Vector3d(rr > 1e-12 ? s.size[0] * nl.x() / rr : s.size[0],
+                          rr > 1e-12 ? s.size[0] * nl.y() / rr : 0.0,
+                          nl.z() >= 0 ? s.size[1] : -s.size[1]);
+      break;
+    }
+    case Shape::Type::kBox:
+      for (int i = 0; i < 3; ++i) p[i] = nl[i] >= 0 ? s.size[i] : -s.size[i];
+      break;
+    case Shape::Type::kConvex: {
+      double best = -1e300;
+      for (const Eigen::Vector3d& v : s.hull->vertices)
+        if (v.dot(nl) > best) {
+          best = v.dot(nl);
+          p = v;
+        }
+      break;
+    }
+  }
+  if (at) *at = X * p;
+  return n.dot(c) + nl.dot(p);
+}
+
+// Separation of a from b along the unit direction n (pointing from b towards a): min over a of
+// n . x minus max over b of n . x. The signed distance is the largest separation over all
+// directions, so any one is a lower bound of it, apart or penetrating.
+double Separation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
+                  const Eigen::Isometry3d& Xb, const Eigen::Vector3d& n) {
+  return -Support(a, Xa, -n, nullptr) - Support(b, Xb, n, nullptr);
+}
+
+// Directions for Separation: the separating-axis candidates that the faces of a polytope give
+// (a's outward face normals reversed, b's as they are; boxes have 6), and the centres' direction.
+// With `faces_of_hulls` false a hull's faces are left out (a cheap bound).
+std::vector<Eigen::Vector3d> SeparatingAxes(const Shape& a, const Eigen::Isometry3d& Xa,
+                                            const Shape& b, const Eigen::Isometry3d& Xb,
+                                            bool faces_of_hulls) {
+  std::vector<Eigen::Vector3d> axes;
+  const Eigen::Vector3d c = Xa.translation() - Xb.translation();
+  if (c.norm() > 1e-12) axes.push_back(c.normalized());
+  for (int side = 0; side < 2; ++side) {
+    const Shape& s = side == 0 ? a : b;
+    const Eigen::Matrix3d& R = (side == 0 ? Xa : Xb).linear();
+    const double sign = side == 0 ? -1.0 : 1.0;
+    if (s.type == Shape::Type::kBox) {
+      for (int i = 0; i < 3; ++i) {
+        axes.push_back(R.col(i));
+        axes.push_back(-R.col(i));
+      }
+    } else if (s.type == Shape::Type::kConvex && faces_of_hulls) {
+      for (const Eigen::Vector3d& f : s.hull->normals) axes.push_back(sign * (R * f));
+    }
+  }
+  if (!faces_of_hulls) return axes;
+  // Edge against edge (both signs): a hull's edges crossed with the other hull's edges, or with
+  // a box's 3 axes or a capsule's or cylinder's axis. Bounded: two large hulls keep the rest.
+  auto directions = [](const Shape& s, const Eigen::Isometry3d& X) {
+    std::vector<Eigen::Vector3d> d;
+    if (s.type == Shape::Type::kConvex) {
+      for (const auto& e : s.hull->edges)
+        d.push_back(X.linear() * (s.hull->vertices[e[1]] - s.hull->vertices[e[0]]));
+    } else if (s.type == Shape::Type::kBox) {
+      for (int i = 0; i < 3; ++i) d.push_back(X.linear().col(i));
+    } else if (s.type != Shape::Type::kSphere) {
+      d.push_back(X.linear().col(2));
+    }
+    return d;
+  };
+  const std::vector<Eigen::Vector3d> ea = directions(a, Xa), eb = directions(b, Xb);
+  if (ea.size() * eb.size() > 4096) return axes;
+  for (const Eigen::Vector3d& u : ea)
+    for (const Eigen::Vector3d& v : eb) {
+      const Eigen::Vector3d n = u.cross(v);
+      const double len = n.norm();
+      if (len < 1e-9 * u.norm() * v.norm()) continue;  // parallel edges
+      axes.push_back(n / len);
+      axes.push_back(-n / len);
+    }
+  return axes;
 }
 
 // Signed distance from a world point to an obstacle shape and the gradient direction (unit,
@@ -80,6 +182,9 @@ double PointSignedDistance(const Eigen::Vector3d& p, const Shape& s, const Eigen
       nl[i] = l[i] >= 0 ? 1 : -1;
       break;
     }
+    case Shape::Type::kConvex:
+      d = s.hull->PlaneDistance(l, &nl);
+      break;
   }
   *n = X.linear() * nl;
   return d;
@@ -173,10 +278,15 @@ CollisionChecker::CollisionChecker(const CollisionWorld& world)
   shape_pose_.resize(n);
   for (int i = 0; i < n; ++i) {
     const Shape& s = world.shape(i);
-    if (world.IsArmShape(i) && s.type != Shape::Type::kSphere && s.type != Shape::Type::kCapsule)
-      throw std::invalid_argument("arm shape " + s.name + ": must be a capsule or a sphere");
-    impl_->objects.push_back(
-        std::make_unique<fcl::CollisionObjectd>(MakeGeometry(s, world.IsArmShape(i))));
+    const bool arm = world.IsArmShape(i);
+    if (arm && s.type != Shape::Type::kSphere && s.type != Shape::Type::kCapsule &&
+        s.type != Shape::Type::kConvex)
+      throw std::invalid_argument("arm shape " + s.name + ": must be a capsule, sphere or convex");
+    if (s.type == Shape::Type::kConvex && !s.hull)
+      throw std::invalid_argument("convex shape " + s.name + " has no hull");
+    // Arm capsules and spheres are measured by their cores; hulls whole.
+    impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(
+        MakeGeometry(s, arm && s.type != Shape::Type::kConvex)));
     if (!world.IsArmShape(i)) {
       shape_pose_[i] = s.pose;
       impl_->objects.back()->setTransform(s.pose);
@@ -217,6 +327,15 @@ double CollisionChecker::LowerBound(int p, double cap) const {
           ? PointBoxDistance(ca, Xb, b.size) - a.BoundingRadius()
           : (ca - Xb.translation()).norm() - a.BoundingRadius() - b.BoundingRadius();
   if (sphere >= 0 && sphere >= cap) return sphere;
+  if (a.type == Shape::Type::kConvex || b.type == Shape::Type::kConvex) {
+    // Separation along the centres' direction and a box's axes: a lower bound apart or
+    // penetrating. The same slack as below for GJK's error.
+    double sep = -1e300;
+    for (const Eigen::Vector3d& n : SeparatingAxes(a, Xa, b, Xb, false))
+      sep = std::max(sep, Separation(a, Xa, b, Xb, n));
+    sep -= 1e-3 * std::abs(sep) + 2e-7;
+    return sphere >= 0 ? std::max(sphere, sep) : sep;
+  }
   // a's core: a segment (capsule) or a point (sphere), world frame, against b.
   const double ha = a.type == Shape::Type::kCapsule ? a.size[1] : 0.0;
   const Eigen::Vector3d a0 = ca - ha * Xa.linear().col(2), da = 2 * ha * Xa.linear().col(2);
@@ -240,6 +359,8 @@ double CollisionChecker::LowerBound(int p, double cap) const {
              b.size[0];
       break;
     }
+    case Shape::Type::kConvex:  // handled above
+      break;
   }
   // libccd's GJK comes out up to ~1.3e-4 (relative) below the exact distance (measured on
   // random capsule-box pairs), and Distance treats cores within 1e-7 m as touching: with this
@@ -262,7 +383,7 @@ PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) 
   const Shape& sa = world_.shape(pr[0]);
   const Shape& sb = world_.shape(pr[1]);
   const bool b_arm = world_.IsArmShape(pr[1]);
-  const double ra = sa.size[0], rb = b_arm ? sb.size[0] : 0.0;
+  const double ra = sa.CoreRadius(), rb = b_arm ? sb.CoreRadius() : 0.0;
   ++fcl_queries_;
   fcl::DistanceResultd res;
   fcl::distance(impl_->objects[pr[0]].get(), impl_->objects[pr[1]].get(), impl_->request, res);
@@ -271,6 +392,25 @@ PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) 
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   if (core > 1e-7) {
     n = (ca - cb) / (ca - cb).norm();
+  } else if (sa.type == Shape::Type::kConvex || sb.type == Shape::Type::kConvex) {
+    // A hull touches or enters the other shape: the largest separation over the separating-axis
+    // candidates, never above the signed distance (exact for two polytopes up to edge-edge
+    // axes). Its witnesses are the support points of each shape along the axis.
+    const Eigen::Isometry3d &Xa = shape_pose_[pr[0]], &Xb = shape_pose_[pr[1]];
+    double best = -1e300;
+    for (const Eigen::Vector3d& ax : SeparatingAxes(sa, Xa, sb, Xb, true)) {
+      const double sep = Separation(sa, Xa, sb, Xb, ax);
+      if (sep > best) {
+        best = sep;
+        n = ax;
+      }
+    }
+    out.distance = best;
+    out.normal = n;
+    Support(sa, Xa, -n, &out.point_a);
+    Support(sb, Xb, n, &out.point_b);
+    if (lower_bound) *lower_bound = out.distance;
+    return out;
   } else if (!b_arm) {
     // The core touches or enters the obstacle: deepest of a few points along the core.
     const Eigen::Isometry3d& Xa = shape_pose_[pr[0]];

@@ -53,7 +53,8 @@ class CollisionChecker {
 
  private:
   // A lower bound of pair p's distance: bounding spheres, and where they are below cap, the
-  // core against the obstacle (exact for boxes, spheres and capsules; cylinders as capsules).
+  // core against the obstacle (exact for boxes, spheres and capsules; cylinders as capsules),
+  // or for a convex hull its separation along the centres' direction and a box's axes.
   double LowerBound(int p, double cap) const;
   const CollisionWorld& world_;
   KinematicsData kin_;

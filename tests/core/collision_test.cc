@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "core/gradient_check.h"
 #include "tests/core/core_test_util.h"
 
 using namespace stylecost;
@@ -83,4 +84,122 @@ TEST_CASE("A pair capped by its lower bound is at least the cap apart, in every 
   CHECK(worst < 2e-4);
   CHECK(capped > 1000);
   CHECK(close > 20);  // the bound is tight: it caps pairs within 1 cm of the cap
+}
+
+namespace {
+
+// The hull of a prism: the ring (x, y) at z0 and at z1, faces by construction (Finish orients
+// them).
+std::shared_ptr<ConvexHull> Prism(const std::vector<Eigen::Vector2d>& ring, double z0, double z1) {
+  auto h = std::make_shared<ConvexHull>();
+  const int n = static_cast<int>(ring.size());
+  for (double z : {z0, z1})
+    for (const Eigen::Vector2d& p : ring) h->vertices.emplace_back(p.x(), p.y(), z);
+  for (int i = 1; i + 1 < n; ++i) {
+    h->faces.push_back({0, i + 1, i});
+    h->faces.push_back({n, n + i, n + i + 1});
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    h->faces.push_back({i, j, n + j});
+    h->faces.push_back({i, n + j, n + i});
+  }
+  h->Finish("test prism");
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("A convex hull of a box measures as the box and its gradients match differences") {
+  CollisionWorld w = test::World("place")->world();
+  const int na = static_cast<int>(w.robot.shapes.size());
+  // A box in the arm's reach, and its hull at the same pose.
+  Shape box;
+  box.name = "box";
+  box.type = Shape::Type::kBox;
+  box.size = Eigen::Vector3d(0.12, 0.08, 0.1);
+  box.pose.translation() = w.robot.base_position + Eigen::Vector3d(0.35, 0.1, 0.15);
+  box.pose.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+  Shape hull = box;
+  hull.name = "hull";
+  hull.type = Shape::Type::kConvex;
+  const Eigen::Vector3d& h = box.size;
+  hull.hull =
+      Prism({{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}}, -h.z(), h.z());
+  REQUIRE(hull.hull->normals.size() == 12);
+  REQUIRE(hull.hull->edges.size() == 18);  // 12 box edges and 6 face diagonals
+  CHECK(hull.BoundingRadius() == Approx(h.norm()));
+  w.obstacles = {box, hull};
+  w.pairs.clear();
+  for (int a = 0; a < na; ++a) {
+    w.pairs.push_back({a, na});
+    w.pairs.push_back({a, na + 1});
+  }
+  // The same world with each arm capsule replaced by an octagonal prism about its axis: a
+  // convex arm against the box.
+  CollisionWorld wc = w;
+  for (Shape& s : wc.robot.shapes) {
+    std::vector<Eigen::Vector2d> ring;
+    for (int i = 0; i < 8; ++i)
+      ring.emplace_back(s.size[0] * std::cos(i * M_PI / 4), s.size[0] * std::sin(i * M_PI / 4));
+    const double half = s.type == Shape::Type::kCapsule ? s.size[1] + s.size[0] : s.size[0];
+    s.type = Shape::Type::kConvex;
+    s.hull = Prism(ring, -half, half);
+  }
+  CollisionChecker checker(w), convex(wc);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> cap_of(-0.05, 0.3);
+  int apart = 0, touching = 0, checked = 0, outliers = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::VectorXd q = test::RandomConfiguration(w.robot, &rng);
+    checker.SetConfiguration(q);
+    convex.SetConfiguration(q);
+    for (int a = 0; a < na; ++a) {
+      const double db = checker.Distance(2 * a).distance, dh = checker.Distance(2 * a + 1).distance;
+      INFO(w.robot.shapes[a].name << ": box " << db << ", hull " << dh);
+      if (db > 1e-4) {  // apart: GJK on the hull equals the exact box distance
+        CHECK(std::abs(dh - db) <= 1e-5 + 2e-4 * db);
+        ++apart;
+      } else if (db < -1e-4) {  // penetrating: the separating-axis depth, never above 0
+        CHECK(dh < 0);
+        ++touching;
+      }
+    }
+    // Lower bounds of hull pairs (an arm hull against both) never exceed the distance.
+    for (int p = 0; p < static_cast<int>(wc.pairs.size()); ++p) {
+      const double full = convex.Distance(p).distance;
+      double lb = 0;
+      const PairDistance c = convex.Distance(p, cap_of(rng), &lb);
+      INFO(wc.PairName(p) << ": distance " << full << ", bound " << lb);
+      if (c.capped) CHECK(full >= c.distance);
+      CHECK(lb <= full + 2e-4 * std::max(0.01, std::abs(full)));
+    }
+    // Gradients of hull pairs against central differences, apart and penetrating.
+    if (trial % 4) continue;
+    for (CollisionChecker* ck : {&checker, &convex})
+      for (int p = 0; p < static_cast<int>(w.pairs.size()); ++p) {
+        ck->SetConfiguration(q);
+        const Shape& sa = ck->world().shape(ck->world().pairs[p][0]);
+        const Shape& sb = ck->world().shape(ck->world().pairs[p][1]);
+        if (sa.type != Shape::Type::kConvex && sb.type != Shape::Type::kConvex) continue;
+        if (ck->Distance(p).distance > 0.3) continue;
+        VectorFunction f = [&](const Eigen::VectorXd& x, Eigen::MatrixXd* J) {
+          ck->SetConfiguration(x);
+          const PairDistance d = ck->Distance(p);
+          if (J) {
+            Eigen::VectorXd g(x.size());
+            ck->DistanceGradient(p, d, g);
+            *J = g.transpose();
+          }
+          return Eigen::VectorXd::Constant(1, d.distance);
+        };
+        // Not differentiable where the nearest feature or the deepest axis switches.
+        if (CheckJacobian(f, q, 1e-6).max_abs_error > 1e-3) ++outliers;
+        ++checked;
+      }
+  }
+  CHECK(apart > 500);
+  CHECK(touching > 20);
+  CHECK(checked > 200);
+  CHECK(outliers <= checked / 20);
 }

@@ -224,6 +224,14 @@ TEST_CASE("Bad robot files name the file and the element") {
   mesh.replace(mesh.find("<worldbody>"), 11,
                "<asset><mesh name=\"m\" file=\"meshes/link.stl\"/></asset><worldbody>");
   expect("model: r.xml\nend_effector: {site: tip}\n", mesh, "MuJoCo could not load the robot");
+  // A flat mesh has no convex hull: MuJoCo's message names the mesh.
+  std::string flat = model_with(hinge, ok_site);
+  flat.replace(flat.find("<worldbody>"), 11,
+               "<asset><mesh name=\"flat\" vertex=\"0 0 0  0.1 0 0  0 0.1 0  0.1 0.1 0\"/></asset>"
+               "<worldbody>");
+  flat.replace(flat.find("<geom name=\"g2\""), 0,
+               "<geom name=\"plate\" type=\"mesh\" mesh=\"flat\" mass=\"0.1\"/>\n");
+  expect("model: r.xml\nend_effector: {site: tip}\n", flat, "Object name = flat");
   // The YAML file itself.
   expect("model: r.xml\nend_efector: {site: tip}\n", model_with(hinge, ok_site),
          "r.yaml:2: end_efector: unknown key");

@@ -118,11 +118,17 @@ Subcommand AddCheckModel(CLI::App* app) {
             std::cout << "end effector: on body " << w.robot.bodies[w.robot.ee_body].name << " at ("
                       << ee.transpose() << ") m in its frame; base at ("
                       << w.robot.base_position.transpose() << ") m\n";
+            // "convex, 12 vertices" for a mesh's hull.
+            auto kind = [](const Shape& s) {
+              std::string k = ShapeTypeName(s.type);
+              if (s.hull) k += ", " + std::to_string(s.hull->vertices.size()) + " vertices";
+              return k;
+            };
             for (const Shape& s : w.robot.shapes)
-              std::cout << "  arm shape " << s.name << " (" << ShapeTypeName(s.type) << ", body "
-                        << s.body_name << ")\n";
+              std::cout << "  arm shape " << s.name << " (" << kind(s) << ", body " << s.body_name
+                        << ")\n";
             for (const auto& o : w.obstacles)
-              std::cout << "  obstacle " << o.name << " (" << ShapeTypeName(o.type) << ")\n";
+              std::cout << "  obstacle " << o.name << " (" << kind(o) << ")\n";
             const std::vector<std::string> unmotored = model->JointsWithoutMotor();
             for (const std::string& j : unmotored)
               std::cout << "missing: a motor on joint " << j
