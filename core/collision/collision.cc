@@ -390,12 +390,21 @@ PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) 
   Eigen::Vector3d ca = res.nearest_points[0], cb = res.nearest_points[1];
   double core = res.min_distance;
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-  if (core > 1e-7) {
-    n = (ca - cb) / (ca - cb).norm();
-  } else if (sa.type == Shape::Type::kConvex || sb.type == Shape::Type::kConvex) {
-    // A hull touches or enters the other shape: the largest separation over the separating-axis
-    // candidates, never above the signed distance (exact for two polytopes up to edge-edge
-    // axes). Its witnesses are the support points of each shape along the axis.
+  const bool hull = sa.type == Shape::Type::kConvex || sb.type == Shape::Type::kConvex;
+  bool apart = core > 1e-7;
+  if (apart) n = (ca - cb) / (ca - cb).norm();
+  if (apart && hull) {
+    // libccd's GJK on a hull now and then reports penetrating shapes as apart (measured: a
+    // hexagonal prism against a sphere's centre at +14.7 mm where the exact distance is -6.5
+    // mm; FCL issue #366). A true distance equals the separation along its own normal: check.
+    const double sep = Separation(sa, shape_pose_[pr[0]], sb, shape_pose_[pr[1]], n);
+    apart = sep >= core - ra - rb - 1e-6 - 1e-3 * std::abs(core);
+  }
+  if (apart) {
+  } else if (hull) {
+    // A hull touches or enters the other shape (or GJK failed): the largest separation over the
+    // separating-axis candidates, never above the signed distance (exact for two polytopes up
+    // to edge-edge axes). Its witnesses are the support points of each shape along the axis.
     const Eigen::Isometry3d &Xa = shape_pose_[pr[0]], &Xb = shape_pose_[pr[1]];
     double best = -1e300;
     for (const Eigen::Vector3d& ax : SeparatingAxes(sa, Xa, sb, Xb, true)) {

@@ -203,3 +203,55 @@ TEST_CASE("A convex hull of a box measures as the box and its gradients match di
   CHECK(checked > 200);
   CHECK(outliers <= checked / 20);
 }
+
+TEST_CASE("A hull against a sphere: exact apart and never above the exact distance when touching") {
+  std::vector<Eigen::Vector2d> ring;
+  for (int i = 0; i < 6; ++i)
+    ring.emplace_back(0.05 * std::cos(i * M_PI / 3), 0.05 * std::sin(i * M_PI / 3));
+  std::shared_ptr<ConvexHull> prism = Prism(ring, -0.1, 0.1);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int apart = 0, touching = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    CollisionWorld w;
+    RobotModel& r = w.robot;
+    r.bodies.push_back(Body{"b", -1, Eigen::Isometry3d::Identity(), 0});
+    r.joint_names = {"j"};
+    r.lower = Eigen::VectorXd::Constant(1, -M_PI);
+    r.upper = Eigen::VectorXd::Constant(1, M_PI);
+    r.home = Eigen::VectorXd::Zero(1);
+    r.ee_body = 0;
+    Shape ball;
+    ball.name = "ball";
+    ball.type = Shape::Type::kSphere;
+    ball.size[0] = 0.02 + 0.03 * (u(rng) + 1);
+    ball.body = 0;
+    ball.pose.translation() = Eigen::Vector3d(0.09 * u(rng), 0.09 * u(rng), 0.15 * u(rng));
+    r.shapes = {ball};
+    Shape hull;
+    hull.name = "hull";
+    hull.type = Shape::Type::kConvex;
+    hull.hull = prism;
+    hull.pose.linear() =
+        Eigen::AngleAxisd(3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+            .matrix();
+    w.obstacles = {hull};
+    w.pairs = {{0, 1}};
+    CollisionChecker checker(w);
+    checker.SetConfiguration(Eigen::VectorXd::Zero(1));
+    const double exact =
+        test::HullPointDistance(*prism, hull.pose.inverse() * ball.pose.translation()) -
+        ball.size[0];
+    const double d = checker.Distance(0).distance;
+    INFO("trial " << trial << ": checker " << d << ", exact " << exact);
+    if (exact > 1e-6) {
+      CHECK(std::abs(d - exact) <= 1e-6 + 2e-4 * exact);
+      ++apart;
+    } else {
+      CHECK(d <= exact + 1e-9);
+      ++touching;
+    }
+  }
+  CHECK(apart > 500);
+  CHECK(touching > 500);
+}

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -61,6 +62,29 @@ inline Eigen::VectorXd RandomConfiguration(const RobotModel& r, std::mt19937_64*
     q[j] = std::uniform_real_distribution<double>(lo, hi)(*rng);
   }
   return q;
+}
+
+// Exact signed distance from a point (hull frame) to a convex hull: the nearest point of its
+// triangles (projection onto the plane, else the nearest edge point), negative inside.
+inline double HullPointDistance(const ConvexHull& h, const Eigen::Vector3d& p) {
+  double nearest = 1e300;
+  for (const auto& t : h.faces) {
+    const Eigen::Vector3d a = h.vertices[t[0]], b = h.vertices[t[1]], c = h.vertices[t[2]];
+    Eigen::Matrix<double, 3, 2> E;
+    E << b - a, c - a;
+    const Eigen::Vector2d uv = (E.transpose() * E).ldlt().solve(E.transpose() * (p - a));
+    if (uv.minCoeff() >= 0 && uv.sum() <= 1) {
+      nearest = std::min(nearest, (a + E * uv - p).norm());
+      continue;
+    }
+    for (const auto& [s, d] :
+         {std::pair{a, Eigen::Vector3d(b - a)}, std::pair{a, Eigen::Vector3d(c - a)},
+          std::pair{b, Eigen::Vector3d(c - b)}}) {
+      const double u = std::clamp((p - s).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (s + u * d - p).norm());
+    }
+  }
+  return h.PlaneDistance(p, nullptr) < 0 ? -nearest : nearest;
 }
 
 // A fresh directory of this process: CTest runs test cases in parallel processes, so two cases

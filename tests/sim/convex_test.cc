@@ -193,3 +193,42 @@ TEST_CASE("An arm of convex links plans around an obstacle") {
   CHECK(r.ok());
   CHECK(CheckPathWithMujoco(*f.model, traj.waypoints, 20).colliding_points == 0);
 }
+
+TEST_CASE("Hull-sphere pairs of the mesh arm equal the exact distance where they are apart") {
+  // The handover scene's payload spheres against the arm's hulls, on the configurations
+  // bench-distances draws (seed 1): libccd's GJK once reported +14.7 mm here for a pair whose
+  // exact distance is -6.5 mm.
+  fs::path dir = test::TempDir("stylecost_mesh_arm_handover");
+  test::WriteText(dir, "arm.xml", MeshArm());
+  test::WriteText(dir, "arm.yaml", "model: arm.xml\nhome: [0, 0.5, 0.8, 0.5]\n");
+  const auto model = LoadScene(test::ScenePath("handover"), (dir / "arm.yaml").string());
+  const CollisionWorld& w = model->world();
+  CollisionChecker checker(w);
+  std::mt19937_64 rng(1);
+  int apart = 0, touching = 0;
+  for (int i = 0; i < 2000; ++i) {
+    checker.SetConfiguration(test::RandomConfiguration(w.robot, &rng));
+    for (int p = 0; p < static_cast<int>(w.pairs.size()); ++p) {
+      const Shape& a = w.shape(w.pairs[p][0]);
+      const Shape& b = w.shape(w.pairs[p][1]);
+      if (a.type != Shape::Type::kConvex || b.type != Shape::Type::kSphere) continue;
+      const Eigen::Vector3d c = checker.shape_pose(w.pairs[p][0]).inverse() *
+                                checker.shape_pose(w.pairs[p][1]).translation();
+      const double exact = test::HullPointDistance(*a.hull, c) - b.size[0];
+      if (exact > 0.1) continue;
+      const double d = checker.Distance(p).distance;
+      INFO(w.PairName(p) << " at configuration " << i << ": checker " << d << ", exact " << exact);
+      if (exact > 1e-6) {
+        CHECK(d <= exact + 1e-6);
+        CHECK(d >= exact - 0.02);  // the separating-axis fallback is conservative, not exact
+        ++apart;
+      } else {
+        CHECK(d <= exact + 1e-9);
+        ++touching;
+      }
+    }
+  }
+  CHECK(apart > 200);
+  CHECK(touching > 20);
+  fs::remove_all(dir);
+}
