@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/collision/support.h"
+
 namespace stylecost {
 
 struct CollisionChecker::Impl {
@@ -47,101 +49,6 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const Shape& s, bool core)
     }
   }
   throw std::logic_error("unknown shape type");
-}
-
-// h(n) = max over the whole shape (radius included) of n . x, world frame; *at (may be null)
-// receives a point where it is attained.
-double Support(const Shape& s, const Eigen::Isometry3d& X, const Eigen::Vector3d& n,
-               Eigen::Vector3d* at) {
-  const Eigen::Vector3d c = X.translation(), nl = X.linear().transpose() * n;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();  // shape frame
-  switch (s.type) {
-    case Shape::Type::kSphere:
-      p = s.size[0] * nl;
-      break;
-    case Shape::Type::kCapsule:
-      p = Eigen::Vector3d(0, 0, nl.z() >= 0 ? s.size[1] : -s.size[1]) + s.size[0] * nl;
-      break;
-    case Shape::Type::kCylinder: {
-      const double rr = std::hypot(nl.x(), nl.y());
-      p = Eigen::Vector3d(rr > 1e-12 ? s.size[0] * nl.x() / rr : s.size[0],
-                          rr > 1e-12 ? s.size[0] * nl.y() / rr : 0.0,
-                          nl.z() >= 0 ? s.size[1] : -s.size[1]);
-      break;
-    }
-    case Shape::Type::kBox:
-      for (int i = 0; i < 3; ++i) p[i] = nl[i] >= 0 ? s.size[i] : -s.size[i];
-      break;
-    case Shape::Type::kConvex: {
-      double best = -1e300;
-      for (const Eigen::Vector3d& v : s.hull->vertices)
-        if (v.dot(nl) > best) {
-          best = v.dot(nl);
-          p = v;
-        }
-      break;
-    }
-  }
-  if (at) *at = X * p;
-  return n.dot(c) + nl.dot(p);
-}
-
-// Separation of a from b along the unit direction n (pointing from b towards a): min over a of
-// n . x minus max over b of n . x. The signed distance is the largest separation over all
-// directions, so any one is a lower bound of it, apart or penetrating.
-double Separation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
-                  const Eigen::Isometry3d& Xb, const Eigen::Vector3d& n) {
-  return -Support(a, Xa, -n, nullptr) - Support(b, Xb, n, nullptr);
-}
-
-// Directions for Separation: the separating-axis candidates that the faces of a polytope give
-// (a's outward face normals reversed, b's as they are; boxes have 6), and the centres' direction.
-// With `faces_of_hulls` false a hull's faces are left out (a cheap bound).
-std::vector<Eigen::Vector3d> SeparatingAxes(const Shape& a, const Eigen::Isometry3d& Xa,
-                                            const Shape& b, const Eigen::Isometry3d& Xb,
-                                            bool faces_of_hulls) {
-  std::vector<Eigen::Vector3d> axes;
-  const Eigen::Vector3d c = Xa.translation() - Xb.translation();
-  if (c.norm() > 1e-12) axes.push_back(c.normalized());
-  for (int side = 0; side < 2; ++side) {
-    const Shape& s = side == 0 ? a : b;
-    const Eigen::Matrix3d& R = (side == 0 ? Xa : Xb).linear();
-    const double sign = side == 0 ? -1.0 : 1.0;
-    if (s.type == Shape::Type::kBox) {
-      for (int i = 0; i < 3; ++i) {
-        axes.push_back(R.col(i));
-        axes.push_back(-R.col(i));
-      }
-    } else if (s.type == Shape::Type::kConvex && faces_of_hulls) {
-      for (const Eigen::Vector3d& f : s.hull->normals) axes.push_back(sign * (R * f));
-    }
-  }
-  if (!faces_of_hulls) return axes;
-  // Edge against edge (both signs): a hull's edges crossed with the other hull's edges, or with
-  // a box's 3 axes or a capsule's or cylinder's axis. Bounded: two large hulls keep the rest.
-  auto directions = [](const Shape& s, const Eigen::Isometry3d& X) {
-    std::vector<Eigen::Vector3d> d;
-    if (s.type == Shape::Type::kConvex) {
-      for (const auto& e : s.hull->edges)
-        d.push_back(X.linear() * (s.hull->vertices[e[1]] - s.hull->vertices[e[0]]));
-    } else if (s.type == Shape::Type::kBox) {
-      for (int i = 0; i < 3; ++i) d.push_back(X.linear().col(i));
-    } else if (s.type != Shape::Type::kSphere) {
-      d.push_back(X.linear().col(2));
-    }
-    return d;
-  };
-  const std::vector<Eigen::Vector3d> ea = directions(a, Xa), eb = directions(b, Xb);
-  if (ea.size() * eb.size() > 4096) return axes;
-  for (const Eigen::Vector3d& u : ea)
-    for (const Eigen::Vector3d& v : eb) {
-      const Eigen::Vector3d n = u.cross(v);
-      const double len = n.norm();
-      if (len < 1e-9 * u.norm() * v.norm()) continue;  // parallel edges
-      axes.push_back(n / len);
-      axes.push_back(-n / len);
-    }
-  return axes;
 }
 
 // Signed distance from a world point to an obstacle shape and the gradient direction (unit,

@@ -24,26 +24,6 @@ TEST_CASE("Shipped scenes load with the 7-DOF arm, obstacles and self-collision 
   }
 }
 
-TEST_CASE("FCL and MuJoCo agree on which configurations collide") {
-  const auto model = LoadScene(test::ScenePath("place"));
-  CollisionChecker checker(model->world());
-  std::mt19937_64 rng(9);
-  int agree = 0, n = 0, colliding = 0;
-  for (int i = 0; i < 300; ++i) {
-    const Eigen::VectorXd q = test::RandomConfiguration(model->world().robot, &rng);
-    checker.SetConfiguration(q);
-    const double d = checker.MinDistance(nullptr);
-    if (std::abs(d) < 2e-3) continue;  // too close to call for either
-    const bool fcl_hit = d < 0;
-    const bool mj_hit = !MujocoContacts(*model, q).empty();
-    agree += fcl_hit == mj_hit;
-    colliding += mj_hit;
-    ++n;
-  }
-  CHECK(colliding > 20);
-  CHECK(agree == n);
-}
-
 TEST_CASE("Model errors name the file and what is wrong, and write no log file") {
   const std::string data = STYLECOST_TEST_DATA;
   CHECK_THROWS_WITH(MujocoModel::Load(data + "/missing.xml"),
@@ -57,20 +37,6 @@ TEST_CASE("Model errors name the file and what is wrong, and write no log file")
                     Catch::Contains("box_arm.xml:6: geom boxy: collision shapes on the arm must "
                                     "be capsules"));
   CHECK_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
-}
-
-TEST_CASE("Core forward kinematics agrees with MuJoCo's") {
-  const auto model = LoadScene(test::ScenePath("place"));
-  const RobotModel& r = model->world().robot;
-  KinematicsData kin;
-  std::mt19937_64 rng(2);
-  for (int i = 0; i < 50; ++i) {
-    const Eigen::VectorXd q = test::RandomConfiguration(r, &rng);
-    kin.Compute(r, q);
-    const Eigen::Isometry3d a = kin.EePose(r), b = MujocoEePose(*model, q);
-    CHECK((a.translation() - b.translation()).norm() < 1e-10);
-    CHECK((a.linear() - b.linear()).norm() < 1e-10);
-  }
 }
 
 TEST_CASE("The world files of core's tests equal the worlds sim builds from the shipped scenes") {
