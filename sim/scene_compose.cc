@@ -185,19 +185,38 @@ RobotModelText RobotModelXml(const RobotSpec& robot) {
   InstallMujocoHandlers();
   if (!IsRegularFile(robot.model))
     throw InputError(robot.file + ": model: file not found: " + robot.model);
+  std::string ext = fs::path(robot.model).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // A URDF with a mesh folder: MuJoCo reads the folder from a <mujoco><compiler> element in
+  // the URDF; a copy with it goes to a temporary file (nothing is written beside the user's).
+  std::string load = robot.model, temp;
+  if (ext == ".urdf" && !robot.meshdir.empty()) {
+    std::string urdf = ReadFile(robot.model);
+    const size_t at = urdf.find("<robot");
+    const size_t end = at == std::string::npos ? at : urdf.find('>', at);
+    if (end == std::string::npos) throw InputError(robot.model + ": no <robot> element");
+    urdf.insert(end + 1, "<mujoco><compiler meshdir=\"" + robot.meshdir +
+                             "/\" strippath=\"true\"/></mujoco>");
+    char tmpl[] = "/tmp/stylecost-urdf-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary file for the URDF");
+    close(fd);
+    temp = load = tmpl;
+    WriteFileAtomic(temp, urdf);
+  }
   char err[1024] = "";
   std::unique_ptr<mjModel, MjModelDeleter> m;
   try {
-    m.reset(mj_loadXML(robot.model.c_str(), nullptr, err, sizeof err));
+    m.reset(mj_loadXML(load.c_str(), nullptr, err, sizeof err));
   } catch (const std::exception& e) {
+    if (!temp.empty()) std::remove(temp.c_str());
     throw InputError(robot.model + ": " + e.what());
   }
+  if (!temp.empty()) std::remove(temp.c_str());
   if (!m) throw InputError(robot.model + ": MuJoCo could not load the robot: " + err);
   RobotModelText out;
   for (int j = 0; j < m->njnt; ++j) out.joints.push_back(MjName(m.get(), mjOBJ_JOINT, j));
   out.motors = m->nu;
-  std::string ext = fs::path(robot.model).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::string text;
   if (ext == ".urdf") {
     // MuJoCo's own conversion; the file is written beside nothing of the user's.
@@ -214,6 +233,12 @@ RobotModelText RobotModelXml(const RobotSpec& robot) {
   }
   XMLDocument doc;
   LoadModelDoc(robot.model, text, &doc);
+  for (XMLElement* a = doc.RootElement()->FirstChildElement("asset"); a;
+       a = a->NextSiblingElement("asset"))
+    for (XMLElement* e = a->FirstChildElement(); e; e = e->NextSiblingElement())
+      for (const tinyxml2::XMLAttribute* at = e->FirstAttribute(); at; at = at->Next())
+        if (std::string(at->Name()).rfind("file", 0) == 0 && *at->Value())
+          out.asset_files.push_back(at->Value());
   // Hinge joints only (a free joint would also stop the composition: it must be top level).
   for (int j = 0; j < m->njnt; ++j)
     if (m->jnt_type[j] != mjJNT_HINGE) {

@@ -45,6 +45,9 @@ struct RobotSpec {
   Eigen::Vector4d mount_quat = Eigen::Vector4d(1, 0, 0, 0);
   // Joint torque limits (N m) for models without motors (URDFs): one motor per hinge joint.
   Eigen::VectorXd torque_limits;
+  // A URDF's mesh folder (absolute; empty: the URDF's own). MuJoCo's URDF importer strips mesh
+  // paths to their names ("package://arm/meshes/link.stl" -> "link.stl") and looks them up here.
+  std::string meshdir;
 };
 
 // True when the scene (with its includes) has a body named robot_mount. Throws InputError for
@@ -61,8 +64,9 @@ std::string ComposeScene(const std::string& scene_path, const RobotSpec& robot);
 // facts, for check-model and the composer.
 struct RobotModelText {
   std::string xml;
-  std::vector<std::string> joints;  // in model order
-  int motors = 0;                   // actuators in the model
+  std::vector<std::string> asset_files;  // absolute paths of its mesh, texture, ... files
+  std::vector<std::string> joints;       // in model order
+  int motors = 0;                        // actuators in the model
 };
 RobotModelText RobotModelXml(const RobotSpec& robot);
 

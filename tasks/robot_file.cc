@@ -71,7 +71,7 @@ RobotSpec ReadRobotFile(const std::string& path) {
   const YAML::Node& root = y.root();
   y.ExpectMap(root, "",
               {"name", "model", "source", "end_effector", "base", "home", "ignore_collisions",
-               "torque_limits", "mount"});
+               "torque_limits", "mount", "meshdir"});
   RobotSpec r;
   r.file = path;
   r.name = y.Has(root, "name") ? y.String(root["name"], "name") : fs::path(path).stem().string();
@@ -86,6 +86,17 @@ RobotSpec ReadRobotFile(const std::string& path) {
   if (ext != ".xml" && ext != ".urdf" && ext != ".mjcf")
     y.Fail(model, "model", "expected an MJCF (.xml) or URDF (.urdf) file, got '" + ext + "'");
   if (y.Has(root, "source")) y.String(root["source"], "source");
+  if (y.Has(root, "meshdir")) {
+    if (ext != ".urdf")
+      y.Fail(root["meshdir"], "meshdir",
+             "only for a URDF (an MJCF names its own <compiler meshdir=...>)");
+    fs::path d(y.String(root["meshdir"], "meshdir"));
+    if (d.is_relative()) d = fs::absolute(path).parent_path() / d;
+    r.meshdir = d.lexically_normal().string();
+    while (r.meshdir.size() > 1 && r.meshdir.back() == '/') r.meshdir.pop_back();
+    if (!fs::is_directory(r.meshdir))
+      y.Fail(root["meshdir"], "meshdir", "no such folder: " + r.meshdir);
+  }
   if (y.Has(root, "end_effector")) r.ee = ReadFrame(y, root["end_effector"], "end_effector");
   if (y.Has(root, "base")) r.base = ReadFrame(y, root["base"], "base");
   if (y.Has(root, "home")) r.home = y.Vector(root["home"], "home");
@@ -148,6 +159,25 @@ std::string RobotHash(const RobotSpec& robot) {
       const std::string bytes = ReadFile(f);
       h = Fnv1a(h, bytes.data(), bytes.size());
     }
+  // What the model reads besides itself: its included files (through the expanded text) and
+  // its mesh and texture files, so that an edited collision mesh changes the robot's hash.
+  // A model with neither hashes as its two files alone.
+  if (!robot.model.empty()) {
+    const RobotModelText t = RobotModelXml(robot);
+    if (ReadFile(robot.model).find("<include") != std::string::npos) {
+      // The expanded text, its folder left out of the absolute asset paths.
+      std::string x = t.xml;
+      const std::string dir = fs::path(robot.model).parent_path().string() + "/";
+      for (size_t at = x.find(dir); at != std::string::npos; at = x.find(dir, at))
+        x.erase(at, dir.size());
+      h = Fnv1a(h, x.data(), x.size());
+    }
+    for (const std::string& f : t.asset_files) {
+      const std::string name = fs::path(f).filename().string(), bytes = ReadFile(f);
+      h = Fnv1a(h, name.data(), name.size());  // not the folder: the same on every machine
+      h = Fnv1a(h, bytes.data(), bytes.size());
+    }
+  }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

@@ -1,6 +1,8 @@
 // --robot across the program (issue 26): plans, videos, check-model, generated tasks and a
 // 6-DOF neural cost on the shipped arms, and the errors a user meets.
+#include <array>
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -93,6 +95,86 @@ TEST_CASE("check-model reports the motors a URDF robot is missing") {
   CHECK_THAT(r.out, Catch::Contains("2 joints") &&
                         Catch::Contains("missing: a motor on joint a1") &&
                         Catch::Contains("arm shape") && Catch::Contains("(sphere, body l1)"));
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// A binary STL of the box [-a, a] x [-a, a] x [0, len] (12 triangles), header byte `tag`.
+std::string BoxStl(double a, double len, char tag) {
+  const float v[8][3] = {{float(-a), float(-a), 0},
+                         {float(a), float(-a), 0},
+                         {float(a), float(a), 0},
+                         {float(-a), float(a), 0},
+                         {float(-a), float(-a), float(len)},
+                         {float(a), float(-a), float(len)},
+                         {float(a), float(a), float(len)},
+                         {float(-a), float(a), float(len)}};
+  const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                           {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::string out(80, tag);
+  auto put = [&out](const void* p, size_t n) { out.append(static_cast<const char*>(p), n); };
+  const uint32_t n = 12;
+  put(&n, 4);
+  for (const auto& q : quads)
+    for (const auto& t :
+         {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
+      const float normal[3] = {0, 0, 0};
+      put(normal, 12);
+      for (int k : t) put(v[k], 12);
+      const uint16_t attr = 0;
+      put(&attr, 2);
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A vendor URDF with package mesh paths loads with meshdir and its hash follows the mesh") {
+  const fs::path dir = test::TempDir("stylecost_cli_urdf_mesh");
+  fs::create_directories(dir / "urdf");
+  fs::create_directories(dir / "meshes" / "collision");
+  test::WriteText(dir / "meshes" / "collision", "link.stl", BoxStl(0.03, 0.25, 0));
+  test::WriteText(dir / "urdf", "arm.urdf", R"(<?xml version="1.0"?>
+<robot name="vendor">
+  <link name="base_link"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.1"/><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="package://vendor/meshes/collision/link.stl"/></geometry></collision></link>
+  <joint name="a1" type="revolute"><parent link="base_link"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="40" velocity="2"/></joint>
+  <joint name="a2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="40" velocity="2"/></joint>
+</robot>
+)");
+  const std::string ee = "model: urdf/arm.urdf\nend_effector: {body: l2, pos: [0, 0, 0.3]}\n";
+  // Without meshdir MuJoCo looks beside the URDF and says so.
+  test::WriteText(dir, "arm.yaml", ee);
+  auto r = Sh("check-model carry --robot " + (dir / "arm.yaml").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("arm.urdf") && Catch::Contains("link.stl"));
+  // With it, the mesh is the link's convex hull.
+  test::WriteText(dir, "arm.yaml", ee + "meshdir: meshes/collision\n");
+  r = Sh("check-model carry --robot " + (dir / "arm.yaml").string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("(convex, 8 vertices, body l2)"));
+  const size_t at = r.out.find("fnv1a ");
+  REQUIRE(at != std::string::npos);
+  const std::string hash = r.out.substr(at, 22);
+  // The same mesh with another header byte: the same shape, another robot hash.
+  test::WriteText(dir / "meshes" / "collision", "link.stl", BoxStl(0.03, 0.25, 'x'));
+  r = Sh("check-model carry --robot " + (dir / "arm.yaml").string());
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("(convex, 8 vertices, body l2)"));
+  CHECK(r.out.find(hash) == std::string::npos);
+  // Bad meshdir values name the field.
+  test::WriteText(dir, "arm.yaml", ee + "meshdir: nowhere\n");
+  r = Sh("check-model carry --robot " + (dir / "arm.yaml").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("arm.yaml:3: meshdir: no such folder"));
   fs::remove_all(dir);
 }
 
