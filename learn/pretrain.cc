@@ -165,7 +165,7 @@ LoggedPairs LoggedStylePairs(
       auto& model = scenes[{task, robot}];
       if (!model) {
         try {
-          model = LoadTrainingScenes({task}, {}, PlannerOptions{}, 0, "task", robot).front().model;
+          model = LoadTrainingScenes({task}, {}, PlannerOptions{}, "task", robot).front().model;
         } catch (const InputError& e) {
           throw InputError(where + ": " + e.what());
         }

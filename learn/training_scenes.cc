@@ -10,8 +10,7 @@ namespace stylecost {
 std::vector<TrainingScene> LoadTrainingScenes(
     const std::vector<std::string>& tasks,
     const std::map<std::string, std::vector<std::string>>& train_instances,
-    const PlannerOptions& planner, uint64_t seed, const std::string& field,
-    const std::string& robot) {
+    const PlannerOptions& planner, const std::string& field, const std::string& robot) {
   std::vector<TrainingScene> scenes;
   for (size_t k = 0; k < tasks.size(); ++k) {
     Task task;
@@ -25,7 +24,7 @@ std::vector<TrainingScene> LoadTrainingScenes(
     s.source = tasks[k];
     s.model = LoadScene(task.scene_path, robot);
     s.planner = std::make_shared<Planner>(s.model->world(), planner);
-    const std::vector<Instance> all = ResolveInstances(task, s.model->world(), seed);
+    const std::vector<Instance> all = ResolveInstances(task, s.model->world(), kInstanceIkSeed);
     const auto chosen = train_instances.find(task.name);
     if (chosen == train_instances.end()) {
       for (const Instance& i : all)

@@ -22,13 +22,14 @@ struct TrainingScene {
   std::vector<Instance> train;
 };
 
-// Loads task files (shipped names or paths) and resolves their instances (IK seeded by seed);
+// Loads task files (shipped names or paths) and resolves their instances (IK seeded by
+// kInstanceIkSeed, whatever the caller's seed);
 // train_instances (by task name) picks instances, else each file's train split. Throws
 // InputError naming `field` for an unknown task or instance.
 std::vector<TrainingScene> LoadTrainingScenes(
     const std::vector<std::string>& tasks,
     const std::map<std::string, std::vector<std::string>>& train_instances,
-    const PlannerOptions& planner, uint64_t seed, const std::string& field = "--tasks",
+    const PlannerOptions& planner, const std::string& field = "--tasks",
     const std::string& robot = "");  // a shipped robot or a robot file; empty: the default
 
 }  // namespace stylecost

@@ -90,6 +90,12 @@ std::string ResolveTaskPath(const std::string& name_or_path);
 // Parses and validates a task file. Throws InputError "file:line: key: what was expected".
 Task LoadTask(const std::string& path, const std::string& assets_dir = DefaultAssetsDir());
 
+// The IK seed experiments and training resolve task instances with, whatever their own seed:
+// the seed varies the learning, never the task. (On the Panda and the UR5e the solve from home
+// falls back to random restarts for every shipped instance, so an experiment's seed 2 gave
+// another task than its seed 1, and one it could not plan; the Jaco's solves never restart.)
+constexpr uint64_t kInstanceIkSeed = 1;
+
 // Solves every pose (IK for end-effector poses, the goal seeded from the start), checking
 // limits and clearance. Throws InputError naming the file, line and field of a pose that is
 // unreachable, outside the limits or in collision. Deterministic for a seed.

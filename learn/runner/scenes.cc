@@ -25,7 +25,7 @@ RunScenes LoadScenes(const ExperimentConfig& c) {
     s.task = LoadTask(tc.task);
     s.model = LoadScene(s.task.scene_path, ResolveRobotPath(c.robot, c.file));
     s.planner = std::make_shared<Planner>(s.model->world(), c.planner);
-    const std::vector<Instance> all = ResolveInstances(s.task, s.model->world(), c.seed);
+    const std::vector<Instance> all = ResolveInstances(s.task, s.model->world(), kInstanceIkSeed);
     s.train = Pick(all, tc.train);
     s.held_out = Pick(all, tc.held_out);
     if (!out.robot) out.robot = std::make_shared<RobotModel>(s.model->world().robot);

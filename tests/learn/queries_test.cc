@@ -121,7 +121,7 @@ TEST_CASE("Query pairs: (x0, x'1), (x'1, x'2), (x0, x'3), (x'3, x'4), ...") {
 }
 
 TEST_CASE("A batch skips an instance with no collision-free variation and says so") {
-  const auto scenes = LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, 1);
+  const auto scenes = LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{});
   // Each instance's endpoint clearance (m): no variation (endpoints fixed) can be clearer.
   auto ends = [](const TrainItem& it) {
     double c = 1e9;

@@ -27,7 +27,7 @@ TEST_CASE("A rater crashing mid-batch stops training and loses no label given be
   o.config.labels = 8;
   o.config.batch = 4;
   o.label_log = (dir / "labels.jsonl").string();
-  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.config.seed);
+  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{});
   // Answers five queries, then crashes inside the second batch.
   ExternalRater rater(
       R"(n=0; while read -r line; do n=$((n+1)); if [ $n -gt 5 ]; then exit 9; fi; echo '{"choice": "A"}'; done)",
@@ -54,7 +54,7 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
     o.config.kind = kind;
     o.config.labels = 8;
     NeuralOptions(o.config).steps = 100;
-    const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, o.config.seed);
+    const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{});
     SimulatedRater rater("happy", 5, 0.05, 1);
     int batches = 0;
     const TrainResult r = TrainStyleCost(o, scenes, &rater, [&](const BatchLog&) { ++batches; });
@@ -109,7 +109,7 @@ TEST_CASE("Training with a simulated rater, cost files round-trip and bad ones a
 }
 
 TEST_CASE("Training errors name the configuration's field") {
-  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{}, 1);
+  const auto scenes = LoadTrainingScenes({"handover"}, {}, PlannerOptions{});
   SimulatedRater rater("sad", 5, 0.05, 1);
   TrainOptions o;
   o.config.labels = 0;
@@ -126,12 +126,12 @@ TEST_CASE("Training errors name the configuration's field") {
   o.config.kind = "quadratic";
   CHECK_THROWS_WITH(TrainStyleCost(o, scenes, &rater),
                     Catch::StartsWith("kind: expected one of featurized, neural"));
-  CHECK_THROWS_WITH(LoadTrainingScenes({"carry", "juggle"}, {}, PlannerOptions{}, 1),
+  CHECK_THROWS_WITH(LoadTrainingScenes({"carry", "juggle"}, {}, PlannerOptions{}),
                     Catch::StartsWith("--tasks[1]: "));
 }
 
 TEST_CASE("Information-gain training against a linear rater learns its weights and resumes") {
-  const auto scenes = LoadTrainingScenes({"carry", "handover"}, {}, PlannerOptions{}, 1);
+  const auto scenes = LoadTrainingScenes({"carry", "handover"}, {}, PlannerOptions{});
   const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
   const std::vector<std::string> f{"radius", "height", "orientation"};
   const Eigen::Vector3d truth = Eigen::Vector3d(0.3, 0.9, -0.3).normalized();

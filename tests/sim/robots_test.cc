@@ -8,6 +8,8 @@
 #include "core/collision/collision.h"
 #include "core/error.h"
 #include "core/planning/optimizer.h"
+#include "learn/runner/experiment_config.h"
+#include "learn/runner/scenes.h"
 #include "tasks/robot_file.h"
 #include "tasks/task.h"
 #include "tests/test_util.h"
@@ -247,4 +249,29 @@ TEST_CASE("Bad robot files name the file and the element") {
                     Catch::Contains("holds its own arm"));
   CHECK(LoadScene((dir / "own.xml").string())->world().robot.dof() == 2);
   fs::remove_all(dir);
+}
+
+TEST_CASE("An experiment's seed never changes its task instances on any robot") {
+  // On the Panda and the UR5e every shipped instance's IK falls back to random restarts: when
+  // the experiment's seed drew them, seed 2 was another task than seed 1.
+  ExperimentConfig c =
+      LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/paper.yaml");
+  for (const std::string& robot : ShippedRobots()) {
+    INFO(robot);
+    c.robot = robot;
+    c.seed = 1;
+    const RunScenes a = LoadScenes(c);
+    c.seed = 2;
+    const RunScenes b = LoadScenes(c);
+    REQUIRE(a.scenes.size() == b.scenes.size());
+    for (size_t k = 0; k < a.scenes.size(); ++k)
+      for (const auto& [x, y] : {std::pair{&a.scenes[k].train, &b.scenes[k].train},
+                                 std::pair{&a.scenes[k].held_out, &b.scenes[k].held_out}}) {
+        REQUIRE(x->size() == y->size());
+        for (size_t i = 0; i < x->size(); ++i) {
+          CHECK((*x)[i].start == (*y)[i].start);
+          CHECK((*x)[i].goal == (*y)[i].goal);
+        }
+      }
+  }
 }

@@ -318,8 +318,7 @@ int RunBenchLearn(const BenchLearnArgs& a) {
   // Costs to plan with.
   std::vector<std::pair<std::string, StyleCost>> costs;
   if (a.costs.empty()) {
-    const auto scenes =
-        LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, a.seed);
+    const auto scenes = LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{});
     const std::vector<std::string> learners = a.learners.empty() ? CostKindNames() : a.learners;
     for (const std::string& l : learners) ParseLearner(l, "--learners");
     for (const std::string& style : a.styles)

@@ -69,10 +69,10 @@ json LearnerRun(const BenchQueriesArgs& a, const QueryBenchRun& run) {
   // scenes' `train` lists for PaperPoolStates.
   std::vector<TrainingScene> held;
   for (const std::string& t : kTasks) {
-    auto sc = LoadTrainingScenes({t}, {}, PlannerOptions{}, a.seed);
+    auto sc = LoadTrainingScenes({t}, {}, PlannerOptions{});
     const Task task = LoadTask(ResolveTaskPath(t));
     sc[0].train.clear();
-    for (const Instance& i : ResolveInstances(task, sc[0].model->world(), a.seed))
+    for (const Instance& i : ResolveInstances(task, sc[0].model->world(), kInstanceIkSeed))
       if (i.split == "held_out") sc[0].train.push_back(i);
     held.push_back(std::move(sc[0]));
   }
@@ -84,7 +84,7 @@ json LearnerRun(const BenchQueriesArgs& a, const QueryBenchRun& run) {
   const auto hs = PaperPoolStates(held, per, a.seed ^ 0x4e1dULL, &hp, &tracked);
   std::vector<double> score;
   for (const TrackedMotion& m : tracked) score.push_back(StyleScore(style, Traits(m)));
-  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{});
   SimulatedRater rater(style, 5, 0.05, s ^ 0x5eedULL);
   TrainOptions o;
   TrainConfig& c = o.config;
@@ -162,7 +162,7 @@ void PrepareBodies(const BenchQueriesArgs& a, const std::vector<std::string>& st
   const auto t0 = std::chrono::steady_clock::now();
   const LabelPool pool = TrainingLabelPool(a.pretrain_labels, a.seed ^ 0xb0d1ULL);
   const auto robot = std::make_shared<RobotModel>(
-      LoadTrainingScenes({"carry"}, {}, PlannerOptions{}, a.seed).front().model->world().robot);
+      LoadTrainingScenes({"carry"}, {}, PlannerOptions{}).front().model->world().robot);
   MakeDirectories(a.out + "/bodies");
   std::vector<PoolJob> jobs;
   for (size_t k = 0; k < need.size(); ++k)

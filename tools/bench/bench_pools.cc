@@ -40,8 +40,7 @@ std::vector<WaypointStates> PaperPoolStates(const std::vector<TrainingScene>& sc
 }
 
 LabelPool TrainingLabelPool(int labels, uint64_t seed) {
-  const auto scenes =
-      LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{}, seed);
+  const auto scenes = LoadTrainingScenes({"carry", "place", "handover"}, {}, PlannerOptions{});
   size_t instances = 0;
   for (const TrainingScene& sc : scenes) instances += sc.train.size();
   const int vars = std::max<int>(1, std::ceil(labels / std::max<double>(1, instances)));

@@ -78,7 +78,7 @@ Calibration Calibrate(const std::vector<TrainingScene>& scenes, const std::vecto
 json FeaturizedRun(const BenchQueriesArgs& a, const QueryBenchRun& run, double beta) {
   const std::vector<std::string> f = SettingFeatures(run.setting);
   const uint64_t s = Fnv1a(a.seed, run.setting + "/" + std::to_string(run.seed));
-  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+  const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{});
   const auto robot = std::make_shared<RobotModel>(scenes[0].model->world().robot);
   const int k = FeatureDimension(f, 10);
   std::mt19937_64 rng(s);
@@ -192,7 +192,7 @@ int RunBenchQueries(const BenchQueriesArgs& a) {
                  {"settings", json::object()}};
   std::map<std::string, double> beta;
   if (a.seeds > 0) {
-    const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{}, a.seed);
+    const auto scenes = LoadTrainingScenes(kTasks, {}, PlannerOptions{});
     for (const std::string& s : a.settings) {
       const Calibration c = Calibrate(scenes, SettingFeatures(s), a.beta_scale, a.seed);
       beta[s] = c.beta;

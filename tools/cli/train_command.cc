@@ -64,7 +64,7 @@ int RunTrain(const TrainArgs& a) {
   rs.seed = c.seed;
   if (rc.kind == RaterKind::kSimulated) rs.traits = BuiltinTraitWeights(c.style);
   const std::vector<TrainingScene> scenes =
-      LoadTrainingScenes(a.tasks, {}, a.planner, c.seed, "--tasks", a.robot);
+      LoadTrainingScenes(a.tasks, {}, a.planner, "--tasks", a.robot);
   std::unique_ptr<Rater> rater = MakeRater(rc, rs, "--rater");
   std::printf("training a %s cost for '%s': %d labels in batches of %d, rater: %s\n",
               c.kind.c_str(), c.style.c_str(), c.labels, c.batch, rater->Describe().c_str());

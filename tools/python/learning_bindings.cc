@@ -161,7 +161,7 @@ void RegisterLearning(py::module_& m) {
               "\"A\" | \"B\" | \"tie\"");
         }
         std::vector<TrainingScene> scenes =
-            LoadTrainingScenes(tasks, {}, PlannerOptions(), c.seed, "tasks", robot);
+            LoadTrainingScenes(tasks, {}, PlannerOptions(), "tasks", robot);
         TrainResult res;
         try {
           py::gil_scoped_release release;
