@@ -154,17 +154,16 @@ std::string RobotReference(const RobotSpec& robot, const std::string& file_path)
 
 std::string RobotHash(const RobotSpec& robot) {
   uint64_t h = kFnvOffset;
-  for (const std::string& f : {robot.file, robot.model})
-    if (!f.empty()) {
-      const std::string bytes = ReadFile(f);
-      h = Fnv1a(h, bytes.data(), bytes.size());
-    }
+  const std::string file_bytes = robot.file.empty() ? "" : ReadFile(robot.file);
+  const std::string model_bytes = robot.model.empty() ? "" : ReadFile(robot.model);
+  h = Fnv1a(h, file_bytes.data(), file_bytes.size());
+  h = Fnv1a(h, model_bytes.data(), model_bytes.size());
   // What the model reads besides itself: its included files (through the expanded text) and
   // its mesh and texture files, so that an edited collision mesh changes the robot's hash.
   // A model with neither hashes as its two files alone.
   if (!robot.model.empty()) {
     const RobotModelText t = RobotModelXml(robot);
-    if (ReadFile(robot.model).find("<include") != std::string::npos) {
+    if (model_bytes.find("<include") != std::string::npos) {
       // The expanded text, its folder left out of the absolute asset paths.
       std::string x = t.xml;
       const std::string dir = fs::path(robot.model).parent_path().string() + "/";

@@ -237,9 +237,7 @@ double CollisionChecker::LowerBound(int p, double cap) const {
   if (a.type == Shape::Type::kConvex || b.type == Shape::Type::kConvex) {
     // Separation along the centres' direction and a box's axes: a lower bound apart or
     // penetrating. The same slack as below for GJK's error.
-    double sep = -1e300;
-    for (const Eigen::Vector3d& n : SeparatingAxes(a, Xa, b, Xb, false))
-      sep = std::max(sep, Separation(a, Xa, b, Xb, n));
+    double sep = CheapSeparation(a, Xa, b, Xb);
     sep -= 1e-3 * std::abs(sep) + 2e-7;
     return sphere >= 0 ? std::max(sphere, sep) : sep;
   }
@@ -314,7 +312,7 @@ PairDistance CollisionChecker::Distance(int p, double cap, double* lower_bound) 
     // to edge-edge axes). Its witnesses are the support points of each shape along the axis.
     const Eigen::Isometry3d &Xa = shape_pose_[pr[0]], &Xb = shape_pose_[pr[1]];
     double best = -1e300;
-    for (const Eigen::Vector3d& ax : SeparatingAxes(sa, Xa, sb, Xb, true)) {
+    for (const Eigen::Vector3d& ax : SeparatingAxes(sa, Xa, sb, Xb)) {
       const double sep = Separation(sa, Xa, sb, Xb, ax);
       if (sep > best) {
         best = sep;

@@ -1,5 +1,6 @@
 #include "core/collision/support.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace stylecost {
@@ -44,9 +45,24 @@ double Separation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
   return -Support(a, Xa, -n, nullptr) - Support(b, Xb, n, nullptr);
 }
 
+double CheapSeparation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
+                       const Eigen::Isometry3d& Xb) {
+  double best = -1e300;
+  const Eigen::Vector3d c = Xa.translation() - Xb.translation();
+  if (c.norm() > 1e-12) best = Separation(a, Xa, b, Xb, c.normalized());
+  for (int side = 0; side < 2; ++side) {
+    const Shape& s = side == 0 ? a : b;
+    if (s.type != Shape::Type::kBox) continue;
+    const Eigen::Matrix3d& R = (side == 0 ? Xa : Xb).linear();
+    for (int i = 0; i < 3; ++i)
+      for (double sign : {1.0, -1.0})
+        best = std::max(best, Separation(a, Xa, b, Xb, sign * R.col(i)));
+  }
+  return best;
+}
+
 std::vector<Eigen::Vector3d> SeparatingAxes(const Shape& a, const Eigen::Isometry3d& Xa,
-                                            const Shape& b, const Eigen::Isometry3d& Xb,
-                                            bool faces_of_hulls) {
+                                            const Shape& b, const Eigen::Isometry3d& Xb) {
   std::vector<Eigen::Vector3d> axes;
   const Eigen::Vector3d c = Xa.translation() - Xb.translation();
   if (c.norm() > 1e-12) axes.push_back(c.normalized());
@@ -59,11 +75,10 @@ std::vector<Eigen::Vector3d> SeparatingAxes(const Shape& a, const Eigen::Isometr
         axes.push_back(R.col(i));
         axes.push_back(-R.col(i));
       }
-    } else if (s.type == Shape::Type::kConvex && faces_of_hulls) {
+    } else if (s.type == Shape::Type::kConvex) {
       for (const Eigen::Vector3d& f : s.hull->normals) axes.push_back(sign * (R * f));
     }
   }
-  if (!faces_of_hulls) return axes;
   // Edge against edge (both signs): a hull's edges crossed with the other hull's edges, or with
   // a box's 3 axes or a capsule's or cylinder's axis. Bounded: two large hulls keep the rest.
   auto directions = [](const Shape& s, const Eigen::Isometry3d& X) {

@@ -23,10 +23,13 @@ double Separation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
 
 // Directions for Separation: the centres' direction, the separating-axis candidates that the
 // faces of a polytope give (a's outward face normals reversed, b's as they are; boxes have 6)
-// and, with `faces_of_hulls`, a hull's faces and edge-edge crossings (both signs; left out when
-// there are more than 4096 edge pairs). Without it: a cheap bound.
+// and edge-edge crossings (both signs; left out when there are more than 4096 edge pairs).
 std::vector<Eigen::Vector3d> SeparatingAxes(const Shape& a, const Eigen::Isometry3d& Xa,
-                                            const Shape& b, const Eigen::Isometry3d& Xb,
-                                            bool faces_of_hulls);
+                                            const Shape& b, const Eigen::Isometry3d& Xb);
+
+// The largest Separation over the cheap directions only (the centres' and a box's 6 axes),
+// without allocating: the checker's lower bound for hulls, on every evaluation.
+double CheapSeparation(const Shape& a, const Eigen::Isometry3d& Xa, const Shape& b,
+                       const Eigen::Isometry3d& Xb);
 
 }  // namespace stylecost
