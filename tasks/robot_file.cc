@@ -1,8 +1,13 @@
 #include "tasks/robot_file.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <vector>
 
 #include "core/error.h"
 #include "core/file_util.h"
@@ -152,7 +157,11 @@ std::string RobotReference(const RobotSpec& robot, const std::string& file_path)
   return f.lexically_relative(fs::absolute(file_path).parent_path()).string();
 }
 
-std::string RobotHash(const RobotSpec& robot) {
+namespace {
+
+// The hash; *assets gets the asset files read, *includes whether the model includes others.
+std::string ComputeRobotHash(const RobotSpec& robot, std::vector<std::string>* assets,
+                             bool* includes) {
   uint64_t h = kFnvOffset;
   const std::string file_bytes = robot.file.empty() ? "" : ReadFile(robot.file);
   const std::string model_bytes = robot.model.empty() ? "" : ReadFile(robot.model);
@@ -163,7 +172,8 @@ std::string RobotHash(const RobotSpec& robot) {
   // A model with neither hashes as its two files alone.
   if (!robot.model.empty()) {
     const RobotModelText t = RobotModelXml(robot);
-    if (model_bytes.find("<include") != std::string::npos) {
+    *includes = model_bytes.find("<include") != std::string::npos;
+    if (*includes) {
       // The expanded text, its folder left out of the absolute asset paths.
       std::string x = t.xml;
       const std::string dir = fs::path(robot.model).parent_path().string() + "/";
@@ -175,11 +185,62 @@ std::string RobotHash(const RobotSpec& robot) {
       const std::string name = fs::path(f).filename().string(), bytes = ReadFile(f);
       h = Fnv1a(h, name.data(), name.size());  // not the folder: the same on every machine
       h = Fnv1a(h, bytes.data(), bytes.size());
+      assets->push_back(f);
     }
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+// A file's size and modification time (ns): a memoized hash is reused only while every file
+// it read still has the same.
+std::string Stamp(const std::string& path) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) return "-";
+  return std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+}  // namespace
+
+std::string RobotHash(const RobotSpec& robot) {
+  // Memoized per robot: the hash loads the model in MuJoCo (~2 ms, an mjModel allocated and
+  // freed), and a sweep fingerprints every point; 2,000 points paid 4 s and the allocator's
+  // growth for it. Keyed by the paths, checked by the stamps of every file read.
+  struct Entry {
+    std::vector<std::pair<std::string, std::string>> stamps;  // (path, Stamp)
+    std::string hash;
+  };
+  static std::mutex mu;
+  static std::map<std::string, Entry> memo;
+  const std::string key = robot.file + "\n" + robot.model + "\n" + robot.meshdir;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    auto it = memo.find(key);
+    if (it != memo.end()) {
+      bool same = true;
+      for (const auto& [path, stamp] : it->second.stamps) same = same && Stamp(path) == stamp;
+      if (same) return it->second.hash;
+      memo.erase(it);
+    }
+  }
+  std::vector<std::string> read;
+  for (const std::string& f : {robot.file, robot.model})
+    if (!f.empty()) read.push_back(f);
+  Entry e;
+  // Stamps before reading: a file edited while it is hashed fails the next check.
+  std::vector<std::string> before;
+  for (const std::string& f : read) before.push_back(Stamp(f));
+  std::vector<std::string> assets;
+  bool includes = false;
+  e.hash = ComputeRobotHash(robot, &assets, &includes);
+  if (includes) return e.hash;  // the included files are not listed: not memoized
+  for (size_t i = 0; i < read.size(); ++i) e.stamps.push_back({read[i], before[i]});
+  for (const std::string& f : assets) e.stamps.push_back({f, Stamp(f)});
+  std::lock_guard<std::mutex> lock(mu);
+  memo[key] = e;
+  return e.hash;
 }
 
 }  // namespace stylecost

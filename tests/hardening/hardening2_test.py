@@ -125,8 +125,10 @@ def case_sweep_linear():
     # (measured before the fix: 400 -> 1,600 points 5.7 s -> 58 s, a ratio of 10 for 4x).
     # Memory likewise: the peak RSS may grow by the manifest's entries (2.8 KB a point: its
     # nlohmann::json copies), not by a resolved experiment per point as well (5.7 KB before).
-    # 1,800 points apart: the peak RSS (~88 MB) varies by ~1 MB between runs, 0.6 KB a point
-    # here (with 600 apart it was 1.7, and one run in ~10 went over the bound).
+    # 1,800 points apart: the peak RSS (~94 MB) varies by ~0.5 MB between runs, 0.3 KB a point
+    # here (with 600 apart it was 1.7, and one run in ~10 went over the bound). Until the robot
+    # hash was memoized each point loaded the robot in MuJoCo (an mjModel made and freed), and
+    # glibc's heap grew with them by 1-19 KB a point from run to run (CI once failed at 4.2).
     d = tmp()
     times, rss = {}, {}
     for n in (200, 2000):

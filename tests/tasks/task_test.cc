@@ -74,3 +74,54 @@ TEST_CASE("The generator is reproducible from its seed and yields collision-free
   }
   CHECK((a[0].start - c[0].start).norm() > 1e-6);
 }
+
+namespace {
+
+// A binary STL tetrahedron of edge scale s, its faces listed `copies` times (MuJoCo reads
+// binary STL only).
+std::string TetraStl(float s, int copies = 1) {
+  const float v[4][3] = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}};
+  const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string out(80, ' ');
+  const uint32_t n = 4 * copies;
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (int c = 0; c < copies; ++c)
+    for (const auto& t : f) {
+      const float normal[3] = {0, 0, 0};
+      out.append(reinterpret_cast<const char*>(normal), 12);
+      for (int k : t) out.append(reinterpret_cast<const char*>(v[k]), 12);
+      out.append(2, '\0');
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("The robot hash is memoized per file and follows an edited mesh in the same process") {
+  const std::string dir = (std::filesystem::temp_directory_path() / "stylecost_hash_memo").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << text;
+  };
+  write("link.stl", TetraStl(0.05f));
+  write("arm.xml", R"(<mujoco><asset><mesh name="m" file="link.stl"/></asset>
+  <worldbody><body name="l1"><joint name="a1" axis="0 0 1" range="-3 3" limited="true"/>
+    <geom type="mesh" mesh="m"/><site name="ee" pos="0 0 0.1"/></body></worldbody>
+  <actuator><motor joint="a1"/></actuator></mujoco>
+)");
+  write("arm.yaml", "model: arm.xml\nend_effector: {site: ee}\n");
+  const RobotSpec robot = ReadRobotFile(dir + "/arm.yaml");
+  const std::string h1 = RobotHash(robot);
+  CHECK(RobotHash(robot) == h1);
+  // Another mesh (another size on disk too: a file's stamp is its size and mtime), then the
+  // first again: each is seen without a new process.
+  write("link.stl", TetraStl(0.07f, 2));
+  const std::string h2 = RobotHash(robot);
+  CHECK(h2 != h1);
+  write("link.stl", TetraStl(0.05f));
+  CHECK(RobotHash(robot) == h1);
+  write("arm.yaml", "model: arm.xml\nend_effector: {site: ee}\n# edited\n");
+  CHECK(RobotHash(ReadRobotFile(dir + "/arm.yaml")) != h1);
+  std::filesystem::remove_all(dir);
+}
