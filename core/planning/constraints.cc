@@ -269,10 +269,12 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
           const PairDistance& d = c.pd[id];
           const auto& pr = world_.pairs[p];
           const Shape& sa = world_.shape(pr[0]);
-          kin.AddPointHessian(r, sa.body, d.point_a + sa.CoreRadius() * d.normal, d.normal, 1.0, Hq);
+          kin.AddPointHessian(r, sa.body, d.point_a + sa.CoreRadius() * d.normal, d.normal, 1.0,
+                              Hq);
           if (world_.IsArmShape(pr[1])) {
             const Shape& sb = world_.shape(pr[1]);
-            kin.AddPointHessian(r, sb.body, d.point_b - sb.CoreRadius() * d.normal, d.normal, -1.0, Hq);
+            kin.AddPointHessian(r, sb.body, d.point_b - sb.CoreRadius() * d.normal, d.normal, -1.0,
+                                Hq);
           }
         }
       }

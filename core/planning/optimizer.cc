@@ -32,6 +32,10 @@ static std::mutex& MumpsMutex() {
 
 namespace {
 
+// Ipopt's constr_viol_tol here; also the violation below which an iterate counts as feasible
+// for the stall stop (PlannerOptions::stall_iterations).
+constexpr double kStallFeasible = 1e-5;
+
 std::string Fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
@@ -423,13 +427,14 @@ int Planner::RunIpopt(TrajectoryNlp* nlp, int T, double mu, std::string* error, 
   o.SetNumericValue("tol", options_.tolerance);
   o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
   o.SetIntegerValue("acceptable_iter", 3);
-  o.SetNumericValue("constr_viol_tol", 1e-5);
+  o.SetNumericValue("constr_viol_tol", kStallFeasible);
   o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
   o.SetNumericValue("acceptable_obj_change_tol", 1e-5);
   o.SetNumericValue("max_cpu_time", options_.max_cpu_time_s);
   o.SetStringValue("mu_strategy", "monotone");
   o.SetNumericValue("bound_relax_factor", 0.0);
   o.SetNumericValue("mu_init", mu);
+  o.SetNumericValue("theta_max_fact", options_.max_violation_factor);
   if (!ipopt_->initialized && app->Initialize("") != Ipopt::Solve_Succeeded) {
     *error = "Ipopt failed to initialize";
     return Ipopt::Internal_Error;
@@ -498,10 +503,17 @@ SolveResult Planner::PlanOnce(const Problem& p, const Attempt& a, const Eigen::M
     cons.RelaxEndLimitRows(start, goal);
     Ipopt::SmartPtr<TrajectoryNlp> nlp = new TrajectoryNlp(cost, cons, &checker_, world_.robot, x,
                                                            options_.constraint_hessian, damping);
+    StallRule::Options stall;
+    stall.iterations = options_.stall_iterations;
+    stall.rel_tol = options_.stall_tolerance;
+    stall.feasible_tol = kStallFeasible;
+    nlp->SetStall(StallRule(stall));
     std::string error;
     st = static_cast<Ipopt::ApplicationReturnStatus>(
         RunIpopt(Ipopt::GetRawPtr(nlp), T, mu, &error, full_budget));
     if (!error.empty()) return fail(SolveStatus::kSolverError, what + ": " + error);
+    res.stalled = st == Ipopt::User_Requested_Stop && nlp->stalled();
+    if (res.stalled) st = Ipopt::Solved_To_Acceptable_Level;  // converged as far as it can
     auto stats = ipopt_->app->Statistics();
     if (IsValid(stats)) res.iterations += stats->IterationCount();
     x = nlp->solution();
@@ -541,6 +553,13 @@ SolveResult Planner::PlanOnce(const Problem& p, const Attempt& a, const Eigen::M
   const auto tv = cost.TermValues(x);
   for (size_t i = 0; i < tv.size(); ++i) res.cost_terms.emplace_back(cost.terms()[i].name, tv[i]);
   Classify(st, sel.relaxed, what, &res);
+  if (res.stalled) {
+    res.solver_status = "Stalled_At_Feasible_Point";
+    if (res.ok())
+      res.message += "; stalled: the objective stayed within " +
+                     Fmt("%.0e", options_.stall_tolerance) + " (relative) for " +
+                     std::to_string(options_.stall_iterations) + " iterations";
+  }
   res.wall_time_s = Since(t0);
   return res;
 }

@@ -48,6 +48,20 @@ struct PlannerOptions {
   // point, the objective settled to ~1e-5, and need ~100-300 iterations to meet the tolerance;
   // giving every attempt that budget would slow down the stuck ones that a restart fixes.
   bool long_solve = true;
+  // A solve stops, converged, at a feasible iterate (Ipopt's primal infeasibility <= 1e-5) once
+  // its last stall_iterations iterates (barrier parameter <= 1e-4, none violating more than
+  // 1 mm or 1 mrad) have objectives within stall_tolerance (relative) of each other. An optimum
+  // on a kink of a collision row (a box's face on a table: the nearest points jump between its
+  // corners) never meets the KKT tolerance; Ipopt zigzags there with the objective settled, to
+  // the iteration limit and down the fallbacks. The result says "stalled". 0: never.
+  int stall_iterations = 10;
+  double stall_tolerance = 1e-4;
+  // Ipopt's filter rejects trial points whose constraint violation (1-norm over the rows, m or
+  // rad) exceeds max_violation_factor * max(1, the initial one) (Ipopt theta_max_fact, default
+  // 1e4). From a feasible guess Ipopt's default let a neural sad cost's first full step put the
+  // hand 7 cm into the table, where the rows' linearization could not lead it out (handover:
+  // 212-285 iterations; with 0.3, 40-50).
+  double max_violation_factor = 0.3;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every
   // guess_check_spacing). 0 disables bending.
@@ -120,6 +134,9 @@ struct PlannerOptions {
     v("restart_damping", restart_damping, Rule::NonNegative());
     v("continuation", continuation);
     v("long_solve", long_solve);
+    v("stall_iterations", stall_iterations, Rule::AtLeast(0));
+    v("stall_tolerance", stall_tolerance, Rule::Positive());
+    v("max_violation_factor", max_violation_factor, Rule::Positive());
     v("print_level", print_level, Rule::AtLeast(0));
     v.OneOf("linear_solver", linear_solver, {"condensed", "mumps"});
     v("constraint_hessian", constraint_hessian);
@@ -168,6 +185,7 @@ struct SolveResult {
   int jacobian_nonzeros = 0;
   int rounds = 0;            // solves (selection and refinement rounds)
   int restarts = 0;          // restarts after failed solves
+  bool stalled = false;      // the last solve stopped on stall_iterations (see PlannerOptions)
   uint64_t fcl_queries = 0;  // FCL distance queries, all phases (a machine-independent work count)
   PathCheck check;
   std::string message;  // for a person: what happened and what to try

@@ -70,6 +70,7 @@ nlohmann::json ToJson(const SolveResult& r) {
           {"jacobian_nonzeros", r.jacobian_nonzeros},
           {"rounds", r.rounds},
           {"restarts", r.restarts},
+          {"stalled", r.stalled},
           {"min_clearance_m", r.check.min_clearance},
           {"closest_pair", r.check.closest_pair},
           {"max_joint_limit_violation_rad", r.check.max_limit_violation},

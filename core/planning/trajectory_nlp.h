@@ -7,7 +7,11 @@
 #pragma once
 
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
 
 #include "core/collision/collision.h"
 #include "core/cost.h"
@@ -17,6 +21,55 @@ namespace stylecost {
 
 using Ipopt::Index;
 using Ipopt::Number;
+
+// When a solve has converged as far as it can: Stop() is told each iterate of Ipopt's regular
+// mode in order (objective, primal infeasibility, barrier parameter); true: stop here. It stops
+// at a feasible iterate (infeasibility <= feasible_tol) once the last `iterations` iterates, all
+// at one barrier parameter <= max_mu and none violating more than window_tol, have objectives
+// within rel_tol * max(1, |f|) of each other (the current one is then within that of the best
+// of them) and turning up and down at a third of their steps. An optimum on a kink of a collision
+// row (a box's face on a table: the nearest points jump between its corners) meets no KKT
+// tolerance; Ipopt zigzags there with the objective settled. An objective still moving (descending,
+// oscillating by more, or creeping one way as a linearly converging solve does) never stops.
+class StallRule {
+ public:
+  struct Options {
+    int iterations = 0;  // 0: never stop
+    double rel_tol = 1e-4;
+    double feasible_tol = 1e-5;  // the stopping iterate's infeasibility (m or rad)
+    double window_tol = 1e-3;    // every iterate of the window's
+    double max_mu = 1e-4;
+  };
+  explicit StallRule(const Options& o) : o_(o) {}
+  bool Stop(double f, double inf_pr, double mu) {
+    if (o_.iterations <= 0) return false;
+    if (inf_pr > o_.window_tol || mu > o_.max_mu * (1 + 1e-9) || mu != mu_) window_.clear();
+    mu_ = mu;
+    if (inf_pr > o_.window_tol || mu > o_.max_mu * (1 + 1e-9)) return false;
+    window_.push_back(f);
+    if (static_cast<int>(window_.size()) > o_.iterations) window_.pop_front();
+    if (static_cast<int>(window_.size()) < o_.iterations || inf_pr > o_.feasible_tol) return false;
+    const auto [lo, hi] = std::minmax_element(window_.begin(), window_.end());
+    if (*hi - *lo > o_.rel_tol * std::max(1.0, std::abs(f))) return false;
+    // A zigzag, not a steady crawl: the objective turns (rises after falling or the reverse, or
+    // stands still)
+    // at a third of the window's steps. A solve converging linearly moves one way throughout.
+    int turns = 0;
+    for (size_t k = 2; k < window_.size(); ++k)
+      turns += (window_[k] - window_[k - 1]) * (window_[k - 1] - window_[k - 2]) <= 0;
+    stalled_ = 3 * turns >= o_.iterations;
+    return stalled_;
+  }
+  // Ipopt left regular mode (restoration): the window starts again.
+  void Reset() { window_.clear(); }
+  bool stalled() const { return stalled_; }
+
+ private:
+  Options o_;
+  std::deque<double> window_;  // objectives of the window's iterates
+  double mu_ = -1;
+  bool stalled_ = false;
+};
 
 class TrajectoryNlp : public Ipopt::TNLP {
  public:
@@ -177,6 +230,20 @@ class TrajectoryNlp : public Ipopt::TNLP {
     best_ = x_;
   }
 
+  // Stops a solve that has stalled (see StallRule); 0 iterations: never.
+  void SetStall(const StallRule& rule) { stall_ = rule; }
+  bool stalled() const { return stall_.stalled(); }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index, Number obj_value, Number inf_pr,
+                             Number /*inf_du*/, Number mu, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (mode != Ipopt::RegularMode) {
+      stall_.Reset();
+      return true;
+    }
+    return !stall_.Stop(obj_value, inf_pr, mu);
+  }
+
   const Eigen::MatrixXd& solution() const { return best_; }
   double eval_seconds() const { return eval_s_; }
 
@@ -227,6 +294,7 @@ class TrajectoryNlp : public Ipopt::TNLP {
     std::chrono::steady_clock::time_point t0_;
   };
   bool have_g_ = false;
+  StallRule stall_{StallRule::Options{}};
 };
 
 }  // namespace stylecost

@@ -138,7 +138,12 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     const auto it = std::find_if(instances.begin(), instances.end(),
                                  [&](const Instance& i) { return i.name == instance; });
     REQUIRE(it != instances.end());
-    PlannerOptions undamped;
+    // Ipopt's own filter bound and no stall stop, as when these files were recorded: the
+    // fallbacks are what this case checks (the next case checks the defaults' first attempt).
+    PlannerOptions recorded;
+    recorded.max_violation_factor = 1e4;
+    recorded.stall_iterations = 0;
+    PlannerOptions undamped = recorded;
     undamped.restart_damping = 0;
     undamped.continuation = false;
     undamped.long_solve = false;
@@ -147,7 +152,7 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
         plain.Plan(cost, it->start, it->goal, task.T, task.duration, instance, nullptr);
     INFO(file << " undamped: " << r0.message);
     CHECK(r0.status == SolveStatus::kIterationLimit);
-    Planner planner(model->world(), PlannerOptions{});
+    Planner planner(model->world(), recorded);
     Trajectory traj;
     const SolveResult r =
         planner.Plan(cost, it->start, it->goal, task.T, task.duration, instance, &traj);
@@ -165,7 +170,7 @@ TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") 
     CHECK(r.cost <= cost.Eval(ssd.waypoints, nullptr) + 1e-9);
     // The continuation alone (no restarts): SSD's optimum, then the style term ramped up. Its
     // result is the full cost's: the returned path's cost is the full cost at that path.
-    PlannerOptions cont;
+    PlannerOptions cont = recorded;
     cont.restarts = 0;
     Planner ramp(model->world(), cont);
     Trajectory tc;
@@ -192,7 +197,11 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   const auto instances = GenerateInstances(task, model->world(), 30, 1);
   REQUIRE(instances.size() == 30);
   const Instance& it = instances[14];
-  PlannerOptions without;
+  // As recorded: Ipopt's own filter bound and no stall stop (the next case: the defaults).
+  PlannerOptions recorded;
+  recorded.max_violation_factor = 1e4;
+  recorded.stall_iterations = 0;
+  PlannerOptions without = recorded;
   without.long_solve = false;
   Planner short_planner(model->world(), without);
   const SolveResult r0 =
@@ -202,20 +211,74 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   // What tests/data/learned_costs/README.md records is the condensed KKT solver's. MUMPS's
   // iterates differ (a STYLECOST_FORCE_MUMPS build plans this instance at its first attempt),
   // so there only the plan itself is checked.
-  const bool recorded = PlannerOptions{}.linear_solver == "condensed";
+  const bool condensed = PlannerOptions{}.linear_solver == "condensed";
 #else
-  const bool recorded = false;
+  const bool condensed = false;
 #endif
-  if (recorded) CHECK(r0.status == SolveStatus::kIterationLimit);
-  Planner planner(model->world(), PlannerOptions{});
+  if (condensed) CHECK(r0.status == SolveStatus::kIterationLimit);
+  Planner planner(model->world(), recorded);
   Trajectory traj;
   const SolveResult r =
       planner.Plan(cost, it.start, it.goal, task.T, task.duration, it.name, &traj);
   INFO("with it: " << r.message);
   CHECK(r.ok());
-  if (recorded) CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
+  if (condensed) CHECK_THAT(r.message, Catch::Contains("a solve of up to 300 iterations"));
   CHECK(r.cost == Approx(cost.Eval(traj.waypoints, nullptr)).epsilon(1e-12));
   CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
+}
+
+TEST_CASE(
+    "The filter bound and the stall stop plan the recorded hard cases in far fewer iterations") {
+  // Two of the cases above (tests/data/learned_costs/README.md) with the default options: the
+  // handover's first step no longer goes 9 cm into an obstacle (max_violation_factor: 285
+  // iterations and 3 restarts before, 106 and 1 now), and place's instance plans at the first
+  // attempt (844 iterations, every fallback, before; 93 now). Each plan is as good as the
+  // recorded options' (their cost within 1e-3).
+  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
+  struct Case {
+    std::string file, task;
+    int generated;         // >= 0: GenerateInstances(task, 30, 1)[generated]
+    std::string instance;  // else: this shipped instance
+  };
+  for (const Case& c :
+       {Case{"sad_neural_bench13.cost.json", "place", 14, ""},
+        Case{"sad_neural_seed3.cost.json", "handover", -1, "held_out_table_to_person"}}) {
+    const Task task = LoadTask(ResolveTaskPath(c.task));
+    const auto model = LoadScene(task.scene_path);
+    const auto robot = std::make_shared<RobotModel>(model->world().robot);
+    const StyleCost style = LoadStyleCost(dir + c.file, robot);
+    const WeightedSumCost cost = PlanningCost(&style, 1.0);
+    const auto instances = c.generated >= 0 ? GenerateInstances(task, model->world(), 30, 1)
+                                            : ResolveInstances(task, model->world());
+    const auto it = c.generated >= 0
+                        ? instances.begin() + c.generated
+                        : std::find_if(instances.begin(), instances.end(),
+                                       [&](const Instance& i) { return i.name == c.instance; });
+    REQUIRE(it != instances.end());
+    PlannerOptions recorded;
+    recorded.max_violation_factor = 1e4;
+    recorded.stall_iterations = 0;
+    Planner before(model->world(), recorded), now(model->world(), PlannerOptions{});
+    Trajectory t0, t1;
+    const SolveResult r0 =
+        before.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &t0);
+    const SolveResult r1 =
+        now.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &t1);
+    INFO(c.file << " " << c.task << "/" << it->name << ": recorded options " << r0.message << " ("
+                << r0.iterations << " iterations); defaults " << r1.message << " (" << r1.iterations
+                << ")");
+    REQUIRE(r0.ok());
+    REQUIRE(r1.ok());
+#if STYLECOST_CONDENSED_KKT
+    // The recorded iterations are the condensed KKT solver's (MUMPS's iterates differ).
+    if (PlannerOptions{}.linear_solver == "condensed") {
+      CHECK(r1.restarts < r0.restarts);
+      CHECK(2 * r1.iterations < r0.iterations);
+    }
+#endif
+    CHECK(r1.cost <= r0.cost + 1e-3 * std::abs(r0.cost));
+    CHECK(CheckPathWithMujoco(*model, t1.waypoints, 50).colliding_points == 0);
+  }
 }
 
 TEST_CASE(

@@ -26,6 +26,9 @@ namespace fs = std::filesystem;
 namespace stylecost {
 
 int RunBench(const BenchArgs& a) {
+  if (a.only >= a.count)
+    throw InputError("--only " + std::to_string(a.only) + ": expected an instance index below -n " +
+                     std::to_string(a.count));
   nlohmann::json report = {{"benchmark", "plan"},
                            {"seed", a.seed},
                            {"count", a.count},
@@ -55,13 +58,20 @@ int RunBench(const BenchArgs& a) {
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
       std::vector<double> times, iters, evals, checks, queries;  // ms; eval: costs, constraints
+      std::vector<double> costs;                                 // of each plan (also failed)
+      std::vector<int> indices;                                  // of each instance planned
+      int stalled = 0;
       int ok = 0;
       std::map<std::string, int> statuses;
       for (size_t i = 0; i < instances.size(); ++i) {
+        if (a.only >= 0 && static_cast<int>(i) != a.only) continue;
         const SolveResult r =
             planner.Plan(cost, instances[i].start, instances[i].goal, T, task.duration,
                          task.name + "/" + instances[i].name, nullptr);
         times.push_back(1e3 * r.wall_time_s);
+        costs.push_back(r.cost);
+        indices.push_back(static_cast<int>(i));
+        stalled += r.stalled;
         iters.push_back(r.iterations);
         evals.push_back(1e3 * r.eval_time_s);
         checks.push_back(1e3 * r.check_time_s);
@@ -78,15 +88,14 @@ int RunBench(const BenchArgs& a) {
           std::fprintf(stderr, "%s T=%d: %zu/%zu\n", name.c_str(), T, i + 1, n);
       }
       if (tty) std::fprintf(stderr, "\r%*s\r", 40, "");
-      const double rate = ok / static_cast<double>(instances.size());
+      const double rate = ok / static_cast<double>(times.size());
       std::printf("%-10s %4d %6zu %8.1f%% %9.2f %9.2f %9.2f %8.0f %8.2f %8.2f %8.2f %7.2f %7d\n",
-                  name.c_str(), T, instances.size(), 100 * rate, Median(times),
-                  Quantile(times, 0.9), *std::max_element(times.begin(), times.end()),
-                  Median(iters), Median(evals), Median(checks), 1e-3 * Median(queries), gen_s,
-                  gen.unreachable);
+                  name.c_str(), T, times.size(), 100 * rate, Median(times), Quantile(times, 0.9),
+                  *std::max_element(times.begin(), times.end()), Median(iters), Median(evals),
+                  Median(checks), 1e-3 * Median(queries), gen_s, gen.unreachable);
       report["results"].push_back({{"task", name},
                                    {"T", T},
-                                   {"n", instances.size()},
+                                   {"n", times.size()},
                                    {"success_rate", rate},
                                    {"median_ms", Median(times)},
                                    {"p90_ms", Quantile(times, 0.9)},
@@ -98,6 +107,9 @@ int RunBench(const BenchArgs& a) {
                                    {"statuses", statuses},
                                    {"generator_draws", gen.draws},
                                    {"unreachable_draws", gen.unreachable},
+                                   {"stalled", stalled},
+                                   {"instances", indices},
+                                   {"costs", costs},
                                    {"times_ms", times}});
     }
   }
@@ -457,6 +469,10 @@ Subcommand AddBenchPlan(CLI::App* app) {
   b->add_option("--cost", bench->cost, "ssd, or a learned cost file (.json)");
   b->add_option("--lambda", bench->lambda, "Weight of SSD beside a style cost")
       ->check(RuleCheck(Rule::NonNegative()));
+  b->add_option("--only", bench->only,
+                "Plan only the K-th generated instance of each task (0-based; the same instances "
+                "as without it), to study one slow solve with --ipopt-print-level")
+      ->check(CLI::NonNegativeNumber);
   AddPlannerOptions(b, &bench->planner);
 
   return {b, [bench] { return RunBench(*bench); }};

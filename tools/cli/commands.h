@@ -51,6 +51,7 @@ struct BenchArgs {
   std::string json;  // optional output file
   std::string cost = "ssd";
   double lambda = 1.0;
+  int only = -1;  // >= 0: plan only this generated instance (0-based), to reproduce one
   PlannerOptions planner;
 };
 int RunBench(const BenchArgs& a);
@@ -92,7 +93,7 @@ struct BenchSimArgs {
 int RunBenchSim(const BenchSimArgs& a);
 
 struct TrainArgs {
-  std::string robot;  // a shipped robot or a robot file; empty: jaco7
+  std::string robot;      // a shipped robot or a robot file; empty: jaco7
   TrainConfig config;     // its flags come from TrainConfig::Visit (TrainFlagNames)
   std::string label_log;  // default: OUT.labels.jsonl
   std::vector<std::string> tasks{"carry", "place", "handover"};  // their train instances

@@ -41,6 +41,14 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(RuleCheck(Rule::Positive()));
   c->add_option("--mu-init", p->mu_init, "Ipopt's initial barrier parameter")
       ->check(RuleCheck(Rule::Positive()));
+  c->add_option("--stall-iterations", p->stall_iterations,
+                "Stop a solve at a feasible iterate once the objective has stayed within "
+                "1e-4 (relative) for this many iterations (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--max-violation-factor", p->max_violation_factor,
+                "Ipopt theta_max_fact: the largest constraint violation (1-norm) a trial point "
+                "may have, times max(1, the initial one); Ipopt's default is 1e4")
+      ->check(RuleCheck(Rule::Positive()));
   c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
       ->check(CLI::Range(0, 12));
   c->add_option("--linear-solver", p->linear_solver,
