@@ -28,10 +28,13 @@ struct PathConstraintOptions {
   // One row per (segment, arm shape) over all its partners (fewer rows,
   // ~2x cheaper iterations, but converged less reliably here) instead of per (segment, pair).
   bool group_by_shape = false;
-  double softmin_temperature = 0.004;  // m; smoothing of the min over a segment's samples
-  bool path_joint_limits = true;       // add the linear joint-limit rows
-  double limit_inset = 0.003;          // rad; those rows keep this far inside, for the spline
-                                       // between their samples
+  // m; smoothing of the min over a segment's samples (the soft-min lies up to
+  // tau log(K + 1) below their minimum; the planner's refinements, which double K, lower tau
+  // to keep that bound)
+  double softmin_temperature = 0.004;
+  bool path_joint_limits = true;  // add the linear joint-limit rows
+  double limit_inset = 0.003;     // rad; those rows keep this far inside, for the spline
+                                  // between their samples
   template <class V>
   void Visit(V& v) {
     v("margin", margin, Rule::NonNegative());

@@ -543,6 +543,12 @@ SolveResult Planner::PlanOnce(const Problem& p, const Attempt& a, const Eigen::M
     if ((!dips && !overshoots) || refinements >= options_.max_refinements) break;
     ++refinements;
     // The path dips towards an obstacle or past a joint limit between samples: sample densely.
+    // The soft-min of a segment's K + 1 samples lies up to tau log(K + 1) below their minimum;
+    // tau shrinks so that this bound stays where it was. Else twice the samples ask more of a
+    // pair whose distance the path cannot change: the Panda's link2/link4 at 2.73 cm everywhere
+    // was 2.18 cm for 4 samples, 1.95 cm for 7, below the 2 cm margin (restoration failed).
+    popt.softmin_temperature *=
+        std::log(popt.samples_per_segment + 1.0) / std::log(2.0 * popt.samples_per_segment + 1.0);
     popt.samples_per_segment *= 2;
   }
   if (out) {

@@ -59,8 +59,10 @@ struct PlannerOptions {
   // Ipopt's filter rejects trial points whose constraint violation (1-norm over the rows, m or
   // rad) exceeds max_violation_factor * max(1, the initial one) (Ipopt theta_max_fact, default
   // 1e4). From a feasible guess Ipopt's default let a neural sad cost's first full step put the
-  // hand 7 cm into the table, where the rows' linearization could not lead it out (handover:
-  // 212-285 iterations; with 0.3, 40-50).
+  // hand 7 cm into the table, where the rows' linearization could not lead it out (bench13's
+  // handover: median 289 ms, 87% planned; with 0.3, 47 ms and all). 1 did about as well
+  // (iterations within 5% on 2,700 plans of 3 robots and 31 costs), 0.3 slightly fewer on
+  // place.
   double max_violation_factor = 0.3;
   // Without an initial guess: the straight line, or if it comes closer than the margin, the
   // clearest of it bent by guess_bend rad along each limited joint (path checked every

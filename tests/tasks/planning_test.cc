@@ -227,57 +227,84 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
 }
 
-TEST_CASE(
-    "The filter bound and the stall stop plan the recorded hard cases in far fewer iterations") {
-  // Two of the cases above (tests/data/learned_costs/README.md) with the default options: the
-  // handover's first step no longer goes 9 cm into an obstacle (max_violation_factor: 285
-  // iterations and 3 restarts before, 106 and 1 now), and place's instance plans at the first
-  // attempt (844 iterations, every fallback, before; 93 now). Each plan is as good as the
-  // recorded options' (their cost within 1e-3).
-  const std::string dir = std::string(STYLECOST_TEST_DATA) + "/learned_costs/";
-  struct Case {
-    std::string file, task;
-    int generated;         // >= 0: GenerateInstances(task, 30, 1)[generated]
-    std::string instance;  // else: this shipped instance
-  };
-  for (const Case& c :
-       {Case{"sad_neural_bench13.cost.json", "place", 14, ""},
-        Case{"sad_neural_seed3.cost.json", "handover", -1, "held_out_table_to_person"}}) {
-    const Task task = LoadTask(ResolveTaskPath(c.task));
-    const auto model = LoadScene(task.scene_path);
-    const auto robot = std::make_shared<RobotModel>(model->world().robot);
-    const StyleCost style = LoadStyleCost(dir + c.file, robot);
-    const WeightedSumCost cost = PlanningCost(&style, 1.0);
-    const auto instances = c.generated >= 0 ? GenerateInstances(task, model->world(), 30, 1)
-                                            : ResolveInstances(task, model->world());
-    const auto it = c.generated >= 0
-                        ? instances.begin() + c.generated
-                        : std::find_if(instances.begin(), instances.end(),
-                                       [&](const Instance& i) { return i.name == c.instance; });
-    REQUIRE(it != instances.end());
-    PlannerOptions recorded;
-    recorded.max_violation_factor = 1e4;
-    recorded.stall_iterations = 0;
-    Planner before(model->world(), recorded), now(model->world(), PlannerOptions{});
-    Trajectory t0, t1;
-    const SolveResult r0 =
-        before.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &t0);
-    const SolveResult r1 =
-        now.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &t1);
-    INFO(c.file << " " << c.task << "/" << it->name << ": recorded options " << r0.message << " ("
-                << r0.iterations << " iterations); defaults " << r1.message << " (" << r1.iterations
-                << ")");
-    REQUIRE(r0.ok());
-    REQUIRE(r1.ok());
+namespace {
+
+// Plans generated instance `index` of GenerateInstances(task, 30, 1) (index < 0: the shipped
+// instance `name`) with a learned cost file, once with `before` and once with the defaults.
+struct BeforeAfter {
+  SolveResult r0, r1;
+  Trajectory t0, t1;
+};
+BeforeAfter PlanTwice(const std::string& file, const std::string& task_name, int index,
+                      const std::string& name, const PlannerOptions& before) {
+  const Task task = LoadTask(ResolveTaskPath(task_name));
+  const auto model = LoadScene(task.scene_path);
+  const auto robot = std::make_shared<RobotModel>(model->world().robot);
+  const StyleCost style =
+      LoadStyleCost(std::string(STYLECOST_TEST_DATA) + "/learned_costs/" + file, robot);
+  const WeightedSumCost cost = PlanningCost(&style, 1.0);
+  const auto instances = index >= 0 ? GenerateInstances(task, model->world(), 30, 1)
+                                    : ResolveInstances(task, model->world());
+  const auto it = index >= 0 ? instances.begin() + index
+                             : std::find_if(instances.begin(), instances.end(),
+                                            [&](const Instance& i) { return i.name == name; });
+  REQUIRE(it != instances.end());
+  BeforeAfter out;
+  Planner p0(model->world(), before), p1(model->world(), PlannerOptions{});
+  out.r0 = p0.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &out.t0);
+  out.r1 = p1.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &out.t1);
+  CHECK(CheckPathWithMujoco(*model, out.t1.waypoints, 50).colliding_points == 0);
+  return out;
+}
+
+// The recorded iterations are the condensed KKT solver's (MUMPS's iterates differ).
+bool Condensed() {
 #if STYLECOST_CONDENSED_KKT
-    // The recorded iterations are the condensed KKT solver's (MUMPS's iterates differ).
-    if (PlannerOptions{}.linear_solver == "condensed") {
-      CHECK(r1.restarts < r0.restarts);
-      CHECK(2 * r1.iterations < r0.iterations);
-    }
+  return PlannerOptions{}.linear_solver == "condensed";
+#else
+  return false;
 #endif
-    CHECK(r1.cost <= r0.cost + 1e-3 * std::abs(r0.cost));
-    CHECK(CheckPathWithMujoco(*model, t1.waypoints, 50).colliding_points == 0);
+}
+
+}  // namespace
+
+TEST_CASE("The filter bound keeps a learned cost's first step from going deep into an obstacle") {
+  // tests/data/learned_costs/README.md: with Ipopt's own bound (theta_max_fact 1e4) the first
+  // step of this handover went 9 cm into the table and restoration took ~200 iterations.
+  PlannerOptions ipopt_bound;
+  ipopt_bound.max_violation_factor = 1e4;
+  const BeforeAfter b = PlanTwice("sad_neural_seed3.cost.json", "handover", -1,
+                                  "held_out_table_to_person", ipopt_bound);
+  INFO("Ipopt's bound: " << b.r0.message << " (" << b.r0.iterations << " iterations); ours: "
+                         << b.r1.message << " (" << b.r1.iterations << ")");
+  REQUIRE(b.r0.ok());
+  REQUIRE(b.r1.ok());
+  if (Condensed()) CHECK(2 * b.r1.iterations < b.r0.iterations);
+  CHECK(b.r1.cost <= b.r0.cost + 1e-3 * std::abs(b.r0.cost));
+}
+
+TEST_CASE("A solve that zigzags at a kink stops as stalled instead of failing at the limit") {
+  // bench13's generated place instances 13 and 21: the box settles on a kink of its rows and
+  // Ipopt zigzags there (the objective within 1e-4) to the iteration limit; every fallback
+  // does the same (1,017 and 1,133 iterations, then iteration_limit). With the stall stop the
+  // first attempt ends there, planned (56 and 86 iterations), no worse than where the limit
+  // left it.
+  PlannerOptions no_stall;
+  no_stall.stall_iterations = 0;
+  for (const int index : {13, 21}) {
+    const BeforeAfter b = PlanTwice("sad_neural_bench13.cost.json", "place", index, "", no_stall);
+    INFO("instance " << index << " without the stall stop: " << b.r0.message << " ("
+                     << b.r0.iterations << " iterations); with it: " << b.r1.message << " ("
+                     << b.r1.iterations << ")");
+    REQUIRE(b.r1.ok());
+    if (Condensed()) {
+      CHECK(b.r0.status == SolveStatus::kIterationLimit);
+      CHECK(b.r1.stalled);
+      CHECK_THAT(b.r1.message, Catch::Contains("stalled: the objective stayed within 1e-04"));
+      CHECK(b.r1.restarts == 0);
+      CHECK(4 * b.r1.iterations < b.r0.iterations);
+    }
+    CHECK(b.r1.cost <= b.r0.cost + 1e-3 * std::abs(b.r0.cost));
   }
 }
 
@@ -379,4 +406,24 @@ TEST_CASE("A neural cost with motion inputs plans with its dense Hessian in fewe
   const auto [dense, banded] = DenseAndBanded("neural_motion_sad_bench11.cost.json");
   INFO("iterations: dense " << dense << ", frozen-context Gauss-Newton " << banded);
   CHECK(2 * dense < banded);  // measured: 198 against 3,654 on the 5 instances
+}
+
+TEST_CASE("A refinement to denser samples keeps the soft-min's bound below the samples' minimum") {
+  // The Panda's link2/link4 pair stays 2.73 cm apart whatever the path (above the 2 cm
+  // margin). The soft-min of a segment's K + 1 samples lies up to tau log(K + 1) below their
+  // minimum: 2.18 cm for K = 3, but 1.95 cm for the K = 6 of a refinement at the same tau, a
+  // row no path could meet (restoration failed; bench-plan --robot panda: place 78% planned).
+  // The refinement lowers tau to keep the bound: generated place instance 1 refines and plans.
+  const Task task = LoadTask(ResolveTaskPath("place"));
+  const auto model = LoadScene(task.scene_path, "panda");
+  const auto instances = GenerateInstances(task, model->world(), 40, 1);
+  REQUIRE(instances.size() == 40);
+  Planner planner(model->world(), PlannerOptions{});
+  Trajectory traj;
+  const SolveResult r = planner.Plan(PlanningCost(nullptr, 1.0), instances[1].start,
+                                     instances[1].goal, task.T, task.duration, "place_1", &traj);
+  INFO(r.message);
+  CHECK(r.ok());
+  CHECK(r.samples_per_segment == 6);
+  CHECK(CheckPathWithMujoco(*model, traj.waypoints, 50).colliding_points == 0);
 }

@@ -58,8 +58,7 @@ int RunBench(const BenchArgs& a) {
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
       std::vector<double> times, iters, evals, checks, queries;  // ms; eval: costs, constraints
-      std::vector<double> costs;                                 // of each plan (also failed)
-      std::vector<int> indices;                                  // of each instance planned
+      nlohmann::json plans = nlohmann::json::array();  // each plan's figures (also failed ones)
       int stalled = 0;
       int ok = 0;
       std::map<std::string, int> statuses;
@@ -69,8 +68,13 @@ int RunBench(const BenchArgs& a) {
             planner.Plan(cost, instances[i].start, instances[i].goal, T, task.duration,
                          task.name + "/" + instances[i].name, nullptr);
         times.push_back(1e3 * r.wall_time_s);
-        costs.push_back(r.cost);
-        indices.push_back(static_cast<int>(i));
+        plans.push_back({{"instance", i},
+                         {"status", ToString(r.status)},
+                         {"ms", 1e3 * r.wall_time_s},
+                         {"iterations", r.iterations},
+                         {"restarts", r.restarts},
+                         {"stalled", r.stalled},
+                         {"cost", r.cost}});
         stalled += r.stalled;
         iters.push_back(r.iterations);
         evals.push_back(1e3 * r.eval_time_s);
@@ -108,8 +112,7 @@ int RunBench(const BenchArgs& a) {
                                    {"generator_draws", gen.draws},
                                    {"unreachable_draws", gen.unreachable},
                                    {"stalled", stalled},
-                                   {"instances", indices},
-                                   {"costs", costs},
+                                   {"plans", plans},
                                    {"times_ms", times}});
     }
   }
