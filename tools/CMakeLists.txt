@@ -3,7 +3,7 @@
 # here, never from a library below. Map of the rooms: tools/README.md.
 add_library(stylecost_commands cli/commands.cc cli/train_command.cc cli/pretrain_command.cc cli/run_commands.cc
   cli/plan_commands.cc cli/subcommands.cc cli/command_util.cc cli/report_script.cc cli/sweep_commands.cc
-  bench/bench_commands.cc bench/bench_queries.cc bench/bench_learners.cc bench/bench_pools.cc
+  bench/bench_commands.cc bench/bench_plan.cc bench/bench_queries.cc bench/bench_learners.cc bench/bench_pools.cc
   bench/bench_distances.cc)
 target_include_directories(stylecost_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stylecost_commands PUBLIC stylecost_runner CLI11::CLI11 PRIVATE stylecost_sim)
