@@ -242,6 +242,36 @@ Eigen::VectorXd ResolvePose(const PoseSpec& p, CollisionChecker* checker,
   return r.q;
 }
 
+// Start and goal hand poses by IK: the start from `home`, the goal from the start. A goal off
+// the start's branch (IK from the start along the hand's line failed: only a restart reached
+// it) makes a long, contorted move; then other start solutions are tried, and the first whose
+// goal is on its branch wins, else the one with the smallest largest joint change. On the
+// Panda, whose tight limits split its solutions into many branches, 63 of 100 generated carry
+// instances moved a joint by over 3 rad without this, 24 with it.
+bool SolveEndpoints(CollisionChecker* checker, const EeTarget& ts, const EeTarget& tg,
+                    const Eigen::VectorXd& home, std::mt19937_64* rng, const IkOptions& ik,
+                    IkResult* start, IkResult* goal) {
+  *start = SolveIk(checker, ts, home, rng, ik);
+  if (!start->success) return false;
+  *goal = SolveIk(checker, tg, start->q, rng, ik);
+  if (goal->success && goal->on_seed_branch) return true;
+  IkOptions more = ik;
+  more.take_seed_branch = false;
+  const IkResult starts = SolveIk(checker, ts, home, rng, more);
+  double far = goal->success ? (goal->q - start->q).cwiseAbs().maxCoeff() : 1e9;
+  for (const Eigen::VectorXd& s : starts.solutions) {
+    const IkResult g = SolveIk(checker, tg, s, rng, ik);
+    if (!g.success) continue;
+    const double f = (g.q - s).cwiseAbs().maxCoeff();
+    if (!g.on_seed_branch && f >= far) continue;
+    far = f;
+    *goal = g;
+    start->q = s;
+    if (g.on_seed_branch) break;
+  }
+  return goal->success;
+}
+
 }  // namespace
 
 std::vector<Instance> ResolveInstances(const Task& task, const CollisionWorld& world, uint64_t seed,
@@ -254,8 +284,19 @@ std::vector<Instance> ResolveInstances(const Task& task, const CollisionWorld& w
     Instance inst;
     inst.name = s.name;
     inst.split = s.split;
-    inst.start = ResolvePose(s.start, &checker, world.robot.home, &rng, ik, task.robot);
-    inst.goal = ResolvePose(s.goal, &checker, inst.start, &rng, ik, task.robot);
+    std::string where;
+    const bool by_ik = !JointsFor(s.start, world.robot, task.robot, &where) &&
+                       !JointsFor(s.goal, world.robot, task.robot, &where);
+    IkResult rs, rg;
+    if (by_ik &&
+        SolveEndpoints(&checker, *s.start.ee, *s.goal.ee, world.robot.home, &rng, ik, &rs, &rg)) {
+      inst.start = rs.q;
+      inst.goal = rg.q;
+    } else {
+      rng.seed(seed + 7919 * i);  // as if tried alone: the messages name the failing end
+      inst.start = ResolvePose(s.start, &checker, world.robot.home, &rng, ik, task.robot);
+      inst.goal = ResolvePose(s.goal, &checker, inst.start, &rng, ik, task.robot);
+    }
     out.push_back(inst);
   }
   return out;
@@ -293,13 +334,11 @@ std::vector<Instance> GenerateInstances(const Task& task, const CollisionWorld& 
       ++st.too_close;
       continue;
     }
-    const IkResult rs = SolveIk(&checker, ts, world.robot.home, &rng, ik);
-    if (!rs.success) {
-      ++st.unreachable;
-      continue;
-    }
-    const IkResult rg = SolveIk(&checker, tg, rs.q, &rng, ik);
-    if (!rg.success) {
+    // IK restarts draw from a stream of this draw's own, so that a change in how IK searches
+    // never moves the positions of the instances after it.
+    std::mt19937_64 ik_rng(seed + 0x9E3779B97F4A7C15ull * st.draws);
+    IkResult rs, rg;
+    if (!SolveEndpoints(&checker, ts, tg, world.robot.home, &ik_rng, ik, &rs, &rg)) {
       ++st.unreachable;
       continue;
     }

@@ -40,7 +40,7 @@ TEST_CASE("Model errors name the file and what is wrong, and write no log file")
 }
 
 TEST_CASE("The world files of core's tests equal the worlds sim builds from the shipped scenes") {
-  // tests/data/worlds/*.json: regenerate with `stylecost check SCENE --save-world FILE`.
+  // tests/data/worlds/*.json: regenerate with `stylecost check-model SCENE --save-world FILE`.
   for (const char* scene : {"carry", "place", "handover"}) {
     INFO(scene);
     const auto model = LoadScene(test::ScenePath(scene));

@@ -196,7 +196,7 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   const WeightedSumCost cost = PlanningCost(&style, 1.0);
   const auto instances = GenerateInstances(task, model->world(), 30, 1);
   REQUIRE(instances.size() == 30);
-  const Instance& it = instances[14];
+  const Instance& it = instances[12];
   // As recorded: Ipopt's own filter bound and no stall stop (the next case: the defaults).
   PlannerOptions recorded;
   recorded.max_violation_factor = 1e4;
@@ -269,12 +269,12 @@ bool Condensed() {
 }  // namespace
 
 TEST_CASE("The filter bound keeps a learned cost's first step from going deep into an obstacle") {
-  // tests/data/learned_costs/README.md: with Ipopt's own bound (theta_max_fact 1e4) the first
-  // step of this handover went 9 cm into the table and restoration took ~200 iterations.
+  // tests/data/learned_costs/README.md: with Ipopt's own bound (theta_max_fact 1e4) bench13
+  // on place's generated instance 12 takes 962 iterations (every fallback, then the long
+  // solve); with ours it plans at the first attempt in 102, at the same cost.
   PlannerOptions ipopt_bound;
   ipopt_bound.max_violation_factor = 1e4;
-  const BeforeAfter b = PlanTwice("sad_neural_seed3.cost.json", "handover", -1,
-                                  "held_out_table_to_person", ipopt_bound);
+  const BeforeAfter b = PlanTwice("sad_neural_bench13.cost.json", "place", 12, "", ipopt_bound);
   INFO("Ipopt's bound: " << b.r0.message << " (" << b.r0.iterations << " iterations); ours: "
                          << b.r1.message << " (" << b.r1.iterations << ")");
   REQUIRE(b.r0.ok());
@@ -284,14 +284,13 @@ TEST_CASE("The filter bound keeps a learned cost's first step from going deep in
 }
 
 TEST_CASE("A solve that zigzags at a kink stops as stalled instead of failing at the limit") {
-  // bench13's generated place instances 13 and 21: the box settles on a kink of its rows and
-  // Ipopt zigzags there (the objective within 1e-4) to the iteration limit; every fallback
-  // does the same (1,017 and 1,133 iterations, then iteration_limit). With the stall stop the
-  // first attempt ends there, planned (56 and 86 iterations), no worse than where the limit
-  // left it.
+  // bench13's generated place instance 18: the box settles on a kink of its rows and Ipopt
+  // zigzags there (the objective within 1e-4) to the iteration limit; every fallback does the
+  // same (1,183 iterations, then iteration_limit). With the stall stop the first attempt ends
+  // there, planned (78 iterations), no worse than where the limit left it.
   PlannerOptions no_stall;
   no_stall.stall_iterations = 0;
-  for (const int index : {13, 21}) {
+  for (const int index : {18}) {
     const BeforeAfter b = PlanTwice("sad_neural_bench13.cost.json", "place", index, "", no_stall);
     INFO("instance " << index << " without the stall stop: " << b.r0.message << " ("
                      << b.r0.iterations << " iterations); with it: " << b.r1.message << " ("
@@ -413,15 +412,15 @@ TEST_CASE("A refinement to denser samples keeps the soft-min's bound below the s
   // margin). The soft-min of a segment's K + 1 samples lies up to tau log(K + 1) below their
   // minimum: 2.18 cm for K = 3, but 1.95 cm for the K = 6 of a refinement at the same tau, a
   // row no path could meet (restoration failed; bench-plan --robot panda: place 78% planned).
-  // The refinement lowers tau to keep the bound: generated place instance 1 refines and plans.
+  // The refinement lowers tau to keep the bound: generated place instance 48 refines and plans.
   const Task task = LoadTask(ResolveTaskPath("place"));
   const auto model = LoadScene(task.scene_path, "panda");
-  const auto instances = GenerateInstances(task, model->world(), 40, 1);
-  REQUIRE(instances.size() == 40);
+  const auto instances = GenerateInstances(task, model->world(), 49, 1);
+  REQUIRE(instances.size() == 49);
   Planner planner(model->world(), PlannerOptions{});
   Trajectory traj;
-  const SolveResult r = planner.Plan(PlanningCost(nullptr, 1.0), instances[1].start,
-                                     instances[1].goal, task.T, task.duration, "place_1", &traj);
+  const SolveResult r = planner.Plan(PlanningCost(nullptr, 1.0), instances[48].start,
+                                     instances[48].goal, task.T, task.duration, "place_48", &traj);
   INFO(r.message);
   CHECK(r.ok());
   CHECK(r.samples_per_segment == 6);

@@ -75,6 +75,42 @@ TEST_CASE("The generator is reproducible from its seed and yields collision-free
   CHECK((a[0].start - c[0].start).norm() > 1e-6);
 }
 
+TEST_CASE("Generated start and goal share a branch and IK restarts return the nearest solution") {
+  // The Panda's tight limits split its carry solutions into many branches. Before: the goal's
+  // IK from the start stalled at a limit and its first random restart won, so 63 of 100
+  // instances moved a joint by over 3 rad (seed 1); now 24.
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = LoadScene(task.scene_path, "panda");
+  const auto inst = GenerateInstances(task, model->world(), 40, 1);
+  REQUIRE(inst.size() == 40);
+  int far = 0;
+  for (const Instance& i : inst) far += (i.goal - i.start).cwiseAbs().maxCoeff() > 3.0;
+  INFO(far << " of 40 move a joint by over 3 rad");
+  CHECK(far <= 14);
+  // Of the restarts' solutions, the nearest to the seed is returned: every solution found
+  // is listed, and none is nearer than the one returned.
+  CollisionChecker checker(model->world());
+  EeTarget tg = task.generator.orientation;
+  tg.position = 0.5 * (task.generator.goal_min + task.generator.goal_max);
+  const Eigen::VectorXd seed = inst[0].start;
+  std::mt19937_64 rng(7);
+  IkOptions opt;
+  opt.take_seed_branch = false;
+  const IkResult r = SolveIk(&checker, tg, seed, &rng, opt);
+  REQUIRE(r.success);
+  REQUIRE(!r.solutions.empty());
+  CHECK(static_cast<int>(r.solutions.size()) <= opt.candidates);
+  const double got = (r.q - seed).cwiseAbs().maxCoeff();
+  for (const Eigen::VectorXd& q : r.solutions) {
+    CHECK(got <= (q - seed).cwiseAbs().maxCoeff());
+    checker.SetConfiguration(q);
+    KinematicsData kin;
+    kin.Compute(model->world().robot, q);
+    CHECK((kin.EePose(model->world().robot).translation() - tg.position).norm() < 1e-4);
+    CHECK(checker.MinDistance(nullptr, 1e9) >= opt.min_clearance);
+  }
+}
+
 namespace {
 
 // A binary STL tetrahedron of edge scale s, its faces listed `copies` times (MuJoCo reads

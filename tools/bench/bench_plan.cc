@@ -75,7 +75,9 @@ int RunBench(const BenchArgs& a) {
                          {"iterations", r.iterations},
                          {"restarts", r.restarts},
                          {"stalled", r.stalled},
-                         {"cost", r.cost}});
+                         {"samples_per_segment", r.samples_per_segment},
+                         {"cost", r.cost},
+                         {"message", r.message}});
         stalled += r.stalled;
         iters.push_back(r.iterations);
         evals.push_back(1e3 * r.eval_time_s);
