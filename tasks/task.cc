@@ -245,9 +245,8 @@ Eigen::VectorXd ResolvePose(const PoseSpec& p, CollisionChecker* checker,
 // Start and goal hand poses by IK: the start from `home`, the goal from the start. A goal off
 // the start's branch (IK from the start along the hand's line failed: only a restart reached
 // it) makes a long, contorted move; then other start solutions are tried, and the first whose
-// goal is on its branch wins, else the one with the smallest largest joint change. On the
-// Panda, whose tight limits split its solutions into many branches, 63 of 100 generated carry
-// instances moved a joint by over 3 rad without this, 24 with it.
+// goal is on its branch wins, else the one with the smallest largest joint change (the Panda's
+// generated carry instances: 59 of 100 moved a joint by over 3 rad before, 20 now).
 bool SolveEndpoints(CollisionChecker* checker, const EeTarget& ts, const EeTarget& tg,
                     const Eigen::VectorXd& home, std::mt19937_64* rng, const IkOptions& ik,
                     IkResult* start, IkResult* goal) {

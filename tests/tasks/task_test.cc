@@ -77,8 +77,8 @@ TEST_CASE("The generator is reproducible from its seed and yields collision-free
 
 TEST_CASE("Generated start and goal share a branch and IK restarts return the nearest solution") {
   // The Panda's tight limits split its carry solutions into many branches. Before: the goal's
-  // IK from the start stalled at a limit and its first random restart won, so 63 of 100
-  // instances moved a joint by over 3 rad (seed 1); now 24.
+  // IK from the start stalled at a limit and its first random restart won, so 59 of 100
+  // instances moved a joint by over 3 rad (seed 1); now 20.
   const Task task = LoadTask(ResolveTaskPath("carry"));
   const auto model = LoadScene(task.scene_path, "panda");
   const auto inst = GenerateInstances(task, model->world(), 40, 1);
