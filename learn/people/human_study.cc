@@ -1,7 +1,9 @@
 #include "learn/people/human_study.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -10,6 +12,7 @@
 #include "core/file_util.h"
 #include "core/fnv.h"
 #include "learn/people/label_db.h"
+#include "learn/people/online_study.h"
 #include "learn/styles.h"
 
 namespace stylecost {
@@ -71,6 +74,7 @@ StudyDesign LoadStudyDesign(const std::string& run_dir) {
     const json& cfg = m.at("config");
     d.name = cfg.at("name").get<std::string>();
     d.seed = cfg.at("seed").get<uint64_t>();
+    d.clip_seconds = cfg.value("duration", 0.0);
     for (const auto& s : cfg.at("styles")) d.styles.push_back(s.at("name").get<std::string>());
     for (const auto& c : cfg.at("costs"))
       if (c.get<std::string>() != "ssd") d.learned_costs.push_back(c.get<std::string>());
@@ -162,6 +166,11 @@ json PublicPage(const StudyDesign& d, const json& page) {
   if (page["kind"] == "study1") {
     p["style"] = page["style"];
     p["free_question"] = "What style or emotion would you attribute to this robot?";
+  } else if (page["kind"] == "catch_identical") {
+    p["question"] = "Do these two robots move the same way?";
+  } else if (page["kind"] == "catch_instructed") {
+    p["question"] = "To show that you read the questions, choose Robot " +
+                    std::to_string(page["choose"].get<int>() + 1) + ".";
   }
   return p;
 }
@@ -214,37 +223,140 @@ std::string CheckPageAnswer(const StudyDesign& d, const json& page, const json& 
   return "";
 }
 
-ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path) {
+namespace {
+
+// ISO 8601 UTC ("2026-12-22T08:11:04.123Z") as Unix s; 0 when malformed.
+double UnixOf(const std::string& iso) {
+  std::tm tm{};
+  const char* rest = strptime(iso.c_str(), "%Y-%m-%dT%H:%M:%S", &tm);
+  if (!rest) return 0;
+  double frac = 0;
+  if (*rest == '.') frac = std::atof(rest);
+  return static_cast<double>(timegm(&tm)) + frac;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,
+                            const OnlineStudyConfig& online) {
   LabelDb db(db_path);
   ExportSummary out;
   const auto parts = db.Participants();
   const auto answers = db.PageAnswers();
   std::map<std::string, std::vector<const LabelDb::PageAnswer*>> by;
   for (const auto& a : answers) by[a.participant].push_back(&a);
-  std::string pcsv = "study,participant,id,started,finished,code,pages_answered,pages\n";
+  std::string pcsv =
+      "study,participant,id,external_id,entry,started,finished,outcome,code,comprehension_tries,"
+      "checks_passed,checks_failed,excluded,pages_answered,pages\n";
   std::string r1 =
       "participant,task,instance,group_style,cost,motion_style,rated_style,rating,position\n";
   std::string c1 = "participant,task,instance,style,chosen_cost\n";
   std::string f1 = "participant,task,instance,group_style,cost,motion_style,position,response\n";
   std::string r2 =
       "participant,task,instance,set_cost,ranked_style,motion_cost,motion_style,position,score\n";
+  std::string checks = "study,participant,page,kind,task,instance,passed,answer\n";
+  std::string viewing =
+      "study,participant,page,kind,repeat_of,seconds_open,page_ms,min_plays,replays,placement\n";
+  std::string retest =
+      "participant,task,instance,style,first_page,repeat_page,first_choice,repeat_choice,"
+      "same_choice,rating_mean_abs_diff\n";
   for (const auto& p : parts) {
     const json plan = json::parse(p.plan);
     const auto& ans = by[p.id];
-    pcsv += std::to_string(p.study) + "," + std::to_string(p.number) + "," + Csv(p.id) + "," +
-            p.started + "," + p.finished + "," + Csv(p.code) + "," + std::to_string(ans.size()) +
-            "," + std::to_string(plan.size()) + "\n";
+    int passed = 0, failed = 0;
+    for (const auto* a : ans) {
+      if (a->passed == 1) ++passed;
+      if (a->passed == 0) ++failed;
+    }
+    const bool excluded = !online.catch_trials.empty() && failed >= online.exclude_after_failed;
+    const std::string pn = std::to_string(p.number), sn = std::to_string(p.study);
+    pcsv += sn + "," + pn + "," + Csv(p.id) + "," + Csv(p.external_id) + "," + Csv(p.entry) + "," +
+            p.started + "," + p.finished + "," + p.outcome + "," + Csv(p.code) + "," +
+            std::to_string(p.comprehension_tries) + "," + std::to_string(passed) + "," +
+            std::to_string(failed) + "," + (excluded ? "1" : "0") + "," +
+            std::to_string(ans.size()) + "," + std::to_string(plan.size()) + "\n";
+    for (const auto* a : ans) {
+      const json& page = plan.at(a->page);
+      const json v = json::parse(a->viewing, nullptr, false);
+      int min_plays = 0;
+      if (v.is_object() && v.contains("plays") && v["plays"].is_array() && !v["plays"].empty()) {
+        min_plays = 1 << 30;
+        for (const auto& x : v["plays"]) min_plays = std::min(min_plays, x.get<int>());
+      }
+      std::string placement;
+      for (const auto& m : page["motions"])
+        placement += (placement.empty() ? "" : ";") +
+                     (m["style"].get<std::string>().empty()
+                          ? std::string("ssd")
+                          : m["style"].get<std::string>() + "_" + m["cost"].get<std::string>());
+      const double open = a->served > 0 ? UnixOf(a->time) - a->served : -1;
+      viewing +=
+          sn + "," + pn + "," + std::to_string(a->page) + "," + page["kind"].get<std::string>() +
+          "," + (page.contains("repeat_of") ? std::to_string(page["repeat_of"].get<int>()) : "") +
+          "," + (open >= 0 ? Fixed(open, 3) : "") + "," +
+          (v.is_object() && v.contains("ms") ? std::to_string(v["ms"].get<long long>()) : "") +
+          "," + (v.is_object() && v.contains("plays") ? std::to_string(min_plays) : "") + "," +
+          (v.is_object() && v.contains("replays") ? std::to_string(v["replays"].get<long long>())
+                                                  : "") +
+          "," + placement + "\n";
+      if (a->passed >= 0)
+        checks += sn + "," + pn + "," + std::to_string(a->page) + "," +
+                  page["kind"].get<std::string>() + "," + page["task"].get<std::string>() + "," +
+                  page["instance"].get<std::string>() + "," + std::to_string(a->passed) + "," +
+                  Csv(a->json) + "\n";
+    }
     if (p.finished.empty()) {
       ++out.unfinished;
       continue;
     }
+    if (excluded) {
+      ++out.excluded;
+      continue;
+    }
     (p.study == 1 ? out.study1_finished : out.study2_finished)++;
-    const std::string pn = std::to_string(p.number);
+    std::map<int, json> first_answers;  // page -> answer, for the repeats
     for (const auto* a : ans) {
       const json& page = plan.at(a->page);
+      const std::string kind = page["kind"];
       const json ja = json::parse(a->json);
+      if (kind.rfind("catch_", 0) == 0) continue;
       const json& ms = page["motions"];
       const std::string task = page["task"], instance = page["instance"];
+      if (page.contains("repeat_of")) {
+        const int f = page["repeat_of"];
+        if (!first_answers.count(f)) continue;
+        const json& fa = first_answers[f];
+        const json& fms = plan.at(f)["motions"];
+        // The same motions in another placement: compare by video.
+        auto cost_of = [](const json& m) { return m["video"].get<std::string>(); };
+        const std::string c0 = cost_of(fms[fa["choice"].get<int>()]);
+        const std::string c1r = cost_of(ms[ja["choice"].get<int>()]);
+        double diff = 0;
+        int n = 0;
+        for (size_t i = 0; i < ms.size(); ++i)
+          for (size_t k = 0; k < fms.size(); ++k)
+            if (cost_of(ms[i]) == cost_of(fms[k]))
+              for (const std::string& s : d.styles) {
+                diff += std::abs(ja["ratings"][i][s].get<int>() - fa["ratings"][k][s].get<int>());
+                ++n;
+              }
+        auto name = [](const json& m) {
+          return m["style"].get<std::string>().empty() ? std::string("ssd")
+                                                       : m["cost"].get<std::string>();
+        };
+        retest += pn + "," + task + "," + instance + "," + page["style"].get<std::string>() + "," +
+                  std::to_string(f) + "," + std::to_string(a->page) + "," +
+                  name(fms[fa["choice"].get<int>()]) + "," + name(ms[ja["choice"].get<int>()]) +
+                  "," + (c0 == c1r ? "1" : "0") + "," + Fixed(n ? diff / n : 0, 4) + "\n";
+        continue;
+      }
+      first_answers[a->page] = ja;
       if (p.study == 1) {
         const std::string gs = page["style"];
         for (size_t i = 0; i < ms.size(); ++i) {
@@ -274,11 +386,11 @@ ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path) {
     }
   }
   MakeDirectories(d.run_dir + "/human");
-  const std::pair<const char*, std::string*> files[] = {{"human/participants.csv", &pcsv},
-                                                        {"human/study1_ratings.csv", &r1},
-                                                        {"human/study1_choices.csv", &c1},
-                                                        {"human/study1_free.csv", &f1},
-                                                        {"human/study2_ranks.csv", &r2}};
+  const std::pair<const char*, std::string*> files[] = {
+      {"human/participants.csv", &pcsv}, {"human/study1_ratings.csv", &r1},
+      {"human/study1_choices.csv", &c1}, {"human/study1_free.csv", &f1},
+      {"human/study2_ranks.csv", &r2},   {"human/checks.csv", &checks},
+      {"human/viewing.csv", &viewing},   {"human/retest.csv", &retest}};
   for (const auto& [rel, text] : files) {
     WriteFileAtomic(d.run_dir + "/" + rel, *text);
     out.files.push_back(rel);

@@ -23,6 +23,7 @@ namespace stylecost {
 struct StudyDesign {
   std::string run_dir, name;
   uint64_t seed = 1;
+  double clip_seconds = 0;  // each stimulus's motion duration (the run's duration), s
   std::vector<std::string> styles, learned_costs, tasks;
   struct Item {
     std::string task, instance, style, cost, video;  // style "" for SSD; video relative
@@ -50,6 +51,7 @@ nlohmann::json StudyPlan(const StudyDesign& d, int study, int number);
 nlohmann::json PublicPage(const StudyDesign& d, const nlohmann::json& page);
 
 // Checks a page's answer; returns "" or what is wrong ("ratings[1].sad: expected 1..7").
+// Catch pages: learn/people/online_study.h CheckCatchAnswer.
 //   study 1: {"free": [text per motion], "ratings": [{style: 1..7} per motion], "choice": i}
 //   study 2: {"ranks": {style: [motion indices, most to least]}}
 std::string CheckPageAnswer(const StudyDesign& d, const nlohmann::json& page,
@@ -58,10 +60,17 @@ std::string CheckPageAnswer(const StudyDesign& d, const nlohmann::json& page,
 // Writes RUN_DIR/human/{participants, study1_ratings, study1_choices, study1_free,
 // study2_ranks}.csv from the database (finished participants in the analysis files, everyone in
 // participants.csv). Returns the files written, relative to the run directory.
+// Online studies (learn/people/online_study.h) add human/checks.csv (each catch trial),
+// human/viewing.csv (time, plays and placement of every page) and human/retest.csv (each repeated
+// page beside its first showing); participants who failed `exclude_after_failed` catch trials
+// are left out of the analysis files (participants.csv says who and why). Catch and repeated
+// pages never enter the analysis files.
 struct ExportSummary {
   std::vector<std::string> files;
-  int study1_finished = 0, study2_finished = 0, unfinished = 0;
+  int study1_finished = 0, study2_finished = 0, unfinished = 0, excluded = 0;
 };
-ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path);
+struct OnlineStudyConfig;
+ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,
+                            const OnlineStudyConfig& online);
 
 }  // namespace stylecost

@@ -10,7 +10,9 @@
 namespace stylecost {
 namespace {
 
-constexpr int kSchemaVersion = 1;
+// 2: online studies (issue 28): participants' platform ids, entry, outcome and comprehension
+// tries; answers' viewing records and check results; the time each page was first shown.
+constexpr int kSchemaVersion = 2;
 
 // Unix time in s and ISO 8601 UTC with milliseconds.
 double UnixNow() {
@@ -62,6 +64,7 @@ class Stmt {
     return t ? reinterpret_cast<const char*>(t) : "";
   }
   int Int(int c) const { return sqlite3_column_int(s_, c); }
+  double Double(int c) const { return sqlite3_column_double(s_, c); }
   bool Null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
 
  private:
@@ -155,12 +158,39 @@ LabelDb::LabelDb(const std::string& path) : path_(path) {
         "CREATE TABLE IF NOT EXISTS study_answers(participant TEXT NOT NULL REFERENCES "
         "participants(id), page INTEGER NOT NULL, answer TEXT NOT NULL, time TEXT NOT NULL, "
         "PRIMARY KEY(participant, page));");
-    Stmt v(db_, path_, "INSERT OR IGNORE INTO meta(key, value) VALUES('schema', ?)");
-    v.Bind(1, std::to_string(kSchemaVersion)).Run();
+    // A new database starts at version 1's tables and migrates like an old one.
+    Stmt v(db_, path_, "INSERT OR IGNORE INTO meta(key, value) VALUES('schema', '1')");
+    v.Run();
     Stmt r(db_, path_, "SELECT value FROM meta WHERE key = 'schema'");
-    if (!r.Step() || r.Text(0) != std::to_string(kSchemaVersion))
-      throw InputError(path + ": a stylecost database of another schema version (" + r.Text(0) +
+    const std::string version = r.Step() ? r.Text(0) : "?";
+    r.Reset();
+    if (version == "1") {
+      Transaction t(db_, path_);  // another process may have migrated meanwhile: look again
+      Stmt again(db_, path_, "SELECT value FROM meta WHERE key = 'schema'");
+      const bool still_1 = again.Step() && again.Text(0) == "1";
+      again.Reset();
+      if (still_1)
+        Exec(
+            "ALTER TABLE participants ADD COLUMN external_id TEXT;"
+            "ALTER TABLE participants ADD COLUMN entry TEXT NOT NULL DEFAULT '{}';"
+            "ALTER TABLE participants ADD COLUMN outcome TEXT;"
+            "ALTER TABLE participants ADD COLUMN comprehension_tries INTEGER NOT NULL DEFAULT 0;"
+            "ALTER TABLE participants ADD COLUMN comprehension_passed TEXT;"
+            "CREATE UNIQUE INDEX one_attempt ON participants(study, external_id) WHERE "
+            "external_id IS NOT NULL;"
+            "ALTER TABLE study_answers ADD COLUMN viewing TEXT NOT NULL DEFAULT '{}';"
+            "ALTER TABLE study_answers ADD COLUMN passed INTEGER;"
+            "CREATE TABLE page_views(participant TEXT NOT NULL REFERENCES participants(id), page "
+            "INTEGER NOT NULL, served REAL NOT NULL, PRIMARY KEY(participant, page));"
+            "CREATE TABLE study_events(seq INTEGER PRIMARY KEY AUTOINCREMENT, participant TEXT NOT "
+            "NULL REFERENCES participants(id), time TEXT NOT NULL, kind TEXT NOT NULL, detail TEXT "
+            "NOT NULL);"
+            "UPDATE meta SET value = '2' WHERE key = 'schema';");
+      t.Commit();
+    } else if (version != std::to_string(kSchemaVersion)) {
+      throw InputError(path + ": a stylecost database of another schema version (" + version +
                        ", expected " + std::to_string(kSchemaVersion) + ")");
+    }
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -379,27 +409,11 @@ bool LabelDb::IsQueryVideo(const std::string& rel) {
   return s.Step();
 }
 
-LabelDb::Participant LabelDb::NewParticipant(int study, const std::string& id,
-                                             const std::function<std::string(int)>& plan) {
-  std::lock_guard<std::mutex> l(mu_);
-  Transaction t(db_, path_);
-  Stmt n(db_, path_, "SELECT COALESCE(MAX(number), 0) + 1 FROM participants WHERE study = ?");
-  n.Bind(1, study);
-  n.Step();
-  Participant p;
-  p.number = n.Int(0);
-  p.id = id;
-  p.study = study;
-  p.plan = plan(p.number);
-  p.started = IsoNow();
-  Stmt s(db_, path_,
-         "INSERT INTO participants(id, study, number, plan, started) VALUES(?, ?, ?, ?, ?)");
-  s.Bind(1, p.id).Bind(2, study).Bind(3, p.number).Bind(4, p.plan).Bind(5, p.started).Run();
-  t.Commit();
-  return p;
-}
-
 namespace {
+constexpr const char* kParticipantColumns =
+    "id, study, number, plan, started, finished, code, external_id, entry, outcome, "
+    "comprehension_tries, comprehension_passed";
+
 LabelDb::Participant ReadParticipant(const Stmt& s) {
   LabelDb::Participant p;
   p.id = s.Text(0);
@@ -409,14 +423,57 @@ LabelDb::Participant ReadParticipant(const Stmt& s) {
   p.started = s.Text(4);
   p.finished = s.Text(5);
   p.code = s.Text(6);
+  p.external_id = s.Text(7);
+  p.entry = s.Null(8) ? "{}" : s.Text(8);
+  p.outcome = s.Text(9);
+  p.comprehension_tries = s.Int(10);
+  p.comprehension_passed = s.Text(11);
   return p;
 }
 }  // namespace
 
+LabelDb::Participant LabelDb::NewParticipant(int study, const std::string& id,
+                                             const std::function<std::string(int)>& plan,
+                                             const std::string& external_id,
+                                             const std::string& entry) {
+  std::lock_guard<std::mutex> l(mu_);
+  Transaction t(db_, path_);
+  if (!external_id.empty()) {
+    const std::string sql = std::string("SELECT ") + kParticipantColumns +
+                            " FROM participants WHERE study = ? AND external_id = ?";
+    Stmt f(db_, path_, sql.c_str());
+    f.Bind(1, study).Bind(2, external_id);
+    if (f.Step()) {
+      Participant p = ReadParticipant(f);
+      p.resumed = true;
+      return p;  // the transaction rolls back: nothing was written
+    }
+  }
+  Stmt n(db_, path_, "SELECT COALESCE(MAX(number), 0) + 1 FROM participants WHERE study = ?");
+  n.Bind(1, study);
+  n.Step();
+  Participant p;
+  p.number = n.Int(0);
+  p.id = id;
+  p.study = study;
+  p.plan = plan(p.number);
+  p.started = IsoNow();
+  p.external_id = external_id;
+  p.entry = entry;
+  Stmt s(db_, path_,
+         "INSERT INTO participants(id, study, number, plan, started, external_id, entry) "
+         "VALUES(?, ?, ?, ?, ?, NULLIF(?, ''), ?)");
+  s.Bind(1, p.id).Bind(2, study).Bind(3, p.number).Bind(4, p.plan).Bind(5, p.started);
+  s.Bind(6, external_id).Bind(7, entry).Run();
+  t.Commit();
+  return p;
+}
+
 std::optional<LabelDb::Participant> LabelDb::FindParticipant(const std::string& id) {
   std::lock_guard<std::mutex> l(mu_);
-  Stmt s(db_, path_,
-         "SELECT id, study, number, plan, started, finished, code FROM participants WHERE id = ?");
+  const std::string sql =
+      std::string("SELECT ") + kParticipantColumns + " FROM participants WHERE id = ?";
+  Stmt s(db_, path_, sql.c_str());
   s.Bind(1, id);
   if (!s.Step()) return std::nullopt;
   return ReadParticipant(s);
@@ -429,36 +486,87 @@ int LabelDb::PagesAnswered(const std::string& participant) {
   return s.Step() ? s.Int(0) : 0;
 }
 
-AnswerStatus LabelDb::AnswerPage(const std::string& participant, int page,
-                                 const std::string& json) {
+int LabelDb::FailedChecks(const std::string& participant) {
+  std::lock_guard<std::mutex> l(mu_);
+  Stmt s(db_, path_, "SELECT COUNT(*) FROM study_answers WHERE participant = ? AND passed = 0");
+  s.Bind(1, participant);
+  return s.Step() ? s.Int(0) : 0;
+}
+
+double LabelDb::PageServed(const std::string& participant, int page) {
+  std::lock_guard<std::mutex> l(mu_);
+  Stmt i(db_, path_, "INSERT OR IGNORE INTO page_views(participant, page, served) VALUES(?, ?, ?)");
+  i.Bind(1, participant).Bind(2, page).Bind(3, UnixNow()).Run();
+  Stmt s(db_, path_, "SELECT served FROM page_views WHERE participant = ? AND page = ?");
+  s.Bind(1, participant).Bind(2, page);
+  return s.Step() ? s.Double(0) : 0;
+}
+
+int LabelDb::RecordComprehension(const std::string& participant, const std::string& answers,
+                                 bool passed) {
+  std::lock_guard<std::mutex> l(mu_);
+  Transaction t(db_, path_);
+  Stmt e(db_, path_,
+         "INSERT INTO study_events(participant, time, kind, detail) VALUES(?, ?, "
+         "'comprehension', ?)");
+  const std::string detail = std::string("{\"answers\": ") + answers +
+                             ", \"passed\": " + (passed ? "true" : "false") + "}";
+  e.Bind(1, participant).Bind(2, IsoNow()).Bind(3, detail).Run();
+  Stmt u(db_, path_,
+         "UPDATE participants SET comprehension_tries = comprehension_tries + 1, "
+         "comprehension_passed = CASE WHEN ?2 AND comprehension_passed IS NULL THEN ?3 ELSE "
+         "comprehension_passed END WHERE id = ?1");
+  u.Bind(1, participant).Bind(2, passed ? 1 : 0).Bind(3, IsoNow()).Run();
+  Stmt c(db_, path_, "SELECT comprehension_tries FROM participants WHERE id = ?");
+  c.Bind(1, participant);
+  const int tries = c.Step() ? c.Int(0) : 0;
+  c.Reset();
+  t.Commit();
+  return tries;
+}
+
+AnswerStatus LabelDb::AnswerPage(const std::string& participant, int page, const std::string& json,
+                                 const std::string& viewing, int passed,
+                                 const std::string& finish_code, const std::string& outcome) {
   std::lock_guard<std::mutex> l(mu_);
   Transaction t(db_, path_);
   Stmt c(db_, path_, "SELECT COUNT(*) FROM study_answers WHERE participant = ?");
   c.Bind(1, participant);
   c.Step();
   const int answered = c.Int(0);
+  c.Reset();
   if (page < answered) return AnswerStatus::kAlreadyAnswered;
   if (page > answered) return AnswerStatus::kUnknownQuery;
   Stmt s(db_, path_,
-         "INSERT INTO study_answers(participant, page, answer, time) VALUES(?, ?, ?, ?)");
-  s.Bind(1, participant).Bind(2, page).Bind(3, json).Bind(4, IsoNow()).Run();
+         "INSERT INTO study_answers(participant, page, answer, time, viewing, passed) VALUES(?, "
+         "?, ?, ?, ?, CASE WHEN ? < 0 THEN NULL ELSE ?6 END)");
+  s.Bind(1, participant).Bind(2, page).Bind(3, json).Bind(4, IsoNow()).Bind(5, viewing);
+  s.Bind(6, passed).Run();
+  if (!finish_code.empty()) {
+    Stmt f(db_, path_,
+           "UPDATE participants SET finished = ?, code = ?, outcome = ? WHERE id = ? AND "
+           "finished IS NULL");
+    f.Bind(1, IsoNow()).Bind(2, finish_code).Bind(3, outcome).Bind(4, participant).Run();
+  }
   t.Commit();
   return AnswerStatus::kOk;
 }
 
-void LabelDb::Finish(const std::string& participant, const std::string& code) {
+void LabelDb::Finish(const std::string& participant, const std::string& code,
+                     const std::string& outcome) {
   std::lock_guard<std::mutex> l(mu_);
   Stmt s(db_, path_,
-         "UPDATE participants SET finished = ?, code = ? WHERE id = ? AND finished IS NULL");
-  s.Bind(1, IsoNow()).Bind(2, code).Bind(3, participant).Run();
+         "UPDATE participants SET finished = ?, code = ?, outcome = ? WHERE id = ? AND finished "
+         "IS NULL");
+  s.Bind(1, IsoNow()).Bind(2, code).Bind(3, outcome).Bind(4, participant).Run();
 }
 
 std::vector<LabelDb::Participant> LabelDb::Participants() {
   std::lock_guard<std::mutex> l(mu_);
   std::vector<Participant> out;
-  Stmt s(db_, path_,
-         "SELECT id, study, number, plan, started, finished, code FROM participants ORDER BY "
-         "study, number");
+  const std::string sql =
+      std::string("SELECT ") + kParticipantColumns + " FROM participants ORDER BY study, number";
+  Stmt s(db_, path_, sql.c_str());
   while (s.Step()) out.push_back(ReadParticipant(s));
   return out;
 }
@@ -467,8 +575,16 @@ std::vector<LabelDb::PageAnswer> LabelDb::PageAnswers() {
   std::lock_guard<std::mutex> l(mu_);
   std::vector<PageAnswer> out;
   Stmt s(db_, path_,
-         "SELECT participant, page, answer, time FROM study_answers ORDER BY participant, page");
-  while (s.Step()) out.push_back({s.Text(0), s.Int(1), s.Text(2), s.Text(3)});
+         "SELECT a.participant, a.page, a.answer, a.time, a.viewing, COALESCE(a.passed, -1), "
+         "COALESCE(v.served, 0) FROM study_answers a LEFT JOIN page_views v ON v.participant = "
+         "a.participant AND v.page = a.page ORDER BY a.participant, a.page");
+  while (s.Step()) {
+    PageAnswer a{s.Text(0), s.Int(1), s.Text(2), s.Text(3)};
+    a.viewing = s.Text(4);
+    a.passed = s.Int(5);
+    a.served = s.Double(6);
+    out.push_back(a);
+  }
   return out;
 }
 

@@ -92,21 +92,45 @@ class LabelDb {
     int study = 0;
     std::string plan;  // JSON: the participant's pages
     std::string started, finished, code;
+    // Online studies (learn/people/online_study.h): the platform's id (unique per study), the
+    // entry link's stored parameters (JSON object), "complete" | "screened_out" once finished.
+    std::string external_id, entry = "{}", outcome;
+    int comprehension_tries = 0;
+    std::string comprehension_passed;  // time of the passing try, "" before
+    bool resumed = false;              // NewParticipant: an existing participant of this id
   };
+  // A new participant, or (external_id given and known in this study) that participant again,
+  // with resumed set: one attempt per platform id.
   Participant NewParticipant(int study, const std::string& id,
-                             const std::function<std::string(int number)>& plan);
+                             const std::function<std::string(int number)>& plan,
+                             const std::string& external_id = "", const std::string& entry = "{}");
   std::optional<Participant> FindParticipant(const std::string& id);
   int PagesAnswered(const std::string& participant);
+  int FailedChecks(const std::string& participant);
+  // The time (Unix s) the page was first shown to the participant, recorded on the first call.
+  double PageServed(const std::string& participant, int page);
+  // A comprehension try; returns the tries so far (this one included).
+  int RecordComprehension(const std::string& participant, const std::string& answers_json,
+                          bool passed);
   // kOk; kAlreadyAnswered when the page is answered (pages are answered in order: a page other
-  // than the next is kUnknownQuery).
-  AnswerStatus AnswerPage(const std::string& participant, int page, const std::string& json);
-  void Finish(const std::string& participant, const std::string& code);
+  // than the next is kUnknownQuery). passed: -1 not a check, 0 failed, 1 passed. A non-empty
+  // finish_code finishes the participant (outcome) in the same transaction as the answer, so a
+  // code exists only for committed answers.
+  AnswerStatus AnswerPage(const std::string& participant, int page, const std::string& json,
+                          const std::string& viewing = "{}", int passed = -1,
+                          const std::string& finish_code = "",
+                          const std::string& outcome = "complete");
+  void Finish(const std::string& participant, const std::string& code,
+              const std::string& outcome = "complete");
   std::vector<Participant> Participants();
   // (participant id, page, JSON, time) of every study answer, in order.
   struct PageAnswer {
     std::string participant;
     int page;
     std::string json, time;
+    std::string viewing = "{}";  // {plays, replays, ms} from the page
+    int passed = -1;             // a check page: 0 or 1
+    double served = 0;           // Unix s the page was first shown (0: unknown)
   };
   std::vector<PageAnswer> PageAnswers();
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/people/label_db.h"
+#include "learn/people/study_api.h"
 #include "learn/preferences.h"
 
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen's headers included after it.
@@ -22,17 +23,6 @@ namespace stylecost {
 using nlohmann::json;
 
 namespace {
-
-std::string RandomHex(int bytes) {
-  std::random_device rd;  // /dev/urandom
-  std::string s;
-  char buf[4];
-  for (int i = 0; i < bytes; ++i) {
-    std::snprintf(buf, sizeof buf, "%02x", static_cast<unsigned>(rd() & 0xff));
-    s += buf;
-  }
-  return s;
-}
 
 // Open connections served at once (each has a thread); under the 1,024 file descriptors a
 // process may have by default.
@@ -101,6 +91,7 @@ struct WebServer::Impl {
   httplib::Server svr;
   std::unique_ptr<LabelDb> db;
   std::unique_ptr<StudyDesign> design;
+  std::unique_ptr<StudyApi> api;
   std::string label_html, study_html;
 
   void Routes();
@@ -109,7 +100,6 @@ struct WebServer::Impl {
   void LabelRoutes();  // /api/label/*
   void StudyRoutes();  // /api/study/*
   json LabelState(const std::string& labeler);
-  json StudyState(const LabelDb::Participant& p);
 };
 
 WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
@@ -131,6 +121,7 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
   m.study_html = inline_common(ReadFile(web + "study.html"), web + "study.html");
   if (m.o.study) m.design = std::make_unique<StudyDesign>(LoadStudyDesign(m.o.run_dir));
   m.db = std::make_unique<LabelDb>(PeopleDbPath(m.o.run_dir));
+  if (m.o.study) m.api = std::make_unique<StudyApi>(*m.design, m.o.online, m.db.get());
   m.Routes();
 }
 
@@ -176,19 +167,6 @@ json WebServer::Impl::LabelState(const std::string& labeler) {
           {"can_undo", db->CanUndo(labeler)},
           {"preparing", p.preparing > 0},
           {"done", p.jobs > 0 && p.done == p.jobs}};
-}
-
-json WebServer::Impl::StudyState(const LabelDb::Participant& p) {
-  const json plan = json::parse(p.plan);
-  const int k = db->PagesAnswered(p.id);
-  json s = {
-      {"participant", p.id},
-      {"study", p.study},
-      {"page_index", k},
-      {"pages", plan.size()},
-      {"page", k < static_cast<int>(plan.size()) ? PublicPage(*design, plan[k]) : json(nullptr)},
-      {"code", p.code.empty() ? json(nullptr) : json(p.code)}};
-  return s;
 }
 
 void WebServer::Impl::Routes() {
@@ -408,52 +386,26 @@ void WebServer::Impl::LabelRoutes() {
 }
 
 void WebServer::Impl::StudyRoutes() {
-  {
-    svr.Post("/api/study/start", [this](const httplib::Request& req, httplib::Response& res) {
-      json b;
-      if (!ParseBody(req, res, &b)) return;
-      if (!b.contains("study") || !b["study"].is_number_integer() ||
-          (b["study"] != 1 && b["study"] != 2))
-        return Error(res, 400, "study: expected 1 or 2");
-      const int study = b["study"];
-      const auto p = db->NewParticipant(study, RandomHex(8),
-                                        [&](int n) { return StudyPlan(*design, study, n).dump(); });
-      Reply(res, 200, StudyState(p));
-    });
-    svr.Get("/api/study/state", [this](const httplib::Request& req, httplib::Response& res) {
-      const auto p = db->FindParticipant(req.get_param_value("participant"));
-      if (!p) return Error(res, 404, "participant: no such participant");
-      Reply(res, 200, StudyState(*p));
-    });
-    svr.Post("/api/study/answer", [this](const httplib::Request& req, httplib::Response& res) {
-      json b;
-      if (!ParseBody(req, res, &b)) return;
-      if (!b.contains("participant") || !b["participant"].is_string())
-        return Error(res, 400, "participant: expected a participant id (text)");
-      const auto p = db->FindParticipant(b["participant"]);
-      if (!p) return Error(res, 404, "participant: no such participant");
-      if (!b.contains("page") || !b["page"].is_number_integer())
-        return Error(res, 400, "page: expected a page index");
-      const json plan = json::parse(p->plan);
-      const long long page = b["page"].get<long long>();  // not an int: 2^40 is not page 0
-      if (page < 0 || page >= static_cast<long long>(plan.size()))
-        return Error(res, 404, "page: no page " + std::to_string(page));
-      const int k = static_cast<int>(page);
-      const std::string bad = CheckPageAnswer(*design, plan[k], b.value("answer", json()));
-      if (!bad.empty()) return Error(res, 400, bad);
-      switch (db->AnswerPage(p->id, k, b["answer"].dump())) {
-        case AnswerStatus::kOk:
-          break;
-        case AnswerStatus::kAlreadyAnswered:
-          return Error(res, 409, "page " + std::to_string(k) + ": already answered");
-        default:
-          return Error(res, 409, "page " + std::to_string(k) + ": answer the pages in order");
-      }
-      if (k + 1 == static_cast<int>(plan.size()))
-        db->Finish(p->id, RandomHex(4) + "-" + std::to_string(p->study));
-      Reply(res, 200, StudyState(*db->FindParticipant(p->id)));
-    });
-  }
+  auto send = [](httplib::Response& res, const ApiReply& r) { Reply(res, r.status, r.body); };
+  svr.Get("/api/study/config", [this, send](const httplib::Request& req, httplib::Response& res) {
+    send(res, api->Config(req.get_param_value("s") == "2" ? 2 : 1));
+  });
+  svr.Post("/api/study/start", [this, send](const httplib::Request& req, httplib::Response& res) {
+    json b;
+    if (ParseBody(req, res, &b)) send(res, api->Start(b));
+  });
+  svr.Get("/api/study/state", [this, send](const httplib::Request& req, httplib::Response& res) {
+    send(res, api->State(req.get_param_value("participant")));
+  });
+  svr.Post("/api/study/comprehension",
+           [this, send](const httplib::Request& req, httplib::Response& res) {
+             json b;
+             if (ParseBody(req, res, &b)) send(res, api->Comprehension(b));
+           });
+  svr.Post("/api/study/answer", [this, send](const httplib::Request& req, httplib::Response& res) {
+    json b;
+    if (ParseBody(req, res, &b)) send(res, api->Answer(b));
+  });
 }
 
 }  // namespace stylecost

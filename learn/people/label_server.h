@@ -20,10 +20,7 @@
 //   POST /api/label/answer {labeler, query, choice: "A" | "B" | "tie"}
 //   POST /api/label/undo   {labeler}
 //   POST /api/label/release {labeler}      (the page was closed: its query goes back)
-// Study API:
-//   POST /api/study/start  {study: 1 | 2}   -> {participant}
-//   GET  /api/study/state?participant=ID    -> {page_index, pages, page | null, code}
-//   POST /api/study/answer {participant, page, answer}
+// Study API: learn/people/study_api.h.
 // Errors: 4xx with {"error": "what was wrong"}.
 #pragma once
 
@@ -31,17 +28,19 @@
 #include <string>
 
 #include "learn/people/human_study.h"
+#include "learn/people/online_study.h"
 
 namespace stylecost {
 
 struct ServerOptions {
   std::string bind = "127.0.0.1";
-  int port = 8080;      // 0: any free port
-  std::string token;    // the access token; generated when empty
-  std::string run_dir;  // the database is run_dir/people.sqlite
-  bool label = true;    // serve the labeling page
-  bool study = false;   // serve the study pages (needs a complete run with videos)
-  double lease_s = 60;  // a query shown to a labeler is held for them this long, s
+  int port = 8080;           // 0: any free port
+  std::string token;         // the access token; generated when empty
+  std::string run_dir;       // the database is run_dir/people.sqlite
+  bool label = true;         // serve the labeling page
+  bool study = false;        // serve the study pages (needs a complete run with videos)
+  OnlineStudyConfig online;  // the study's entry, checks and exit (learn/people/study_api.h)
+  double lease_s = 60;       // a query shown to a labeler is held for them this long, s
   bool log_requests = false;
 };
 

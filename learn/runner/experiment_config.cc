@@ -10,13 +10,14 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/fnv.h"
 #include "core/names.h"
 #include "core/style_features.h"
 #include "core/trajectory.h"
-#include "core/fnv.h"
 #include "learn/kinds/neural.h"
 #include "learn/pretrain.h"
 #include "learn/runner/config_io.h"
+#include "learn/runner/online_config.h"
 #include "learn/style_cost.h"
 #include "learn/styles.h"
 #include "tasks/robot_file.h"
@@ -381,6 +382,15 @@ void Visit(V& v, ExperimentConfig& c, YAML::Node robot_node) {
         c.tasks = ReadTasks(r, n, key, c.robot, robot_node);
       },
       [&] { return TasksJson(c.tasks); });
+  // After the styles and costs its catch trials name.
+  v.Custom(
+      "online",
+      [&](const YamlReader& r, const YAML::Node& n, const std::string& key) {
+        std::vector<std::string> styles;
+        for (const auto& s : c.styles) styles.push_back(s.name);
+        c.online = ReadOnlineStudy(r, n, key, styles, c.LearnedCosts());
+      },
+      [&] { return OnlineStudyJson(c.online); });
 }
 
 // PlannerOptions::Validate's cross-field checks, at the line of the field it names.
@@ -500,6 +510,7 @@ std::string Fingerprint(const ExperimentConfig& c) {
   j.erase("jobs");
   j["output"].erase("dir");
   j.erase("video");
+  j.erase("online");  // how people see the results, not what they are
   // A resumed run whose body file changed is another run.
   if (const std::string h = PretrainedBodyHash(c); !h.empty()) j["neural_body_fnv1a"] = h;
   // And so is one whose robot file or model changed.

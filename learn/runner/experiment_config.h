@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/planning/optimizer.h"
+#include "learn/people/online_study.h"
 #include "learn/posterior.h"
 #include "learn/preferences.h"
 #include "learn/queries.h"
@@ -98,7 +99,8 @@ struct ExperimentConfig {
   VideoMode video = VideoMode::kOff;
   EvaluationConfig evaluation;
   OutputConfig output;
-  int jobs = 0;  // parallel learning jobs; 0: one per core
+  OnlineStudyConfig online;  // the study pages for crowd participants (not in the fingerprint)
+  int jobs = 0;              // parallel learning jobs; 0: one per core
 
   std::vector<std::string> LearnedCosts() const;  // costs without "ssd", as listed
   std::string StrategyOf(const std::string& kind) const;

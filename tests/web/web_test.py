@@ -373,6 +373,8 @@ def test_study():
             WebDriverWait(d, 20).until(lambda d: d.find_elements(By.ID, "start"))
             d.find_element(By.ID, "start").click()
             WebDriverWait(d, 20).until(lambda d: d.find_elements(By.ID, "next"))
+            check("Instructions" in d.find_element(By.ID, "content").text, "no instructions after consent")
+            d.find_element(By.ID, "next").click()  # the instructions' Continue
             with db(run) as c:
                 p = dict(c.execute("SELECT * FROM participants WHERE study = ? ORDER BY number DESC LIMIT 1",
                                    (study,)).fetchone())
@@ -386,9 +388,12 @@ def test_study():
                 if k == 0:
                     d.set_window_size(1250, 1000)
                     d.save_screenshot(os.path.join(ARGS.work, "study%d_page.png" % study))
-                if k == 0:  # submitting with nothing filled in is refused on the page
+                if k == 0:  # submitting before the clips played, or with nothing filled in, is refused
                     d.find_element(By.ID, "next").click()
                     check(d.find_element(By.ID, "error").text != "", "an empty page was accepted")
+                # The answers open once every clip has played to its end (forced viewing).
+                WebDriverWait(d, 60, 0.2).until(lambda d: d.execute_script(
+                    "return !document.getElementById('answers').disabled"))
                 (fill_study1 if study == 1 else fill_study2)(d, page, styles)
                 d.find_element(By.ID, "next").click()
                 if k == 0:  # a reload resumes at the next page

@@ -19,6 +19,7 @@
 #include "learn/people/label_server.h"
 #include "learn/people/rater_factory.h"
 #include "learn/runner/manifest.h"
+#include "learn/runner/online_config.h"
 #include "learn/trainer.h"
 #include "tasks/robot_file.h"
 #include "tasks/task.h"
@@ -321,12 +322,15 @@ int RunStudyCommand(const StudyArgs& a) {
           throw InputError(a.run_dir + ": not a stylecost run directory (no manifest.json)");
       });
   const StudyDesign d = LoadStudyDesign(a.run_dir);
+  const OnlineStudyConfig online = a.online.empty()
+                                       ? OnlineStudyOfRun(a.run_dir, d.styles, d.learned_costs)
+                                       : LoadOnlineStudyFile(a.online, d.styles, d.learned_costs);
   if (a.export_only) {
-    const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir));
+    const ExportSummary e = ExportStudies(d, PeopleDbPath(a.run_dir), online);
     std::printf(
         "%s: %d study 1 and %d study 2 participants finished (%d unfinished, in "
-        "human/participants.csv only)\n",
-        a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished);
+        "human/participants.csv only; %d excluded by the catch trials)\n",
+        a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished, e.excluded);
     for (const auto& f : e.files) std::printf("  wrote %s/%s\n", a.run_dir.c_str(), f.c_str());
     AddHumanStats(a.run_dir);
     std::string out;
@@ -345,6 +349,7 @@ int RunStudyCommand(const StudyArgs& a) {
   so.run_dir = a.run_dir;
   so.label = false;
   so.study = true;
+  so.online = online;
   WebServer ws(so);
   ws.Bind();
   std::fprintf(stderr,
@@ -352,6 +357,12 @@ int RunStudyCommand(const StudyArgs& a) {
                "answers go to %s; stop with Ctrl-C, then run stylecost study %s --export\n",
                d.motions.size(), d.styles.size(), ws.Url("/study?s=1").c_str(),
                ws.Url("/study?s=2").c_str(), PeopleDbPath(a.run_dir).c_str(), a.run_dir.c_str());
+  if (!online.id_params.empty()) {
+    std::string link = ws.Url("/study?s=1");
+    for (const std::string& p : online.id_params) link += "&" + p + "={{%" + p + "%}}";
+    std::fprintf(stderr, "entry link (%s; the platform fills the ids in): %s\n",
+                 online.platform.c_str(), link.c_str());
+  }
   ws.Serve();
   return 0;
 }

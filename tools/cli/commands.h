@@ -122,6 +122,7 @@ int RunExperimentCommand(const RunArgs& a);
 
 struct StudyArgs {
   std::string run_dir;
+  std::string online;  // --online FILE: the online section's keys (default: the run's own)
   bool export_only = false;
   ServerOptions server;
 };

@@ -82,6 +82,10 @@ Subcommand AddStudy(CLI::App* app) {
   c->add_option("run_dir", study->run_dir, "A complete run directory (with videos)")->required();
   c->add_flag("--export", study->export_only,
               "Write RUN_DIR/human/*.csv from the database and rebuild the report; no server");
+  c->add_option("--online", study->online,
+                "A YAML file of the experiment file's online: keys (platform, checks, texts); "
+                "default: the run's own")
+      ->check(CLI::ExistingFile);
   AddServerOptions(c, &study->server);
   return {c, [study] { return RunStudyCommand(*study); }};
 }
