@@ -57,6 +57,10 @@ foreach(t labeling study bad_requests)
 endforeach()
 set_tests_properties(web.labeling PROPERTIES FIXTURES_SETUP web_run)
 set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
+# A crowd participant's flow (issue 28) on a copy of that run: tests/web/online_study_test.py.
+add_test(NAME web.online COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/online_study_test.py
+  --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK})
+set_tests_properties(web.online PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED web_run)
 
 # Sweeps under a real one-node Slurm (tools/scripts/test.sh installs slurm-wlm and munge); skipped (77)
 # where it cannot run as root. Also: a sweep killed mid-point finishes on the next run.

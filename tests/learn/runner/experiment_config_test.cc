@@ -219,3 +219,40 @@ TEST_CASE("experiment files: neural.pretrained is relative to the file and check
   CHECK_THAT(error(Replace(with, "pretrained:", "fine_tune: some\n  pretrained:")),
              Catch::Contains("bad.yaml:4: neural.fine_tune: expected one of head, all"));
 }
+
+TEST_CASE(
+    "experiment files: the online section is checked at its line and kept out of the fingerprint") {
+  const std::string base = std::string(kSmall) + "online:\n";
+  CHECK_THAT(ConfigError(base + "  platform: qualtrics\n"),
+             Catch::Contains("bad.yaml:17: online.platform: expected one of none, prolific, "
+                             "mturk, got 'qualtrics'"));
+  CHECK_THAT(ConfigError(base + "  platform: prolific\n"),
+             Catch::Contains("bad.yaml:17: online.completion_code: Prolific gives each study"));
+  CHECK_THAT(ConfigError(base + "  catch_trials:\n    - {kind: identical, style: angry, cost: "
+                                "neural}\n"),
+             Catch::Contains("bad.yaml:18: online.catch_trials[0].style: 'angry' names no style"));
+  CHECK_THAT(ConfigError(base + "  catch_trials:\n    - {kind: instructed, cost: trajectory}\n"),
+             Catch::Contains("online.catch_trials[0].cost: 'trajectory' is not one of the run's"));
+  CHECK_THAT(ConfigError(base + "  catch_trials:\n    - {kind: blink}\n"),
+             Catch::Contains("bad.yaml:18: online.catch_trials[0].kind: expected one of "
+                             "identical, instructed"));
+  CHECK_THAT(ConfigError(base + "  consent_file: no_such_consent.html\n"),
+             Catch::Contains("bad.yaml:17: online.consent_file: no such file:"));
+  CHECK_THAT(
+      ConfigError(base + "  comprehension:\n    - {question: Which one, choices: [a], answer: "
+                         "0}\n"),
+      Catch::Contains("online.comprehension[0].choices: expected at least 2 choices"));
+  CHECK_THAT(ConfigError(base + "  completion_url: https://x.org/?w={workerId}\n"),
+             Catch::Contains("bad.yaml:17: online.completion_url: {workerId} is neither"));
+  CHECK_THAT(ConfigError(base + "  exclude_after_failed: 0\n"),
+             Catch::Contains("bad.yaml:17: online.exclude_after_failed: expected an integer"));
+  // A study's settings do not change what the run computes: same fingerprint.
+  const fs::path d = test::TempDir("stylecost_experiment_online");
+  const ExperimentConfig plain = LoadExperiment(test::WriteText(d, "a.yaml", kSmall));
+  const ExperimentConfig online = LoadExperiment(test::WriteText(
+      d, "b.yaml",
+      base + "  platform: mturk\n  repeats: 2\n  catch_trials:\n    - {kind: identical}\n"));
+  CHECK(Fingerprint(plain) == Fingerprint(online));
+  CHECK(online.online.id_params.front() == "workerId");
+  CHECK(ToJson(online)["online"]["catch_trials"][0]["kind"] == "identical");
+}
