@@ -26,7 +26,7 @@ add_executable(stylecost_tests
   learn/pretrain_test.cc
   learn/runner/experiment_config_test.cc learn/runner/experiment_test.cc
   learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
-  learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/people/label_db_test.cc
+  learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/runner/anova_test.cc learn/people/label_db_test.cc
   learn/people/human_study_test.cc learn/people/online_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc sim/robots_test.cc sim/convex_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc
@@ -61,6 +61,13 @@ set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
 add_test(NAME web.online COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/online_study_test.py
   --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK})
 set_tests_properties(web.online PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED web_run)
+
+# The paper's ANOVA of Study 1 (learn/runner/anova.h) against statsmodels and scipy, on a
+# simulated paper.yaml study (python3-statsmodels; tools/scripts/test.sh installs it).
+add_test(NAME stats.anova_statsmodels COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/stats/anova_statsmodels_test.py --stylecost $<TARGET_FILE:stylecost>
+  --work ${CMAKE_CURRENT_BINARY_DIR}/stats_runs)
+set_tests_properties(stats.anova_statsmodels PROPERTIES TIMEOUT 600)
 
 # Sweeps under a real one-node Slurm (tools/scripts/test.sh installs slurm-wlm and munge); skipped (77)
 # where it cannot run as root. Also: a sweep killed mid-point finishes on the next run.

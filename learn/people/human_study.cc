@@ -266,14 +266,21 @@ ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,
   std::string retest =
       "participant,task,instance,style,first_page,repeat_page,first_choice,repeat_choice,"
       "same_choice,rating_mean_abs_diff\n";
+  int screened = 0, checks_answered = 0, checks_failed = 0, retest_pairs = 0, retest_same = 0;
+  double retest_mad = 0;
+  json tries = json::array();
   for (const auto& p : parts) {
     const json plan = json::parse(p.plan);
     const auto& ans = by[p.id];
+    if (p.comprehension_tries > 0) tries.push_back(p.comprehension_tries);
+    screened += p.outcome == "screened_out";
     int passed = 0, failed = 0;
     for (const auto* a : ans) {
       if (a->passed == 1) ++passed;
       if (a->passed == 0) ++failed;
     }
+    checks_answered += passed + failed;
+    checks_failed += failed;
     const bool excluded = !online.catch_trials.empty() && failed >= online.exclude_after_failed;
     const std::string pn = std::to_string(p.number), sn = std::to_string(p.study);
     pcsv += sn + "," + pn + "," + Csv(p.id) + "," + Csv(p.external_id) + "," + Csv(p.entry) + "," +
@@ -354,6 +361,9 @@ ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,
                   std::to_string(f) + "," + std::to_string(a->page) + "," +
                   name(fms[fa["choice"].get<int>()]) + "," + name(ms[ja["choice"].get<int>()]) +
                   "," + (c0 == c1r ? "1" : "0") + "," + Fixed(n ? diff / n : 0, 4) + "\n";
+        ++retest_pairs;
+        retest_same += c0 == c1r;
+        retest_mad += n ? diff / n : 0;
         continue;
       }
       first_answers[a->page] = ja;
@@ -385,6 +395,19 @@ ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,
       }
     }
   }
+  out.crowd = {
+      {"participants", parts.size()},
+      {"finished", out.study1_finished + out.study2_finished + out.excluded},
+      {"excluded", out.excluded},
+      {"exclusion_rule",
+       "failed at least " + std::to_string(online.exclude_after_failed) + " of the catch trials"},
+      {"screened_out", screened},
+      {"checks", {{"answered", checks_answered}, {"failed", checks_failed}}},
+      {"comprehension_tries", tries},
+      {"retest",
+       {{"pairs", retest_pairs},
+        {"same_choice", retest_pairs ? json(double(retest_same) / retest_pairs) : json()},
+        {"rating_mean_abs_diff", retest_pairs ? json(retest_mad / retest_pairs) : json()}}}};
   MakeDirectories(d.run_dir + "/human");
   const std::pair<const char*, std::string*> files[] = {
       {"human/participants.csv", &pcsv}, {"human/study1_ratings.csv", &r1},

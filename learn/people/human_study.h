@@ -68,6 +68,9 @@ std::string CheckPageAnswer(const StudyDesign& d, const nlohmann::json& page,
 struct ExportSummary {
   std::vector<std::string> files;
   int study1_finished = 0, study2_finished = 0, unfinished = 0, excluded = 0;
+  // {participants, finished, excluded, screened_out, checks: {answered, failed},
+  //  comprehension_tries: [per participant who tried], retest: {pairs, same_choice, rating_mad}}
+  nlohmann::json crowd;
 };
 struct OnlineStudyConfig;
 ExportSummary ExportStudies(const StudyDesign& d, const std::string& db_path,

@@ -4,7 +4,7 @@
 # files, and the orchestrator (experiment.cc) that only sequences them.
 add_library(stylecost_runner config_io.cc experiment_config.cc online_config.cc run_dir.cc manifest.cc scenes.cc job_pool.cc
   server_process.cc heldout_pool.cc learning_jobs.cc evaluation.cc simulated_study.cc
-  study_stats.cc report.cc experiment.cc sweep.cc sweep_manifest.cc sweep_report.cc)
+  study_stats.cc anova.cc report.cc experiment.cc sweep.cc sweep_manifest.cc sweep_report.cc)
 target_link_libraries(stylecost_runner PUBLIC stylecost_people stylecost_learn
   PRIVATE mujoco::mujoco)
 target_compile_definitions(stylecost_runner PRIVATE

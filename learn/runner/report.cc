@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "learn/runner/anova.h"
 #include "learn/runner/study_stats.h"
 
 namespace stylecost {
@@ -287,7 +288,10 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   metrics["plans"] = {{"total", r.summary->plans}, {"failed", r.summary->plans_failed}};
   metrics["warnings"] = r.summary->warnings;
   run->Write("metrics.json", metrics.dump(1) + "\n");
-  run->Write("stats.json", StudyTests(rows, styles, c.LearnedCosts()).dump(1) + "\n");
+  json stats = StudyTests(rows, styles, c.LearnedCosts());
+  stats["anova_study1"] = Study1Anova(rows, styles, c.costs);
+  stats["agreement_study1"] = RatingAgreement(rows, styles);
+  run->Write("stats.json", stats.dump(1) + "\n");
   WriteWeights(c, r, run);
   WritePlotData(scenes, r, run);
 }

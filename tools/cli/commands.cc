@@ -332,7 +332,7 @@ int RunStudyCommand(const StudyArgs& a) {
         "human/participants.csv only; %d excluded by the catch trials)\n",
         a.run_dir.c_str(), e.study1_finished, e.study2_finished, e.unfinished, e.excluded);
     for (const auto& f : e.files) std::printf("  wrote %s/%s\n", a.run_dir.c_str(), f.c_str());
-    AddHumanStats(a.run_dir);
+    AddHumanStats(a.run_dir, e.crowd);
     std::string out;
     const auto files = RunReportScript(a.run_dir, true, true, &out);
     if (!files) {

@@ -25,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import report_analysis  # noqa: E402  (beside this file)
+
 COLORS = {"featurized": "tab:orange", "neural": "tab:blue", "ssd": "black"}
 LABELS = {"featurized": "featurized (F)", "neural": "neural (NN)", "ssd": "SSD"}
 WRITTEN = []
@@ -241,13 +243,17 @@ def human_section(human, styles):
     parts = ["<h2>Human participants</h2>"]
     ps = human["participants"]
     fin = [p for p in ps if p["finished"]]
-    parts.append("<p>%d participants started, %d finished (Study 1: %d, Study 2: %d); only finished "
-                 "participants are analysed. Answers from stylecost study, exported to human/*.csv.</p>" % (
+    excl = [p for p in fin if p.get("excluded") == "1"]
+    parts.append("<p>%d participants started, %d finished (Study 1: %d, Study 2: %d), %d of them "
+                 "excluded by the catch trials; only finished, included participants are analysed. "
+                 "Answers from stylecost study, exported to human/*.csv.</p>" % (
                      len(ps), len(fin), sum(1 for p in fin if p["study"] == "1"),
-                     sum(1 for p in fin if p["study"] == "2")))
+                     sum(1 for p in fin if p["study"] == "2"), len(excl)))
     parts.append("<h3>Does the learned cost beat SSD? (people)</h3><p>%s.</p>" % html.escape(human["stats"]["correction"]))
     parts.append(tests_table(human["stats"]))
     parts += means_tables(human["summary"], styles)
+    parts += report_analysis.anova_html(human["stats"], "people")
+    parts += report_analysis.crowd_html(human["stats"].get("crowd"))
     for caption, rel in human.get("figures", []):
         parts.append('<figure><img src="%s" alt="%s"><figcaption>%s</figcaption></figure>' % (
             html.escape(rel), html.escape(rel), html.escape(caption)))
@@ -289,6 +295,7 @@ def report(run, manifest, metrics, st, figures, data, human=None):
         "One-sided tests per style and cost type, simulated participants", html.escape(st["correction"])))
     parts.append(tests_table(st))
     parts += means_tables(metrics, styles)
+    parts += report_analysis.anova_html(st, "simulated participants")
     if human:
         parts += human_section(human, styles)
     # Weights: every learned cost kind with readable weights (metrics KIND_weights).

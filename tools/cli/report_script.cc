@@ -5,6 +5,7 @@
 
 #include "core/file_util.h"
 #include "core/process.h"
+#include "learn/runner/anova.h"
 #include "learn/runner/study_stats.h"
 
 namespace stylecost {
@@ -51,7 +52,7 @@ std::optional<std::vector<std::string>> RunSweepPlots(const std::string& dir, st
   return ReportPy({"--sweep", dir}, output);
 }
 
-void AddHumanStats(const std::string& run_dir) {
+void AddHumanStats(const std::string& run_dir, const nlohmann::json& crowd) {
   const std::string metrics_path = run_dir + "/metrics.json";
   const nlohmann::json metrics = ReadJsonFile(metrics_path, "the run's metrics");
   std::vector<std::string> styles, learned;
@@ -68,6 +69,9 @@ void AddHumanStats(const std::string& run_dir) {
   const StudyRows rows = ReadStudyRows(run_dir + "/human");
   nlohmann::json h = StudyTests(rows, styles, learned);
   h["summary"] = StudySummaries(rows, styles, costs);
+  h["anova_study1"] = Study1Anova(rows, styles, costs);
+  h["agreement_study1"] = RatingAgreement(rows, styles);
+  if (!crowd.is_null()) h["crowd"] = crowd;
   const std::string path = run_dir + "/stats.json";
   nlohmann::json st = ReadJsonFile(path, "the run's statistics");
   if (!st.is_object()) throw InputError(path + ": expected a JSON object (the run's statistics)");

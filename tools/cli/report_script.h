@@ -3,6 +3,7 @@
 // hold them). Arguments go as an argv vector, no shell.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,9 @@ std::optional<std::vector<std::string>> RunBenchQueriesPlots(const std::string& 
 std::optional<std::vector<std::string>> RunSweepPlots(const std::string& dir, std::string* output);
 
 // Adds the human study's statistics (from RUN/human/*.csv) to RUN/stats.json as "human":
-// the tests and the summaries, computed by learn/runner/study_stats.
-void AddHumanStats(const std::string& run_dir);
+// the tests and the summaries, computed by learn/runner/study_stats, the paper's ANOVA and the
+// raters' agreement (learn/runner/anova.h), and `crowd` (the export's exclusions and test-retest
+// figures) when given.
+void AddHumanStats(const std::string& run_dir, const nlohmann::json& crowd = nullptr);
 
 }  // namespace stylecost
