@@ -61,6 +61,12 @@ set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
 add_test(NAME web.online COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/online_study_test.py
   --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK})
 set_tests_properties(web.online PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED web_run)
+# The shipped nginx config (tools/deploy/) in front of the study server with TLS on loopback:
+# token-free participant pages, the refused dashboard, 60 participants at once with a kill and
+# restart of the server mid-study (tests/web/proxy_test.py; figures in web_runs/proxy.json).
+add_test(NAME web.proxy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/proxy_test.py
+  --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK} --report ${WEB_WORK}/proxy.json)
+set_tests_properties(web.proxy PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED web_run)
 
 # The paper's ANOVA of Study 1 (learn/runner/anova.h) against statsmodels and scipy, on a
 # simulated paper.yaml study (python3-statsmodels; tools/scripts/test.sh installs it).

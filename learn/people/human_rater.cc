@@ -1,5 +1,4 @@
 #include "learn/people/human_rater.h"
-#include "core/file_util.h"
 
 #include <chrono>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/fnv.h"
 #include "sim/video.h"
 

@@ -1,6 +1,9 @@
 #include "learn/people/label_server.h"
 
+#include <sys/stat.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -8,6 +11,7 @@
 #include "core/error.h"
 #include "core/file_util.h"
 #include "learn/people/label_db.h"
+#include "learn/people/rate_limit.h"
 #include "learn/people/study_api.h"
 #include "learn/preferences.h"
 
@@ -92,7 +96,12 @@ struct WebServer::Impl {
   std::unique_ptr<LabelDb> db;
   std::unique_ptr<StudyDesign> design;
   std::unique_ptr<StudyApi> api;
-  std::string label_html, study_html;
+  std::string label_html, study_html, dashboard_html;
+  // Public mode (o.public_url): its origin ("https://study.example.org") and host name.
+  std::string public_origin, public_host;
+  std::unique_ptr<RateLimiter> requests, starts;
+  bool ParticipantRoute(const httplib::Request& req) const;
+  std::string Client(const httplib::Request& req) const;
 
   void Routes();
   void Guards();       // token, errors, logging
@@ -117,7 +126,27 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
     if (at == std::string::npos) throw InputError(file + ": no " + marker + " marker");
     return html.replace(at, marker.size(), common);
   };
+  if (!m.o.public_url.empty()) {
+    // https://HOST[:PORT], no path: the proxy serves the pages at its root.
+    const std::string& u = m.o.public_url;
+    const size_t scheme = u.find("://");
+    const std::string rest = scheme == std::string::npos ? "" : u.substr(scheme + 3);
+    const bool ok = scheme != std::string::npos &&
+                    (u.compare(0, scheme, "https") == 0 || u.compare(0, scheme, "http") == 0) &&
+                    !rest.empty() && rest.find_first_of("/?#@ ") == std::string::npos;
+    if (!ok)
+      throw InputError(
+          "--public-url: expected https://HOST[:PORT] (the proxy serves the pages at "
+          "its root, no path), got '" +
+          u + "'");
+    m.public_origin = u;
+    m.public_host =
+        rest[0] == '[' ? rest.substr(1, rest.find(']') - 1) : rest.substr(0, rest.find(':'));
+    m.requests = std::make_unique<RateLimiter>(m.o.rate_per_s, m.o.burst);
+    m.starts = std::make_unique<RateLimiter>(m.o.starts_per_min / 60, m.o.starts_per_min);
+  }
   m.label_html = inline_common(ReadFile(web + "label.html"), web + "label.html");
+  m.dashboard_html = inline_common(ReadFile(web + "dashboard.html"), web + "dashboard.html");
   m.study_html = inline_common(ReadFile(web + "study.html"), web + "study.html");
   if (m.o.study) m.design = std::make_unique<StudyDesign>(LoadStudyDesign(m.o.run_dir));
   m.db = std::make_unique<LabelDb>(PeopleDbPath(m.o.run_dir));
@@ -126,6 +155,33 @@ WebServer::WebServer(ServerOptions o) : impl_(std::make_unique<Impl>()) {
 }
 
 WebServer::~WebServer() = default;
+
+std::string WebServer::ParticipantUrl(const std::string& page) const {
+  if (impl_->public_origin.empty()) return Url(page);
+  return impl_->public_origin + page;
+}
+
+bool WebServer::Impl::ParticipantRoute(const httplib::Request& req) const {
+  const std::string& p = req.path;
+  if (o.study && (p == "/study" || p.rfind("/videos/stimuli/", 0) == 0 ||
+                  (p.rfind("/api/study/", 0) == 0 && p != "/api/study/dashboard")))
+    return true;
+  return o.label && (p == "/label" || p.rfind("/api/label/", 0) == 0 ||
+                     (p.rfind("/videos/", 0) == 0 && p.rfind("/videos/stimuli/", 0) != 0));
+}
+
+std::string WebServer::Impl::Client(const httplib::Request& req) const {
+  // The proxy's X-Forwarded-For (its last entry: the address the proxy saw) when the peer is the
+  // proxy on loopback; never a header a client could set directly.
+  const std::string fwd = req.get_header_value("X-Forwarded-For");
+  if (!fwd.empty() && IsLoopback(req.remote_addr)) {
+    const size_t comma = fwd.rfind(',');
+    std::string last = comma == std::string::npos ? fwd : fwd.substr(comma + 1);
+    last.erase(0, last.find_first_not_of(' '));
+    return last.substr(0, 64);
+  }
+  return req.remote_addr;
+}
 
 std::string WebServer::Url(const std::string& page) const {
   const std::string host = impl_->o.bind == "0.0.0.0" ? "127.0.0.1" : impl_->o.bind;
@@ -233,7 +289,8 @@ void WebServer::Impl::Guards() {
     const bool loopback = IsLoopback(o.bind);
     const bool host_ok =
         o.bind == "0.0.0.0" || o.bind == "::" || host == o.bind ||
-        (loopback && (host == "localhost" || host == "127.0.0.1" || host == "::1"));
+        (loopback && (host == "localhost" || host == "127.0.0.1" || host == "::1")) ||
+        (!public_host.empty() && host == public_host);
     if (!host_ok) {
       Error(res, 403,
             "Host '" + host.substr(0, 80) + "' is not this server's address (" + o.bind +
@@ -245,14 +302,29 @@ void WebServer::Impl::Guards() {
                               : req.has_header("X-Stylecost-Token")
                                   ? req.get_header_value("X-Stylecost-Token")
                                   : CookieValue(req.get_header_value("Cookie"), cookie);
-    if (!SameToken(given, o.token)) {
+    const bool participant = requests && ParticipantRoute(req);
+    if (participant) {
+      const double now =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      double wait = 0;
+      const std::string who = Client(req);
+      if (!requests->Allow(who, now, &wait) ||
+          (req.path == "/api/study/start" && !starts->Allow(who, now, &wait))) {
+        res.set_header("Retry-After", std::to_string(static_cast<int>(std::ceil(wait))));
+        Error(res, 429, "too many requests: wait a moment and try again");
+        return R::Handled;
+      }
+    }
+    if (!participant && !SameToken(given, o.token)) {
       Error(res, 401,
             "missing or wrong access token: open the URL the server printed (with ?token=...)");
       return R::Handled;
     }
     if (req.method == "POST") {
       const std::string origin = req.get_header_value("Origin");
-      if (!origin.empty() && origin != "http://" + req.get_header_value("Host")) {
+      if (!origin.empty() && origin != "http://" + req.get_header_value("Host") &&
+          origin != public_origin) {
         Error(res, 403, "Origin '" + origin.substr(0, 80) + "' is not this server");
         return R::Handled;
       }
@@ -298,6 +370,7 @@ void WebServer::Impl::PageRoutes() {
   };
   if (o.label) svr.Get("/label", page(label_html));
   if (o.study) svr.Get("/study", page(study_html));
+  if (o.study) svr.Get("/dashboard", page(dashboard_html));
   // Videos: only those the database or the study design names.
   svr.Get(R"(/videos/(.+))", [this](const httplib::Request& req, httplib::Response& res) {
     std::string rel = req.matches[1];
@@ -307,6 +380,19 @@ void WebServer::Impl::PageRoutes() {
       rel.clear();
     if (rel.empty())
       return Error(res, 404, "no video '" + std::string(req.matches[1]) + "' in this run");
+    // Cached by the browser (and a proxy) for an hour; revalidated by size and time.
+    struct stat st {};
+    if (::stat((o.run_dir + "/" + rel).c_str(), &st) != 0)
+      return Error(res, 404, "the video '" + rel + "' is missing from the run directory");
+    char etag[64];
+    std::snprintf(etag, sizeof etag, "\"%llx-%llx\"", static_cast<unsigned long long>(st.st_size),
+                  static_cast<unsigned long long>(st.st_mtime));
+    res.set_header("ETag", etag);
+    res.set_header("Cache-Control", "private, max-age=3600");
+    if (req.get_header_value("If-None-Match") == etag) {
+      res.status = 304;
+      return;
+    }
     std::ifstream in(o.run_dir + "/" + rel, std::ios::binary);
     if (!in) return Error(res, 404, "the video '" + rel + "' is missing from the run directory");
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -405,6 +491,9 @@ void WebServer::Impl::StudyRoutes() {
   svr.Post("/api/study/answer", [this, send](const httplib::Request& req, httplib::Response& res) {
     json b;
     if (ParseBody(req, res, &b)) send(res, api->Answer(b));
+  });
+  svr.Get("/api/study/dashboard", [this, send](const httplib::Request&, httplib::Response& res) {
+    send(res, api->Dashboard());
   });
 }
 

@@ -20,7 +20,8 @@
 //   POST /api/label/answer {labeler, query, choice: "A" | "B" | "tie"}
 //   POST /api/label/undo   {labeler}
 //   POST /api/label/release {labeler}      (the page was closed: its query goes back)
-// Study API: learn/people/study_api.h.
+// Study API: learn/people/study_api.h. Operator (always with the token):
+//   GET  /dashboard, /api/study/dashboard   -> progress, checks, outcomes and codes
 // Errors: 4xx with {"error": "what was wrong"}.
 #pragma once
 
@@ -42,6 +43,13 @@ struct ServerOptions {
   OnlineStudyConfig online;  // the study's entry, checks and exit (learn/people/study_api.h)
   double lease_s = 60;       // a query shown to a labeler is held for them this long, s
   bool log_requests = false;
+  // Behind a reverse proxy (tools/deploy/): the participants' address, https://HOST[:PORT]. The
+  // study's and labeling page's participant routes then need no token (the platform's ids
+  // identify people; the operator's dashboard still needs it), the Host and Origin may name it,
+  // and each client (X-Forwarded-For from a loopback proxy, else the peer) is rate limited.
+  std::string public_url;
+  double rate_per_s = 20, burst = 60;  // per client, every request
+  double starts_per_min = 10;          // per client, new participants (burst of as many)
 };
 
 std::string PeopleDbPath(const std::string& run_dir);  // run_dir/people.sqlite
@@ -57,6 +65,8 @@ class WebServer {
   void Serve();  // blocks until Stop()
   void Stop();
   std::string Url(const std::string& page) const;  // with the token when one is required
+  // The participants' URL of a page: the public URL's, without the token, in public mode.
+  std::string ParticipantUrl(const std::string& page) const;
 
  private:
   struct Impl;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <random>
 
 #include "core/error.h"
@@ -218,6 +219,43 @@ ApiReply StudyApi::Answer(const json& b) {
       return Err(409, "page " + std::to_string(k) + ": answer the pages in order");
   }
   return {200, StateOf(*db_->FindParticipant(p->id))};
+}
+
+ApiReply StudyApi::Dashboard() {
+  std::map<std::string, int> failed;
+  std::map<std::string, int> answered;
+  for (const auto& a : db_->PageAnswers()) {
+    ++answered[a.participant];
+    failed[a.participant] += a.passed == 0;
+  }
+  json studies = json::object(), people = json::array();
+  for (const auto& p : db_->Participants()) {
+    json& s = studies[std::to_string(p.study)];
+    if (s.is_null())
+      s = {{"started", 0},      {"finished", 0},    {"complete", 0},
+           {"screened_out", 0}, {"in_progress", 0}, {"failing_checks", 0}};
+    s["started"] = s["started"].get<int>() + 1;
+    const bool done = !p.finished.empty();
+    s[done ? "finished" : "in_progress"] = s[done ? "finished" : "in_progress"].get<int>() + 1;
+    if (done)
+      s[p.outcome == "screened_out" ? "screened_out" : "complete"] =
+          s[p.outcome == "screened_out" ? "screened_out" : "complete"].get<int>() + 1;
+    const bool failing = !c_.catch_trials.empty() && failed[p.id] >= c_.exclude_after_failed;
+    if (failing) s["failing_checks"] = s["failing_checks"].get<int>() + 1;
+    people.push_back({{"study", p.study},
+                      {"number", p.number},
+                      {"external_id", p.external_id},
+                      {"pages_answered", answered[p.id]},
+                      {"pages", json::parse(p.plan).size()},
+                      {"checks_failed", failed[p.id]},
+                      {"excluded", failing},
+                      {"comprehension_tries", p.comprehension_tries},
+                      {"outcome", p.outcome.empty() ? "in progress" : p.outcome},
+                      {"code", p.code},
+                      {"started", p.started},
+                      {"finished", p.finished}});
+  }
+  return {200, {{"studies", studies}, {"participants", people}}};
 }
 
 }  // namespace stylecost

@@ -39,6 +39,9 @@ class StudyApi {
   ApiReply State(const std::string& participant);
   ApiReply Comprehension(const nlohmann::json& body);
   ApiReply Answer(const nlohmann::json& body);
+  // The operator's view: per study started / finished / complete / screened out / failing
+  // checks, and every participant (platform id, pages, checks, outcome, code, times).
+  ApiReply Dashboard();
   const OnlineStudyConfig& config() const { return c_; }
   // The page must be open this long before its answer counts, s.
   double MinPageSeconds() const;

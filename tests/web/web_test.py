@@ -104,7 +104,14 @@ class Label:
 
 
 def browser():
+    return browser_with([])
+
+
+def browser_with(extra):
+    """Headless Chromium with more command-line switches."""
     o = webdriver.ChromeOptions()
+    for a in extra:
+        o.add_argument(a)
     for a in ("--headless=new --no-sandbox --disable-gpu --disable-quic --no-first-run "
               "--disable-background-networking --disable-component-update --disable-sync "
               "--disable-dev-shm-usage --autoplay-policy=no-user-gesture-required").split():

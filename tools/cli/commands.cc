@@ -358,11 +358,17 @@ int RunStudyCommand(const StudyArgs& a) {
                d.motions.size(), d.styles.size(), ws.Url("/study?s=1").c_str(),
                ws.Url("/study?s=2").c_str(), PeopleDbPath(a.run_dir).c_str(), a.run_dir.c_str());
   if (!online.id_params.empty()) {
-    std::string link = ws.Url("/study?s=1");
-    for (const std::string& p : online.id_params) link += "&" + p + "={{%" + p + "%}}";
+    std::string link = ws.ParticipantUrl("/study?s=1");
+    for (const std::string& p : online.id_params)
+      link += (link.find('?') == std::string::npos ? "?" : "&") + p + "={{%" + p + "%}}";
     std::fprintf(stderr, "entry link (%s; the platform fills the ids in): %s\n",
                  online.platform.c_str(), link.c_str());
   }
+  if (!so.public_url.empty())
+    std::fprintf(stderr, "public: participants open %s (no token); the operator's dashboard: %s\n",
+                 ws.ParticipantUrl("/study?s=1").c_str(), ws.Url("/dashboard").c_str());
+  else
+    std::fprintf(stderr, "dashboard: %s\n", ws.Url("/dashboard").c_str());
   ws.Serve();
   return 0;
 }

@@ -67,6 +67,9 @@ void AddServerOptions(CLI::App* c, ServerOptions* o) {
                 "(an answer after that still counts while nobody else took the query)")
       ->check(CLI::Range(1.0, 86400.0));
   c->add_flag("--log-requests", o->log_requests, "Print each request");
+  c->add_option("--public-url", o->public_url,
+                "Behind a reverse proxy (tools/deploy/): the participants' https://HOST[:PORT]; "
+                "participant pages then need no token, and each client is rate limited");
 }
 
 }  // namespace stylecost

@@ -12,9 +12,10 @@ PACKAGES=(build-essential cmake ccache pkg-config libeigen3-dev libmujoco-dev
   )
 # The test suite also drives the web pages in headless Chromium (Selenium + ChromeDriver),
 # runs a sweep under a real one-node Slurm (slurm-wlm, munge; tests/sweep/slurm_test.sh) and
-# tests the Python module with pytest, checks the ANOVA against statsmodels; .ci/run fuzzes with clang-14 and libFuzzer (tools/fuzz/fuzz.sh).
+# tests the Python module with pytest, checks the ANOVA against statsmodels, runs the study
+# behind nginx (tools/deploy/); .ci/run fuzzes with clang-14 and libFuzzer (tools/fuzz/fuzz.sh).
 if [ "${1:-}" = "--tests" ]; then PACKAGES+=(chromium chromium-driver python3-selenium slurm-wlm munge
-  python3-pytest python3-statsmodels clang-14 libfuzzer-14-dev); fi
+  python3-pytest python3-statsmodels nginx clang-14 libfuzzer-14-dev); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
