@@ -26,7 +26,7 @@ add_executable(stylecost_tests
   learn/pretrain_test.cc
   learn/runner/experiment_config_test.cc learn/runner/experiment_test.cc
   learn/runner/job_pool_test.cc learn/runner/run_dir_test.cc
-  learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/runner/anova_test.cc learn/people/label_db_test.cc
+  learn/runner/sweep_test.cc learn/runner/study_stats_test.cc learn/runner/anova_test.cc learn/runner/simulated_crowd_test.cc learn/people/label_db_test.cc
   learn/people/human_study_test.cc learn/people/online_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc sim/robots_test.cc sim/convex_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc

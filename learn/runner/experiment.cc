@@ -27,7 +27,8 @@ StudyResult SimulateStudies(const ExperimentConfig& c, const RunScenes& scenes,
   }
   return RunStudies(styles, c.LearnedCosts(), tasks, *stimuli, c.evaluation.study1_participants,
                     c.evaluation.study2_participants, c.evaluation.participants,
-                    Fnv1a(c.seed, "studies"));
+                    Fnv1a(c.seed, "studies"), static_cast<int>(c.online.catch_trials.size()),
+                    c.online.exclude_after_failed);
 }
 
 RunSummary Run(const ExperimentConfig& c, const RunOptions& o) {

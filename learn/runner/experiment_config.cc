@@ -58,6 +58,7 @@ void ParticipantConfig::Visit(V& v) {
       });
   v("lapse", lapse, Rule::Probability());
   v("bias_sd", bias_sd, Rule::NonNegative());
+  v("random_fraction", random_fraction, Rule::Probability());
 }
 
 namespace {

@@ -50,6 +50,10 @@ struct ParticipantConfig {
   double beta_min = 1, beta_max = 8;  // rationality, log-uniform, per standard deviation of score
   double lapse = 0.05;                // probability of a random answer
   double bias_sd = 0.5;               // per-participant offset on the 7-point scale
+  // The crowd's careless participants (issue 28): this fraction answers everything at random
+  // (ratings, choices, rankings and the catch trials of online.catch_trials); participants who
+  // fail online.exclude_after_failed checks are excluded from the analysis, as people are.
+  double random_fraction = 0;
   template <class V>
   void Visit(V& v);  // beta: [min, max]
 };

@@ -134,12 +134,14 @@ json MotionMetrics(const ExperimentConfig& c, const RunResults& r, std::string* 
 }
 
 void WriteStudyRows(const StudyResult& s, RunDir* run) {
+  std::map<int, double> beta;
+  for (const auto& p : s.study1_participants) beta[p.id] = p.beta;
   std::string r1 =
       "participant,beta,task,instance,group_style,cost,motion_style,rated_style,rating\n";
   for (const RatingRow& r : s.ratings)
-    r1 += std::to_string(r.participant) + "," + Num(s.study1_participants[r.participant - 1].beta) +
-          "," + r.task + "," + r.instance + "," + r.group_style + "," + r.cost + "," +
-          r.motion_style + "," + r.rated_style + "," + std::to_string(r.rating) + "\n";
+    r1 += std::to_string(r.participant) + "," + Num(beta[r.participant]) + "," + r.task + "," +
+          r.instance + "," + r.group_style + "," + r.cost + "," + r.motion_style + "," +
+          r.rated_style + "," + std::to_string(r.rating) + "\n";
   run->Write("study1_ratings.csv", r1);
   std::string c1 = "participant,task,instance,style,chosen_cost\n";
   for (const ChoiceRow& r : s.choices)
@@ -155,14 +157,78 @@ void WriteStudyRows(const StudyResult& s, RunDir* run) {
   run->Write("study2_ranks.csv", r2);
 }
 
+// What the catch trials' exclusions did (issue 28): who was careless and who was excluded, and
+// the analysis with everyone beside the one of the included participants.
+json CrowdEffect(const ExperimentConfig& c, const StudyResult& s,
+                 const std::vector<std::string>& styles) {
+  json out = {
+      {"random_fraction", c.evaluation.participants.random_fraction},
+      {"catch_trials", c.online.catch_trials.size()},
+      {"exclusion_rule", "failed at least " + std::to_string(c.online.exclude_after_failed) +
+                             " of the catch trials"}};
+  for (int study : {1, 2}) {
+    int n = 0, careless = 0, excluded = 0, caught = 0;
+    for (const auto& p : study == 1 ? s.study1_participants : s.study2_participants) {
+      ++n;
+      careless += p.careless;
+      excluded += p.excluded;
+      caught += p.careless && p.excluded;
+    }
+    out["study" + std::to_string(study)] = {{"participants", n},
+                                            {"careless", careless},
+                                            {"excluded", excluded},
+                                            {"excluded_careless", caught},
+                                            {"excluded_attentive", excluded - caught}};
+  }
+  const StudyRows all{s.ratings, s.choices, s.ranks};
+  const StudyResult inc = Included(s);
+  const StudyRows kept{inc.ratings, inc.choices, inc.ranks};
+  json tests = json::array();
+  const json with = StudyTests(kept, styles, c.LearnedCosts()),
+             without = StudyTests(all, styles, c.LearnedCosts());
+  for (size_t i = 0; i < with["tests"].size() && i < without["tests"].size(); ++i) {
+    const json& a = with["tests"][i];
+    const json& b = without["tests"][i];
+    tests.push_back({{"study", a["study"]},
+                     {"measure", a["measure"]},
+                     {"style", a["style"]},
+                     {"cost", a["cost"]},
+                     {"p_holm_included", a["p_holm"]},
+                     {"p_holm_everyone", b["p_holm"]}});
+  }
+  out["tests"] = tests;
+  auto cost_f = [&](const StudyRows& rows) {
+    const json a = Study1Anova(rows, styles, c.costs);
+    if (!a.contains("effects")) return json();
+    for (const auto& e : a["effects"])
+      if (e["effect"] == "cost")
+        return json{{"F", e["F"]}, {"df", e["df"]}, {"df_error", e["df_error"]}, {"p", e["p"]}};
+    return json();
+  };
+  out["anova_cost"] = {{"included", cost_f(kept)}, {"everyone", cost_f(all)}};
+  return out;
+}
+
 json Participants(const StudyResult& s) {
   json part = json::array();
   for (const auto& p : s.study1_participants)
-    part.push_back(
-        {{"study", 1}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+    part.push_back({{"study", 1},
+                    {"id", p.id},
+                    {"beta", p.beta},
+                    {"lapse", p.lapse},
+                    {"bias", p.bias},
+                    {"careless", p.careless},
+                    {"checks_failed", p.checks_failed},
+                    {"excluded", p.excluded}});
   for (const auto& p : s.study2_participants)
-    part.push_back(
-        {{"study", 2}, {"id", p.id}, {"beta", p.beta}, {"lapse", p.lapse}, {"bias", p.bias}});
+    part.push_back({{"study", 2},
+                    {"id", p.id},
+                    {"beta", p.beta},
+                    {"lapse", p.lapse},
+                    {"bias", p.bias},
+                    {"careless", p.careless},
+                    {"checks_failed", p.checks_failed},
+                    {"excluded", p.excluded}});
   return part;
 }
 
@@ -270,11 +336,16 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   }
   metrics["motions"] = MotionMetrics(c, r, &csv);
   run->Write("motions.csv", csv);
-  WriteStudyRows(*r.study, run);
-  const StudyRows rows{r.study->ratings, r.study->choices, r.study->ranks};
+  // The analysis has the participants the catch trials did not exclude (all without checks).
+  const StudyResult included = Included(*r.study);
+  WriteStudyRows(included, run);
+  const StudyRows rows{included.ratings, included.choices, included.ranks};
   metrics.update(StudySummaries(rows, styles, c.costs), true);
-  metrics["study1"]["participants"] = r.study->study1_participants.size();
-  metrics["study2"]["participants"] = r.study->study2_participants.size();
+  int kept1 = 0, kept2 = 0;
+  for (const auto& p : r.study->study1_participants) kept1 += !p.excluded;
+  for (const auto& p : r.study->study2_participants) kept2 += !p.excluded;
+  metrics["study1"]["participants"] = kept1;
+  metrics["study2"]["participants"] = kept2;
   std::string group;
   for (const std::string& k : c.costs) group += (group.empty() ? "" : ", ") + k;
   metrics["study1"]["design"] =
@@ -291,6 +362,8 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   json stats = StudyTests(rows, styles, c.LearnedCosts());
   stats["anova_study1"] = Study1Anova(rows, styles, c.costs);
   stats["agreement_study1"] = RatingAgreement(rows, styles);
+  if (c.evaluation.participants.random_fraction > 0 || !c.online.catch_trials.empty())
+    stats["crowd"] = CrowdEffect(c, *r.study, styles);
   run->Write("stats.json", stats.dump(1) + "\n");
   WriteWeights(c, r, run);
   WritePlotData(scenes, r, run);

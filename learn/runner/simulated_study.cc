@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <set>
 
 #include "core/error.h"
 
@@ -43,6 +44,9 @@ std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uin
         std::exp(std::log(c.beta_min) + u(rng) * (std::log(c.beta_max) - std::log(c.beta_min)));
     p.lapse = c.lapse;
     p.bias = c.bias_sd * g(rng);
+    std::mt19937_64 crowd = Stream(seed, 3, i);  // its own stream: the others stay as they were
+    p.careless = c.random_fraction > 0 && u(crowd) < c.random_fraction;
+    if (p.careless) p.lapse = 1;
     out.push_back(p);
   }
   return out;
@@ -176,16 +180,47 @@ void Study2(const std::vector<std::string>& styles, const std::vector<std::strin
 StudyResult RunStudies(const std::vector<std::string>& styles,
                        const std::vector<std::string>& learned_costs,
                        const std::vector<std::string>& tasks, const std::vector<Stimulus>& stimuli,
-                       int n1, int n2, const ParticipantConfig& pc, uint64_t seed) {
+                       int n1, int n2, const ParticipantConfig& pc, uint64_t seed, int catch_trials,
+                       int exclude_after_failed) {
   StudyResult r;
   Stimuli st(stimuli, styles.size(), &r);
+  // The catch trials: two options each (same or not; robot 1 or 2), a lapse answers at random.
+  auto checks = [&](Participant* p, uint64_t study) {
+    std::mt19937_64 rng = Stream(seed, 3 + study, p->id);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int t = 0; t < catch_trials; ++t) p->checks_failed += u(rng) < 0.5 * p->lapse;
+    p->excluded = catch_trials > 0 && p->checks_failed >= exclude_after_failed;
+  };
   r.study1_participants = MakeParticipants(n1, pc, seed ^ 0x51);
-  for (const Participant& p : r.study1_participants)
+  for (Participant& p : r.study1_participants) {
     Study1(styles, learned_costs, tasks, &st, p, seed, &r);
+    checks(&p, 1);
+  }
   r.study2_participants = MakeParticipants(n2, pc, seed ^ 0x52);
-  for (const Participant& p : r.study2_participants)
+  for (Participant& p : r.study2_participants) {
     Study2(styles, learned_costs, tasks, &st, p, seed, &r);
+    checks(&p, 2);
+  }
   return r;
+}
+
+StudyResult Included(const StudyResult& r) {
+  StudyResult o = r;
+  std::set<int> out1, out2;
+  for (const Participant& p : r.study1_participants)
+    if (p.excluded) out1.insert(p.id);
+  for (const Participant& p : r.study2_participants)
+    if (p.excluded) out2.insert(p.id);
+  o.ratings.clear();
+  o.choices.clear();
+  o.ranks.clear();
+  for (const auto& x : r.ratings)
+    if (!out1.count(x.participant)) o.ratings.push_back(x);
+  for (const auto& x : r.choices)
+    if (!out1.count(x.participant)) o.choices.push_back(x);
+  for (const auto& x : r.ranks)
+    if (!out2.count(x.participant)) o.ranks.push_back(x);
+  return o;
 }
 
 }  // namespace stylecost

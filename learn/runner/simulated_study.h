@@ -34,6 +34,9 @@ struct Stimulus {
 struct Participant {
   int id = 0;
   double beta = 1, lapse = 0, bias = 0;
+  bool careless = false;  // answers at random (lapse 1): ParticipantConfig::random_fraction
+  int checks_failed = 0;  // of the catch trials (a lapse answers one of two at random)
+  bool excluded = false;  // checks_failed >= the exclusion rule's
 };
 std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uint64_t seed);
 
@@ -67,6 +70,11 @@ StudyResult RunStudies(const std::vector<std::string>& styles,
                        const std::vector<std::string>& learned_costs,
                        const std::vector<std::string>& tasks, const std::vector<Stimulus>& stimuli,
                        int study1_participants, int study2_participants,
-                       const ParticipantConfig& pc, uint64_t seed);
+                       const ParticipantConfig& pc, uint64_t seed, int catch_trials = 0,
+                       int exclude_after_failed = 2);
+
+// The rows of the participants not excluded (each study's own ids); the participant lists stay
+// whole (with their excluded flags).
+StudyResult Included(const StudyResult& r);
 
 }  // namespace stylecost

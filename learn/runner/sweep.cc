@@ -10,8 +10,8 @@
 #include "core/dir_lock.h"
 #include "core/error.h"
 #include "core/file_util.h"
-#include "core/names.h"
 #include "core/fnv.h"
+#include "core/names.h"
 #include "learn/runner/manifest.h"
 #include "tasks/yaml_util.h"
 

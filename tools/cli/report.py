@@ -296,6 +296,7 @@ def report(run, manifest, metrics, st, figures, data, human=None):
     parts.append(tests_table(st))
     parts += means_tables(metrics, styles)
     parts += report_analysis.anova_html(st, "simulated participants")
+    parts += report_analysis.sim_crowd_html(st.get("crowd"))
     if human:
         parts += human_section(human, styles)
     # Weights: every learned cost kind with readable weights (metrics KIND_weights).

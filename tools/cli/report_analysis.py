@@ -71,3 +71,29 @@ def crowd_html(crowd):
     return ["<h3>Crowd checks</h3><p>Excluded participants are left out of every analysis above "
             "(human/participants.csv says who and why; human/checks.csv, viewing.csv and "
             "retest.csv hold every check, page view and repeat).</p>" + _table(["", ""], rows)]
+
+
+def sim_crowd_html(crowd):
+    """stats.json's crowd part of a simulated run (learn/runner/report.cc CrowdEffect)."""
+    if not crowd:
+        return []
+    parts = ["<h3>Simulated crowd: what the exclusions did</h3><p>%.0f%% of the simulated "
+             "participants answered at random (ratings, choices, rankings and the %d catch trials); "
+             "participants who %s were excluded, as people are at export.</p>" % (
+                 100 * crowd["random_fraction"], crowd["catch_trials"], html.escape(crowd["exclusion_rule"]))]
+    rows = []
+    for st in ("study1", "study2"):
+        c = crowd[st]
+        rows.append([st.replace("study", "Study "), c["participants"], c["careless"], c["excluded"],
+                     c["excluded_careless"], c["excluded_attentive"]])
+    parts.append(_table(["", "participants", "careless", "excluded", "of them careless", "of them attentive"], rows))
+    a = crowd.get("anova_cost", {})
+    if a.get("included") and a.get("everyone"):
+        parts.append("<p>Cost type in the ANOVA: F(%d, %d) = %.2f with everyone, F(%d, %d) = %.2f with the "
+                     "included participants.</p>" % (
+                         a["everyone"]["df"], a["everyone"]["df_error"], a["everyone"]["F"],
+                         a["included"]["df"], a["included"]["df_error"], a["included"]["F"]))
+    rows = [[t["study"], t["measure"], t["style"], t["cost"], "%.3g" % t["p_holm_everyone"],
+             "%.3g" % t["p_holm_included"]] for t in crowd["tests"]]
+    parts.append(_table(["study", "measure", "style", "cost", "p (Holm), everyone", "p (Holm), included"], rows))
+    return parts

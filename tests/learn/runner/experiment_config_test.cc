@@ -37,7 +37,8 @@ TEST_CASE("experiment files: defaults and the shipped experiments load") {
   CHECK(c.tasks[0].train.size() == 3);  // the task file's own split
   CHECK(c.tasks[0].held_out == std::vector<std::string>{"held_out_table_to_person"});
   CHECK(c.output.dir == "out/runs/small");
-  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
+  for (const char* f :
+       {"quickstart", "paper", "paper_original", "custom_style", "human_labels", "crowd"}) {
     INFO(f);
     const std::string path = std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml";
     CHECK_NOTHROW(LoadExperiment(path));
@@ -169,7 +170,8 @@ TEST_CASE("experiment files: every planner and path option, 64-bit seeds, checke
 TEST_CASE("experiment files: the resolved configuration is itself an experiment file") {
   // ToJson lists every key once through the same Visit that reads them: reading it back gives
   // the same configuration (JSON is YAML).
-  for (const char* f : {"quickstart", "paper", "paper_original", "custom_style", "human_labels"}) {
+  for (const char* f :
+       {"quickstart", "paper", "paper_original", "custom_style", "human_labels", "crowd"}) {
     INFO(f);
     const ExperimentConfig c =
         LoadExperiment(std::string(STYLECOST_SOURCE_DIR) + "/experiments/" + f + ".yaml");
