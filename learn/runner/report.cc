@@ -211,24 +211,16 @@ json CrowdEffect(const ExperimentConfig& c, const StudyResult& s,
 
 json Participants(const StudyResult& s) {
   json part = json::array();
-  for (const auto& p : s.study1_participants)
-    part.push_back({{"study", 1},
-                    {"id", p.id},
-                    {"beta", p.beta},
-                    {"lapse", p.lapse},
-                    {"bias", p.bias},
-                    {"careless", p.careless},
-                    {"checks_failed", p.checks_failed},
-                    {"excluded", p.excluded}});
-  for (const auto& p : s.study2_participants)
-    part.push_back({{"study", 2},
-                    {"id", p.id},
-                    {"beta", p.beta},
-                    {"lapse", p.lapse},
-                    {"bias", p.bias},
-                    {"careless", p.careless},
-                    {"checks_failed", p.checks_failed},
-                    {"excluded", p.excluded}});
+  for (int study : {1, 2})
+    for (const auto& p : study == 1 ? s.study1_participants : s.study2_participants)
+      part.push_back({{"study", study},
+                      {"id", p.id},
+                      {"beta", p.beta},
+                      {"lapse", p.lapse},
+                      {"bias", p.bias},
+                      {"careless", p.careless},
+                      {"checks_failed", p.checks_failed},
+                      {"excluded", p.excluded}});
   return part;
 }
 
