@@ -25,6 +25,7 @@ StudyResult SimulateStudies(const ExperimentConfig& c, const RunScenes& scenes,
     for (size_t k = 0; k < styles.size(); ++k) st.score.push_back(StyleScoreOf(c, k, m.traits));
     stimuli->push_back(st);
   }
+  if (!c.SimulatedStudiesOff().empty()) return {};  // a style only people judge
   return RunStudies(styles, c.LearnedCosts(), tasks, *stimuli, c.evaluation.study1_participants,
                     c.evaluation.study2_participants, c.evaluation.participants,
                     Fnv1a(c.seed, "studies"), static_cast<int>(c.online.catch_trials.size()),

@@ -142,14 +142,17 @@ StyleConfig ReadStyle(const YamlReader& r, const YAML::Node& s, const std::strin
     ReadStyleRater(rr, n, key, &sc, &has_traits);
   });
   in.Finish();
-  if (!has_traits) {
-    if (!HasBuiltinRater(sc.name))
-      r.Fail(s, k + ".rater",
-             "style '" + sc.name +
-                 "' has no rater: the built-in simulated raters know happy, "
-                 "sad and hesitant; give rater.traits (weights of lift, pointing_up, peak_speed, "
-                 "pause_fraction, speed_peaks, jerk) for a new style");
+  if (!has_traits && HasBuiltinRater(sc.name)) {
     sc.traits = BuiltinTraitWeights(sc.name);
+  } else if (!has_traits && sc.rater.kind == RaterKind::kSimulated) {
+    r.Fail(s, k + ".rater",
+           "style '" + sc.name +
+               "' has no rater: the built-in simulated raters know happy, "
+               "sad and hesitant; give rater.traits (weights of lift, pointing_up, peak_speed, "
+               "pause_fraction, speed_peaks, jerk) for a new style, or let people or a program "
+               "label it (rater.kind human or external: no simulated studies then)");
+  } else if (!has_traits) {
+    sc.has_traits = false;  // people or a program judge it; the simulated studies are off
   }
   if (sc.rater.kind == RaterKind::kExternal && sc.rater.command.empty())
     r.Fail(s, k + ".rater.command", "an external rater needs a command");
@@ -289,7 +292,7 @@ json StylesJson(const std::vector<StyleConfig>& styles) {
   json j = json::array();
   for (const auto& s : styles) {
     json rater = WriteJson(s.rater);
-    rater["traits"] = TraitsJson(s.traits);
+    if (s.has_traits) rater["traits"] = TraitsJson(s.traits);
     j.push_back(
         {{"name", s.name}, {"labels", s.labels}, {"features", s.features}, {"rater", rater}});
   }
@@ -451,6 +454,17 @@ TrainConfig TrainConfigFor(const ExperimentConfig& c, size_t style, const std::s
   t.seed = Fnv1a(c.seed, "queries/" + key);
   t.model_seed = Fnv1a(c.seed, "nn/" + key);
   return t;
+}
+
+std::string ExperimentConfig::SimulatedStudiesOff() const {
+  std::string off;
+  for (const auto& s : styles)
+    if (!s.has_traits) off += (off.empty() ? "" : ", ") + s.name;
+  if (off.empty()) return "";
+  return "the simulated studies and held-out accuracies are off: no simulated-rater traits for " +
+         off +
+         " (people or an external program label it); stylecost study RUN_DIR serves the "
+         "human studies";
 }
 
 std::vector<std::string> ExperimentConfig::LearnedCosts() const {

@@ -34,7 +34,11 @@ struct StyleConfig {
   std::vector<std::string> features;  // featurized cost; default DefaultFeatures(name)
   RaterConfig rater;
   TraitWeights traits;  // what a simulated rater or participant sees (built-in for the paper's)
-  std::string where;    // "file:line"
+  // false: a style only people or an external program judge (no built-in rater, no traits given):
+  // it learns and plans, with no held-out accuracy and no simulated studies (the human studies,
+  // stylecost study, evaluate it).
+  bool has_traits = true;
+  std::string where;  // "file:line"
 };
 
 struct TaskConfig {
@@ -107,6 +111,8 @@ struct ExperimentConfig {
   int jobs = 0;              // parallel learning jobs; 0: one per core
 
   std::vector<std::string> LearnedCosts() const;  // costs without "ssd", as listed
+  // "" when the simulated studies can run, else why not (the styles without traits).
+  std::string SimulatedStudiesOff() const;
   std::string StrategyOf(const std::string& kind) const;
 };
 

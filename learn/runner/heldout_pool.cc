@@ -54,6 +54,7 @@ HeldOutPool BuildHeldOutPool(const ExperimentConfig& c, const RunScenes& scenes)
   }
   out.pairs.assign(c.styles.size(), {});
   for (size_t st = 0; st < c.styles.size(); ++st) {
+    if (!c.styles[st].has_traits) continue;  // nobody to label them noise-free
     for (const auto& [a, b] : pool) {
       const double sa = StyleScoreOf(c, st, traits[a]), sb = StyleScoreOf(c, st, traits[b]);
       if (std::abs(sa - sb) < 1e-9) continue;

@@ -106,7 +106,8 @@ json MotionMetrics(const ExperimentConfig& c, const RunResults& r, std::string* 
     json traits = json::object(), scores = json::object();
     for (size_t k = 0; k < TraitWeights::Names().size(); ++k)
       traits[TraitWeights::Names()[k]] = tv[k];
-    for (size_t k = 0; k < styles.size(); ++k) scores[styles[k]] = (*r.stimuli)[i].score[k];
+    for (size_t k = 0; k < styles.size(); ++k)  // no simulated rater's score without traits
+      scores[styles[k]] = c.styles[k].has_traits ? json((*r.stimuli)[i].score[k]) : json();
     out.push_back({{"task", m.task},
                    {"instance", m.instance},
                    {"style", m.style.empty() ? json(nullptr) : json(m.style)},
@@ -127,7 +128,8 @@ json MotionMetrics(const ExperimentConfig& c, const RunResults& r, std::string* 
            std::to_string(m.result.iterations) + "," + Num(m.result.check.min_clearance) + "," +
            (m.tracked.report.ok() ? "1" : "0") + "," + Num(m.tracked.report.max_joint_error);
     for (double v : tv) *pc += "," + Num(v);
-    for (const auto& s : styles) *pc += "," + Num(scores[s].get<double>());
+    for (const auto& s : styles)
+      *pc += "," + (scores[s].is_null() ? std::string() : Num(scores[s].get<double>()));
     *pc += "\n";
   }
   return out;
@@ -350,12 +352,17 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   metrics["standardization"] = {{"styles", styles}, {"mean", r.study->mean}, {"sd", r.study->sd}};
   metrics["plans"] = {{"total", r.summary->plans}, {"failed", r.summary->plans_failed}};
   metrics["warnings"] = r.summary->warnings;
+  if (const std::string off = c.SimulatedStudiesOff(); !off.empty())
+    metrics["simulated_studies"] = {{"off", true}, {"why", off}};
   run->Write("metrics.json", metrics.dump(1) + "\n");
   json stats = StudyTests(rows, styles, c.LearnedCosts());
   stats["anova_study1"] = Study1Anova(rows, styles, c.costs);
   stats["agreement_study1"] = RatingAgreement(rows, styles);
-  if (c.evaluation.participants.random_fraction > 0 || !c.online.catch_trials.empty())
+  if (const std::string off = c.SimulatedStudiesOff(); !off.empty()) {
+    stats = {{"simulated_studies", "off"}, {"why", off}, {"tests", json::array()}};
+  } else if (c.evaluation.participants.random_fraction > 0 || !c.online.catch_trials.empty()) {
     stats["crowd"] = CrowdEffect(c, *r.study, styles);
+  }
   run->Write("stats.json", stats.dump(1) + "\n");
   WriteWeights(c, r, run);
   WritePlotData(scenes, r, run);

@@ -179,7 +179,8 @@ def plots(run, metrics, data, styles, learned, manifest=None):
         save_fig(run, fig, rel)
         out.append(("End-effector speed profiles of the %s motions (MuJoCo-tracked)." % s, rel))
     # Study results (Fig. 4 and 6 analogues).
-    out += study_plots(run, metrics, styles, learned, "plots/", "simulated participants")
+    if not metrics.get("simulated_studies", {}).get("off"):
+        out += study_plots(run, metrics, styles, learned, "plots/", "simulated participants")
     # Learning curves.
     fig, ax = plt.subplots(figsize=(5.2, 3.4))
     for s in styles:
@@ -291,12 +292,15 @@ def report(run, manifest, metrics, st, figures, data, human=None):
                      cfg["evaluation"]["participants"]["beta"][0], cfg["evaluation"]["participants"]["beta"][1],
                      cfg["evaluation"]["participants"]["lapse"]))
     # Headline: learned vs SSD.
-    parts.append("<h2>Does the learned cost beat SSD?</h2><p>%s; %s.</p>" % (
-        "One-sided tests per style and cost type, simulated participants", html.escape(st["correction"])))
-    parts.append(tests_table(st))
-    parts += means_tables(metrics, styles)
-    parts += report_analysis.anova_html(st, "simulated participants")
-    parts += report_analysis.sim_crowd_html(st.get("crowd"))
+    if st.get("simulated_studies") == "off":
+        parts.append("<h2>Does the learned cost beat SSD?</h2><p>Not simulated: %s.</p>" % html.escape(st["why"]))
+    else:
+        parts.append("<h2>Does the learned cost beat SSD?</h2><p>%s; %s.</p>" % (
+            "One-sided tests per style and cost type, simulated participants", html.escape(st["correction"])))
+        parts.append(tests_table(st))
+        parts += means_tables(metrics, styles)
+        parts += report_analysis.anova_html(st, "simulated participants")
+        parts += report_analysis.sim_crowd_html(st.get("crowd"))
     if human:
         parts += human_section(human, styles)
     # Weights: every learned cost kind with readable weights (metrics KIND_weights).

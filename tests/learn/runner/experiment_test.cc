@@ -193,3 +193,43 @@ TEST_CASE("stylecost run: a bad experiment file exits 2 with its message and wri
   CHECK(std::system(check.c_str()) == 0);
   CHECK_FALSE(fs::exists(d / "run"));
 }
+
+TEST_CASE(
+    "a style only an external program judges learns and plans with the simulated studies off") {
+  const fs::path d = test::TempDir("stylecost_experiment_no_traits");
+  // A labeler of its own (no simulated-rater traits): prefers the first motion of each pair.
+  const std::string rater = test::WriteText(d, "proud.sh", R"(#!/bin/sh
+while IFS= read -r line; do
+  id=$(printf '%s' "$line" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+  echo "{\"id\": $id, \"choice\": \"A\"}"
+done
+)");
+  std::string cfg = Replace(kSmall, "name: sad\n    labels: 8",
+                            "name: proud\n    labels: 8\n    features: [height]\n    rater: {kind: "
+                            "external, command: \"sh " +
+                                rater + "\"}");
+  cfg = Replace(cfg, "[featurized, neural, ssd]", "[featurized, ssd]");
+  cfg = Replace(cfg, "  plots: false\n  report: false", "  plots: true\n  report: true");
+  // A simulated rater still needs traits.
+  CHECK_THAT(
+      ConfigError(Replace(cfg, "kind: external, command: \"sh " + rater + "\"", "kind: simulated")),
+      Catch::Contains("style 'proud' has no rater"));
+  const std::string yaml = test::WriteText(d, "proud.yaml", cfg);
+  const std::string run = std::string(test::StylecostBinary()) + " run " + yaml + " -q -o " +
+                          (d / "run").string() + " > " + (d / "log.txt").string() + " 2>&1";
+  const int rc = std::system(run.c_str());
+  INFO(ReadFile((d / "log.txt").string()));
+  REQUIRE(WEXITSTATUS(rc) == 0);
+  const nlohmann::json m = ReadJsonFile((d / "run/metrics.json").string(), "metrics");
+  CHECK(m["simulated_studies"]["off"] == true);
+  CHECK_THAT(m["simulated_studies"]["why"].get<std::string>(), Catch::Contains("proud"));
+  CHECK(m["learning"][0]["heldout_accuracy"].is_null());  // nobody labels held-out pairs
+  CHECK(m["plans"]["failed"] == 0);
+  const nlohmann::json st = ReadJsonFile((d / "run/stats.json").string(), "stats");
+  CHECK(st["simulated_studies"] == "off");
+  CHECK(fs::exists(d / "run/costs/proud_featurized.cost.json"));
+  CHECK_THAT(Slurp(d / "run/report.html"), Catch::Contains("Not simulated"));
+  // The resolved configuration reads back the same (no traits invented for it).
+  const nlohmann::json man = ReadJsonFile((d / "run/manifest.json").string(), "manifest");
+  CHECK_FALSE(man["config"]["styles"][0]["rater"].contains("traits"));
+}
