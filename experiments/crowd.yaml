@@ -1,8 +1,9 @@
 # The paper's studies as a crowd runs them online (issue 28): experiments/paper.yaml's design with
 # the online section a Prolific study would use, and a simulated crowd in which a fifth of the
-# participants answer at random. The catch trials catch most of them; report.html's "Simulated
-# crowd" section shows what the exclusions did (the tests and the ANOVA with everyone and with the
-# included participants). Serve the same pages to people with
+# participants answer at random and a twentieth answer attentively but miss the checks'
+# instructions. The catch trials catch about half of the former (and some of the latter);
+# report.html's "Simulated crowd" section shows what the exclusions did (the tests and the ANOVA
+# with everyone and with the included participants). Serve the same pages to people with
 #   stylecost run experiments/crowd.yaml --video study
 #   stylecost study out/runs/crowd --public-url https://YOUR.HOST   (tools/deploy/ for the proxy)
 name: crowd
@@ -33,7 +34,7 @@ evaluation:
   heldout_pairs: 60
   study1_participants: 75      # 60 after the exclusions, as the paper had
   study2_participants: 38
-  participants: {beta: [1, 8], lapse: 0.05, bias_sd: 0.5, random_fraction: 0.2}
+  participants: {beta: [1, 8], lapse: 0.05, bias_sd: 0.5, random_fraction: 0.2, check_fail_fraction: 0.05}
 online:
   platform: prolific
   completion_code: REPLACE-ME   # Prolific: Study > Completion paths

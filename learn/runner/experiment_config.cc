@@ -59,6 +59,7 @@ void ParticipantConfig::Visit(V& v) {
   v("lapse", lapse, Rule::Probability());
   v("bias_sd", bias_sd, Rule::NonNegative());
   v("random_fraction", random_fraction, Rule::Probability());
+  v("check_fail_fraction", check_fail_fraction, Rule::Probability());
 }
 
 namespace {

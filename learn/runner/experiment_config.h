@@ -58,6 +58,9 @@ struct ParticipantConfig {
   // (ratings, choices, rankings and the catch trials of online.catch_trials); participants who
   // fail online.exclude_after_failed checks are excluded from the analysis, as people are.
   double random_fraction = 0;
+  // And this fraction answers the pages attentively but misses the checks' instructions (each
+  // catch trial failed with 1/2): the cost of the exclusion rule, attentive people excluded.
+  double check_fail_fraction = 0;
   template <class V>
   void Visit(V& v);  // beta: [min, max]
 };

@@ -221,6 +221,7 @@ json Participants(const StudyResult& s) {
                       {"lapse", p.lapse},
                       {"bias", p.bias},
                       {"careless", p.careless},
+                      {"misses_checks", p.misses_checks},
                       {"checks_failed", p.checks_failed},
                       {"excluded", p.excluded}});
   return part;

@@ -47,6 +47,7 @@ std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uin
     std::mt19937_64 crowd = Stream(seed, 3, i);  // its own stream: the others stay as they were
     p.careless = c.random_fraction > 0 && u(crowd) < c.random_fraction;
     if (p.careless) p.lapse = 1;
+    p.misses_checks = !p.careless && c.check_fail_fraction > 0 && u(crowd) < c.check_fail_fraction;
     out.push_back(p);
   }
   return out;
@@ -188,7 +189,8 @@ StudyResult RunStudies(const std::vector<std::string>& styles,
   auto checks = [&](Participant* p, uint64_t study) {
     std::mt19937_64 rng = Stream(seed, 3 + study, p->id);
     std::uniform_real_distribution<double> u(0, 1);
-    for (int t = 0; t < catch_trials; ++t) p->checks_failed += u(rng) < 0.5 * p->lapse;
+    const double fail = 0.5 * (p->misses_checks ? 1.0 : p->lapse);
+    for (int t = 0; t < catch_trials; ++t) p->checks_failed += u(rng) < fail;
     p->excluded = catch_trials > 0 && p->checks_failed >= exclude_after_failed;
   };
   r.study1_participants = MakeParticipants(n1, pc, seed ^ 0x51);

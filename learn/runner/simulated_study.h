@@ -34,9 +34,10 @@ struct Stimulus {
 struct Participant {
   int id = 0;
   double beta = 1, lapse = 0, bias = 0;
-  bool careless = false;  // answers at random (lapse 1): ParticipantConfig::random_fraction
-  int checks_failed = 0;  // of the catch trials (a lapse answers one of two at random)
-  bool excluded = false;  // checks_failed >= the exclusion rule's
+  bool careless = false;       // answers at random (lapse 1): ParticipantConfig::random_fraction
+  bool misses_checks = false;  // attentive, but fails each catch trial with 1/2
+  int checks_failed = 0;       // of the catch trials (a lapse answers one of two at random)
+  bool excluded = false;       // checks_failed >= the exclusion rule's
 };
 std::vector<Participant> MakeParticipants(int n, const ParticipantConfig& c, uint64_t seed);
 

@@ -78,9 +78,12 @@ def sim_crowd_html(crowd):
     if not crowd:
         return []
     parts = ["<h3>Simulated crowd: what the exclusions did</h3><p>%.0f%% of the simulated "
-             "participants answered at random (ratings, choices, rankings and the %d catch trials); "
-             "participants who %s were excluded, as people are at export.</p>" % (
-                 100 * crowd["random_fraction"], crowd["catch_trials"], html.escape(crowd["exclusion_rule"]))]
+             "participants answered at random (ratings, choices, rankings and the %d catch trials), "
+             "%.0f%% answered attentively but missed the checks' instructions; participants who %s "
+             "were excluded, as people are at export. (Skipping the clips is not simulated: the "
+             "pages refuse an answer before every clip has played.)</p>" % (
+                 100 * crowd["random_fraction"], crowd["catch_trials"],
+                 100 * crowd.get("check_fail_fraction", 0), html.escape(crowd["exclusion_rule"]))]
     rows = []
     for st in ("study1", "study2"):
         c = crowd[st]

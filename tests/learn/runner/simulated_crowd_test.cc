@@ -53,6 +53,21 @@ TEST_CASE("simulated crowd: careless participants fail the catch trials and are 
   for (const auto& c : kept.choices)
     for (const auto& p : r.study1_participants)
       if (p.id == c.participant) CHECK_FALSE(p.excluded);
+  // Attentive participants who miss the checks' instructions: excluded as often as the
+  // careless (the rule's cost), their answers as good as anyone's.
+  ParticipantConfig miss;
+  miss.check_fail_fraction = 0.5;
+  const StudyResult m =
+      RunStudies({"happy"}, {"featurized"}, {"carry"}, Stimuli(), 400, 10, miss, 7, 4, 2);
+  int missing = 0, missing_out = 0;
+  for (const auto& p : m.study1_participants) {
+    CHECK_FALSE(p.careless);
+    missing += p.misses_checks;
+    missing_out += p.misses_checks && p.excluded;
+  }
+  CHECK(missing > 160);
+  CHECK(missing_out > 0.55 * missing);
+  CHECK(missing_out < 0.82 * missing);
 }
 
 TEST_CASE("simulated crowd: without careless participants or checks the studies are unchanged") {
