@@ -182,6 +182,8 @@ LabelDb::LabelDb(const std::string& path) : path_(path) {
             "ALTER TABLE study_answers ADD COLUMN passed INTEGER;"
             "CREATE TABLE page_views(participant TEXT NOT NULL REFERENCES participants(id), page "
             "INTEGER NOT NULL, served REAL NOT NULL, PRIMARY KEY(participant, page));"
+            "CREATE TABLE labelers(name TEXT PRIMARY KEY, code TEXT NOT NULL, finished TEXT NOT "
+            "NULL);"
             "CREATE TABLE study_events(seq INTEGER PRIMARY KEY AUTOINCREMENT, participant TEXT NOT "
             "NULL REFERENCES participants(id), time TEXT NOT NULL, kind TEXT NOT NULL, detail TEXT "
             "NOT NULL);"
@@ -368,6 +370,17 @@ int LabelDb::AnsweredBy(const std::string& labeler) {
   Stmt s(db_, path_, "SELECT COUNT(*) FROM answers WHERE labeler = ? AND undone IS NULL");
   s.Bind(1, labeler);
   return s.Step() ? s.Int(0) : 0;
+}
+
+std::string LabelDb::LabelerCode(const std::string& labeler, const std::string& code) {
+  std::lock_guard<std::mutex> l(mu_);
+  if (!code.empty()) {
+    Stmt i(db_, path_, "INSERT OR IGNORE INTO labelers(name, code, finished) VALUES(?, ?, ?)");
+    i.Bind(1, labeler).Bind(2, code).Bind(3, IsoNow()).Run();
+  }
+  Stmt s(db_, path_, "SELECT code FROM labelers WHERE name = ?");
+  s.Bind(1, labeler);
+  return s.Step() ? s.Text(0) : "";
 }
 
 LabelProgress LabelDb::Progress() {

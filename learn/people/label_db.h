@@ -82,6 +82,9 @@ class LabelDb {
   UndoStatus UndoLast(const std::string& labeler, std::string* query = nullptr);
   bool CanUndo(const std::string& labeler);
   int AnsweredBy(const std::string& labeler);
+  // A crowd labeler's completion code (online.labels_per_person): the stored one, or `code`
+  // stored now (the first call wins); "" for `code` "" and none stored.
+  std::string LabelerCode(const std::string& labeler, const std::string& code = "");
   LabelProgress Progress();
   bool IsQueryVideo(const std::string& rel);
 

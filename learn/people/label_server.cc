@@ -213,16 +213,30 @@ json WebServer::Impl::LabelState(const std::string& labeler) {
   const LabelProgress p = db->Progress();
   json per = json::object();
   for (const auto& [s, v] : p.per_style) per[s] = {{"answered", v.first}, {"budget", v.second}};
-  const auto q = db->Next(labeler, o.lease_s);
-  return {{"query", q ? QueryJson(*q) : json(nullptr)},
-          {"progress",
-           {{"answered", p.answered},
-            {"budget", p.budget},
-            {"mine", db->AnsweredBy(labeler)},
-            {"per_style", per}}},
-          {"can_undo", db->CanUndo(labeler)},
-          {"preparing", p.preparing > 0},
-          {"done", p.jobs > 0 && p.done == p.jobs}};
+  // A crowd labeler's quota (online.labels_per_person): the code once it is reached (after the
+  // answer that reached it was committed), and no more queries.
+  const int mine = db->AnsweredBy(labeler);
+  const int quota = o.online.labels_per_person;
+  std::string code = quota > 0 ? db->LabelerCode(labeler) : "";
+  if (quota > 0 && code.empty() && mine >= quota)
+    code = db->LabelerCode(
+        labeler, o.online.completion_code.empty() ? RandomHex(4) : o.online.completion_code);
+  const auto q = code.empty() ? db->Next(labeler, o.lease_s) : std::nullopt;
+  json s = {{"query", q ? QueryJson(*q) : json(nullptr)},
+            {"progress",
+             {{"answered", p.answered},
+              {"budget", p.budget},
+              {"mine", mine},
+              {"quota", quota > 0 ? json(quota) : json(nullptr)},
+              {"per_style", per}}},
+            {"can_undo", code.empty() && db->CanUndo(labeler)},
+            {"preparing", p.preparing > 0},
+            {"done", p.jobs > 0 && p.done == p.jobs},
+            {"code", code.empty() ? json(nullptr) : json(code)},
+            {"redirect", nullptr}};
+  if (!code.empty() && !o.online.completion_url.empty())
+    s["redirect"] = ExitUrl(o.online.completion_url, code, json::object());
+  return s;
 }
 
 void WebServer::Impl::Routes() {
@@ -452,6 +466,8 @@ void WebServer::Impl::LabelRoutes() {
       if (!ParseBody(req, res, &b)) return;
       std::string who;
       if (!BodyLabeler(b, res, &who)) return;
+      if (o.online.labels_per_person > 0 && !db->LabelerCode(who).empty())
+        return Error(res, 409, who + " has finished (the completion code is issued): no undo");
       std::string q;
       switch (db->UndoLast(who, &q)) {
         case UndoStatus::kOk: {

@@ -59,8 +59,11 @@ struct OnlineStudyConfig {
   bool screen_out = true;        // end the study with the screen-out code once excluded
   int repeats = 0;               // Study 1 pages shown again at the end (test-retest)
   int min_plays = 1;             // each clip plays this often before answers are accepted
-  int seconds_per_clip = 0;      // > 0: the page must be open this long per play (default: the
-                                 // motion's duration, less 0.5 s for the browser's start-up)
+  // The labeling page (stylecost label): a crowd labeler is done after this many answers and
+  // gets the completion code and URL (0: no quota, no code; they label until the run is done).
+  int labels_per_person = 0;
+  int seconds_per_clip = 0;  // > 0: the page must be open this long per play (default: the
+                             // motion's duration, less 0.5 s for the browser's start-up)
 
   // The scalar fields (the lists are read by learn/runner/online_config.cc).
   template <class V>
@@ -79,6 +82,7 @@ struct OnlineStudyConfig {
     v("repeats", repeats, Rule::AtLeast(0));
     v("min_plays", min_plays, Rule::AtLeast(0));
     v("seconds_per_clip", seconds_per_clip, Rule::AtLeast(0));
+    v("labels_per_person", labels_per_person, Rule::AtLeast(0));
   }
 };
 

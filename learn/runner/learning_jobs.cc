@@ -191,7 +191,9 @@ LearnedCosts LearnStyleCosts(const ExperimentConfig& c, const RunOptions& o,
         }
     }
     run->Wrote("people.sqlite");
-    out.label_url = server->Start(o.server, run->dir());
+    ServerOptions so = o.server;
+    so.online = c.online;  // a crowd labeler's quota and completion code
+    out.label_url = server->Start(so, run->dir());
     // Always printed (also with --quiet): a person has to open it.
     const std::string m = "labeling page: " + out.label_url + "\n";
     if (::write(2, m.data(), m.size()) < 0) {

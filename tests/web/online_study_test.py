@@ -67,6 +67,44 @@ repeats: 1
     return path
 
 
+def labeling_quota(args, port):
+    """Crowd labelers (online.labels_per_person 4, two batches of 4): each gets the completion
+    code after their 4th committed answer, no more queries and no undo; the run completes."""
+    src = open(web_test.EXPERIMENT).read().replace("labels: 12", "labels: 8").replace("video: fast", "video: off")
+    src += ("online:\n  platform: prolific\n  completion_code: LCODE1\n  labels_per_person: 4\n"
+            "  completion_url: http://127.0.0.1:%d/prolific/complete?cc={code}\n" % port)
+    cfg = os.path.join(args.work, "crowd_labels.yaml")
+    open(cfg, "w").write(src)
+    run = os.path.join(args.work, "crowd_labels")
+    shutil.rmtree(run, ignore_errors=True)
+    srv = Label([args.stylecost, "label", cfg, "-o", run, "--port", "0", "-j", "1", "--fresh",
+                 "--undo-window", "0.2"], "labeling page: ")
+    atexit.register(srv.kill)
+
+    def state(who):
+        st, body = web_test.get(srv.api("/api/label/next?labeler=" + who))
+        check(st == 200, "next: %d %s" % (st, body))
+        return json.loads(body)
+    for who in ("pidA", "pidB"):
+        for k in range(4):
+            deadline = time.time() + 120
+            s = state(who)
+            while s["query"] is None and time.time() < deadline:
+                time.sleep(0.3)
+                s = state(who)
+            check(s["query"] is not None and s["code"] is None, "%s query %d: %s" % (who, k, s))
+            st, r = web_test.post(srv.api("/api/label/answer"), {"labeler": who, "query": s["query"]["id"], "choice": "A"})
+            check(st == 200, "answer: %d %s" % (st, r))
+        check(r["code"] == "LCODE1" and r["query"] is None and "cc=LCODE1" in r["redirect"], "%s done: %s" % (who, r))
+        st, r = web_test.post(srv.api("/api/label/undo"), {"labeler": who})
+        check(st == 409 and "finished" in r["error"], "undo after the code: %d %s" % (st, r))
+    srv.wait(180)
+    with db(run) as c:
+        rows = dict(c.execute("SELECT name, code FROM labelers").fetchall())
+        per = dict(c.execute("SELECT labeler, COUNT(*) FROM answers WHERE undone IS NULL GROUP BY labeler").fetchall())
+    check(rows == {"pidA": "LCODE1", "pidB": "LCODE1"} and per == {"pidA": 4, "pidB": 4}, "labelers %s %s" % (rows, per))
+
+
 def wait_page(d, k, n):
     WebDriverWait(d, 30).until(lambda d: d.find_elements(By.ID, "next") and
                                d.find_element(By.ID, "progress").text == "page %d of %d" % (k + 1, n))
@@ -207,6 +245,7 @@ def main():
           "viewing rows: %s" % mine)
     retest = list(csv.DictReader(open(os.path.join(run, "human", "retest.csv"))))
     check(len(retest) == 1, "retest rows: %s" % retest)
+    labeling_quota(args, port)
     platform.shutdown()
     print("online study: ok")
 
