@@ -195,12 +195,13 @@ std::string CheckPageAnswer(const StudyDesign& d, const json& page, const json& 
       if (!r.is_object() || r.size() != d.styles.size())
         return w + ": expected a rating of each of " + std::to_string(d.styles.size()) + " styles";
       for (const std::string& s : d.styles)
-        if (!r.contains(s) || !r[s].is_number_integer() || r[s].get<int>() < 1 ||
-            r[s].get<int>() > 7)
+        if (!r.contains(s) || !r[s].is_number_integer() || r[s].get<long long>() < 1 ||
+            r[s].get<long long>() > 7)  // long long: 2^32 + 4 is not 4
           return w + "." + s + ": expected an integer 1..7";
     }
-    if (!a.contains("choice") || !a["choice"].is_number_integer() || a["choice"].get<int>() < 0 ||
-        a["choice"].get<int>() >= static_cast<int>(n))
+    if (!a.contains("choice") || !a["choice"].is_number_integer() ||
+        a["choice"].get<long long>() < 0 ||
+        a["choice"].get<long long>() >= static_cast<long long>(n))
       return "answer.choice: expected a motion index 0.." + std::to_string(n - 1);
     return "";
   }
@@ -215,8 +216,8 @@ std::string CheckPageAnswer(const StudyDesign& d, const json& page, const json& 
       return w + ": expected " + std::to_string(n) + " motion indices";
     std::vector<int> seen(n, 0);
     for (const auto& v : a["ranks"][s]) {
-      if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() >= static_cast<int>(n) ||
-          seen[v.get<int>()]++)
+      if (!v.is_number_integer() || v.get<long long>() < 0 ||
+          v.get<long long>() >= static_cast<long long>(n) || seen[v.get<int>()]++)
         return w + ": expected each motion index 0.." + std::to_string(n - 1) + " once";
     }
   }

@@ -207,8 +207,8 @@ std::string CheckCatchAnswer(const json& page, const json& a, bool* passed) {
     return "";
   }
   const int n = static_cast<int>(page["motions"].size());
-  if (!a.contains("choice") || !a["choice"].is_number_integer() || a["choice"].get<int>() < 0 ||
-      a["choice"].get<int>() >= n)
+  if (!a.contains("choice") || !a["choice"].is_number_integer() ||
+      a["choice"].get<long long>() < 0 || a["choice"].get<long long>() >= n)
     return "answer.choice: expected a motion index 0.." + std::to_string(n - 1);
   *passed = a["choice"].get<int>() == page["choose"].get<int>();
   return "";

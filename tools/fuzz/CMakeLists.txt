@@ -2,7 +2,7 @@
 # tools/fuzz/fuzz.sh configures build-fuzz/. Every library is then built with
 # -fsanitize=fuzzer-no-link,address (coverage and AddressSanitizer), the harnesses with
 # -fsanitize=fuzzer,address.
-set(_fuzz_targets task=1 experiment=2 trajectory=3 cost=4 mjcf=5 label_log=6 http=7 sweep=8)
+set(_fuzz_targets task=1 experiment=2 trajectory=3 cost=4 mjcf=5 label_log=6 http=7 sweep=8 study=9)
 add_custom_target(fuzz_all)
 foreach(_t ${_fuzz_targets})
   string(REPLACE "=" ";" _kv ${_t})

@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 case "$AMOUNT" in ''|*[!0-9]*) echo "tools/fuzz/fuzz.sh: --$MODE: expected a positive integer, got '$AMOUNT'" >&2; exit 2 ;; esac
-ALL=(task experiment trajectory cost mjcf label_log http sweep)
+ALL=(task experiment trajectory cost mjcf label_log http sweep study)
 if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=("${ALL[@]}"); fi
 for t in "${TARGETS[@]}"; do
   case " ${ALL[*]} " in *" $t "*) ;; *) echo "tools/fuzz/fuzz.sh: unknown target $t (expected: ${ALL[*]})" >&2; exit 2 ;; esac

@@ -1,13 +1,16 @@
 // libFuzzer harnesses, one per input format (tools/fuzz/README.md). Built by tools/fuzz/fuzz.sh
 // with clang and -fsanitize=fuzzer,address; STYLECOST_FUZZ_TARGET selects the format:
 //   1 task YAML, 2 experiment YAML, 3 trajectory JSON, 4 cost JSON, 5 MJCF scene, 6 label log,
-//   7 HTTP request to the labeling server, 8 sweep YAML.
+//   7 HTTP request to the labeling server, 8 sweep YAML, 9 study requests (JSON lines, each
+//   {"op": start | state | comprehension | answer | config | dashboard, "body": {...}}, applied in
+//   order to the study API of a small design with every online check configured).
 // The input is written to a file (the loaders take paths, as the program does) and loaded. What
 // counts as a defect (abort, so that libFuzzer keeps the input):
 //   - any exception other than InputError: the program would exit 3 ("internal error") on
 //     input that is just bad;
 //   - an InputError whose message does not name the file, or quotes more than ~1 KB of it;
 //   - for HTTP: a 5xx response, or no response within 5 s;
+//   - for the study API: any exception, a 5xx status, or a reply without "error" on a 4xx;
 //   - crashes, leaks and hangs are libFuzzer's and AddressSanitizer's own findings.
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -30,6 +33,7 @@
 #include "core/error.h"
 #include "core/trajectory_io.h"
 #include "learn/people/label_server.h"
+#include "learn/people/study_api.h"
 #include "learn/runner/experiment_config.h"
 #include "learn/runner/sweep.h"
 #include "learn/style_cost.h"
@@ -204,6 +208,87 @@ void SendRequest(const uint8_t* data, size_t size) {
 }
 #endif
 
+#if STYLECOST_FUZZ_TARGET == 9
+// A small design (2 tasks x 2 instances, 2 styles, featurized and neural) and a study API with
+// every online check, on one database for the whole run.
+StudyApi& TheStudy() {
+  static StudyApi* api = [] {
+    static StudyDesign d;
+    d.seed = 3;
+    d.clip_seconds = 0;  // no viewing time to wait for
+    d.styles = {"happy", "sad"};
+    d.learned_costs = {"featurized", "neural"};
+    d.tasks = {"carry", "place"};
+    for (const std::string t : {"carry", "place"})
+      for (const std::string i : {"i1", "i2"}) {
+        d.motions.push_back({t, i, "", "ssd", "v/" + t + i + "ssd.mp4"});
+        for (const auto& s : d.styles)
+          for (const auto& c : d.learned_costs)
+            d.motions.push_back({t, i, s, c, "v/" + t + i + s + c + ".mp4"});
+      }
+    for (const auto& m : d.motions) d.videos.insert(m.video);
+    OnlineStudyConfig c;
+    c.platform = "prolific";
+    c.completion_code = "C";
+    c.screenout_code = "S";
+    c.comprehension = {{"q", {"a", "b"}, 1}};
+    c.catch_trials = {CatchTrial{"identical", "", "ssd", 2},
+                      CatchTrial{"instructed", "sad", "neural", 1}};
+    c.repeats = 1;
+    ApplyPlatformPreset(&c, false);
+    fs::create_directories(Dir() + "/study");
+    static LabelDb db(Dir() + "/study/people.sqlite");
+    return new StudyApi(d, c, &db);
+  }();
+  return *api;
+}
+
+void StudyRequests(const uint8_t* data, size_t size) {
+  std::string text(reinterpret_cast<const char*>(data), size);
+  static std::string last;  // see "@P@" below
+  size_t start = 0;
+  while (start < text.size()) {
+    const size_t end = std::min(text.find('\n', start), text.size());
+    std::string line = text.substr(start, end - start);
+    start = end + 1;
+    // "@P@" is the participant the last start made (ids are random: the fuzzer cannot know them).
+    for (size_t at; !last.empty() && (at = line.find("@P@")) != std::string::npos;)
+      line.replace(at, 3, last);
+    const nlohmann::json r = nlohmann::json::parse(line, nullptr, false);
+    if (r.is_discarded() || !r.is_object()) continue;
+    const std::string op = r.value("op", "");
+    const nlohmann::json body = r.contains("body") ? r["body"] : nlohmann::json::object();
+    ApiReply a;
+    try {
+      StudyApi& api = TheStudy();
+      if (op == "start")
+        a = api.Start(body);
+      else if (op == "comprehension")
+        a = api.Comprehension(body);
+      else if (op == "answer")
+        a = api.Answer(body);
+      else if (op == "config")
+        a = api.Config(body.value("s", 1) == 2 ? 2 : 1);
+      else if (op == "dashboard")
+        a = api.Dashboard();
+      else if (op == "state")
+        a = api.State(body.contains("participant") && body["participant"].is_string()
+                          ? body["participant"].get<std::string>()
+                          : "");
+      else
+        continue;
+    } catch (const std::exception& e) {
+      Defect("the study API threw", std::string(e.what()) + " on " + line.substr(0, 200));
+    }
+    if (a.status >= 500) Defect("a 5xx from the study API", line.substr(0, 200));
+    if (a.status == 200 && a.body.contains("participant") && a.body["participant"].is_string())
+      last = a.body["participant"].get<std::string>();
+    if (a.status >= 400 && !(a.body.contains("error") && a.body["error"].is_string()))
+      Defect("a 4xx from the study API without an error message", line.substr(0, 200));
+  }
+}
+#endif
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -241,6 +326,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 #elif STYLECOST_FUZZ_TARGET == 8
   const std::string p = WriteInput("input_sweep.yaml", data, size);
   Check(p, [&] { LoadSweep(p); });
+#elif STYLECOST_FUZZ_TARGET == 9
+  StudyRequests(data, size);
 #endif
   return 0;
 }

@@ -107,6 +107,13 @@ TEST_CASE("study answers: malformed answers are refused with the field that is w
   bad = good;
   bad["choice"] = 3;
   CHECK(CheckPageAnswer(d, p1, bad) == "answer.choice: expected a motion index 0..2");
+  // Integers beyond int that would wrap to a valid value (2^32 + 2 -> 2, 2^32 + 4 -> 4).
+  bad = good;
+  bad["choice"] = 4294967298LL;
+  CHECK(CheckPageAnswer(d, p1, bad) == "answer.choice: expected a motion index 0..2");
+  bad = good;
+  bad["ratings"][0]["happy"] = 4294967300LL;
+  CHECK(CheckPageAnswer(d, p1, bad) == "answer.ratings[0].happy: expected an integer 1..7");
   bad = good;
   bad["free"] = {"x"};
   CHECK(CheckPageAnswer(d, p1, bad) == "answer.free: expected 3 texts");
