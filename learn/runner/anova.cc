@@ -63,16 +63,25 @@ double Simpson(const F& f, double a, double b, int n) {
   return s * h / 3;
 }
 
-// P(range of k standard normals > w) = 1 - k int phi(z) (Phi(z) - Phi(z - w))^(k-1) dz.
+// P(range of k standard normals > w), without cancellation in the tail: with x the smallest,
+// Q(x) = 1 - Phi(x) and b = Q(x) - Q(x + w),
+//   P(R > w) = k int phi(x) (Q(x)^(k-1) - b^(k-1)) dx
+//            = k int phi(x) Q(x + w) sum_j Q(x)^j b^(k-2-j) dx.
 double RangeSurvival(double w, int k) {
   if (w <= 0) return 1;
-  const double inside = Simpson(
-      [&](double z) {
-        return std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI) *
-               std::pow(std::max(0.0, Phi(z) - Phi(z - w)), k - 1);
+  auto q = [](double x) { return 0.5 * std::erfc(x / std::sqrt(2.0)); };
+  // The integrand peaks near x = -w / 2 (width ~0.7) for large w.
+  const double lo = std::min(-8.5, -0.5 * w - 8.5), hi = 8.5;
+  const int n = 2 * static_cast<int>(std::ceil((hi - lo) / 0.06));
+  const double v = Simpson(
+      [&](double x) {
+        const double a = q(x), tail = q(x + w), b = std::max(0.0, a - tail);
+        double sum = 0, ap = 1;
+        for (int j = 0; j <= k - 2; ++j, ap *= a) sum += ap * std::pow(b, k - 2 - j);
+        return std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI) * tail * sum;
       },
-      -8.5, 8.5, 600);
-  return std::clamp(1 - k * inside, 0.0, 1.0);
+      lo, hi, n);
+  return std::clamp(k * v, 0.0, 1.0);
 }
 
 // The residual sum of squares and rank of least squares on X.
@@ -119,7 +128,8 @@ double StudentizedRangeSurvival(double q, int k, double df) {
     // f(s) ds = f(s) s du
     return std::exp(c + (df - 1) * u - 0.5 * df * s * s + u) * RangeSurvival(q * s, k);
   };
-  return std::clamp(Simpson(integrand, mode - 14 * sd - 3 / std::sqrt(df), mode + 10 * sd, 400),
+  // Far in the tail the mass moves to small s: the range reaches 30 sd below the mode.
+  return std::clamp(Simpson(integrand, mode - 30 * sd - 3 / std::sqrt(df), mode + 10 * sd, 800),
                     0.0, 1.0);
 }
 

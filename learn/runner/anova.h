@@ -46,7 +46,8 @@ double KrippendorffAlphaInterval(const std::vector<std::vector<double>>& units);
 nlohmann::json RatingAgreement(const StudyRows& rows, const std::vector<std::string>& styles);
 
 // P(F > f) for F(d1, d2); P(Q > q) for the studentized range of k means with df degrees of
-// freedom (numerical integration, |error| < 1e-7).
+// freedom (numerical integration without cancellation in the tail: |error| < 1e-7, and within
+// 1e-3 relative down to 1e-12).
 double FSurvival(double f, double d1, double d2);
 double StudentizedRangeSurvival(double q, int k, double df);
 

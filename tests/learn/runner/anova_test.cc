@@ -21,6 +21,11 @@ TEST_CASE("anova: F and studentized range tails agree with scipy") {
   CHECK(StudentizedRangeSurvival(2.0, 2, 5) == Approx(0.21643722926968534).margin(1e-7));
   CHECK(StudentizedRangeSurvival(4.2, 3, 448) == Approx(0.008797997816670677).margin(1e-7));
   CHECK(StudentizedRangeSurvival(1.0, 4, 30) == Approx(0.8934831312692113).margin(1e-7));
+  CHECK(StudentizedRangeSurvival(6.0, 4, 20) == Approx(0.0020806432556329524).epsilon(1e-4));
+  // The tail, relative: a Tukey p of paper.yaml's cost pairs. 2.2340985361584434e-12 is
+  // scipy.integrate.quad (relative 1e-8) on the same double integral; scipy's own
+  // studentized_range.sf says 2.074e-12 here, 7% off in the tail.
+  CHECK(StudentizedRangeSurvival(10.44, 3, 456) == Approx(2.2340985361584434e-12).epsilon(1e-6));
 }
 
 TEST_CASE("anova: Krippendorff's alpha reproduces his worked example") {
