@@ -52,8 +52,6 @@ double IncompleteBeta(double a, double b, double x) {
   return 1 - front * BetaContinuedFraction(b, a, 1 - x) / b;
 }
 
-double Phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
-
 // Composite Simpson on [a, b] with n (even) intervals.
 template <class F>
 double Simpson(const F& f, double a, double b, int n) {

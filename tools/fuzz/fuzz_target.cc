@@ -256,7 +256,9 @@ void StudyRequests(const uint8_t* data, size_t size) {
       line.replace(at, 3, last);
     const nlohmann::json r = nlohmann::json::parse(line, nullptr, false);
     if (r.is_discarded() || !r.is_object()) continue;
-    const std::string op = r.value("op", "");
+    // Not r.value(): it throws on an "op" of another type, and the harness must not.
+    const std::string op =
+        r.contains("op") && r["op"].is_string() ? r["op"].get<std::string>() : "";
     const nlohmann::json body = r.contains("body") ? r["body"] : nlohmann::json::object();
     ApiReply a;
     try {
@@ -268,7 +270,7 @@ void StudyRequests(const uint8_t* data, size_t size) {
       else if (op == "answer")
         a = api.Answer(body);
       else if (op == "config")
-        a = api.Config(body.value("s", 1) == 2 ? 2 : 1);
+        a = api.Config(body.is_object() && body.contains("s") && body["s"] == 2 ? 2 : 1);
       else if (op == "dashboard")
         a = api.Dashboard();
       else if (op == "state")
