@@ -160,9 +160,10 @@ void WriteStudyRows(const StudyResult& s, RunDir* run) {
 }
 
 // What the catch trials' exclusions did (issue 28): who was careless and who was excluded, and
-// the analysis with everyone beside the one of the included participants.
+// the analysis with everyone beside the one of the included participants (`with`: stats.json's
+// tests and anova_study1, computed on them already).
 json CrowdEffect(const ExperimentConfig& c, const StudyResult& s,
-                 const std::vector<std::string>& styles) {
+                 const std::vector<std::string>& styles, const json& with) {
   json out = {
       {"random_fraction", c.evaluation.participants.random_fraction},
       {"catch_trials", c.online.catch_trials.size()},
@@ -183,11 +184,8 @@ json CrowdEffect(const ExperimentConfig& c, const StudyResult& s,
                                             {"excluded_attentive", excluded - caught}};
   }
   const StudyRows all{s.ratings, s.choices, s.ranks};
-  const StudyResult inc = Included(s);
-  const StudyRows kept{inc.ratings, inc.choices, inc.ranks};
   json tests = json::array();
-  const json with = StudyTests(kept, styles, c.LearnedCosts()),
-             without = StudyTests(all, styles, c.LearnedCosts());
+  const json without = StudyTests(all, styles, c.LearnedCosts());
   for (size_t i = 0; i < with["tests"].size() && i < without["tests"].size(); ++i) {
     const json& a = with["tests"][i];
     const json& b = without["tests"][i];
@@ -199,15 +197,15 @@ json CrowdEffect(const ExperimentConfig& c, const StudyResult& s,
                      {"p_holm_everyone", b["p_holm"]}});
   }
   out["tests"] = tests;
-  auto cost_f = [&](const StudyRows& rows) {
-    const json a = Study1Anova(rows, styles, c.costs);
+  auto cost_f = [&](const json& a) {
     if (!a.contains("effects")) return json();
     for (const auto& e : a["effects"])
       if (e["effect"] == "cost")
         return json{{"F", e["F"]}, {"df", e["df"]}, {"df_error", e["df_error"]}, {"p", e["p"]}};
     return json();
   };
-  out["anova_cost"] = {{"included", cost_f(kept)}, {"everyone", cost_f(all)}};
+  out["anova_cost"] = {{"included", cost_f(with["anova_study1"])},
+                       {"everyone", cost_f(Study1Anova(all, styles, c.costs))}};
   return out;
 }
 
@@ -356,13 +354,16 @@ void WriteRunFiles(const ExperimentConfig& c, const RunScenes& scenes, const Run
   if (const std::string off = c.SimulatedStudiesOff(); !off.empty())
     metrics["simulated_studies"] = {{"off", true}, {"why", off}};
   run->Write("metrics.json", metrics.dump(1) + "\n");
-  json stats = StudyTests(rows, styles, c.LearnedCosts());
-  stats["anova_study1"] = Study1Anova(rows, styles, c.costs);
-  stats["agreement_study1"] = RatingAgreement(rows, styles);
+  json stats;
   if (const std::string off = c.SimulatedStudiesOff(); !off.empty()) {
     stats = {{"simulated_studies", "off"}, {"why", off}, {"tests", json::array()}};
-  } else if (c.evaluation.participants.random_fraction > 0 || !c.online.catch_trials.empty()) {
-    stats["crowd"] = CrowdEffect(c, *r.study, styles);
+  } else {
+    stats = StudyTests(rows, styles, c.LearnedCosts());
+    stats["anova_study1"] = Study1Anova(rows, styles, c.costs);
+    stats["agreement_study1"] = RatingAgreement(rows, styles);
+    if (c.evaluation.participants.random_fraction > 0 ||
+        c.evaluation.participants.check_fail_fraction > 0 || !c.online.catch_trials.empty())
+      stats["crowd"] = CrowdEffect(c, *r.study, styles, stats);
   }
   run->Write("stats.json", stats.dump(1) + "\n");
   WriteWeights(c, r, run);
