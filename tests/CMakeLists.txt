@@ -30,14 +30,14 @@ add_executable(stylecost_tests
   learn/people/human_study_test.cc learn/people/online_study_test.cc
   sim/mujoco_model_test.cc sim/executor_test.cc sim/render_test.cc sim/robots_test.cc sim/convex_test.cc
   tasks/task_test.cc tasks/planning_test.cc tools/cli_test.cc tools/bad_input_test.cc
-  tools/robots_cli_test.cc
+  tools/robots_cli_test.cc tools/studio_test.cc
   test_binary.cc)
 # The program's path goes into test_binary.cc alone (it is the one flag build/ and build-mumps/
 # differ in, so ccache shares every other test file between them).
 set_source_files_properties(test_binary.cc PROPERTIES
   COMPILE_DEFINITIONS "STYLECOST_BINARY=\"$<TARGET_FILE:stylecost>\"")
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
-target_link_libraries(stylecost_tests PRIVATE stylecost_commands mujoco::mujoco Catch2::Catch2WithMain
+target_link_libraries(stylecost_tests PRIVATE stylecost_commands stylecost_studio mujoco::mujoco Catch2::Catch2WithMain
   PkgConfig::TEST_SQLITE3)
 target_include_directories(stylecost_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stylecost_tests PRIVATE
@@ -61,6 +61,11 @@ set_tests_properties(web.study PROPERTIES FIXTURES_REQUIRED web_run)
 add_test(NAME web.online COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/online_study_test.py
   --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK})
 set_tests_properties(web.online PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED web_run)
+# The style studio (issue 27): a slider drag replans and the 3D view (three.js, software WebGL
+# here) updates; bad requests; an export equals stylecost plan. Latencies in web_runs/studio.json.
+add_test(NAME web.studio COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/studio_test.py
+  --stylecost $<TARGET_FILE:stylecost> --work ${WEB_WORK} --report ${WEB_WORK}/studio.json)
+set_tests_properties(web.studio PROPERTIES TIMEOUT 600)
 # The shipped nginx config (tools/deploy/) in front of the study server with TLS on loopback:
 # token-free participant pages, the refused dashboard, 60 participants at once with a kill and
 # restart of the server mid-study (tests/web/proxy_test.py; figures in web_runs/proxy.json).
@@ -113,7 +118,7 @@ set_tests_properties(hardening2.sweep_linear PROPERTIES RUN_SERIAL TRUE)
 # the order written and end with one of them alone on a core. COST (about their seconds on the
 # 2-core machine) starts them first; the short Catch2 tests fill the other core.
 foreach(t_cost web.labeling:60 sweep.resume:45 hardening2.concurrency:40 sweep.slurm:35
-    python.pytest:30 hardening2.edited_files:20 web.study:18 hardening2.slowloris:17
+    python.pytest:30 web.studio:25 hardening2.edited_files:20 web.study:18 hardening2.slowloris:17
     hardening2.lease:10)
   string(REPLACE ":" ";" _tc ${t_cost})
   list(GET _tc 0 _t)

@@ -14,50 +14,19 @@
 #include "learn/people/rate_limit.h"
 #include "learn/people/study_api.h"
 #include "learn/preferences.h"
-
-// Last: it pulls in <resolv.h>, whose _res macro breaks Eigen's headers included after it.
-// Debian's cpp-httplib is a compiled library: its CPPHTTPLIB_* sizes (8 threads, a backlog of
-// 5) are fixed there, so Guards() and Bind() set them at run time.
-#include <httplib.h>
-
-#include "learn/people/elastic_pool.h"
-#undef _res
+// Last: cpp-httplib (see there).
+#include "learn/people/http_util.h"
 
 namespace stylecost {
 using nlohmann::json;
 
 namespace {
 
-// Open connections served at once (each has a thread); under the 1,024 file descriptors a
-// process may have by default.
-constexpr size_t kMaxConnections = 500;
-
-void Reply(httplib::Response& res, int status, const json& j) {
-  res.status = status;
-  // Invalid UTF-8 from the request (a Host header quoted in an error) is replaced, not a 500.
-  res.set_content(j.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
-  res.set_header("Cache-Control", "no-store");
-}
-void Error(httplib::Response& res, int status, const std::string& msg) {
-  Reply(res, status, {{"error", msg}});
-}
-
 bool GoodName(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   for (unsigned char c : s)
     if (!(std::isalnum(c) || c == ' ' || c == '_' || c == '-' || c == '.' || c == '@'))
       return false;
-  return true;
-}
-
-// Parses a JSON object body; on failure replies 400 and returns false.
-bool ParseBody(const httplib::Request& req, httplib::Response& res, json* out) {
-  std::optional<json> parsed = TryParseJson(req.body, nullptr);
-  if (parsed) *out = std::move(*parsed);
-  if (!parsed || !out->is_object()) {
-    Error(res, 400, "malformed request body: expected a JSON object");
-    return false;
-  }
   return true;
 }
 
@@ -82,10 +51,6 @@ json QueryJson(const DbQuery& q) {
 }  // namespace
 
 std::string PeopleDbPath(const std::string& run_dir) { return run_dir + "/people.sqlite"; }
-
-bool IsLoopback(const std::string& b) {
-  return b == "127.0.0.1" || b == "localhost" || b == "::1" || b.rfind("127.", 0) == 0;
-}
 
 struct WebServer::Impl {
   ServerOptions o;
@@ -193,16 +158,7 @@ std::string WebServer::Url(const std::string& page) const {
 
 int WebServer::Bind() {
   Impl& m = *impl_;
-  if (m.o.port == 0) {
-    m.port = m.svr.bind_to_any_port(m.o.bind);
-    if (m.port < 0) throw InputError("--bind " + m.o.bind + ": cannot listen on this address");
-  } else {
-    if (!m.svr.bind_to_port(m.o.bind, m.o.port))
-      throw InputError("--bind " + m.o.bind + " --port " + std::to_string(m.o.port) +
-                       ": cannot listen (address in use or not on this machine)");
-    m.port = m.o.port;
-  }
-  if (m.listen_fd >= 0) ::listen(m.listen_fd, 128);  // Linux: a second listen() sets the backlog
+  m.port = BindServer(m.svr, m.o.bind, m.o.port, &m.listen_fd);
   return m.port;
 }
 
@@ -246,76 +202,10 @@ void WebServer::Impl::Routes() {
   if (o.study) StudyRoutes();
 }
 
-namespace {
-
-// The host part of a Host header ("127.0.0.1:8080" -> "127.0.0.1", "[::1]:80" -> "::1").
-std::string HostName(const std::string& host) {
-  if (!host.empty() && host[0] == '[') {
-    const size_t close = host.find(']');
-    return close == std::string::npos ? host : host.substr(1, close - 1);
-  }
-  return host.substr(0, host.find(':'));
-}
-
-// The value of cookie `name` in a Cookie header, or "".
-std::string CookieValue(const std::string& header, const std::string& name) {
-  size_t pos = 0;
-  while (pos < header.size()) {
-    const size_t end = std::min(header.find(';', pos), header.size());
-    std::string kv = header.substr(pos, end - pos);
-    const size_t b = kv.find_first_not_of(' ');
-    kv = b == std::string::npos ? "" : kv.substr(b);
-    if (kv.rfind(name + "=", 0) == 0) return kv.substr(name.size() + 1);
-    pos = end + 1;
-  }
-  return "";
-}
-
-// Constant-time comparison of two tokens.
-bool SameToken(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  unsigned char d = 0;
-  for (size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return d == 0;
-}
-
-}  // namespace
-
 void WebServer::Impl::Guards() {
-  svr.set_payload_max_length(1 << 20);
-  // Slow clients must not starve the server: a thread per open connection up to 500 (a
-  // half-sent request holds one; ElasticPool), no Nagle delay on keep-alive responses, a deep
-  // backlog (Bind()).
-  svr.new_task_queue = [] { return new ElasticPool(16, kMaxConnections); };
-  svr.set_tcp_nodelay(true);
-  svr.set_socket_options([this](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    listen_fd = sock;
-  });
-  svr.set_read_timeout(2, 0);  // a client that sends nothing for 2 s is dropped
-  svr.set_write_timeout(5, 0);
-  svr.set_keep_alive_timeout(2);
+  ConfigureServer(svr, &listen_fd, o.log_requests);
   svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     using R = httplib::Server::HandlerResponse;
-    // DNS rebinding: a foreign name resolving to this address.
-    const std::string host = HostName(req.get_header_value("Host"));
-    const bool loopback = IsLoopback(o.bind);
-    const bool host_ok =
-        o.bind == "0.0.0.0" || o.bind == "::" || host == o.bind ||
-        (loopback && (host == "localhost" || host == "127.0.0.1" || host == "::1")) ||
-        (!public_host.empty() && host == public_host);
-    if (!host_ok) {
-      Error(res, 403,
-            "Host '" + host.substr(0, 80) + "' is not this server's address (" + o.bind +
-                "); open the URL it printed");
-      return R::Handled;
-    }
-    const std::string cookie = "stylecost_token_" + std::to_string(port);
-    const std::string given = req.has_param("token") ? req.get_param_value("token")
-                              : req.has_header("X-Stylecost-Token")
-                                  ? req.get_header_value("X-Stylecost-Token")
-                                  : CookieValue(req.get_header_value("Cookie"), cookie);
     const bool participant = requests && ParticipantRoute(req);
     if (participant) {
       const double now =
@@ -330,44 +220,10 @@ void WebServer::Impl::Guards() {
         return R::Handled;
       }
     }
-    if (!participant && !SameToken(given, o.token)) {
-      Error(res, 401,
-            "missing or wrong access token: open the URL the server printed (with ?token=...)");
-      return R::Handled;
-    }
-    if (req.method == "POST") {
-      const std::string origin = req.get_header_value("Origin");
-      if (!origin.empty() && origin != "http://" + req.get_header_value("Host") &&
-          origin != public_origin) {
-        Error(res, 403, "Origin '" + origin.substr(0, 80) + "' is not this server");
-        return R::Handled;
-      }
-      const std::string type = req.get_header_value("Content-Type");
-      if (type.rfind("application/json", 0) != 0 && req.path != "/api/label/release") {
-        Error(res, 415, "Content-Type: expected application/json");
-        return R::Handled;
-      }
-    }
-    // A page opened with the token keeps it in a cookie: links without it work afterwards.
-    if (req.has_param("token") && req.method == "GET")
-      res.set_header("Set-Cookie", cookie + "=" + o.token + "; Path=/; HttpOnly; SameSite=Strict");
-    return R::Unhandled;
+    // The page's close beacon to /release may come as text/plain.
+    const GuardRules g{o.bind, port, o.token, public_host, public_origin, "/api/label/release"};
+    return RefuseRequest(req, res, g, !participant) ? R::Handled : R::Unhandled;
   });
-  svr.set_exception_handler(
-      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-        std::string what = "internal error";
-        try {
-          std::rethrow_exception(ep);
-        } catch (const std::exception& e) {
-          what = e.what();
-        } catch (...) {
-        }
-        Error(res, 500, what);
-      });
-  if (o.log_requests)
-    svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
-      std::fprintf(stderr, "%s %s %d\n", req.method.c_str(), req.path.c_str(), res.status);
-    });
 }
 
 void WebServer::Impl::PageRoutes() {

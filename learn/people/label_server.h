@@ -53,7 +53,6 @@ struct ServerOptions {
 };
 
 std::string PeopleDbPath(const std::string& run_dir);  // run_dir/people.sqlite
-bool IsLoopback(const std::string& bind);
 
 class WebServer {
  public:

@@ -11,6 +11,7 @@
 #include "core/file_util.h"
 #include "core/trajectory_io.h"
 #include "tests/test_util.h"
+#include "tools/cli/command_util.h"
 
 using namespace stylecost;
 namespace fs = std::filesystem;
@@ -409,6 +410,37 @@ TEST_CASE("stylecost plan blends learned costs with weights") {
   CHECK(ReadTrajectoryFile((dir / "one.json").string()).trajectory.waypoints ==
         ReadTrajectoryFile((dir / "plain.json").string()).trajectory.waypoints);
   CHECK(ReadTrajectoryFile((dir / "plain.json").string()).provenance["cost_file"] == hes);
+  // A blend file gives the same plan as the flags; its lambda wins; its files are relative to it.
+  fs::copy_file(hes, dir / "h.cost.json");
+  WriteBlendFile((dir / "b.blend.yaml").string(),
+                 {{{"file", (dir / "h.cost.json").string()}, {"weight", 0.7}},
+                  {{"file", sad}, {"weight", 0.3}}},
+                 2.0);
+  CHECK_THAT(ReadFile((dir / "b.blend.yaml").string()), Catch::Contains("file: h.cost.json"));
+  r = Sh(plan + (dir / "yaml.json").string() + " --cost " + (dir / "b.blend.yaml").string() +
+         " --lambda 5");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const TrajectoryFile y = ReadTrajectoryFile((dir / "yaml.json").string());
+  CHECK(y.provenance["cost"] == "0.7 * hesitant + 0.3 * sad + 2 * ssd");
+  CHECK(y.provenance["lambda"] == 2.0);
+  CHECK(y.trajectory.waypoints == f.trajectory.waypoints);
+  for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{
+           {"costs: []\n", "b2.yaml:1: costs: expected a list of {file, weight}"},
+           {"costs:\n  - {file: h.cost.json, weight: -1}\n",
+            ":2: costs[0].weight: expected a "
+            "number >= 0"},
+           {"costs:\n  - {file: h.yaml}\n", "costs[0].file: expected a cost file (.json)"},
+           {"lambda: 1\ncosts:\n  - {file: h.cost.json, wieght: 1}\n",
+            ":3: costs[0].wieght: unknown key"},
+           {"costs:\n  - {file: none.cost.json}\n", "none.cost.json"}}) {
+    WriteFileAtomic((dir / "b2.yaml").string(), text);
+    r = Sh(plan + (dir / "bad.json").string() + " --cost " + (dir / "b2.yaml").string());
+    INFO(text << "\n" << r.out);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains(what));
+    CHECK_FALSE(fs::exists(dir / "bad.json"));
+  }
   for (const auto& [flags, what] : std::vector<std::pair<std::string, std::string>>{
            {" --cost " + hes + ":-1", "expected FILE.json:WEIGHT with a weight >= 0, got '-1'"},
            {" --cost " + hes + ":much", "got 'much'"},

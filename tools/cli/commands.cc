@@ -80,21 +80,8 @@ int PlanTask(const std::string& task_path, const std::string& only,
     if (!out.empty()) {
       const std::string path =
           single_file ? out : out + "/" + task.name + "_" + inst.name + ".json";
-      TrajectoryFile f;
-      f.joint_names = world.robot.joint_names;
-      f.trajectory = traj;
-      f.provenance = {{"task", task.name},
-                      {"task_file", task.file},
-                      {"scene", SceneReference(task.scene_path, path)},
-                      {"robot", RobotReference(model->robot_spec(), path)},
-                      {"instance", inst.name},
-                      {"split", inst.split},
-                      {"cost", cost.Describe()},
-                      {"seed", seed},
-                      {"result", ToJson(r)}};
-      if (blend.files.size() == 1) f.provenance["cost_file"] = blend.files[0]["file"];
-      if (blend.files.size() > 1) f.provenance["cost_files"] = blend.files;
-      if (!blend.files.empty()) f.provenance["lambda"] = lambda;
+      const TrajectoryFile f =
+          PlannedFile(task, *model, inst, cost, blend.files, blend.lambda, seed, r, traj, path);
       WriteTrajectoryFile(path, f);
       if (written && r.ok()) written->push_back({path, inst.split});
     }

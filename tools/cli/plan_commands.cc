@@ -22,8 +22,10 @@ Subcommand AddPlan(CLI::App* app) {
   p->add_option("--cost", plan->costs,
                 "Cost to minimize: ssd, or learned cost files blended as FILE.json[:WEIGHT] "
                 "(repeat the flag: --cost happy.json:0.7 --cost hesitant.json:0.3; weight 1 "
-                "when left out), each beside --lambda times SSD");
-  p->add_option("--lambda", plan->lambda, "Weight of SSD beside a style cost")
+                "when left out), each beside --lambda times SSD; or a blend file BLEND.yaml "
+                "(tools/studio/README.md)");
+  p->add_option("--lambda", plan->lambda,
+                "Weight of SSD beside a style cost (a blend file's own lambda wins)")
       ->check(RuleCheck(Rule::NonNegative()));
   p->add_option("--T", plan->T, "Waypoints (default: the task's)")->check(CLI::Range(3, 1000));
   p->add_option("--duration", plan->duration, "Seconds (default: the task's)")

@@ -41,6 +41,7 @@ Subcommand AddPretrain(CLI::App* app);
 Subcommand AddRun(CLI::App* app);
 Subcommand AddLabel(CLI::App* app);
 Subcommand AddStudy(CLI::App* app);
+Subcommand AddStudio(CLI::App* app);
 Subcommand AddSweep(CLI::App* app);
 Subcommand AddSweepReport(CLI::App* app);
 Subcommand AddBenchPlan(CLI::App* app);

@@ -11,7 +11,7 @@ const std::vector<AddSubcommand>& Subcommands() {
   static const std::vector<AddSubcommand> table{
       AddPlan,        AddDemo,     AddGenerate, AddBenchPlan,  AddCheckModel,   AddSimulate,
       AddRender,      AddBenchSim, AddTrain,    AddPretrain,   AddRun,          AddSweep,
-      AddSweepReport, AddLabel,    AddStudy,    AddBenchLearn, AddBenchQueries, AddBenchDistances};
+      AddSweepReport, AddLabel,    AddStudy,    AddBenchLearn, AddBenchQueries, AddBenchDistances, AddStudio};
   return table;
 }
 

@@ -21,6 +21,9 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm vendors three.js for the studio's 3D view at build time (tools/studio/). A machine may
+# have Node.js from elsewhere with its own npm: only a missing npm command is installed.
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "stylecost: installing ${missing[*]}" >&2
   SUDO=""
