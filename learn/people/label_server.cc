@@ -128,6 +128,7 @@ std::string WebServer::ParticipantUrl(const std::string& page) const {
 
 bool WebServer::Impl::ParticipantRoute(const httplib::Request& req) const {
   const std::string& p = req.path;
+  if (p == "/") return true;  // the bare address: a redirect to the participants' page
   if (o.study && (p == "/study" || p.rfind("/videos/stimuli/", 0) == 0 ||
                   (p.rfind("/api/study/", 0) == 0 && p != "/api/study/dashboard")))
     return true;

@@ -228,6 +228,9 @@ catch_trials:
     c = Client(https, "127.0.0.2")
     st, body, _ = c.request("GET", "/study?s=1&PROLIFIC_PID=x")
     check(st == 200 and b"Robot motion study" in body, "the study page through the proxy, no token: %d" % st)
+    st, _, hdrs = c.request("GET", "/")
+    check(st == 302 and {k.lower(): v for k, v in hdrs.items()}.get("location") == "/study",
+          "the bare address redirects to the study page, no token: %d %s" % (st, hdrs))
     st, _, _ = c.request("GET", "/dashboard")
     check(st == 403, "dashboard through the proxy: %d" % st)
     st, _, _ = c.request("GET", "/api/study/dashboard?token=" + srv.token())

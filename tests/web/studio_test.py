@@ -2,6 +2,10 @@
 """The style studio (stylecost studio) in headless Chromium, driven by Selenium.
 
 Usage: studio_test.py --stylecost BIN --work DIR [--moves N] [--report FILE]
+                      [--run RUN_DIR --task T --instance I --robot R]
+
+--run: only the latency figures, with the sliders of a run's learned costs (a benchmark, as
+tools/bench/README.md runs it); the checks below need the default costs.
 
 - The page loads, draws the scene with three.js (WebGL) and shows the first motion.
 - A slider dragged and released replans with its weight: the view's motion and the drawn
@@ -71,35 +75,50 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--moves", type=int, default=8)
     ap.add_argument("--report")
+    ap.add_argument("--run")
+    ap.add_argument("--task", default="carry")
+    ap.add_argument("--instance", default="left_to_right")
+    ap.add_argument("--robot", default="jaco7")
     a = ap.parse_args()
     work = os.path.join(a.work, "studio")
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     out = os.path.join(work, "exports")
-    s = Label([a.stylecost, "studio", "--port", "0", "--task", "carry", "--task", "handover",
-               "--cost", HES + ":0", "--cost", SAD + ":0", "-o", out], "studio: open ")
+    costs = ["--run", a.run] if a.run else ["--cost", HES + ":0", "--cost", SAD + ":0"]
+    s = Label([a.stylecost, "studio", "--port", "0", "--task", a.task, "--robot", a.robot] +
+              ([] if a.run else ["--task", "handover"]) + costs + ["-o", out], "studio: open ")
     d = browser()
     try:
         d.set_window_size(1200, 800)
         d.get(s.url)
         wait_for(d, "return window.studio && window.studio.ready && window.studio.motions >= 1",
                  what="the first motion")
+        names = [c["name"] for c in d.execute_script(
+            "return fetch(api('/api/studio/setup')).then(r => r.json())")["costs"]]
+        if a.run:  # the run's first cost starts at 1: begin from SSD alone, then the instance
+            d.execute_script("""for (const el of document.querySelectorAll('#sliders input'))
+                                  if (el.id !== 'w-lambda') el.value = 0;
+                                const i = document.getElementById('instance');
+                                i.value = arguments[0]; i.dispatchEvent(new Event('change'));""",
+                             a.instance)
+            wait_for(d, "return window.studio.latencies.length >= 1", what="the SSD motion")
+            d.execute_script("window.studio.latencies = []; window.studio.parts = []")
         first = d.execute_script("return window.studio.last")
         check(first["status"] == "success", "first plan: " + str(first))
         check(first["cost"] == "1 * ssd", "all weights 0 plan SSD alone: " + first["cost"])
         png0 = canvas_png(d)
         check(len(set(png0)) > 50 and len(png0) > 5000, "the canvas is drawn (WebGL)")
-        # Drag the hesitant slider to the right and release it: a real pointer gesture.
-        slider = d.find_element(By.ID, "w-hesitant")
+        # Drag the first slider to the right and release it: a real pointer gesture.
+        slider = d.find_element(By.ID, "w-" + names[0])
         w = slider.size["width"]
         ActionChains(d).move_to_element_with_offset(slider, -w // 2 + 2, 0).click_and_hold() \
             .move_by_offset(w // 2, 0).move_by_offset(w // 4, 0).release().perform()
         wait_for(d, "return window.studio.latencies.length >= 1", what="the replanned motion")
         last = d.execute_script("return window.studio.last")
-        hes = float(d.execute_script("return document.getElementById('w-hesitant').value"))
+        hes = float(d.execute_script("return document.getElementById('w-%s').value" % names[0]))
         check(hes > 0.5, "the slider moved: %s" % hes)
-        check(abs(last["weights"]["hesitant"] - hes) < 1e-9, "the plan has the slider's weight")
-        check("hesitant" in last["cost"] or "style" in last["cost"], "blend: " + last["cost"])
+        check(abs(last["weights"][names[0]] - hes) < 1e-9, "the plan has the slider's weight")
+        check("style" in last["cost"], "blend: " + last["cost"])
         check(last["status"] == "success", "replanned: " + str(last))
         diff = max(abs(x - y) for x, y in zip(last["mid_pose"], first["mid_pose"]))
         check(diff > 1e-3, "the motion changed with the weight (mid pose moved %.4f)" % diff)
@@ -113,10 +132,16 @@ def main():
         # More releases at other weights: clicks along both sliders.
         rng_positions = [0.1, 0.7, 0.3, 0.9, 0.5, 0.2, 0.8, 0.4, 0.6, 0.15]
         for k in range(a.moves):
-            el = d.find_element(By.ID, "w-sad" if k % 2 else "w-hesitant")
+            el = d.find_element(By.ID, "w-" + names[k % len(names)])
             before = d.execute_script("return window.studio.latencies.length")
-            x = int(el.size["width"] * (rng_positions[k % len(rng_positions)] - 0.5))
+            value = el.get_attribute("value")
+            pos = rng_positions[k % len(rng_positions)]
+            if abs(pos * float(el.get_attribute("max")) - float(value)) < 0.3 * float(el.get_attribute("max")):
+                pos = (pos + 0.45) % 0.9 + 0.05  # a click on the thumb would not move it
+            x = int(el.size["width"] * (pos - 0.5))
             ActionChains(d).move_to_element_with_offset(el, x, 0).click().perform()
+            check(el.get_attribute("value") != value,
+                  "release %d: the click moved %s from %s" % (k, el.get_attribute("id"), value))
             wait_for(d, "return window.studio.latencies.length > %d" % before,
                      what="motion after release %d" % k)
         st = d.execute_script("return window.studio")
@@ -131,6 +156,18 @@ def main():
                                         p["reply"] - srv, p["drawn"]))
         fm = sorted(st["frameMs"])
         print("frame interval median %.1f ms" % fm[len(fm) // 2])
+        lat_sorted = sorted(lat)
+        report = {"releases": len(lat), "latency_ms": lat, "parts": st["parts"],
+                  "median_ms": statistics.median(lat),
+                  "p90_ms": lat_sorted[min(len(lat) - 1, int(0.9 * len(lat)))],
+                  "costs": names, "task": a.task, "instance": a.instance, "robot": a.robot}
+        print(json.dumps({k: v for k, v in report.items() if k != "parts"}, indent=1))
+        if a.report:
+            with open(a.report + ".tmp", "w") as f:
+                json.dump(report, f, indent=1)
+            os.replace(a.report + ".tmp", a.report)
+        if a.run:
+            return
         # Bad requests.
         base = s.base()
         tok = {"X-Stylecost-Token": s.token()}
@@ -174,17 +211,6 @@ def main():
                             again, "--cost", blend_file], capture_output=True, text=True)
         check(r.returncode == 0, r.stdout + r.stderr)
         check(json.load(open(again))["waypoints_rad"] == got, "the blend file replans the export")
-        lat_sorted = sorted(lat)
-        report = {"releases": len(lat), "latency_ms": lat, "parts": st["parts"],
-                  "median_ms": statistics.median(lat),
-                  "p90_ms": lat_sorted[min(len(lat) - 1, int(0.9 * len(lat)))],
-                  "last_plan": {k: last[k] for k in ("plan_ms", "track_ms", "round_trip_ms",
-                                                     "iterations")}}
-        print(json.dumps(report, indent=1))
-        if a.report:
-            with open(a.report + ".tmp", "w") as f:
-                json.dump(report, f, indent=1)
-            os.replace(a.report + ".tmp", a.report)
         with open(os.path.join(work, "view.png"), "wb") as f:
             f.write(png1)
     finally:
