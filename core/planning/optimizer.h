@@ -54,8 +54,12 @@ struct PlannerOptions {
   // on a kink of a collision row (a box's face on a table: the nearest points jump between its
   // corners) never meets the KKT tolerance; Ipopt zigzags there with the objective settled, to
   // the iteration limit and down the fallbacks. The result says "stalled". 0: never.
+  // 1e-3 (was 1e-4): learned neural costs also 2-cycle at collision rows with full steps, the
+  // objective alternating ~3e-4 (relative) apart, to the 80-iteration cap and a restart; over
+  // paper.yaml's seed 1 and 3 costs (12 costs x 3 tasks x 10 instances) 5.6% fewer iterations,
+  // seed 3's sad_neural median 128/169/143 -> 72/125/92 ms, 2 of 360 plans > 0.1% costlier.
   int stall_iterations = 10;
-  double stall_tolerance = 1e-4;
+  double stall_tolerance = 1e-3;
   // Ipopt's filter rejects trial points whose constraint violation (1-norm over the rows, m or
   // rad) exceeds max_violation_factor * max(1, the initial one) (Ipopt theta_max_fact, default
   // 1e4). From a feasible guess Ipopt's default let a neural sad cost's first full step put the

@@ -230,13 +230,15 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
 namespace {
 
 // Plans generated instance `index` of GenerateInstances(task, 30, 1) (index < 0: the shipped
-// instance `name`) with a learned cost file, once with `before` and once with the defaults.
+// instance `name`) with a learned cost file, once with `before` and once with `after` (the
+// defaults unless given).
 struct BeforeAfter {
   SolveResult r0, r1;
   Trajectory t0, t1;
 };
 BeforeAfter PlanTwice(const std::string& file, const std::string& task_name, int index,
-                      const std::string& name, const PlannerOptions& before) {
+                      const std::string& name, const PlannerOptions& before,
+                      const PlannerOptions& after = PlannerOptions{}) {
   const Task task = LoadTask(ResolveTaskPath(task_name));
   const auto model = LoadScene(task.scene_path);
   const auto robot = std::make_shared<RobotModel>(model->world().robot);
@@ -250,7 +252,7 @@ BeforeAfter PlanTwice(const std::string& file, const std::string& task_name, int
                                             [&](const Instance& i) { return i.name == name; });
   REQUIRE(it != instances.end());
   BeforeAfter out;
-  Planner p0(model->world(), before), p1(model->world(), PlannerOptions{});
+  Planner p0(model->world(), before), p1(model->world(), after);
   out.r0 = p0.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &out.t0);
   out.r1 = p1.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &out.t1);
   CHECK(CheckPathWithMujoco(*model, out.t1.waypoints, 50).colliding_points == 0);
@@ -271,10 +273,15 @@ bool Condensed() {
 TEST_CASE("The filter bound keeps a learned cost's first step from going deep into an obstacle") {
   // tests/data/learned_costs/README.md: with Ipopt's own bound (theta_max_fact 1e4) bench13
   // on place's generated instance 12 takes 962 iterations (every fallback, then the long
-  // solve); with ours it plans at the first attempt in 102, at the same cost.
-  PlannerOptions ipopt_bound;
+  // solve); with ours it plans at the first attempt in 102, at the same cost. Both with the
+  // stall tolerance this was recorded with (1e-4): the looser default (1e-3) stops Ipopt's
+  // bound's zigzag too (122 iterations), which is the stall rule's work, not the bound's.
+  PlannerOptions ours;
+  ours.stall_tolerance = 1e-4;
+  PlannerOptions ipopt_bound = ours;
   ipopt_bound.max_violation_factor = 1e4;
-  const BeforeAfter b = PlanTwice("sad_neural_bench13.cost.json", "place", 12, "", ipopt_bound);
+  const BeforeAfter b =
+      PlanTwice("sad_neural_bench13.cost.json", "place", 12, "", ipopt_bound, ours);
   INFO("Ipopt's bound: " << b.r0.message << " (" << b.r0.iterations << " iterations); ours: "
                          << b.r1.message << " (" << b.r1.iterations << ")");
   REQUIRE(b.r0.ok());
@@ -287,7 +294,8 @@ TEST_CASE("A solve that zigzags at a kink stops as stalled instead of failing at
   // bench13's generated place instance 18: the box settles on a kink of its rows and Ipopt
   // zigzags there (the objective within 1e-4) to the iteration limit; every fallback does the
   // same (1,183 iterations, then iteration_limit). With the stall stop the first attempt ends
-  // there, planned (78 iterations), no worse than where the limit left it.
+  // there, planned (78 iterations at stall_tolerance 1e-4, 63 at 1e-3), no worse than where
+  // the limit left it.
   PlannerOptions no_stall;
   no_stall.stall_iterations = 0;
   for (const int index : {18}) {
@@ -299,7 +307,10 @@ TEST_CASE("A solve that zigzags at a kink stops as stalled instead of failing at
     if (Condensed()) {
       CHECK(b.r0.status == SolveStatus::kIterationLimit);
       CHECK(b.r1.stalled);
-      CHECK_THAT(b.r1.message, Catch::Contains("stalled: the objective stayed within 1e-04"));
+      char tol[16];
+      std::snprintf(tol, sizeof tol, "%.0e", PlannerOptions{}.stall_tolerance);
+      CHECK_THAT(b.r1.message,
+                 Catch::Contains(std::string("stalled: the objective stayed within ") + tol));
       CHECK(b.r1.restarts == 0);
       CHECK(4 * b.r1.iterations < b.r0.iterations);
     }

@@ -9,9 +9,10 @@ namespace stylecost {
 
 const std::vector<AddSubcommand>& Subcommands() {
   static const std::vector<AddSubcommand> table{
-      AddPlan,        AddDemo,     AddGenerate, AddBenchPlan,  AddCheckModel,   AddSimulate,
-      AddRender,      AddBenchSim, AddTrain,    AddPretrain,   AddRun,          AddSweep,
-      AddSweepReport, AddLabel,    AddStudy,    AddBenchLearn, AddBenchQueries, AddBenchDistances, AddStudio};
+      AddPlan,       AddDemo,         AddGenerate,       AddBenchPlan, AddCheckModel,
+      AddSimulate,   AddRender,       AddBenchSim,       AddTrain,     AddPretrain,
+      AddRun,        AddSweep,        AddSweepReport,    AddLabel,     AddStudy,
+      AddBenchLearn, AddBenchQueries, AddBenchDistances, AddStudio};
   return table;
 }
 
@@ -43,8 +44,11 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(RuleCheck(Rule::Positive()));
   c->add_option("--stall-iterations", p->stall_iterations,
                 "Stop a solve at a feasible iterate once the objective has stayed within "
-                "1e-4 (relative) for this many iterations (0: never)")
+                "the planner's stall_tolerance (1e-3 relative) for this many iterations (0: never)")
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--stall-tolerance", p->stall_tolerance,
+                "The stall stop's relative spread of the objectives (default 1e-3)")
+      ->check(RuleCheck(Rule::Positive()));
   c->add_option("--max-violation-factor", p->max_violation_factor,
                 "Ipopt theta_max_fact: the largest constraint violation (1-norm) a trial point "
                 "may have, times max(1, the initial one); Ipopt's default is 1e4")
