@@ -390,7 +390,12 @@ std::pair<int, int> DenseAndBanded(const std::string& file) {
   WeightedSumCost banded;
   banded.AddCost("style", std::make_shared<BandedOnly>(style.cost()), 1.0);
   banded.AddCost("ssd", std::make_shared<SsdCost>(), 1.0, /*base=*/true);
-  Planner planner(model->world(), PlannerOptions{});
+  // The stall tolerance these were recorded with: the default's (1e-3) also stops the banded
+  // metric's zigzags early (385 iterations, MUMPS build), which is the stall rule's doing, not
+  // the Hessian's.
+  PlannerOptions recorded;
+  recorded.stall_tolerance = 1e-4;
+  Planner planner(model->world(), recorded);
   int it_dense = 0, it_banded = 0;
   for (const Instance& in : ResolveInstances(task, model->world())) {
     Trajectory traj;
