@@ -271,15 +271,39 @@ StudioReply Studio::Parse(const json& b, Request* r) const {
   return {200, nullptr};
 }
 
-namespace {
-struct Planned {
-  WeightedSumCost cost;
-  json files = json::array();
-  Trajectory traj;
-  SolveResult result;
-  TrackedMotion tracked;
-};
-}  // namespace
+// The blend of the request's weights (a cost at weight 0 is left out; none: SSD alone) and, in
+// *files, CostBlend::files' entries of the costs it holds.
+WeightedSumCost Studio::BlendOf(const Request& r, json* files) const {
+  std::vector<std::pair<const StyleCost*, double>> blend;
+  std::vector<size_t> used;
+  for (size_t i = 0; i < names_.size(); ++i)
+    if (r.weights[i] > 0) {
+      blend.push_back({&costs_->styles[i], r.weights[i]});
+      used.push_back(i);
+    }
+  std::vector<std::string> terms;
+  WeightedSumCost cost = BlendedCost(blend, r.lambda, &terms);
+  if (files)
+    for (size_t k = 0; k < used.size(); ++k)
+      files->push_back({{"file", files_[used[k]]["file"]},
+                        {"style", costs_->styles[used[k]].style},
+                        {"weight", r.weights[used[k]]},
+                        {"term", terms[k]}});
+  return cost;
+}
+
+SolveResult Studio::PlanRequest(const Request& r, const WeightedSumCost& cost, Trajectory* traj,
+                                const Eigen::MatrixXd* initial) const {
+  const Task& task = r.t->task;
+  return r.t->planner->Plan(cost, r.inst->start, r.inst->goal, task.T, task.duration,
+                            task.name + "/" + r.inst->name, traj, initial);
+}
+
+TrackedMotion Studio::Track(const Request& r, const Trajectory& traj) const {
+  TrackingOptions topt;
+  topt.hold_s = o_.hold_s;
+  return Execute(*r.t->model, traj, topt);
+}
 
 StudioReply Studio::Plan(const json& body) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -291,25 +315,17 @@ StudioReply Studio::Plan(const json& body) {
     newest_seq_ = r.seq;
   }
   const auto t1 = std::chrono::steady_clock::now();
-  std::vector<std::pair<const StyleCost*, double>> blend;
-  for (size_t i = 0; i < names_.size(); ++i)
-    if (r.weights[i] > 0) blend.push_back({&costs_->styles[i], r.weights[i]});
-  const WeightedSumCost cost = BlendedCost(blend, r.lambda);
+  const WeightedSumCost cost = BlendOf(r, nullptr);
   const Task& task = r.t->task;
   Trajectory traj;
   const auto warm = r.t->warm.find(r.inst->name);
   const bool warm_started = warm != r.t->warm.end();
-  SolveResult res = r.t->planner->Plan(cost, r.inst->start, r.inst->goal, task.T, task.duration,
-                                       task.name + "/" + r.inst->name, &traj,
-                                       warm_started ? &warm->second : nullptr);
+  SolveResult res = PlanRequest(r, cost, &traj, warm_started ? &warm->second : nullptr);
   if (!res.ok() && warm_started)  // a poor guess: plan as `stylecost plan` does
-    res = r.t->planner->Plan(cost, r.inst->start, r.inst->goal, task.T, task.duration,
-                             task.name + "/" + r.inst->name, &traj);
+    res = PlanRequest(r, cost, &traj, nullptr);
   if (res.ok()) r.t->warm[r.inst->name] = traj.waypoints;
   const auto t2 = std::chrono::steady_clock::now();
-  TrackingOptions topt;
-  topt.hold_s = o_.hold_s;
-  const TrackedMotion m = Execute(*r.t->model, traj, topt);
+  const TrackedMotion m = Track(r, traj);
   const auto t3 = std::chrono::steady_clock::now();
   // Frames at t = i / fps over the tracked span: the moving geoms' poses, the planned (the
   // reference) and the tracked end-effector positions.
@@ -369,23 +385,11 @@ StudioReply Studio::Export(const json& body) {
   if (body.contains("video") && !body["video"].is_boolean())
     return Bad(400, "video: expected true or false");
   std::lock_guard<std::mutex> lock(mu_);
-  std::vector<std::pair<const StyleCost*, double>> blend;
   json files = json::array();
-  std::vector<std::string> terms;
-  for (size_t i = 0; i < names_.size(); ++i)
-    if (r.weights[i] > 0) blend.push_back({&costs_->styles[i], r.weights[i]});
-  const WeightedSumCost cost = BlendedCost(blend, r.lambda, &terms);
-  size_t used = 0;
-  for (size_t i = 0; i < names_.size(); ++i)
-    if (r.weights[i] > 0)
-      files.push_back({{"file", files_[i]["file"]},
-                       {"style", costs_->styles[i].style},
-                       {"weight", r.weights[i]},
-                       {"term", terms[used++]}});
+  const WeightedSumCost cost = BlendOf(r, &files);
   const Task& task = r.t->task;
   Trajectory traj;
-  const SolveResult res = r.t->planner->Plan(cost, r.inst->start, r.inst->goal, task.T,
-                                             task.duration, task.name + "/" + r.inst->name, &traj);
+  const SolveResult res = PlanRequest(r, cost, &traj, nullptr);  // cold: as stylecost plan
   MakeDirectories(o_.out);
   const std::string path = o_.out + "/" + name + ".json";
   WriteTrajectoryFile(path, PlannedFile(task, *r.t->model, *r.inst, cost, files, r.lambda, o_.seed,
@@ -396,9 +400,7 @@ StudioReply Studio::Export(const json& body) {
     written.push_back(o_.out + "/" + name + ".blend.yaml");
   }
   if (video) {
-    TrackingOptions topt;
-    topt.hold_s = o_.hold_s;
-    const TrackedMotion m = Execute(*r.t->model, traj, topt);
+    const TrackedMotion m = Track(r, traj);
     ClipOptions clip;
     clip.overlay_path = true;
     const std::string mp4 = o_.out + "/" + name + ".mp4";

@@ -56,6 +56,10 @@ class Studio {
   struct TaskState;
   struct Request;
   StudioReply Parse(const nlohmann::json& body, Request* r) const;
+  WeightedSumCost BlendOf(const Request& r, nlohmann::json* files) const;
+  SolveResult PlanRequest(const Request& r, const WeightedSumCost& cost, Trajectory* traj,
+                          const Eigen::MatrixXd* initial) const;
+  TrackedMotion Track(const Request& r, const Trajectory& traj) const;
   StudioOptions o_;
   std::vector<std::unique_ptr<TaskState>> tasks_;
   std::vector<std::string> names_;  // the sliders' cost names
