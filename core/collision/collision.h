@@ -46,8 +46,15 @@ class CollisionChecker {
   void DistanceGradient(int p, const PairDistance& d, Eigen::Ref<Eigen::VectorXd> grad);
   // Smallest distance over all pairs; *pair (may be null) receives its index.
   double MinDistance(int* pair, double cap = 1e9);
-  // FCL distance queries made so far (pairs the lower bound capped are not counted).
+  // Exact distance queries made so far (pairs the lower bound capped are not counted), and
+  // those of them that FCL answered (the rest are closed-form: see closed_form()).
+  uint64_t narrow_queries() const { return narrow_queries_; }
   uint64_t fcl_queries() const { return fcl_queries_; }
+  // Pairs of an arm capsule or sphere with a sphere, capsule, box, cylinder or another arm
+  // capsule or sphere are measured in closed form (exact) rather than by FCL's GJK (within
+  // ~1e-4 relative); false: FCL for every pair (for comparisons).
+  void set_closed_form(bool on) { closed_form_ = on; }
+  bool closed_form() const { return closed_form_; }
   // Names of the pairs closer than `threshold` ("hand_g / table (-0.013 m)").
   std::vector<std::string> PairsCloserThan(double threshold);
 
@@ -62,14 +69,27 @@ class CollisionChecker {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Eigen::MatrixXd Ja_, Jb_;
-  uint64_t fcl_queries_ = 0;
+  // The distance between a's core and b (b's core if b is an arm shape) and nearest points
+  // (world), in closed form; false: the pair's kinds have none (FCL then).
+  bool CoreDistance(int p, double* core, Eigen::Vector3d* ca, Eigen::Vector3d* cb) const;
+  uint64_t narrow_queries_ = 0, fcl_queries_ = 0;
+  bool closed_form_ = true;
 };
 
 // Distance between the segments p0 + s d0 and p1 + t d1 (s, t in [0, 1]); d = 0 is a point.
+// SegmentSegmentClosest also gives the parameters of a closest pair (either may be null).
 double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
                               const Eigen::Vector3d& p1, const Eigen::Vector3d& d1);
+double SegmentSegmentClosest(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
+                             const Eigen::Vector3d& p1, const Eigen::Vector3d& d1, double* s,
+                             double* t);
 // Distance from the segment a + t d (t in [0, 1]) to the box [-h, h] (same frame); 0 inside.
+// *t_min (may be null) receives a t where it is attained.
 double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d,
-                          const Eigen::Vector3d& h);
+                          const Eigen::Vector3d& h, double* t_min = nullptr);
+// Distance from the segment a + t d (t in [0, 1]) to the solid cylinder of radius R and
+// half-height H about the z axis (same frame); 0 where it enters. *t_min as above.
+double SegmentCylinderDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d, double R,
+                               double H, double* t_min = nullptr);
 
 }  // namespace stylecost

@@ -53,6 +53,7 @@ Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
     : world_(world), options_(options), checker_(world), ipopt_(std::make_unique<IpoptState>()) {
   const std::string err = options.Validate();
   if (!err.empty()) throw InputError("planner options: " + err);
+  checker_.set_closed_form(options.closed_form_distances);
 }
 
 Planner::~Planner() = default;
@@ -88,7 +89,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
                           const Eigen::MatrixXd* initial) {
   using A = Attempt;
   const auto t0 = std::chrono::steady_clock::now();
-  const uint64_t q0 = checker_.fcl_queries();
+  const uint64_t q0 = checker_.fcl_queries(), n0 = checker_.narrow_queries();
   const Problem problem{&cost, &start, &goal, T, duration, &what};
   std::mt19937_64 rng(options_.restart_seed);
   SolveResult res;
@@ -158,6 +159,7 @@ SolveResult Planner::Plan(const WeightedSumCost& cost, const Eigen::VectorXd& st
   res.check_time_s = check;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.fcl_queries = checker_.fcl_queries() - q0;
+  res.narrow_queries = checker_.narrow_queries() - n0;
   if (res.restarts > 0 || continued || long_solve) {
     std::string how = std::to_string(res.restarts) + " restart" + (res.restarts != 1 ? "s" : "");
     if (continued)

@@ -107,6 +107,9 @@ struct PlannerOptions {
   // Path checks skip a pair while its distance at its last evaluation, less twice the travel
   // since, still exceeds its minimum so far (same results, fewer distance queries).
   bool check_skipping = true;
+  // Arm capsules and spheres against spheres, capsules, boxes, cylinders and each other are
+  // measured in closed form (exact, ~10x cheaper); false: FCL's GJK for every pair.
+  bool closed_form_distances = true;
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;
@@ -148,6 +151,7 @@ struct PlannerOptions {
     v("constraint_hessian", constraint_hessian);
     v("dense_check_spacing", dense_check_spacing, Rule::Positive());
     v("check_skipping", check_skipping);
+    v("closed_form_distances", closed_form_distances);
     v("max_refinements", max_refinements, Rule::AtLeast(0));
     v("select_distance", select_distance, Rule::NonNegative());
     v("select_limit_distance", select_limit_distance, Rule::NonNegative());
@@ -189,10 +193,11 @@ struct SolveResult {
   int pairs_used = 0;       // pairs with collision rows in the final solve
   int constraint_rows = 0;  // rows (collision + path joint limits), final solve
   int jacobian_nonzeros = 0;
-  int rounds = 0;            // solves (selection and refinement rounds)
-  int restarts = 0;          // restarts after failed solves
-  bool stalled = false;      // the last solve stopped on stall_iterations (see PlannerOptions)
-  uint64_t fcl_queries = 0;  // FCL distance queries, all phases (a machine-independent work count)
+  int rounds = 0;        // solves (selection and refinement rounds)
+  int restarts = 0;      // restarts after failed solves
+  bool stalled = false;  // the last solve stopped on stall_iterations (see PlannerOptions)
+  // Exact distance queries, all phases (a machine-independent work count), and those FCL made.
+  uint64_t narrow_queries = 0, fcl_queries = 0;
   PathCheck check;
   std::string message;  // for a person: what happened and what to try
   bool ok() const { return status == SolveStatus::kSuccess; }

@@ -51,6 +51,80 @@ TEST_CASE("Segment-box and segment-segment distances equal brute force") {
   }
 }
 
+namespace {
+// Distance from p to the solid cylinder of radius R and half-height H about z.
+double PointCylinder(const Eigen::Vector3d& p, double R, double H) {
+  const double dr = std::max(0.0, std::hypot(p.x(), p.y()) - R);
+  const double dz = std::max(0.0, std::abs(p.z()) - H);
+  return std::hypot(dr, dz);
+}
+}  // namespace
+
+TEST_CASE("Segment-cylinder distance equals brute force and is attained where it says") {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0, 0.5);
+  std::uniform_real_distribution<double> u(0.02, 0.5);
+  for (int it = 0; it < 3000; ++it) {
+    const double R = u(rng), H = u(rng);
+    const Eigen::Vector3d a(g(rng), g(rng), g(rng));
+    Eigen::Vector3d d(g(rng), g(rng), g(rng));
+    if (it % 4 == 0) d.head<2>().setZero();  // along the axis
+    if (it % 4 == 1) d.z() = 0;              // across it
+    if (it % 9 == 0) d.setZero();            // a point
+    double t = -1;
+    const double exact = SegmentCylinderDistance(a, d, R, H, &t);
+    double brute = 1e9;
+    for (int k = 0; k <= 4000; ++k)
+      brute = std::min(brute, PointCylinder(a + d * (k / 4000.0), R, H));
+    INFO("trial " << it);
+    REQUIRE(t >= 0);
+    REQUIRE(t <= 1);
+    CHECK(exact == Approx(PointCylinder(a + t * d, R, H)).margin(1e-12));
+    CHECK(exact <= brute + 1e-12);
+    CHECK(exact >= brute - 1e-3 * d.norm() - 1e-12);
+  }
+}
+
+TEST_CASE("Closed-form pair distances equal FCL's in every scene, nearest points included") {
+  // FCL's GJK (libccd) is within ~1.3e-4 relative of the exact distance; the closed forms are
+  // exact, so the two agree to that, and their nearest points and normals describe the same
+  // pair geometry. Pairs whose cores touch or cross take the same depth fallback either way.
+  int compared = 0, apart = 0;
+  double worst = 0;
+  for (const char* scene : {"carry", "place", "handover"}) {
+    const auto model = test::World(scene);
+    const CollisionWorld& w = model->world();
+    CollisionChecker exact(w), fcl(w);
+    fcl.set_closed_form(false);
+    std::mt19937_64 rng(23);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::VectorXd q = test::RandomConfiguration(w.robot, &rng);
+      exact.SetConfiguration(q);
+      fcl.SetConfiguration(q);
+      for (int p = 0; p < static_cast<int>(w.pairs.size()); ++p) {
+        const PairDistance de = exact.Distance(p), df = fcl.Distance(p);
+        INFO(scene << " " << w.PairName(p) << ": closed form " << de.distance << ", FCL "
+                   << df.distance);
+        const double tol = 2e-4 * std::abs(df.distance) + 2e-7;
+        CHECK(std::abs(de.distance - df.distance) <= tol);
+        worst = std::max(worst, std::abs(de.distance - df.distance) / tol);
+        ++compared;
+        if (de.distance <= 1e-3) continue;
+        ++apart;
+        // Apart: the witnesses are distance apart along the normal, as FCL's are.
+        CHECK((de.point_a - de.point_b).norm() == Approx(de.distance).margin(1e-9));
+        CHECK((de.point_a - de.point_b).dot(de.normal) == Approx(de.distance).margin(1e-9));
+        CHECK(de.normal.dot(df.normal) > 0.99);
+      }
+    }
+    CHECK(exact.fcl_queries() == 0);  // every pair of the shipped scenes has a closed form
+    CHECK(exact.narrow_queries() == fcl.fcl_queries());
+  }
+  CHECK(apart > 10000);
+  INFO("worst difference over tolerance " << worst);
+  CHECK(worst <= 1.0);
+}
+
 TEST_CASE("A pair capped by its lower bound is at least the cap apart, in every scene") {
   int capped = 0, close = 0;
   double worst = -1;

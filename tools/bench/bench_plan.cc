@@ -41,7 +41,7 @@ int RunBench(const BenchArgs& a) {
                            {"results", nlohmann::json::array()}};
   std::printf("%-10s %4s %6s %9s %9s %9s %9s %8s %8s %8s %8s %7s %7s\n", "task", "T", "n",
               "success", "median_ms", "p90_ms", "max_ms", "med_iter", "eval_ms", "check_ms",
-              "fcl_k", "gen_s", "unreach");
+              "dist_k", "gen_s", "unreach");
   std::map<int, std::vector<double>> pooled;  // solve times over all tasks, by T
   std::map<int, int> pooled_ok;
   for (const std::string& name : a.tasks) {
@@ -58,7 +58,8 @@ int RunBench(const BenchArgs& a) {
     for (int T : a.T) MakeCost(a.cost, model->world().robot, a.lambda, T);  // T must fit the cost
     Planner planner(model->world(), a.planner);
     for (int T : a.T) {
-      std::vector<double> times, iters, evals, checks, queries;  // ms; eval: costs, constraints
+      std::vector<double> times, iters, evals, checks, queries,
+          fcl_queries;                                 // ms; eval: costs, constraints
       nlohmann::json plans = nlohmann::json::array();  // each plan's figures (also failed ones)
       int stalled = 0;
       int ok = 0;
@@ -73,6 +74,8 @@ int RunBench(const BenchArgs& a) {
                          {"status", ToString(r.status)},
                          {"ms", 1e3 * r.wall_time_s},
                          {"iterations", r.iterations},
+                         {"distance_queries", r.narrow_queries},
+                         {"fcl_queries", r.fcl_queries},
                          {"restarts", r.restarts},
                          {"stalled", r.stalled},
                          {"samples_per_segment", r.samples_per_segment},
@@ -82,7 +85,8 @@ int RunBench(const BenchArgs& a) {
         iters.push_back(r.iterations);
         evals.push_back(1e3 * r.eval_time_s);
         checks.push_back(1e3 * r.check_time_s);
-        queries.push_back(static_cast<double>(r.fcl_queries));
+        queries.push_back(static_cast<double>(r.narrow_queries));
+        fcl_queries.push_back(static_cast<double>(r.fcl_queries));
         pooled[T].push_back(1e3 * r.wall_time_s);
         pooled_ok[T] += r.ok();
         ok += r.ok();
@@ -110,7 +114,8 @@ int RunBench(const BenchArgs& a) {
                                    {"median_iterations", Median(iters)},
                                    {"median_eval_ms", Median(evals)},
                                    {"median_check_ms", Median(checks)},
-                                   {"median_fcl_queries", Median(queries)},
+                                   {"median_distance_queries", Median(queries)},
+                                   {"median_fcl_queries", Median(fcl_queries)},
                                    {"statuses", statuses},
                                    {"generator_draws", gen.draws},
                                    {"unreachable_draws", gen.unreachable},

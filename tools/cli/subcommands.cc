@@ -55,6 +55,9 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
       ->check(RuleCheck(Rule::Positive()));
   c->add_option("--ipopt-print-level", p->print_level, "Ipopt print level (0-12)")
       ->check(CLI::Range(0, 12));
+  c->add_flag("!--fcl-distances", p->closed_form_distances,
+              "Measure every pair with FCL's GJK instead of the closed forms (capsules and "
+              "spheres against spheres, capsules, boxes and cylinders), for comparisons");
   c->add_option("--linear-solver", p->linear_solver,
                 "KKT solver: condensed (banded Cholesky) or mumps")
       ->check(CLI::IsMember({"condensed", "mumps"}));
