@@ -198,9 +198,11 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   REQUIRE(instances.size() == 30);
   const Instance& it = instances[12];
   // As recorded: Ipopt's own filter bound and no stall stop (the next case: the defaults).
+  // Recorded with FCL's distances (GJK within ~1e-4 of the closed forms: other iterates).
   PlannerOptions recorded;
   recorded.max_violation_factor = 1e4;
   recorded.stall_iterations = 0;
+  recorded.closed_form_distances = false;
   PlannerOptions without = recorded;
   without.long_solve = false;
   Planner short_planner(model->world(), without);
@@ -276,8 +278,10 @@ TEST_CASE("The filter bound keeps a learned cost's first step from going deep in
   // solve); with ours it plans at the first attempt in 102, at the same cost. Both with the
   // stall tolerance this was recorded with (1e-4): the looser default (1e-3) stops Ipopt's
   // bound's zigzag too (122 iterations), which is the stall rule's work, not the bound's.
+  // And with FCL's distances, as recorded.
   PlannerOptions ours;
   ours.stall_tolerance = 1e-4;
+  ours.closed_form_distances = false;
   PlannerOptions ipopt_bound = ours;
   ipopt_bound.max_violation_factor = 1e4;
   const BeforeAfter b =
@@ -337,7 +341,9 @@ TEST_CASE(
     return i.name == "held_out_left_to_right";
   });
   REQUIRE(it != instances.end());
-  Planner planner(model->world(), PlannerOptions{});
+  PlannerOptions recorded;  // 986b6c2 measured distances with FCL
+  recorded.closed_form_distances = false;
+  Planner planner(model->world(), recorded);
   Trajectory traj;
   const SolveResult r = planner.Plan(PlanningCost(&style, 1.0), it->start, it->goal, task.T,
                                      task.duration, it->name, &traj);
