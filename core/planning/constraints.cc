@@ -297,50 +297,45 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
           ids.push_back(id);
           w.push_back(wk);
         }
-      if (ids.empty()) continue;
-      // Window vectors G_k (variables of the window) of each sample's distance gradient.
-      const int J = static_cast<int>(grp.joints.size());
-      std::vector<int>& var = hess_var_;  // variable index of each window entry
-      var.clear();
+      if (ids.empty() || grp.joints.empty()) continue;
+      // Row r = softmin_e d_e over its samples e (weights w_e, window gradients G_e =
+      // c_e (x) g_e with c_e the spline weights of e's waypoints, g_e the joint gradient):
+      //   H_r = sum_e w_e (c_e c_e^T (x) Hq_e) - (1/tau) (sum_e w_e G_e G_e^T - Gbar Gbar^T)
+      //       = sum_e w_e c_e c_e^T (x) (Hq_e - g_e g_e^T / tau) + Gbar Gbar^T / tau,
+      // added straight into H's J x J blocks (joints 0..J-1: those outside the group carry
+      // zeros in g_e and Hq_e).
+      const int J = grp.joints.back() + 1;
+      int base[4], nw = 0;  // H offset of each interior waypoint of the window
       for (int i = 0; i < 4; ++i) {
         const int t = sw[0].index[i];
-        if (t <= 0 || t >= T_ - 1) continue;
-        for (int j : grp.joints) var.push_back((t - 1) * dof_ + j);
+        if (t > 0 && t < T_ - 1) base[nw++] = (t - 1) * dof_;
       }
-      const int n = static_cast<int>(var.size());
-      Eigen::MatrixXd& Gk = hess_G_;
-      Eigen::MatrixXd& Hw = hess_W_;
-      Gk.resize(n, ids.size());
-      Hw.setZero(n, n);
+      Eigen::MatrixXd& M = hess_G_;
+      Eigen::MatrixXd& gbar = hess_W_;  // J x nw: Gbar's block per window waypoint
+      gbar.setZero(J, nw);
       for (size_t e = 0; e < ids.size(); ++e) {
         const int id = ids[e];
         const int k = (id / P) % S;
         const int p = id % P;
-        int row_i = 0;
         double cw[4];
         int ncw = 0;
         for (int i = 0; i < 4; ++i) {
           const int t = sw[k].index[i];
-          if (t <= 0 || t >= T_ - 1) continue;
-          cw[ncw++] = sw[k].weight[i];
-          for (int jj = 0; jj < J; ++jj)
-            Gk(row_i++, e) = sw[k].weight[i] * c.grad(grp.joints[jj], id);
+          if (t > 0 && t < T_ - 1) cw[ncw++] = sw[k].weight[i];
         }
-        const Eigen::MatrixXd& Hq = hk[k * P + p];
-        Eigen::MatrixXd& HqJ = hess_qj_;  // Hq on the group's joints
-        HqJ.resize(J, J);
-        for (int jb = 0; jb < J; ++jb)
-          for (int ja = 0; ja < J; ++ja) HqJ(ja, jb) = Hq(grp.joints[ja], grp.joints[jb]);
-        for (int b = 0; b < ncw; ++b)
+        const auto g = c.grad.col(id).head(J);
+        M = hk[k * P + p].topLeftCorner(J, J);
+        M.noalias() -= (1.0 / tau) * g * g.transpose();
+        for (int b = 0; b < ncw; ++b) {
+          gbar.col(b) += (w[e] * cw[b]) * g;
           for (int a = 0; a < ncw; ++a)
-            Hw.block(a * J, b * J, J, J) += (w[e] * cw[a] * cw[b]) * HqJ;
+            H.block(base[a], base[b], J, J) += (lam * w[e] * cw[a] * cw[b]) * M;
+        }
       }
-      // Soft-min curvature: -(1/tau) (sum_k w_k G_k G_k^T - Gbar Gbar^T).
-      const Eigen::Map<const Eigen::VectorXd> wv(w.data(), w.size());
-      const Eigen::VectorXd gbar = Gk * wv;
-      Hw -= (Gk * wv.asDiagonal() * Gk.transpose() - gbar * gbar.transpose()) / tau;
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b) H(var[a], var[b]) += lam * Hw(a, b);
+      for (int b = 0; b < nw; ++b)
+        for (int a = 0; a < nw; ++a)
+          H.block(base[a], base[b], J, J).noalias() +=
+              (lam / tau) * gbar.col(a) * gbar.col(b).transpose();
     }
   }
 }

@@ -122,10 +122,10 @@ class PathConstraints {
   // Minimum m and sum of exp(-(d - m) / tau) over group grp's samples in segment s (cache_).
   void SoftMin(int s, const Group& grp, double* m, double* sum) const;
   mutable Eigen::VectorXd jac_scratch_;
-  mutable Eigen::MatrixXd hess_G_, hess_W_, hess_qj_;  // AddHessian workspace
-  mutable std::vector<Eigen::MatrixXd> hess_kin_;      // per (sample, pair) of a segment
+  mutable Eigen::MatrixXd hess_G_, hess_W_;        // AddHessian workspace
+  mutable std::vector<Eigen::MatrixXd> hess_kin_;  // per (sample, pair) of a segment
   mutable std::vector<double> hess_w_;
-  mutable std::vector<int> hess_ids_, hess_var_;
+  mutable std::vector<int> hess_ids_;
   mutable std::vector<SplineWeights> hess_sw_;
   std::vector<LimitRow> limit_rows_;
 };

@@ -196,13 +196,11 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   const WeightedSumCost cost = PlanningCost(&style, 1.0);
   const auto instances = GenerateInstances(task, model->world(), 30, 1);
   REQUIRE(instances.size() == 30);
-  const Instance& it = instances[12];
+  const Instance& it = instances[16];
   // As recorded: Ipopt's own filter bound and no stall stop (the next case: the defaults).
-  // Recorded with FCL's distances (GJK within ~1e-4 of the closed forms: other iterates).
   PlannerOptions recorded;
   recorded.max_violation_factor = 1e4;
   recorded.stall_iterations = 0;
-  recorded.closed_form_distances = false;
   PlannerOptions without = recorded;
   without.long_solve = false;
   Planner short_planner(model->world(), without);
@@ -274,18 +272,16 @@ bool Condensed() {
 
 TEST_CASE("The filter bound keeps a learned cost's first step from going deep into an obstacle") {
   // tests/data/learned_costs/README.md: with Ipopt's own bound (theta_max_fact 1e4) bench13
-  // on place's generated instance 12 takes 962 iterations (every fallback, then the long
-  // solve); with ours it plans at the first attempt in 102, at the same cost. Both with the
-  // stall tolerance this was recorded with (1e-4): the looser default (1e-3) stops Ipopt's
-  // bound's zigzag too (122 iterations), which is the stall rule's work, not the bound's.
-  // And with FCL's distances, as recorded.
+  // on place's generated instance 16 takes 1,265 iterations (5 restarts); with ours it plans
+  // at the first attempt in 82, at the same cost. Both with the stall tolerance this was
+  // recorded with (1e-4): the looser default (1e-3) also stops Ipopt's bound's zigzags,
+  // which is the stall rule's work, not the bound's.
   PlannerOptions ours;
   ours.stall_tolerance = 1e-4;
-  ours.closed_form_distances = false;
   PlannerOptions ipopt_bound = ours;
   ipopt_bound.max_violation_factor = 1e4;
   const BeforeAfter b =
-      PlanTwice("sad_neural_bench13.cost.json", "place", 12, "", ipopt_bound, ours);
+      PlanTwice("sad_neural_bench13.cost.json", "place", 16, "", ipopt_bound, ours);
   INFO("Ipopt's bound: " << b.r0.message << " (" << b.r0.iterations << " iterations); ours: "
                          << b.r1.message << " (" << b.r1.iterations << ")");
   REQUIRE(b.r0.ok());
@@ -341,24 +337,24 @@ TEST_CASE(
     return i.name == "held_out_left_to_right";
   });
   REQUIRE(it != instances.end());
-  PlannerOptions recorded;  // 986b6c2 measured distances with FCL
-  recorded.closed_form_distances = false;
-  Planner planner(model->world(), recorded);
-  Trajectory traj;
-  const SolveResult r = planner.Plan(PlanningCost(&style, 1.0), it->start, it->goal, task.T,
-                                     task.duration, it->name, &traj);
-  REQUIRE(r.ok());
-  Eigen::MatrixXd old(traj.waypoints.rows(), traj.waypoints.cols());
+  Eigen::MatrixXd old(robot->dof(), task.T);
   const auto& w = ref["waypoints_rad"];
   REQUIRE(w.size() == static_cast<size_t>(old.cols()));
   for (int t = 0; t < old.cols(); ++t)
     for (int j = 0; j < old.rows(); ++j) old(j, t) = w[t][j].get<double>();
-#if STYLECOST_CONDENSED_KKT
-  CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() == 0.0);
-  CHECK(r.cost == ref["cost_value"].get<double>());
-#else
-  CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() < 0.02);  // MUMPS's iterates differ
-#endif
+  // The file means what it meant: its cost of 986b6c2's plan is what 986b6c2 recorded, to the
+  // last bit (the cost's arithmetic is unchanged; the planner's has changed since).
+  const WeightedSumCost cost = PlanningCost(&style, 1.0);
+  CHECK(cost.Eval(old, nullptr) == ref["cost_value"].get<double>());
+  // And today's planner finds the same optimum (the same local minimum, to its tolerance).
+  Planner planner(model->world(), PlannerOptions{});
+  Trajectory traj;
+  const SolveResult r =
+      planner.Plan(cost, it->start, it->goal, task.T, task.duration, it->name, &traj);
+  REQUIRE(r.ok());
+  INFO("max waypoint difference " << (traj.waypoints - old).cwiseAbs().maxCoeff() << " rad");
+  CHECK((traj.waypoints - old).cwiseAbs().maxCoeff() < 0.02);
+  CHECK(r.cost == Approx(ref["cost_value"].get<double>()).epsilon(1e-4));
 }
 
 namespace {

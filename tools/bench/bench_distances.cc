@@ -25,6 +25,7 @@ struct DistanceArgs {
   int count = 2000;
   uint64_t seed = 1;
   double cap = 0.05;  // m: the lower bound is checked where it caps a pair at this distance
+  bool self_pairs = false;  // also print each arm-arm pair's smallest sampled distance
   std::string json;
 };
 
@@ -59,6 +60,7 @@ int RunDistances(const DistanceArgs& a) {
       // deep ones the two measure penetration differently (MuJoCo 2.2.2's capsule-box and
       // convex tests), so only the shallow ones are held to 1 mm.
       std::vector<double> shallow, deep;
+      std::vector<double> pair_min(w.pairs.size(), 1e9);
       int contacts = 0, unmatched = 0, bounds = 0, violations = 0;
       double max_violation = 0;  // largest (lower bound - distance) over capped pairs, m
       for (int i = 0; i < a.count; ++i) {
@@ -86,6 +88,9 @@ int RunDistances(const DistanceArgs& a) {
           const double e = std::abs(checker.Distance(pair).distance - dist);
           (dist > -0.01 ? shallow : deep).push_back(e);
         }
+        for (size_t p = 0; a.self_pairs && p < w.pairs.size(); ++p)
+          if (w.IsArmShape(w.pairs[p][1]))
+            pair_min[p] = std::min(pair_min[p], checker.Distance(static_cast<int>(p)).distance);
         for (size_t p = 0; p < w.pairs.size(); ++p) {
           double lb = 0;
           const PairDistance capped = checker.Distance(static_cast<int>(p), a.cap, &lb);
@@ -106,6 +111,10 @@ int RunDistances(const DistanceArgs& a) {
       std::printf("%-8s %-9s %8d %8zu %6.1f%% %9.4f %9.4f %8.1f %9d %9d %11.2e\n", robot.c_str(),
                   scene.c_str(), contacts, shallow.size(), 100 * in_1mm, 1e3 * Median(shallow), p99,
                   deep_max, bounds, violations, 1e3 * max_violation);
+      for (size_t p = 0; a.self_pairs && p < w.pairs.size(); ++p)
+        if (w.IsArmShape(w.pairs[p][1]))
+          std::printf("  self pair %-40s smallest sampled distance %8.4f m\n",
+                      w.PairName(static_cast<int>(p)).c_str(), pair_min[p]);
       out["results"].push_back({{"robot", robot},
                                 {"scene", scene},
                                 {"contacts", contacts},
@@ -141,6 +150,8 @@ Subcommand AddBenchDistances(CLI::App* app) {
   c->add_option("--seed", a->seed, "Random seed");
   c->add_option("--cap", a->cap, "Distance (m) at which the lower bound is checked")
       ->check(CLI::Range(1e-4, 10.0));
+  c->add_flag("--self-pairs", a->self_pairs,
+              "Also print each arm-arm pair's smallest distance over the configurations");
   c->add_option("--json", a->json, "Write the figures to this JSON file");
   return {c, [a] { return RunDistances(*a); }};
 }

@@ -76,6 +76,8 @@ int RunBench(const BenchArgs& a) {
                          {"iterations", r.iterations},
                          {"distance_queries", r.narrow_queries},
                          {"fcl_queries", r.fcl_queries},
+                         {"pairs_used", r.pairs_used},
+                         {"constraint_rows", r.constraint_rows},
                          {"restarts", r.restarts},
                          {"stalled", r.stalled},
                          {"samples_per_segment", r.samples_per_segment},
