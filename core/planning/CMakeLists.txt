@@ -1,7 +1,12 @@
 # core/planning: trajectory optimization with Ipopt: path constraints, the NLP, the planner
 # (initial guesses, row selection, restarts) and the condensed KKT solver.
-add_library(stylecost_planning constraints.cc optimizer.cc path_check.cc planner_options.cc)
+add_library(stylecost_planning constraints.cc ipopt_clock.cc optimizer.cc path_check.cc
+                               planner_options.cc)
 target_link_libraries(stylecost_planning PUBLIC stylecost_collision PRIVATE PkgConfig::IPOPT)
+# ipopt_clock.cc replaces libipopt's getrusage timers (see there): nothing calls it by name, so
+# the linker is told to take it from the archive.
+target_link_options(stylecost_planning INTERFACE
+                    "LINKER:--undefined=_ZN5Ipopt7CpuTimeEv,--undefined=_ZN5Ipopt7SysTimeEv")
 # The condensed KKT solver builds on Ipopt's internal headers (third_party/ipopt, taken from
 # Debian's source of Ipopt 3.11.9): only for that version; otherwise Ipopt uses MUMPS.
 # STYLECOST_FORCE_MUMPS builds the MUMPS path here too (.ci/run tests both), so that an Ipopt

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/neural_cost.h"
+#include "core/planning/ipopt_clock.h"
 #include "core/planning/optimizer.h"
 #include "learn/style_cost.h"
 #include "learn/trainer.h"
@@ -120,6 +121,23 @@ TEST_CASE("Planning is deterministic") {
   const auto rb = p2.Plan(cost, inst[0].start, inst[0].goal, 10, 3, "b", &b);
   CHECK(ra.iterations == rb.iterations);
   CHECK((a.waypoints - b.waypoints).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("Ipopt's task timers read stylecost's clock instead of getrusage") {
+  // core/planning/ipopt_clock.cc: libipopt's own calls must bind to the program's definitions,
+  // or every plan pays ~1,000 getrusage system calls again.
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = LoadScene(task.scene_path);
+  const auto inst = ResolveInstances(task, model->world());
+  Planner planner(model->world(), {});
+  const uint64_t before = IpoptClockReads();
+  const auto r = planner.Plan(Ssd(), inst[0].start, inst[0].goal, 10, 3, "a", nullptr);
+  REQUIRE(r.ok());
+  INFO(r.iterations << " iterations, " << IpoptClockReads() - before << " clock reads");
+  CHECK(IpoptClockReads() - before >= 4 * static_cast<uint64_t>(r.iterations));
+  const double t0 = Ipopt::CpuTime();
+  CHECK(Ipopt::SysTime() == 0.0);
+  CHECK(Ipopt::CpuTime() >= t0);
 }
 
 TEST_CASE("Damped restarts plan learned costs that undamped Ipopt gives up on") {
