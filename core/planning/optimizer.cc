@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/collision/ik.h"
+#include "core/collision/safe_pairs.h"
 #include "core/error.h"
 #include "core/interpolation.h"
 #include "core/planning/trajectory_nlp.h"
@@ -54,6 +55,12 @@ Planner::Planner(const CollisionWorld& world, const PlannerOptions& options)
   const std::string err = options.Validate();
   if (!err.empty()) throw InputError("planner options: " + err);
   checker_.set_closed_form(options.closed_form_distances);
+  never_close_.assign(world.pairs.size(), 0);
+  if (options.prove_safe_pairs) {
+    SafePairOptions safe;
+    safe.clearance = options.path.margin + 1e-3;
+    never_close_ = PairsNeverWithin(world, safe);
+  }
 }
 
 Planner::~Planner() = default;
@@ -409,7 +416,8 @@ RowSelection Planner::SelectRows(const Eigen::MatrixXd& x, const Eigen::VectorXd
   s.pairs.assign(P, 0);
   s.joints.assign(D, 0);
   for (int p = 0; p < P; ++p)
-    s.pairs[p] = pp[p] < sel || s.start_clearance[p] < sel || s.goal_clearance[p] < sel;
+    s.pairs[p] = !never_close_[p] &&
+                 (pp[p] < sel || s.start_clearance[p] < sel || s.goal_clearance[p] < sel);
   for (int j = 0; j < D; ++j) s.joints[j] = pj[j] < options_.select_limit_distance;
   return s;
 }
@@ -529,7 +537,7 @@ SolveResult Planner::PlanOnce(const Problem& p, const Attempt& a, const Eigen::M
     bool grew = false;
     double new_clearance = 1e9;
     for (int p = 0; p < P; ++p)
-      if (!sel.pairs[p] && pp[p] < popt.cap_distance) {
+      if (!sel.pairs[p] && !never_close_[p] && pp[p] < popt.cap_distance) {
         sel.pairs[p] = grew = true;
         new_clearance = std::min(new_clearance, pp[p]);
       }

@@ -85,7 +85,7 @@ struct PlannerOptions {
   // last digits converge only linearly; planning needs ~1e-4, exactness tests ask for more.
   double tolerance = 1e-3;
   double acceptable_tolerance = 1e-2;  // Ipopt acceptable_tol (3 iterations in a row)
-  double max_cpu_time_s = 30.0;
+  double max_cpu_time_s = 30.0;        // Ipopt max_cpu_time, s; wall-clock seconds (ipopt_clock.cc)
   // Ipopt's initial barrier parameter. Ipopt's default 0.1 keeps the iterates far from active
   // collision rows for many iterations; 1e-4 (the initial guess is feasible or nearly so) cut
   // the median iterations of place at T = 10 from 48 to 17 and carry's from 21 to 13.
@@ -110,6 +110,9 @@ struct PlannerOptions {
   // Arm capsules and spheres against spheres, capsules, boxes, cylinders and each other are
   // measured in closed form (exact, ~10x cheaper); false: FCL's GJK for every pair.
   bool closed_form_distances = true;
+  // Self pairs proved never within margin + 1 mm over the joint limits
+  // (core/collision/safe_pairs.h) get no rows; the dense path check still measures them.
+  bool prove_safe_pairs = true;
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;
@@ -152,6 +155,7 @@ struct PlannerOptions {
     v("dense_check_spacing", dense_check_spacing, Rule::Positive());
     v("check_skipping", check_skipping);
     v("closed_form_distances", closed_form_distances);
+    v("prove_safe_pairs", prove_safe_pairs);
     v("max_refinements", max_refinements, Rule::AtLeast(0));
     v("select_distance", select_distance, Rule::NonNegative());
     v("select_limit_distance", select_limit_distance, Rule::NonNegative());
@@ -277,6 +281,7 @@ class Planner {
   const CollisionWorld& world_;
   PlannerOptions options_;
   CollisionChecker checker_;
+  std::vector<char> never_close_;  // per pair: proved never within the margin (no rows)
   struct IpoptState;  // one IpoptApplication for every solve (option registration is not free)
   std::unique_ptr<IpoptState> ipopt_;
 };

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/collision/collision.h"
+#include "core/collision/safe_pairs.h"
 #include "core/error.h"
 #include "core/planning/optimizer.h"
 #include "learn/runner/experiment_config.h"
@@ -103,6 +104,46 @@ TEST_CASE("FCL and MuJoCo agree on collisions of every shipped robot") {
     CHECK(colliding > 5);
     CHECK(agree == n);
   }
+}
+
+TEST_CASE("Self pairs proved safe never come within the clearance on any shipped robot") {
+  // core/collision/safe_pairs.h: a proof over the joint limits. Checked against random
+  // configurations, and against itself: asked for a clearance above a proved pair's smallest
+  // sampled distance, it must not prove that pair.
+  for (const std::string& name : ShippedRobots())
+    for (const char* scene : {"carry", "place"}) {
+      INFO(name << " " << scene);
+      const auto model = LoadScene(test::ScenePath(scene), name);
+      const CollisionWorld& w = model->world();
+      SafePairOptions o;
+      o.clearance = 0.021;
+      const std::vector<char> safe = PairsNeverWithin(w, o);
+      REQUIRE(safe.size() == w.pairs.size());
+      CollisionChecker checker(w);
+      std::mt19937_64 rng(31);
+      std::vector<double> smallest(w.pairs.size(), 1e9);
+      for (int i = 0; i < 20000; ++i) {
+        checker.SetConfiguration(test::RandomConfiguration(w.robot, &rng));
+        for (size_t p = 0; p < w.pairs.size(); ++p)
+          if (safe[p])
+            smallest[p] = std::min(smallest[p], checker.Distance(static_cast<int>(p)).distance);
+      }
+      int proved = 0;
+      for (size_t p = 0; p < w.pairs.size(); ++p) {
+        if (!safe[p]) continue;
+        ++proved;
+        INFO(w.PairName(static_cast<int>(p)) << ": smallest sampled distance " << smallest[p]);
+        CHECK(w.IsArmShape(w.pairs[p][1]));
+        CHECK(smallest[p] > o.clearance);
+      }
+      CHECK(proved >= 1);
+      // Tight: at a clearance just above the closest proved pair's sampled minimum, that pair
+      // is not proved.
+      const auto closest = std::min_element(smallest.begin(), smallest.end()) - smallest.begin();
+      SafePairOptions above = o;
+      above.clearance = smallest[closest] + 1e-3;
+      CHECK_FALSE(PairsNeverWithin(w, above)[closest]);
+    }
 }
 
 TEST_CASE("Every shipped task plans collision-free on every shipped robot") {
