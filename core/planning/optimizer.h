@@ -112,7 +112,10 @@ struct PlannerOptions {
   bool closed_form_distances = true;
   // Self pairs proved never within margin + 1 mm over the joint limits
   // (core/collision/safe_pairs.h) get no rows; the dense path check still measures them.
-  bool prove_safe_pairs = true;
+  // SSD plans 11% faster on the Jaco with it, but it is off by default: with it on,
+  // quickstart.yaml (seed 1) learns another sad_neural cost (planning shapes the queries) whose
+  // held-out carry plan ends at the iteration limit (core/README.md).
+  bool prove_safe_pairs = false;
   // If the dense check finds clearance below margin / 2, re-solve with twice the samples,
   // at most this many times.
   int max_refinements = 2;

@@ -146,6 +146,29 @@ TEST_CASE("Self pairs proved safe never come within the clearance on any shipped
     }
 }
 
+TEST_CASE("With the pair proof proved self pairs get no rows and plans stay collision-free") {
+  const Task task = LoadTask(ResolveTaskPath("carry"));
+  const auto model = LoadScene(task.scene_path);
+  const std::vector<Instance> inst = ResolveInstances(task, model->world());
+  PlannerOptions on;
+  on.prove_safe_pairs = true;
+  Planner with(model->world(), on), without(model->world(), PlannerOptions{});
+  int fewer = 0;
+  for (const Instance& it : inst) {
+    INFO(it.name);
+    Trajectory t;
+    const SolveResult a =
+        with.Plan(test::Ssd(), it.start, it.goal, task.T, task.duration, it.name, &t);
+    const SolveResult b =
+        without.Plan(test::Ssd(), it.start, it.goal, task.T, task.duration, it.name, nullptr);
+    REQUIRE(a.ok());
+    CHECK(a.pairs_used <= b.pairs_used);
+    fewer += a.pairs_used < b.pairs_used;
+    CHECK(CheckPathWithMujoco(*model, t.waypoints, 50).colliding_points == 0);
+  }
+  CHECK(fewer > 0);
+}
+
 TEST_CASE("Every shipped task plans collision-free on every shipped robot") {
   for (const std::string& robot : ShippedRobots())
     for (const char* t : {"carry", "place", "handover"}) {

@@ -219,7 +219,6 @@ TEST_CASE("A long solve plans what every restart and the continuation gave up on
   PlannerOptions recorded;
   recorded.max_violation_factor = 1e4;
   recorded.stall_iterations = 0;
-  recorded.prove_safe_pairs = false;  // recorded before: its self-pair rows shape the iterates
   PlannerOptions without = recorded;
   without.long_solve = false;
   Planner short_planner(model->world(), without);
@@ -297,7 +296,6 @@ TEST_CASE("The filter bound keeps a learned cost's first step from going deep in
   // which is the stall rule's work, not the bound's.
   PlannerOptions ours;
   ours.stall_tolerance = 1e-4;
-  ours.prove_safe_pairs = false;  // recorded before the proof dropped self-pair rows
   PlannerOptions ipopt_bound = ours;
   ipopt_bound.max_violation_factor = 1e4;
   const BeforeAfter b =

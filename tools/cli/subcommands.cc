@@ -58,9 +58,9 @@ void AddPlannerOptions(CLI::App* c, PlannerOptions* p) {
   c->add_flag("!--fcl-distances", p->closed_form_distances,
               "Measure every pair with FCL's GJK instead of the closed forms (capsules and "
               "spheres against spheres, capsules, boxes and cylinders), for comparisons");
-  c->add_flag("!--no-pair-proof", p->prove_safe_pairs,
-              "Give rows to self pairs that the proof over the joint limits shows never come "
-              "within the margin (core/collision/safe_pairs.h), for comparisons");
+  c->add_flag("--pair-proof", p->prove_safe_pairs,
+              "No rows for self pairs that a proof over the joint limits shows never come "
+              "within the margin (core/collision/safe_pairs.h; off by default)");
   c->add_option("--linear-solver", p->linear_solver,
                 "KKT solver: condensed (banded Cholesky) or mumps")
       ->check(CLI::IsMember({"condensed", "mumps"}));
