@@ -32,12 +32,16 @@ for f in sorted(glob.glob(out + "/seed*_*.json")):
         rows.setdefault((kind, r["task"]), []).extend(r["times_ms"])
         ok += sum(p["status"] == "success" for p in r["plans"])
         total += len(r["plans"])
-print("%-22s %-9s %7s %9s %9s %7s %7s" % ("cost", "task", "plans", "median", "p90", "x_med", "x_p90"))
+# x_med: median / SSD's median; x_p90: p90 / SSD's median (issue 27: <= 1.5 and <= 3);
+# x_p90p: p90 / SSD's p90.
+print("%-22s %-9s %6s %8s %8s %6s %6s %6s" % ("cost", "task", "plans", "median", "p90", "x_med",
+                                            "x_p90", "x_p90p"))
 for (kind, task), t in sorted(rows.items()):
     s = ssd[task]
-    print("%-22s %-9s %7d %9.2f %9.2f %7.2f %7.2f" % (kind, task, len(t), statistics.median(t),
-          q(t, 0.9), statistics.median(t) / s["median_ms"], q(t, 0.9) / s["p90_ms"]))
+    print("%-22s %-9s %6d %8.2f %8.2f %6.2f %6.2f %6.2f" % (
+        kind, task, len(t), statistics.median(t), q(t, 0.9), statistics.median(t) / s["median_ms"],
+        q(t, 0.9) / s["median_ms"], q(t, 0.9) / s["p90_ms"]))
 for task, s in ssd.items():
-    print("%-22s %-9s %7d %9.2f %9.2f" % ("ssd", task, s["n"], s["median_ms"], s["p90_ms"]))
+    print("%-22s %-9s %6d %8.2f %8.2f" % ("ssd", task, s["n"], s["median_ms"], s["p90_ms"]))
 print("success: %d of %d plans (%.2f%%); JSONs in %s" % (ok, total, 100.0 * ok / total, out))
 PY
