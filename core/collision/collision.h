@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collision/segment_distance.h"
 #include "core/kinematics.h"
 #include "core/world.h"
 
@@ -75,21 +76,5 @@ class CollisionChecker {
   uint64_t narrow_queries_ = 0, fcl_queries_ = 0;
   bool closed_form_ = true;
 };
-
-// Distance between the segments p0 + s d0 and p1 + t d1 (s, t in [0, 1]); d = 0 is a point.
-// SegmentSegmentClosest also gives the parameters of a closest pair (either may be null).
-double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
-                              const Eigen::Vector3d& p1, const Eigen::Vector3d& d1);
-double SegmentSegmentClosest(const Eigen::Vector3d& p0, const Eigen::Vector3d& d0,
-                             const Eigen::Vector3d& p1, const Eigen::Vector3d& d1, double* s,
-                             double* t);
-// Distance from the segment a + t d (t in [0, 1]) to the box [-h, h] (same frame); 0 inside.
-// *t_min (may be null) receives a t where it is attained.
-double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d,
-                          const Eigen::Vector3d& h, double* t_min = nullptr);
-// Distance from the segment a + t d (t in [0, 1]) to the solid cylinder of radius R and
-// half-height H about the z axis (same frame); 0 where it enters. *t_min as above.
-double SegmentCylinderDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& d, double R,
-                               double H, double* t_min = nullptr);
 
 }  // namespace stylecost

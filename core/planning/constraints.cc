@@ -310,8 +310,8 @@ void PathConstraints::AddHessian(const Eigen::Ref<const Eigen::MatrixXd>& x,
         const int t = sw[0].index[i];
         if (t > 0 && t < T_ - 1) base[nw++] = (t - 1) * dof_;
       }
-      Eigen::MatrixXd& M = hess_G_;
-      Eigen::MatrixXd& gbar = hess_W_;  // J x nw: Gbar's block per window waypoint
+      Eigen::MatrixXd& M = hess_M_;
+      Eigen::MatrixXd& gbar = hess_gbar_;  // J x nw: Gbar's block per window waypoint
       gbar.setZero(J, nw);
       for (size_t e = 0; e < ids.size(); ++e) {
         const int id = ids[e];

@@ -122,7 +122,7 @@ class PathConstraints {
   // Minimum m and sum of exp(-(d - m) / tau) over group grp's samples in segment s (cache_).
   void SoftMin(int s, const Group& grp, double* m, double* sum) const;
   mutable Eigen::VectorXd jac_scratch_;
-  mutable Eigen::MatrixXd hess_G_, hess_W_;        // AddHessian workspace
+  mutable Eigen::MatrixXd hess_M_, hess_gbar_;     // AddHessian workspace
   mutable std::vector<Eigen::MatrixXd> hess_kin_;  // per (sample, pair) of a segment
   mutable std::vector<double> hess_w_;
   mutable std::vector<int> hess_ids_;
